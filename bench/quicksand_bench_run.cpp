@@ -1,0 +1,69 @@
+// The common benchmark scene of ../shared/bench/peers (dense 5 kPa packing, Kn = Kt = 1e6 N/m,
+// mu 0.2, e 0.2, rho 3000, fixed frictionless walls at 0 and L, dt = 1e-7 s, no gravity), run once:
+// prints `RESULT {json}` with the timed steps' seconds (set-up excluded). compare_peers.py runs it
+// beside LAMMPS, LIGGGHTS and YADE.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/packing_file.hpp"
+#include "engine/simulation.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Quicksand on the peers' benchmark scene"};
+  std::string packing;
+  int steps = 3000, threads = 1;
+  bool rolling = false;
+  double skin = 0.0;
+  app.add_option("--packing", packing, "packing file (x y z r, header Lx= Ly= Lz=)")->required();
+  app.add_option("--steps", steps, "timed steps")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  app.add_flag("--rolling", rolling, "rolling resistance on (beta 0.12, eta 1)");
+  app.add_option("--skin", skin, "neighbour-list skin, m (default: the engine's, 0.1 R_min)");
+  CLI11_PARSE(app, argc, argv);
+  omp_set_num_threads(threads);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const quicksand::PackingFile file = quicksand::read_packing(packing);
+  if (!file.box) {
+    std::cerr << packing << ": the benchmark needs a header with Lx= Ly= Lz=\n";
+    return 2;
+  }
+  quicksand::Simulation sim;
+  sim.material = {1e6, 1e6, 0.2, 0.2, rolling ? 0.12 : 0.0, 1.0};
+  double r_min = 1e300;
+  for (std::size_t k = 0; k < file.grains.size(); ++k) {
+    sim.grains.add(static_cast<std::int64_t>(k), file.grains[k].position, file.grains[k].radius, 3000);
+    r_min = std::min(r_min, file.grains[k].radius);
+  }
+  sim.box = quicksand::Box::around({0, 0, 0}, *file.box);
+  sim.dt = 1e-7;
+  sim.skin = skin > 0 ? skin : 0.1 * r_min;
+  sim.prepare();
+  const auto t1 = std::chrono::steady_clock::now();
+  std::int64_t relists = 0;
+  for (int s = 0; s < steps; ++s) relists += sim.advance().relisted;
+  const auto t2 = std::chrono::steady_clock::now();
+
+  const double loop = std::chrono::duration<double>(t2 - t1).count();
+  const double n = static_cast<double>(sim.grains.size());
+  nlohmann::json r;
+  r["N"] = sim.grains.size();
+  r["steps"] = steps;
+  r["threads"] = threads;
+  r["rolling"] = rolling;
+  r["skin_m"] = sim.skin;
+  r["loop_s"] = loop;
+  r["setup_s"] = std::chrono::duration<double>(t1 - t0).count();
+  r["grain_steps_per_s"] = n * steps / loop;
+  r["contacts_per_grain"] = 2.0 * sim.last_report().contacts.touching / n;
+  r["listed_pairs_per_grain"] = sim.contacts().listed() / n;
+  r["relists"] = relists;
+  r["engine_bytes"] = sim.bytes();
+  r["engine_bytes_per_grain"] = sim.bytes() / n;
+  std::cout << "RESULT " << r.dump() << std::endl;
+  return 0;
+}

@@ -1,0 +1,19 @@
+# The engine: grains, contacts, walls, integrator, measurements, scenes, checkpoints.
+# It knows no VTK and no Qt (docs/architecture.md).
+add_library(quicksand_engine STATIC
+  neighbour_list.cpp
+  contacts.cpp
+  walls.cpp
+  stability.cpp
+  simulation.cpp
+  measure.cpp
+  packing_file.cpp
+)
+target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quicksand_engine
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE quicksand_warnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt)
+  add_subdirectory(pore)
+endif()

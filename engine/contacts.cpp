@@ -1,0 +1,199 @@
+#include "engine/contacts.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace quicksand {
+
+void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Material& m) {
+  // Keep the old pairs' springs to merge: both lists are sorted by (first, second).
+  const std::vector<std::int32_t> old_first(list_.first().begin(), list_.first().end());
+  const std::vector<std::int32_t> old_second(list_.second().begin(), list_.second().end());
+  std::vector<Vec3> old_tangential = std::move(tangential_);
+  std::vector<Vec3> old_rolling = std::move(rolling_);
+
+  list_.build(g.position, g.radius, bounds, skin);
+  const std::size_t pairs = list_.size();
+  const auto first = list_.first();
+  const auto second = list_.second();
+  tangential_.assign(pairs, Vec3{});
+  rolling_.assign(m.rolling() || !old_rolling.empty() ? pairs : 0, Vec3{});
+  std::size_t o = 0;
+  for (std::size_t p = 0; p < pairs && o < old_first.size(); ++p) {
+    while (o < old_first.size() && (old_first[o] < first[p] ||
+                                    (old_first[o] == first[p] && old_second[o] < second[p])))
+      ++o;  // an old pair not listed any more is beyond the skin: it cannot be touching
+    if (o < old_first.size() && old_first[o] == first[p] && old_second[o] == second[p]) {
+      tangential_[p] = old_tangential[o];
+      if (!old_rolling.empty()) rolling_[p] = old_rolling[o];
+    }
+  }
+
+  dashpot_.resize(pairs);
+  const double factor = m.damping_factor();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const double inv_sum = g.inv_mass[first[p]] + g.inv_mass[second[p]];
+    dashpot_[p] = inv_sum > 0.0 ? factor * std::sqrt(m.kn / inv_sum) : 0.0;
+  }
+  force_i_.assign(pairs, Vec3{});
+  torque_i_.assign(pairs, Vec3{});
+  torque_j_.assign(pairs, Vec3{});
+}
+
+// Pairs are listed by (first, second), so a grain's contributions, in pair order, are: the pairs
+// where it is second (lower first, so earlier pairs), then its own. A serial loop that adds each
+// pair's force to first and subtracts it from second therefore sums every grain in one canonical
+// order. Threads each take a range of grains and scatter the same way; the only pairs that cross
+// ranges (second beyond the range: a thin layer, the grains being sorted spatially) are evaluated
+// first and stored, and the grains they reach take them, in pair order, before anything else.
+// The sums, and so the whole run, are bitwise the same for any number of threads.
+template <bool Rolling>
+ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
+  const auto first = list_.first();
+  const auto second = list_.second();
+  const auto own = list_.own_begin();
+  const auto partner_begin = list_.partner_begin();
+  const auto partner = list_.partner_pairs();
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const std::int64_t pairs = static_cast<std::int64_t>(list_.size());
+  auto pair = [&](std::int64_t p, PairResponse& r) {
+    const std::int32_t i = first[p], j = second[p];
+    Vec3 no_rolling;
+    Vec3& rolling = Rolling ? rolling_[p] : no_rolling;
+    if (evaluate_pair<Rolling>(c, g.position[i], g.position[j], g.velocity[i], g.velocity[j],
+                               g.angular_velocity[i], g.angular_velocity[j], g.radius[i],
+                               g.radius[j], dashpot_[p], tangential_[p], rolling, r))
+      return true;
+    tangential_[p] = Vec3{};  // separated: history dropped
+    if constexpr (Rolling) rolling = Vec3{};
+    return false;
+  };
+  std::int64_t touching = 0;
+  double max_ratio = 0.0;
+
+#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio)
+  {
+    // Defined inside the region so that it updates this thread's reduction copies.
+    auto count = [&](std::int64_t p, const PairResponse& r) {
+      ++touching;
+      max_ratio =
+          std::max(max_ratio, r.overlap / std::min(g.radius[first[p]], g.radius[second[p]]));
+    };
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    auto range_start = [&](int k) {  // grain ranges balanced on pair counts
+      if (k >= threads) return n;
+      return static_cast<std::int64_t>(
+          std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin());
+    };
+    const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
+
+    for (std::int64_t i = begin; i < end; ++i)  // crossing pairs: stored for their second grain
+      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) {
+        PairResponse r;
+        if (pair(p, r)) {
+          force_i_[p] = r.force_on_i();
+          torque_i_[p] = r.torque_i;
+          torque_j_[p] = r.torque_j;
+          count(p, r);
+        } else {
+          force_i_[p] = torque_i_[p] = torque_j_[p] = Vec3{};
+        }
+      }
+#pragma omp barrier
+    for (std::int64_t i = begin; i < end; ++i) {
+      Vec3 f, tq;
+      for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
+        const std::int32_t p = partner[k];
+        if (first[p] >= begin) break;
+        f -= force_i_[p];
+        tq += torque_j_[p];
+      }
+      g.force[i] = f;
+      g.torque[i] = tq;
+    }
+    for (std::int64_t i = begin; i < end; ++i) {
+      Vec3 f = g.force[i], tq = g.torque[i];
+      for (std::int64_t p = own[i]; p < own[i + 1]; ++p) {
+        const std::int32_t j = second[p];
+        if (j >= end) {
+          f += force_i_[p];
+          tq += torque_i_[p];
+          continue;
+        }
+        PairResponse r;
+        if (!pair(p, r)) continue;
+        const Vec3 fp = r.force_on_i();
+        f += fp;
+        tq += r.torque_i;
+        g.force[j] -= fp;
+        g.torque[j] += r.torque_j;
+        count(p, r);
+      }
+      g.force[i] = f;
+      g.torque[i] = tq;
+    }
+  }
+  return {touching, max_ratio};
+}
+
+ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rolling) {
+  if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
+  return rolling ? evaluate<true>(g, c) : evaluate<false>(g, c);
+}
+
+std::size_t Contacts::bytes() const {
+  return list_.bytes() + (tangential_.size() + rolling_.size()) * sizeof(Vec3) +
+         dashpot_.size() * sizeof(double) + 3 * force_i_.size() * sizeof(Vec3);
+}
+
+std::vector<SpringRecord> Contacts::records(const Grains& g) const {
+  std::vector<SpringRecord> out;
+  const auto first = list_.first();
+  const auto second = list_.second();
+  for (std::size_t p = 0; p < tangential_.size(); ++p) {
+    const ContactSprings s{tangential_[p], rolling_.empty() ? Vec3{} : rolling_[p]};
+    if (s == ContactSprings{}) continue;
+    out.push_back({g.id[first[p]], g.id[second[p]], s});
+  }
+  return out;
+}
+
+void Contacts::restore(const Grains& g, std::span<const SpringRecord> records) {
+  std::unordered_map<std::int64_t, std::int32_t> local;
+  local.reserve(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) local.emplace(g.id[i], static_cast<std::int32_t>(i));
+  const auto second = list_.second();
+  const auto own = list_.own_begin();
+  for (const SpringRecord& r : records) {
+    const auto a = local.find(r.id_i), b = local.find(r.id_j);
+    if (a == local.end() || b == local.end())
+      throw std::runtime_error("contact history names grain id " +
+                               std::to_string(a == local.end() ? r.id_i : r.id_j) +
+                               ", which the grains do not have");
+    std::int32_t i = a->second, j = b->second;
+    ContactSprings springs = r.springs;
+    if (i > j) {  // listed the other way round: v_t changes sign with the pair, v_r does not
+      std::swap(i, j);
+      springs.tangential = -springs.tangential;
+    }
+    const auto begin = second.begin() + own[i], end = second.begin() + own[i + 1];
+    const auto at = std::lower_bound(begin, end, j);
+    if (at == end || *at != j)
+      throw std::runtime_error("contact history between grains " + std::to_string(r.id_i) +
+                               " and " + std::to_string(r.id_j) +
+                               ": they are not within the neighbour skin");
+    const auto p = at - second.begin();
+    tangential_[p] = springs.tangential;
+    if (springs.rolling != Vec3{}) {
+      if (rolling_.empty()) rolling_.assign(list_.size(), Vec3{});
+      rolling_[p] = springs.rolling;
+    }
+  }
+}
+
+}  // namespace quicksand

@@ -1,0 +1,154 @@
+#include "engine/measure.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "engine/reduce.hpp"
+
+namespace quicksand {
+namespace {
+
+struct Sum3 {
+  Vec3 v;
+  Sum3& operator+=(const Sum3& o) {
+    v += o.v;
+    return *this;
+  }
+};
+
+struct Tensor {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Tensor& operator+=(const Tensor& o) {
+    m += o.m;
+    return *this;
+  }
+};
+
+Eigen::Matrix3d outer(const Vec3& a, const Vec3& b) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = a[r] * b[c];
+  return m;
+}
+
+// Elastic normal + friction force that i exerts on j, from the state alone: kn delta n + kt xi
+// (friction on i is -kt xi, the stored spring being already capped).
+struct ContactForce {
+  bool touching;
+  Vec3 f, branch;
+  double overlap;
+};
+ContactForce contact_force(const Simulation& s, std::size_t p) {
+  const Grains& g = s.grains;
+  const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
+  const Vec3 b = g.position[j] - g.position[i];
+  const double d = norm(b);
+  const double overlap = g.radius[i] + g.radius[j] - d;
+  if (!(overlap > 0.0)) return {false, {}, b, 0.0};
+  const Vec3 n = (1.0 / d) * b;
+  return {true, (s.material.kn * overlap) * n + s.material.kt * s.contacts().tangential_springs()[p],
+          b, overlap};
+}
+
+}  // namespace
+
+Energies energies(const Simulation& s) {
+  const Grains& g = s.grains;
+  Energies e;
+  e.kinetic = deterministic_sum<double>(g.size(), [&](std::size_t i) {
+    if (g.fixed(i)) return 0.0;
+    return 0.5 * (norm2(g.velocity[i]) / g.inv_mass[i] +
+                  norm2(g.angular_velocity[i]) / g.inv_inertia[i]);
+  });
+  const Material& m = s.material;
+  e.contact = deterministic_sum<double>(s.contacts().listed(), [&](std::size_t p) {
+    const ContactForce c = contact_force(s, p);
+    if (!c.touching) return 0.0;
+    const auto rolling = s.contacts().rolling_springs();
+    const double roll2 = rolling.empty() ? 0.0 : norm2(rolling[p]);
+    return 0.5 * (m.kn * c.overlap * c.overlap + m.kt * norm2(s.contacts().tangential_springs()[p]) +
+                  m.rolling_stiffness * m.kt * roll2);
+  });
+  e.wall = s.box.energy(g, m).elastic;
+  for (const auto& stage : s.stages) e.stages += stage->energy();
+  return e;
+}
+
+Vec3 linear_momentum(const Grains& g) {
+  return deterministic_sum<Sum3>(g.size(), [&](std::size_t i) {
+           return Sum3{g.fixed(i) ? Vec3{} : (1.0 / g.inv_mass[i]) * g.velocity[i]};
+         }).v;
+}
+
+Vec3 angular_momentum(const Grains& g) {
+  return deterministic_sum<Sum3>(g.size(), [&](std::size_t i) {
+           if (g.fixed(i)) return Sum3{};
+           return Sum3{(1.0 / g.inv_mass[i]) * cross(g.position[i], g.velocity[i]) +
+                       (1.0 / g.inv_inertia[i]) * g.angular_velocity[i]};
+         }).v;
+}
+
+Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
+  Tensor sum = deterministic_sum<Tensor>(s.contacts().listed(), [&](std::size_t p) {
+    const ContactForce c = contact_force(s, p);
+    return c.touching ? Tensor{outer(c.f, c.branch)} : Tensor{};
+  });
+  if (with_walls) {
+    const Grains& g = s.grains;
+    const Box& box = s.box;
+    sum += deterministic_sum<Tensor>(g.size(), [&](std::size_t i) {
+      Tensor t;
+      for (int w = 0; w < Box::kWalls; ++w) {
+        const double gap = box.gap(w, g.position[i]);
+        const double overlap = g.radius[i] - gap;
+        if (!(overlap > 0.0)) continue;
+        Vec3 normal;
+        normal[Box::axis(w)] = Box::outward(w);
+        t.m += outer((s.material.kn * overlap) * normal, gap * normal);
+      }
+      return t;
+    });
+  }
+  const Eigen::Matrix3d sigma = sum.m / s.box.volume();
+  return 0.5 * (sigma + sigma.transpose());
+}
+
+Eigen::Matrix3d wall_stress(const Box& box) {
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  for (int a = 0; a < 3; ++a)
+    sigma(a, a) = 0.5 * (box.stress(2 * a) + box.stress(2 * a + 1));
+  return sigma;
+}
+
+double unbalanced_force_ratio(const Simulation& s) {
+  const Grains& g = s.grains;
+  struct Mean {
+    double sum = 0.0;
+    std::int64_t count = 0;
+    Mean& operator+=(const Mean& o) {
+      sum += o.sum;
+      count += o.count;
+      return *this;
+    }
+  };
+  const Mean resultant = deterministic_sum<Mean>(g.size(), [&](std::size_t i) {
+    return g.fixed(i) ? Mean{} : Mean{norm(g.force[i]), 1};
+  });
+  const Mean contact = deterministic_sum<Mean>(s.contacts().listed(), [&](std::size_t p) {
+    const ContactForce c = contact_force(s, p);
+    return c.touching ? Mean{norm(c.f), 1} : Mean{};
+  });
+  if (contact.count == 0 || resultant.count == 0) return std::numeric_limits<double>::infinity();
+  return (resultant.sum / resultant.count) / (contact.sum / contact.count);
+}
+
+StressInvariants invariants(const Eigen::Matrix3d& sigma) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(sigma, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d s = es.eigenvalues();
+  const double p = s.sum() / 3.0;
+  const double q = std::sqrt(0.5 * ((s(0) - s(1)) * (s(0) - s(1)) + (s(1) - s(2)) * (s(1) - s(2)) +
+                                    (s(2) - s(0)) * (s(2) - s(0))));
+  return {p, q};
+}
+
+}  // namespace quicksand

@@ -1,0 +1,106 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace quicksand {
+namespace {
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v = std::move(out);
+}
+
+void half_kick(Grains& g, double dt) {
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const double h = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    g.velocity[i] += (h * g.inv_mass[i]) * g.force[i];
+    g.angular_velocity[i] += (h * g.inv_inertia[i]) * g.torque[i];
+  }
+}
+
+// Moves the grains; returns whether one has left its neighbour-list reference (NaN counts).
+bool drift(Grains& g, double dt, const NeighbourList& list) {
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const auto reference = list.reference();
+  const double limit2 = list.stale_distance2();
+  if (reference.size() != g.size()) return true;
+  bool stale = false;
+#pragma omp parallel for schedule(static) reduction(|| : stale)
+  for (std::int64_t i = 0; i < n; ++i) {
+    g.position[i] += dt * g.velocity[i];
+    stale = stale || !(norm2(g.position[i] - reference[i]) <= limit2);
+  }
+  return stale;
+}
+
+}  // namespace
+
+Bounds Simulation::list_bounds() const {
+  // The walls bound the grains; a margin of one largest diameter keeps grains pressed into a
+  // wall (or strays) inside the grid's edge cells.
+  Bounds b = box.bounds();
+  const double r = grains.size() ? *std::max_element(grains.radius.begin(), grains.radius.end()) : 0;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] -= 2 * r;
+    b.hi[a] += 2 * r;
+  }
+  return b;
+}
+
+void Simulation::prepare(bool sort_grains) {
+  if (sort_grains && grains.size() > 1) {
+    const double r = *std::max_element(grains.radius.begin(), grains.radius.end());
+    const auto order = spatial_order(grains.position, list_bounds(), 2.0 * r + skin);
+    permute(grains.id, order);
+    permute(grains.position, order);
+    permute(grains.velocity, order);
+    permute(grains.angular_velocity, order);
+    permute(grains.force, order);
+    permute(grains.torque, order);
+    permute(grains.radius, order);
+    permute(grains.inv_mass, order);
+    permute(grains.inv_inertia, order);
+  }
+  relist();
+  // Velocity Verlet starts from the forces of the state; a restored state brings its own.
+  refresh_forces();
+}
+
+void Simulation::relist() {
+  contacts_.relist(grains, list_bounds(), skin, material);
+  report_ = {};
+}
+
+ContactStats Simulation::evaluate_forces(double spring_dt) {
+  report_.contacts =
+      contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
+  box.add_contact_forces(grains, material);
+  for (auto& s : stages) s->add_forces(grains, grains.force);
+  return report_.contacts;
+}
+
+StepReport Simulation::advance() {
+  half_kick(grains, dt);
+  report_.relisted = drift(grains, dt, contacts_.list());
+  wall_work += box.advance(dt);
+  if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
+  evaluate_forces(dt);
+  half_kick(grains, dt);
+  box.update_servo(material.kn, dt);
+  ++step;
+  time += dt;
+  return report_;
+}
+
+double Simulation::stages_omega2() const {
+  double w2 = 0.0;
+  for (const auto& s : stages) w2 += s->max_stiffness_over_mass(grains);
+  return w2;
+}
+
+}  // namespace quicksand

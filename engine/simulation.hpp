@@ -1,0 +1,59 @@
+// The state of a run and one time step: an ordered list of stages (integrate, relist when stale,
+// contact forces, wall forces, extra stages such as pore water, integrate, servo). Everything needed
+// to continue is plain data here, which is what a checkpoint stores.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/contacts.hpp"
+#include "engine/grains.hpp"
+#include "engine/material.hpp"
+#include "engine/stage.hpp"
+#include "engine/walls.hpp"
+
+namespace quicksand {
+
+struct StepReport {
+  ContactStats contacts;
+  bool relisted = false;
+};
+
+class Simulation {
+ public:
+  Grains grains;
+  Box box;
+  Material material;
+  double dt = 0.0;       // s
+  double skin = 0.0;     // m, neighbour-list skin
+  std::int64_t step = 0;
+  double time = 0.0;     // s
+  double wall_work = 0.0;  // J, work done by the walls on the grains since the start
+  std::vector<std::unique_ptr<ForceStage>> stages;
+
+  // Sorts the grains spatially (once, before any history exists), lists the contacts and
+  // evaluates the forces of the initial state, which the first half-kick needs.
+  void prepare(bool sort_grains = true);
+  // Lists the contacts and evaluates forces without reordering (after a checkpoint restore).
+  void relist();
+  StepReport advance();
+  // Re-evaluates the forces of the current state without advancing any spring (the start of a
+  // run, or after a change of material or stages).
+  ContactStats refresh_forces() { return evaluate_forces(0.0); }
+
+  const Contacts& contacts() const { return contacts_; }
+  Contacts& contacts() { return contacts_; }
+  const StepReport& last_report() const { return report_; }
+  std::size_t bytes() const { return grains.bytes() + contacts_.bytes(); }
+  double stages_omega2() const;
+
+ private:
+  Bounds list_bounds() const;
+  // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step).
+  ContactStats evaluate_forces(double spring_dt);
+  Contacts contacts_;
+  StepReport report_;
+};
+
+}  // namespace quicksand

@@ -1,0 +1,129 @@
+#include "engine/walls.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/reduce.hpp"
+
+namespace quicksand {
+namespace {
+
+struct WallSums {
+  std::array<double, Box::kWalls> force{};
+  std::array<std::int64_t, Box::kWalls> contacts{};
+  WallSums& operator+=(const WallSums& o) {
+    for (int w = 0; w < Box::kWalls; ++w) {
+      force[w] += o.force[w];
+      contacts[w] += o.contacts[w];
+    }
+    return *this;
+  }
+};
+
+}  // namespace
+
+std::string to_string(WallControl c) {
+  switch (c) {
+    case WallControl::fixed: return "fixed";
+    case WallControl::velocity: return "velocity";
+    case WallControl::servo: return "servo";
+  }
+  return "?";
+}
+
+const char* Box::name(int w) {
+  static const char* names[kWalls] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  return names[w];
+}
+
+Box Box::around(Vec3 lo, Vec3 hi) {
+  Box b;
+  for (int a = 0; a < 3; ++a) {
+    b.walls[2 * a].position = lo[a];
+    b.walls[2 * a + 1].position = hi[a];
+  }
+  return b;
+}
+
+double Box::area(int w) const {
+  const int a = axis(w);
+  return length((a + 1) % 3) * length((a + 2) % 3);
+}
+
+Bounds Box::bounds() const {
+  Bounds b;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = walls[2 * a].position;
+    b.hi[a] = walls[2 * a + 1].position;
+  }
+  return b;
+}
+
+void Box::add_contact_forces(Grains& g, const Material& m) {
+  const double factor = m.damping_factor();
+  // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
+  std::array<double, 3> middle{};
+  for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
+  // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
+  // reduction, so both are independent of the thread count.
+  const WallSums sums = deterministic_block_sum<WallSums>(g.size(), [&](std::size_t begin,
+                                                                         std::size_t end) {
+    WallSums s;
+    for (std::size_t i = begin; i < end; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
+        const double overlap = g.radius[i] - gap(w, g.position[i]);
+        if (!(overlap > 0.0)) continue;
+        const double out = outward(w);
+        const double dashpot = g.inv_mass[i] > 0.0 ? factor * std::sqrt(m.kn / g.inv_mass[i]) : 0.0;
+        // Approach speed of the grain towards the wall (the wall's own motion included).
+        const double approach = out * g.velocity[i][a] + walls[w].inward_speed;
+        const double push = m.kn * overlap + dashpot * approach;  // on the wall, outward
+        g.force[i][a] -= out * push;
+        s.force[w] += push;
+        ++s.contacts[w];
+      }
+    }
+    return s;
+  });
+  for (int w = 0; w < kWalls; ++w) {
+    walls[w].force = sums.force[w];
+    walls[w].contacts = sums.contacts[w];
+  }
+}
+
+void Box::update_servo(double kn, double dt) {
+  for (int w = 0; w < kWalls; ++w) {
+    Wall& wall = walls[w];
+    if (wall.control != WallControl::servo) continue;
+    const double excess = stress(w) - wall.target_stress;  // > 0: too much stress, move out
+    const double gain =
+        servo.gain * area(w) / (kn * static_cast<double>(std::max<std::int64_t>(wall.contacts, 1)) * dt);
+    wall.inward_speed = std::clamp(-gain * excess, -servo.max_speed, servo.max_speed);
+  }
+}
+
+double Box::advance(double dt) {
+  double work = 0.0;
+  for (int w = 0; w < kWalls; ++w) {
+    Wall& wall = walls[w];
+    if (wall.control == WallControl::fixed) continue;
+    wall.position -= outward(w) * wall.inward_speed * dt;
+    work += wall.force * wall.inward_speed * dt;  // the grains push out, the wall moves in
+  }
+  return work;
+}
+
+WallEnergy Box::energy(const Grains& g, const Material& m) const {
+  const double e = deterministic_sum<double>(g.size(), [&](std::size_t i) {
+    double s = 0.0;
+    for (int w = 0; w < kWalls; ++w) {
+      const double overlap = g.radius[i] - gap(w, g.position[i]);
+      if (overlap > 0.0) s += 0.5 * m.kn * overlap * overlap;
+    }
+    return s;
+  });
+  return {e};
+}
+
+}  // namespace quicksand
