@@ -8,12 +8,21 @@ add_library(quicksand_engine STATIC
   simulation.cpp
   measure.cpp
   packing_file.cpp
+  scene.cpp
+  snapshot.cpp
+  generator.cpp
+  scene_setup.cpp
+  checkpoint.cpp
+  series.cpp
+  runner.cpp
 )
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 nlohmann_json::nlohmann_json
   PRIVATE quicksand_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt)
   add_subdirectory(pore)
 endif()
+target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT_VERSION}")

@@ -9,11 +9,12 @@ namespace quicksand {
 namespace {
 
 struct WallSums {
-  std::array<double, Box::kWalls> force{};
+  std::array<double, Box::kWalls> force{}, elastic{};
   std::array<std::int64_t, Box::kWalls> contacts{};
   WallSums& operator+=(const WallSums& o) {
     for (int w = 0; w < Box::kWalls; ++w) {
       force[w] += o.force[w];
+      elastic[w] += o.elastic[w];
       contacts[w] += o.contacts[w];
     }
     return *this;
@@ -81,6 +82,7 @@ void Box::add_contact_forces(Grains& g, const Material& m) {
         const double push = m.kn * overlap + dashpot * approach;  // on the wall, outward
         g.force[i][a] -= out * push;
         s.force[w] += push;
+        s.elastic[w] += m.kn * overlap;
         ++s.contacts[w];
       }
     }
@@ -88,6 +90,7 @@ void Box::add_contact_forces(Grains& g, const Material& m) {
   });
   for (int w = 0; w < kWalls; ++w) {
     walls[w].force = sums.force[w];
+    walls[w].elastic_force = sums.elastic[w];
     walls[w].contacts = sums.contacts[w];
   }
 }
@@ -96,7 +99,7 @@ void Box::update_servo(double kn, double dt) {
   for (int w = 0; w < kWalls; ++w) {
     Wall& wall = walls[w];
     if (wall.control != WallControl::servo) continue;
-    const double excess = stress(w) - wall.target_stress;  // > 0: too much stress, move out
+    const double excess = wall.elastic_force / area(w) - wall.target_stress;  // > 0: move out
     const double gain =
         servo.gain * area(w) / (kn * static_cast<double>(std::max<std::int64_t>(wall.contacts, 1)) * dt);
     wall.inward_speed = std::clamp(-gain * excess, -servo.max_speed, servo.max_speed);

@@ -24,6 +24,7 @@ struct Wall {
   double target_stress = 0.0;   // Pa, compression positive (servo)
   // Results of the last force evaluation:
   double force = 0.0;           // N, normal force the grains exert on the wall, outward positive
+  double elastic_force = 0.0;   // N, its elastic part (kn overlap), which the servo controls
   std::int64_t contacts = 0;
 };
 
@@ -57,7 +58,8 @@ class Box {
 
   // Adds every wall's contact force to the grains' forces and records each wall's force and count.
   void add_contact_forces(Grains& g, const Material& m);
-  // Sets the servo walls' speed from their last measured stress.
+  // Sets the servo walls' speed from their last elastic stress: the dashpot part of a wall force
+  // follows the wall's own speed and, fed back, would make the servo ring.
   void update_servo(double kn, double dt);
   // Moves the walls over dt; returns the work they did on the grains (J), for the energy budget.
   double advance(double dt);

@@ -1,0 +1,87 @@
+// The `quicksand` command: runs scenes (and, as the project grows, renders and analyses runs).
+#include <omp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/measure.hpp"
+#include "engine/random.hpp"
+#include "engine/runner.hpp"
+#include "engine/scene_setup.hpp"
+
+namespace {
+
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested = true; }
+
+int run_command(const std::string& scene_path, const std::string& out, const std::string& restart) {
+  const quicksand::Scene scene = quicksand::load_scene(scene_path);
+  quicksand::RunOptions options;
+  options.out_dir = out;
+  if (!restart.empty()) options.restart = restart;
+  options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
+  options.stop = &stop_requested;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  const quicksand::RunResult r = quicksand::run_scene(scene, options, std::cerr);
+  std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
+            << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
+            << "(grains by id), series.csv (time series), run.json (resolved scene, timing)\n";
+  if (r.outcome == quicksand::RunOutcome::blew_up) return 3;
+  if (r.outcome == quicksand::RunOutcome::interrupted) return 130;
+  return 0;
+}
+
+int check_command(const std::string& scene_path) {
+  const quicksand::Scene scene = quicksand::load_scene(scene_path);
+  quicksand::Simulation sim;
+  quicksand::Rng rng(scene.seed);
+  quicksand::build_state(scene, rng, sim);
+  const quicksand::StableStep stable = quicksand::apply_settings(scene, sim);
+  std::cout << scene_path << ": valid; " << sim.grains.size() << " grains in a box of "
+            << sim.box.length(0) << " x " << sim.box.length(1) << " x " << sim.box.length(2)
+            << " m; stability limit dt_crit = " << stable.dt_crit << " s, dt = " << sim.dt
+            << " s (" << sim.dt / stable.dt_crit << " of it)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Quicksand: grain-scale simulation of soil liquefaction (DEM with pore water)"};
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("-j,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+
+  auto* run = app.add_subcommand("run", "Run a scene file (TOML) and write its run directory");
+  std::string scene_path, out = "out", restart;
+  run->add_option("scene", scene_path, "scene file (TOML), see scenes/ and the README")->required();
+  run->add_option("-o,--output", out, "run directory to write (created if missing)");
+  run->add_option("--restart", restart,
+                  "continue from a checkpoint.h5 (its grains, contacts and walls; the scene's "
+                  "material, walls' control and run settings)");
+
+  auto* check = app.add_subcommand("check", "Validate a scene file and print its grains, box and time step");
+  check->add_option("scene", scene_path, "scene file (TOML)")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  if (threads > 0) omp_set_num_threads(threads);
+  try {
+    if (run->parsed()) return run_command(scene_path, out, restart);
+    if (check->parsed()) return check_command(scene_path);
+  } catch (const quicksand::SceneError& e) {
+    std::cerr << "quicksand: scene error: " << e.what() << "\n";
+    return 2;
+  } catch (const quicksand::CheckpointError& e) {
+    std::cerr << "quicksand: checkpoint error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "quicksand: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,263 @@
+#include "engine/checkpoint.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+namespace quicksand {
+namespace {
+
+// Owns an HDF5 handle; every call that fails throws with the file and the object's name.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+struct Writer {
+  const std::string& path;
+  hid_t file;
+
+  void fail(const std::string& what) const {
+    throw CheckpointError(path + ": cannot write '" + what + "'");
+  }
+  void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
+    const hsize_t dims[2] = {rows, cols};
+    Handle space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
+    Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose);
+    if (!set.ok() || (rows && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+      fail(name);
+  }
+  void vec3s(const std::string& name, const std::vector<Vec3>& v) {
+    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 3);
+  }
+  void doubles(const std::string& name, const std::vector<double>& v) {
+    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 0);
+  }
+  void ints(const std::string& name, const std::vector<std::int64_t>& v) {
+    dataset(name, H5T_NATIVE_INT64, v.data(), v.size(), 0);
+  }
+  void group(const std::string& name) {
+    Handle g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) fail(name);
+  }
+  void attribute(const std::string& name, double v) { scalar_attribute(name, H5T_NATIVE_DOUBLE, &v); }
+  void attribute(const std::string& name, std::int64_t v) { scalar_attribute(name, H5T_NATIVE_INT64, &v); }
+  void attribute(const std::string& name, const std::string& v) {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, std::max<std::size_t>(v.size(), 1));
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle a(H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.ok() || H5Awrite(a, type, v.empty() ? "" : v.data()) < 0) fail(name);
+  }
+  void scalar_attribute(const std::string& name, hid_t type, const void* v) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle a(H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.ok() || H5Awrite(a, type, v) < 0) fail(name);
+  }
+};
+
+struct Reader {
+  const std::string& path;
+  hid_t file;
+
+  [[noreturn]] void fail(const std::string& what, const std::string& expected) const {
+    throw CheckpointError(path + ": '" + what + "': expected " + expected +
+                          " (not a complete Quicksand checkpoint?)");
+  }
+  // Reads a dataset of `rows` x `cols` (cols 0: one-dimensional); rows < 0 takes what is there.
+  template <class T>
+  std::vector<T> dataset(const std::string& name, hid_t type, long long rows, hsize_t cols,
+                         std::size_t per_row) {
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) fail(name, "a dataset");
+    Handle set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank != (cols ? 2 : 1)) fail(name, cols ? "a two-dimensional dataset" : "a one-dimensional dataset");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    if ((cols && dims[1] != cols) || (rows >= 0 && dims[0] != static_cast<hsize_t>(rows)))
+      fail(name, std::to_string(rows) + " rows of " + std::to_string(cols ? cols : 1) + " values");
+    std::vector<T> out(dims[0] * per_row);
+    if (dims[0] && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+      fail(name, "readable values");
+    return out;
+  }
+  std::vector<Vec3> vec3s(const std::string& name, long long rows) {
+    return dataset<Vec3>(name, H5T_NATIVE_DOUBLE, rows, 3, 1);
+  }
+  std::vector<double> doubles(const std::string& name, long long rows) {
+    return dataset<double>(name, H5T_NATIVE_DOUBLE, rows, 0, 1);
+  }
+  std::vector<std::int64_t> ints(const std::string& name, long long rows) {
+    return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
+  }
+  template <class T>
+  T scalar(const std::string& name, hid_t type) {
+    if (H5Aexists(file, name.c_str()) <= 0) fail(name, "an attribute");
+    Handle a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    T v{};
+    if (H5Aread(a, type, &v) < 0) fail(name, "a number");
+    return v;
+  }
+  double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
+  std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
+  std::string text(const std::string& name) {
+    if (H5Aexists(file, name.c_str()) <= 0) fail(name, "an attribute");
+    Handle a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    Handle type(H5Aget_type(a), H5Tclose);
+    if (H5Tget_class(type) != H5T_STRING) fail(name, "a string");
+    std::string v(H5Tget_size(type), '\0');
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem, v.size());
+    if (H5Aread(a, mem, v.data()) < 0) fail(name, "a string");
+    while (!v.empty() && v.back() == '\0') v.pop_back();
+    return v;
+  }
+};
+
+void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Snapshot& snap) {
+  silence_hdf5();
+  const std::string temporary = path + ".partial";
+  {
+    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) throw CheckpointError(temporary + ": cannot create the checkpoint file");
+    Writer w{path, file};
+    w.attribute("format", std::string("quicksand-checkpoint"));
+    w.attribute("version", std::int64_t{kCheckpointVersion});
+    w.attribute("step", snap.step);
+    w.attribute("time", snap.time);
+    w.attribute("dt", snap.dt);
+    w.attribute("skin", snap.skin);
+    w.attribute("wall_work", snap.wall_work);
+    w.attribute("rng_state", snap.rng_state);
+    const Material& m = snap.material;
+    w.doubles("material", {m.kn, m.kt, m.mu, m.restitution, m.rolling_stiffness, m.rolling_friction});
+
+    const Grains& g = snap.grains;
+    w.group("grains");
+    w.ints("grains/id", g.id);
+    w.vec3s("grains/position", g.position);
+    w.vec3s("grains/velocity", g.velocity);
+    w.vec3s("grains/angular_velocity", g.angular_velocity);
+    w.vec3s("grains/force", g.force);
+    w.vec3s("grains/torque", g.torque);
+    w.doubles("grains/radius", g.radius);
+    w.doubles("grains/inv_mass", g.inv_mass);
+    w.doubles("grains/inv_inertia", g.inv_inertia);
+
+    std::vector<std::int64_t> id_i, id_j;
+    std::vector<Vec3> tangential, rolling;
+    for (const SpringRecord& r : snap.springs) {
+      id_i.push_back(r.id_i);
+      id_j.push_back(r.id_j);
+      tangential.push_back(r.springs.tangential);
+      rolling.push_back(r.springs.rolling);
+    }
+    w.group("contacts");
+    w.ints("contacts/id_i", id_i);
+    w.ints("contacts/id_j", id_j);
+    w.vec3s("contacts/tangential_spring", tangential);
+    w.vec3s("contacts/rolling_spring", rolling);
+
+    std::vector<std::int64_t> control, contacts;
+    std::vector<double> position, speed, target, force;
+    for (const Wall& wall : snap.box.walls) {
+      control.push_back(static_cast<std::int64_t>(wall.control));
+      contacts.push_back(wall.contacts);
+      position.push_back(wall.position);
+      speed.push_back(wall.inward_speed);
+      target.push_back(wall.target_stress);
+      force.push_back(wall.force);
+    }
+    w.group("walls");
+    w.ints("walls/control", control);
+    w.ints("walls/contacts", contacts);
+    w.doubles("walls/position", position);
+    w.doubles("walls/inward_speed", speed);
+    w.doubles("walls/target_stress", target);
+    w.doubles("walls/force", force);
+    w.doubles("walls/servo", {snap.box.servo.gain, snap.box.servo.max_speed});
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw CheckpointError(path + ": cannot rename " + temporary + ": " + ec.message());
+}
+
+Snapshot read_checkpoint(const std::string& path) {
+  silence_hdf5();
+  if (!std::filesystem::exists(path)) throw CheckpointError(path + ": no such checkpoint file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw CheckpointError(path + ": not an HDF5 file (corrupt or truncated checkpoint)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw CheckpointError(path + ": cannot open the checkpoint (corrupt?)");
+  Reader r{path, file};
+  if (r.text("format") != "quicksand-checkpoint") r.fail("format", "'quicksand-checkpoint'");
+  if (r.integer("version") != kCheckpointVersion)
+    r.fail("version", "version " + std::to_string(kCheckpointVersion));
+  Snapshot s;
+  s.step = r.integer("step");
+  s.time = r.number("time");
+  s.dt = r.number("dt");
+  s.skin = r.number("skin");
+  s.wall_work = r.number("wall_work");
+  s.rng_state = r.text("rng_state");
+  const auto m = r.doubles("material", 6);
+  s.material = {m[0], m[1], m[2], m[3], m[4], m[5]};
+
+  Grains& g = s.grains;
+  g.id = r.ints("grains/id", -1);
+  const long long n = static_cast<long long>(g.id.size());
+  g.position = r.vec3s("grains/position", n);
+  g.velocity = r.vec3s("grains/velocity", n);
+  g.angular_velocity = r.vec3s("grains/angular_velocity", n);
+  g.force = r.vec3s("grains/force", n);
+  g.torque = r.vec3s("grains/torque", n);
+  g.radius = r.doubles("grains/radius", n);
+  g.inv_mass = r.doubles("grains/inv_mass", n);
+  g.inv_inertia = r.doubles("grains/inv_inertia", n);
+  for (long long i = 0; i < n; ++i)
+    if (!(g.radius[i] > 0.0) || !std::isfinite(norm2(g.position[i])))
+      r.fail("grains", "finite positions and radii > 0 (grain " + std::to_string(g.id[i]) + ")");
+
+  const auto id_i = r.ints("contacts/id_i", -1);
+  const long long m_contacts = static_cast<long long>(id_i.size());
+  const auto id_j = r.ints("contacts/id_j", m_contacts);
+  const auto tangential = r.vec3s("contacts/tangential_spring", m_contacts);
+  const auto rolling = r.vec3s("contacts/rolling_spring", m_contacts);
+  for (long long k = 0; k < m_contacts; ++k)
+    s.springs.push_back({id_i[k], id_j[k], {tangential[k], rolling[k]}});
+
+  const auto control = r.ints("walls/control", 6);
+  const auto contacts = r.ints("walls/contacts", 6);
+  const auto position = r.doubles("walls/position", 6);
+  const auto speed = r.doubles("walls/inward_speed", 6);
+  const auto target = r.doubles("walls/target_stress", 6);
+  const auto force = r.doubles("walls/force", 6);
+  const auto servo = r.doubles("walls/servo", 2);
+  for (int w = 0; w < 6; ++w) {
+    if (control[w] < 0 || control[w] > 2) r.fail("walls/control", "0 (fixed), 1 (velocity) or 2 (servo)");
+    s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w], force[w], contacts[w]};
+  }
+  s.box.servo = {servo[0], servo[1]};
+  return s;
+}
+
+}  // namespace quicksand

@@ -1,0 +1,73 @@
+// The pore-water constraint of PHYSICS.md section 3: every part P of the pore mesh holds water of
+// bulk modulus Kw, at pressure u_P = -Kw (V_P - V0_P) / V0_P, which pushes on the grains at its
+// cells' corners with F_k = u_P dV_P/dx_k.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/pore/pore_mesh.hpp"
+#include "engine/vec3.hpp"
+
+namespace quicksand::pore {
+
+class PoreConstraint {
+ public:
+  // Validates the mesh against n_grains (the length of the position arrays) and Kw >= 0 (Pa);
+  // throws std::invalid_argument otherwise. Until the first add_forces, every cell is at V0.
+  PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains);
+
+  // Adds the pore forces (N) to forces[grain] from the current positions (m). Threaded with
+  // OpenMP; the result is bitwise the same for any number of threads.
+  void add_forces(std::span<const Vec3> positions, std::span<Vec3> forces);
+
+  // An upper bound on the largest omega^2 (1/s^2) of the pore stiffness K = sum_P Kw/V0_P g_P g_P^T
+  // (g_P = dV_P/dx) on the grains' masses, for the stable time step; inv_mass = 0 for fixed grains.
+  // With one grain free it is Kw |n|^2 / (36 V_P m) (PHYSICS.md); a part's grains move together,
+  // which is stiffer. On the 14000-grain packing it is 1.5-1.9x the true value (power iteration).
+  double max_stiffness_over_mass(std::span<const Vec3> positions,
+                                 std::span<const double> inv_mass) const;
+
+  const PoreMesh& mesh() const { return mesh_; }
+  double kw() const { return kw_; }
+  std::size_t n_grains() const { return n_grains_; }
+  std::size_t n_cells() const { return mesh_.cells.size(); }
+  std::int32_t n_parts() const { return mesh_.n_parts; }
+  std::int32_t part_of_cell(std::size_t cell) const { return mesh_.part[cell]; }
+
+  // State of the last add_forces.
+  double part_pressure(std::int32_t part) const { return u_part_[part]; }  // u_P, Pa
+  double part_volume(std::int32_t part) const { return v_part_[part]; }    // V_P, m^3
+  double part_reference_volume(std::int32_t part) const { return v0_part_[part]; }
+  double cell_volume(std::size_t cell) const { return cell_volume_[slot_of_cell_[cell]]; }
+  std::size_t inverted_cells() const;  // cells with V <= 0
+  double energy() const;               // sum_P Kw (V_P - V0_P)^2 / (2 V0_P), J
+  double volumetric_strain() const;    // sum V / sum V0 - 1
+  double mean_pressure() const;        // sum_P u_P V_P / sum_P V_P, Pa
+  double pressure_volume_sum() const;  // sum over cells of u V, Pa m^3
+
+ private:
+  // A face between two parts, or on the hull: the only faces that carry force, since a part's
+  // dV_P/dx_k is a sixth of the summed area normals (twice the area) of its boundary faces at k.
+  struct Face {
+    std::int32_t a, b, c;  // grains, ordered so (x_b - x_a) x (x_c - x_a) points out of `inside`
+    std::int32_t inside, outside;  // parts; outside = n_parts on the hull (u = 0 there)
+  };
+
+  PoreMesh mesh_;
+  double kw_;
+  std::size_t n_grains_;
+  // Cells sorted by part (then mesh index), so each part's volume is one contiguous sum.
+  std::vector<Cell> cells_;
+  std::vector<std::int32_t> slot_of_cell_;  // mesh cell -> position in cells_
+  std::vector<std::int32_t> part_begin_;
+  std::vector<double> cell_volume_;
+  std::vector<double> v0_part_, v_part_, u_part_;  // u_part_ has a trailing 0 for the hull
+  std::vector<Face> faces_;
+  std::vector<Vec3> face_force_;  // (u_inside - u_outside) / 6 times the face's outward normal
+  std::vector<std::int32_t> grain_begin_, grain_faces_;  // CSR: grain -> its faces, ascending
+};
+
+}  // namespace quicksand::pore

@@ -1,0 +1,194 @@
+#include "engine/pore/pore_mesh.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "engine/pore/cell_graph.hpp"
+#include "engine/pore/partition.hpp"
+#include "engine/pore/tet_geometry.hpp"
+#include "engine/pore/triangulation.hpp"
+
+namespace quicksand::pore {
+namespace {
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("pore mesh: " + what);
+}
+
+std::string describe(const Vec3& x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << '(' << x.x << ", " << x.y << ", " << x.z << ')';
+  return s.str();
+}
+
+// Ascending vertices; an odd sorting permutation would flip the orientation, so the last two are
+// swapped back. Even permutations keep the signed volume exactly.
+Cell canonical(Cell c) {
+  bool odd = false;
+  for (int i = 1; i < 4; ++i) {
+    for (int j = i; j > 0 && c[j - 1] > c[j]; --j) {
+      std::swap(c[j - 1], c[j]);
+      odd = !odd;
+    }
+  }
+  if (odd) std::swap(c[2], c[3]);
+  return c;
+}
+
+void check_centres(std::span<const Vec3> centres) {
+  if (centres.size() < 4) {
+    fail("needs at least 4 grain centres for a cell, got " + std::to_string(centres.size()));
+  }
+  if (centres.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    fail("more grains than 32-bit cell indices can address");
+  }
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const Vec3& x = centres[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) {
+      fail("grain " + std::to_string(i) + " has a non-finite centre " + describe(x));
+    }
+  }
+  // CGAL would silently merge coincident points and drop a grain from the mesh.
+  std::vector<std::int32_t> order(centres.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto key = [&](std::int32_t i) { return std::array{centres[i].x, centres[i].y, centres[i].z}; };
+  std::sort(order.begin(), order.end(),
+            [&](std::int32_t a, std::int32_t b) { return key(a) < key(b); });
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    if (key(order[i - 1]) == key(order[i])) {
+      fail("grains " + std::to_string(order[i - 1]) + " and " + std::to_string(order[i]) +
+           " share the centre " + describe(centres[order[i]]));
+    }
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+void validate(const PoreMesh& mesh, std::size_t n_grains) {
+  const std::size_t n = mesh.cells.size();
+  if (n == 0) fail("no cells");
+  if (mesh.part.size() != n) {
+    fail(std::to_string(n) + " cells but " + std::to_string(mesh.part.size()) + " part ids");
+  }
+  if (mesh.reference_volume.size() != n) {
+    fail(std::to_string(n) + " cells but " + std::to_string(mesh.reference_volume.size()) +
+         " reference volumes");
+  }
+  if (mesh.n_parts < 1 || static_cast<std::size_t>(mesh.n_parts) > n) {
+    fail(std::to_string(mesh.n_parts) + " parts for " + std::to_string(n) + " cells");
+  }
+  std::vector<double> part_volume(static_cast<std::size_t>(mesh.n_parts), 0.0);
+  std::vector<std::size_t> part_cells(static_cast<std::size_t>(mesh.n_parts), 0);
+  for (std::size_t c = 0; c < n; ++c) {
+    const Cell& v = mesh.cells[c];
+    for (int k = 0; k < 4; ++k) {
+      if (v[k] < 0 || static_cast<std::size_t>(v[k]) >= n_grains) {
+        fail("cell " + std::to_string(c) + " has grain index " + std::to_string(v[k]) +
+             " outside [0, " + std::to_string(n_grains) + ")");
+      }
+      for (int j = 0; j < k; ++j) {
+        if (v[j] == v[k])
+          fail("cell " + std::to_string(c) + " repeats grain " + std::to_string(v[k]));
+      }
+    }
+    const std::int32_t p = mesh.part[c];
+    if (p < 0 || p >= mesh.n_parts) {
+      fail("cell " + std::to_string(c) + " is in part " + std::to_string(p) + " outside [0, " +
+           std::to_string(mesh.n_parts) + ")");
+    }
+    if (!std::isfinite(mesh.reference_volume[c])) {
+      fail("cell " + std::to_string(c) + " has a non-finite reference volume");
+    }
+    part_volume[p] += mesh.reference_volume[c];
+    ++part_cells[p];
+  }
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
+    if (part_cells[p] == 0) fail("part " + std::to_string(p) + " has no cells");
+    if (!(part_volume[p] > 0.0)) {
+      fail("part " + std::to_string(p) + " has reference volume " + std::to_string(part_volume[p]) +
+           " <= 0");
+    }
+  }
+}
+
+PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
+                        std::vector<double> reference_volume, std::int32_t n_parts,
+                        std::size_t n_grains) {
+  PoreMesh mesh{std::move(cells), std::move(part), std::move(reference_volume), n_parts};
+  validate(mesh, n_grains);
+  return mesh;
+}
+
+PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
+                         MeshReport* report) {
+  if (!(cells_per_part >= 1.0) || !std::isfinite(cells_per_part)) {
+    fail("cells per part (Nc) must be a finite number >= 1, got " + std::to_string(cells_per_part));
+  }
+  check_centres(centres);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  PoreMesh mesh;
+  mesh.cells = delaunay_cells(centres);
+  for (Cell& c : mesh.cells) c = canonical(c);
+  // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
+  auto sorted_key = [](const Cell& c) {
+    return std::array{c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+  };
+  std::sort(mesh.cells.begin(), mesh.cells.end(),
+            [&](const Cell& a, const Cell& b) { return sorted_key(a) < sorted_key(b); });
+  mesh.reference_volume.resize(mesh.cells.size());
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    const Cell& v = mesh.cells[c];
+    mesh.reference_volume[c] =
+        tet_volume(centres[v[0]], centres[v[1]], centres[v[2]], centres[v[3]]);
+  }
+  const double triangulation_seconds = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  Partition partition =
+      partition_cells(face_neighbours(mesh.cells), mesh.reference_volume, cells_per_part, seed);
+  mesh.part = std::move(partition.part);
+  mesh.n_parts = partition.n_parts;
+  const double partition_seconds = seconds_since(t1);
+
+  if (report != nullptr) {
+    const std::size_t n = mesh.cells.size();
+    const double mean_volume =
+        std::accumulate(mesh.reference_volume.begin(), mesh.reference_volume.end(), 0.0) /
+        static_cast<double>(n);
+    MeshReport r;
+    r.n_cells = n;
+    r.min_relative_volume = std::numeric_limits<double>::infinity();
+    for (const double v : mesh.reference_volume) {
+      if (v < kSliverFraction * mean_volume) ++r.n_slivers;
+      r.min_relative_volume = std::min(r.min_relative_volume, std::abs(v) / mean_volume);
+    }
+    r.n_parts = mesh.n_parts;
+    std::vector<double> count(static_cast<std::size_t>(mesh.n_parts), 0.0);
+    for (const std::int32_t p : mesh.part) count[p] += 1.0;
+    r.cells_per_part_mean = static_cast<double>(n) / mesh.n_parts;
+    double square_sum = 0.0;
+    for (const double k : count)
+      square_sum += (k - r.cells_per_part_mean) * (k - r.cells_per_part_mean);
+    r.cells_per_part_std = std::sqrt(square_sum / mesh.n_parts);
+    r.fragments_moved = partition.fragments_moved;
+    r.tiny_parts_merged = partition.tiny_parts_merged;
+    r.triangulation_seconds = triangulation_seconds;
+    r.partition_seconds = partition_seconds;
+    *report = r;
+  }
+  return mesh;
+}
+
+}  // namespace quicksand::pore

@@ -1,0 +1,64 @@
+// The pore mesh of PHYSICS.md section 3: Delaunay cells of the grain centres, grouped into parts,
+// with each cell's reference volume. Plain data, so a checkpoint stores it and a restart restores
+// it without rebuilding (a rebuild would act as a drainage event).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/vec3.hpp"
+
+namespace quicksand::pore {
+
+using Cell = std::array<std::int32_t, 4>;  // grain indices
+
+struct PoreMesh {
+  // Vertices in canonical order: ascending, with the last two swapped where that is needed to keep
+  // the Delaunay orientation, so reference_volume > 0 wherever the cell is not degenerate. Cells
+  // are sorted by their sorted vertex tuple.
+  std::vector<Cell> cells;
+  std::vector<std::int32_t> part;        // per cell, in [0, n_parts)
+  std::vector<double> reference_volume;  // V0 per cell, m^3, signed
+  std::int32_t n_parts = 0;
+};
+
+// A cell is a sliver when V0 < kSliverFraction * (mean V0): flat hull cells and lattice ties.
+// Slivers are kept (PHYSICS.md section 3); with Nc = 1 such a cell joins a neighbour's part.
+inline constexpr double kSliverFraction = 1e-3;
+
+struct MeshReport {
+  std::size_t n_cells = 0;
+  std::size_t n_slivers = 0;
+  double min_relative_volume = 0.0;  // smallest |V0| / mean V0
+  std::int32_t n_parts = 0;
+  double cells_per_part_mean = 0.0;
+  double cells_per_part_std = 0.0;
+  std::size_t fragments_moved = 0;     // disconnected pieces of METIS parts given to a neighbour
+  std::size_t tiny_parts_merged = 0;   // parts with V0_P < kSliverFraction * mean cell V0
+  double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0
+  double partition_seconds = 0.0;      // cell graph + METIS + repairs
+};
+
+// Throws std::invalid_argument naming the first inconsistency: array sizes, grain indices outside
+// [0, n_grains), a repeated vertex, part ids outside [0, n_parts), an empty part, a non-finite V0,
+// or a part whose V0_P is not positive (u_P divides by it).
+void validate(const PoreMesh& mesh, std::size_t n_grains);
+
+// Assembles a mesh from stored arrays (a checkpoint) and validates it.
+PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
+                        std::vector<double> reference_volume, std::int32_t n_parts,
+                        std::size_t n_grains);
+
+// Triangulates the centres (CGAL, exact predicates, sequential: reproducible) and partitions the
+// cells into round(n_cells / cells_per_part) face-connected parts (METIS recursive bisection with
+// METIS_OPTION_SEED = seed, then pieces of a disconnected part given to a neighbour).
+// cells_per_part = 1: one cell per part, no METIS, slivers merged into a neighbour's part. Throws
+// std::invalid_argument for fewer than 4 centres, a non-finite or duplicate centre, all centres
+// coplanar, or cells_per_part < 1. `report` may be null.
+PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
+                         MeshReport* report);
+
+}  // namespace quicksand::pore

@@ -1,0 +1,38 @@
+// Runs a scene to its end: the step loop with its stop condition, the blow-up guard (PHYSICS.md
+// section 2), the time series and the files of the run directory that the engine owns.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "engine/scene.hpp"
+
+namespace quicksand {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  std::optional<std::filesystem::path> restart;  // a checkpoint.h5 to continue from
+  bool progress = false;  // a progress line on the log (for a terminal)
+  // Set (from a signal handler) to stop after the current step, writing a checkpoint to resume from.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+enum class RunOutcome { completed, equilibrium, blew_up, interrupted };
+
+std::string to_string(RunOutcome o);
+
+struct RunResult {
+  RunOutcome outcome = RunOutcome::completed;
+  std::string message;  // why it stopped, for the user
+  std::int64_t steps = 0;
+  double seconds = 0.0;
+};
+
+// Throws SceneError / CheckpointError on bad input before anything is computed; a run that blows
+// up returns blew_up with the last good state written to out_dir/checkpoint.h5.
+RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log);
+
+}  // namespace quicksand

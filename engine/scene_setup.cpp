@@ -1,0 +1,125 @@
+#include "engine/scene_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "engine/generator.hpp"
+#include "engine/neighbour_list.hpp"
+
+namespace quicksand {
+namespace {
+
+std::string metres(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::vector<PackedGrain> scene_grains(const Scene& scene, Rng& rng, Vec3& lo, Vec3& hi) {
+  const GrainSource& src = scene.grains;
+  if (src.kind != GrainSource::Kind::generate) {
+    lo = *scene.box_min;
+    hi = *scene.box_max;
+    return src.listed;
+  }
+  const std::vector<double> radii = draw_radii(src.count, src.radius_min, src.radius_max, rng);
+  double solid = 0.0;
+  for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  if (scene.box_min) {
+    lo = *scene.box_min;
+    hi = *scene.box_max;
+  } else {
+    const double side = std::cbrt(solid / src.solid_fraction);
+    lo = {};
+    hi = {side, side, side};
+  }
+  const double fraction = solid / ((hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z));
+  if (fraction > 0.5)
+    throw SceneError(scene.path + ": key 'box': too small for " + std::to_string(src.count) +
+                     " generated grains: their solid fraction would be " + metres(fraction) +
+                     ", expected at most 0.5 for a random loose cloud");
+  try {
+    return place_at_random(radii, lo, hi, rng);
+  } catch (const std::runtime_error& e) {
+    throw SceneError(scene.path + ": key 'grains': " + e.what() +
+                     "; expected a looser cloud (lower solid_fraction or a bigger box)");
+  }
+}
+
+void check_fit(const Scene& scene, const std::vector<PackedGrain>& grains, Vec3 lo, Vec3 hi) {
+  const double tol = scene.grains.max_initial_overlap;
+  for (std::size_t k = 0; k < grains.size(); ++k)
+    for (int a = 0; a < 3; ++a) {
+      const double x = grains[k].position[a], r = grains[k].radius;
+      if (x - lo[a] < r * (1.0 - tol) || hi[a] - x < r * (1.0 - tol))
+        throw SceneError(scene.path + ": key 'box': too small for the grains: grain " +
+                         std::to_string(k) + " (centre " + "xyz"[a] + " = " + metres(x) +
+                         " m, radius " + metres(r) + " m) crosses the wall at " +
+                         metres(x - lo[a] < hi[a] - x ? lo[a] : hi[a]) +
+                         " m; expected every grain inside the box");
+    }
+}
+
+void check_overlaps(const Scene& scene, const std::vector<PackedGrain>& grains, Vec3 lo, Vec3 hi) {
+  std::vector<Vec3> x(grains.size());
+  std::vector<double> r(grains.size());
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    x[k] = grains[k].position;
+    r[k] = grains[k].radius;
+  }
+  NeighbourList list;
+  list.build(x, r, {lo, hi}, 0.0);
+  const double tol = scene.grains.max_initial_overlap;
+  for (std::size_t p = 0; p < list.size(); ++p) {
+    const auto i = list.first()[p], j = list.second()[p];
+    const double overlap = r[i] + r[j] - norm(x[j] - x[i]);
+    if (overlap > tol * std::min(r[i], r[j]))
+      throw SceneError(scene.path + ": key 'grains." +
+                       (scene.grains.kind == GrainSource::Kind::file ? "file" : "list") +
+                       "': grains " + std::to_string(i) + " and " + std::to_string(j) +
+                       " overlap by " + metres(overlap) + " m; expected at most max_initial_overlap = " +
+                       metres(tol) + " of the smaller radius");
+  }
+}
+
+}  // namespace
+
+void build_state(const Scene& scene, Rng& rng, Simulation& s) {
+  Vec3 lo, hi;
+  const std::vector<PackedGrain> grains = scene_grains(scene, rng, lo, hi);
+  check_fit(scene, grains, lo, hi);
+  if (scene.grains.kind != GrainSource::Kind::generate) check_overlaps(scene, grains, lo, hi);
+  std::vector<bool> fixed(grains.size(), false);
+  for (std::int64_t k : scene.grains.fixed) fixed[k] = true;
+  s.grains = Grains{};
+  for (std::size_t k = 0; k < grains.size(); ++k)
+    s.grains.add(static_cast<std::int64_t>(k), grains[k].position, grains[k].radius,
+                 scene.grains.density, fixed[k]);
+  s.box = Box::around(lo, hi);
+}
+
+StableStep apply_settings(const Scene& scene, Simulation& s) {
+  s.material = scene.material;
+  for (int w = 0; w < Box::kWalls; ++w) {
+    Wall& wall = s.box.walls[w];
+    wall.control = scene.walls[w].control;
+    wall.target_stress = scene.walls[w].stress;
+    wall.inward_speed = wall.control == WallControl::velocity ? scene.walls[w].inward_speed : 0.0;
+  }
+  const StableStep stable = stable_step(s.grains, s.material, s.stages_omega2());
+  if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
+    throw SceneError(scene.path + ": key 'run.dt': expected at most the stability limit dt_crit = " +
+                     metres(stable.dt_crit) + " s (PHYSICS.md section 2), got " + metres(*scene.dt) +
+                     " s; set run.stability_study = true to run it anyway");
+  s.dt = scene.dt ? *scene.dt : scene.dt_safety * stable.dt_crit;
+  const double r_min = *std::min_element(s.grains.radius.begin(), s.grains.radius.end());
+  s.skin = scene.skin > 0.0 ? scene.skin : 0.1 * r_min;
+  s.box.servo.gain = scene.servo.gain;
+  s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : 1e-4 * r_min / s.dt;
+  return stable;
+}
+
+}  // namespace quicksand

@@ -1,0 +1,18 @@
+// Builds the initial state a scene describes, checking what only the grains can tell: that they
+// fit the box, that listed grains do not overlap, and that the time step is stable.
+#pragma once
+
+#include "engine/random.hpp"
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stability.hpp"
+
+namespace quicksand {
+
+// Fills s with the scene's grains, material and walls (SceneError on what cannot be run).
+void build_state(const Scene& scene, Rng& rng, Simulation& s);
+// Settings of the scene that apply to a state however it was made (fresh or from a checkpoint):
+// material, wall control, servo, time step and skin. Returns the stability limit it checked.
+StableStep apply_settings(const Scene& scene, Simulation& s);
+
+}  // namespace quicksand

@@ -1,0 +1,32 @@
+// Everything a run needs to continue bit-identically, as plain data: what checkpoints store and
+// what the blow-up guard keeps in memory as the last good state.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/contacts.hpp"
+#include "engine/grains.hpp"
+#include "engine/material.hpp"
+#include "engine/simulation.hpp"
+#include "engine/walls.hpp"
+
+namespace quicksand {
+
+struct Snapshot {
+  Grains grains;  // in the engine's local order (the order of the sums)
+  std::vector<SpringRecord> springs;
+  Box box;
+  Material material;
+  double dt = 0.0, skin = 0.0, time = 0.0, wall_work = 0.0;
+  std::int64_t step = 0;
+  std::string rng_state;  // the scene RNG (std::mt19937_64 text form)
+};
+
+Snapshot capture(const Simulation& s, const std::string& rng_state);
+// Puts the snapshot's state into s (stages are left as they are) and relists its contacts.
+void restore(Simulation& s, const Snapshot& snap);
+
+}  // namespace quicksand
