@@ -178,7 +178,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.vec3s("contacts/rolling_spring", rolling);
 
     std::vector<std::int64_t> control, contacts;
-    std::vector<double> position, speed, target, force;
+    std::vector<double> position, speed, target, force, elastic;
     for (const Wall& wall : snap.box.walls) {
       control.push_back(static_cast<std::int64_t>(wall.control));
       contacts.push_back(wall.contacts);
@@ -186,6 +186,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
       speed.push_back(wall.inward_speed);
       target.push_back(wall.target_stress);
       force.push_back(wall.force);
+      elastic.push_back(wall.elastic_force);
     }
     w.group("walls");
     w.ints("walls/control", control);
@@ -194,6 +195,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.doubles("walls/inward_speed", speed);
     w.doubles("walls/target_stress", target);
     w.doubles("walls/force", force);
+    w.doubles("walls/elastic_force", elastic);
     w.doubles("walls/servo", {snap.box.servo.gain, snap.box.servo.max_speed});
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
   }
@@ -251,10 +253,12 @@ Snapshot read_checkpoint(const std::string& path) {
   const auto speed = r.doubles("walls/inward_speed", 6);
   const auto target = r.doubles("walls/target_stress", 6);
   const auto force = r.doubles("walls/force", 6);
+  const auto elastic = r.doubles("walls/elastic_force", 6);
   const auto servo = r.doubles("walls/servo", 2);
   for (int w = 0; w < 6; ++w) {
     if (control[w] < 0 || control[w] > 2) r.fail("walls/control", "0 (fixed), 1 (velocity) or 2 (servo)");
-    s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w], force[w], contacts[w]};
+    s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w],
+                      force[w], elastic[w], contacts[w]};
   }
   s.box.servo = {servo[0], servo[1]};
   return s;

@@ -1,3 +1,4 @@
+#include "engine/reduce.hpp"
 #include "engine/contacts.hpp"
 
 #include <omp.h>
@@ -76,7 +77,7 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
   std::int64_t touching = 0;
   double max_ratio = 0.0;
 
-#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio)
+#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(parallel_threshold))
   {
     // Defined inside the region so that it updates this thread's reduction copies.
     auto count = [&](std::int64_t p, const PairResponse& r) {

@@ -1,3 +1,4 @@
+#include "engine/reduce.hpp"
 #include "engine/neighbour_list.hpp"
 
 #include <algorithm>
@@ -80,7 +81,7 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
           }
         }
   };
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t found = 0;
     for_each_neighbour(i, [&](std::int32_t) { ++found; });
@@ -91,7 +92,7 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
   const std::size_t pairs = own_begin_[n];
   first_.resize(pairs);
   second_.resize(pairs);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t at = own_begin_[i];
     for_each_neighbour(i, [&](std::int32_t j) {

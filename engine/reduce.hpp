@@ -10,13 +10,18 @@ namespace quicksand {
 
 inline constexpr std::size_t kReductionBlock = 512;
 
+// Below this many items a loop runs on one thread: waking a team costs more than it saves (and
+// spinning threads on a busy machine cost much more). Results do not depend on it; tests lower it
+// to exercise the threaded paths on small systems.
+inline std::size_t parallel_threshold = 4096;
+
 // Sums block(begin, end) over fixed blocks covering [0, n), in block order; T needs a
 // value-initialised zero and +=.
 template <class T, class Block>
 T deterministic_block_sum(std::size_t n, Block&& block) {
   const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
   std::vector<T> partial(blocks, T{});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
   for (std::size_t b = 0; b < blocks; ++b)
     partial[b] = block(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock));
   T total{};

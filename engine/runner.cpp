@@ -118,8 +118,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   } else {
     build_state(scene, rng, sim);
   }
+  const ServoSettings stored_servo = sim.box.servo;
   const StableStep stable = apply_settings(scene, sim);
   if (options.restart) {
+    // The servo's default speed cap follows the box a run starts with: a continuation keeps it.
+    if (scene.servo.max_speed == 0.0) sim.box.servo.max_speed = stored_servo.max_speed;
     sim.relist();  // the skin or material may differ from the checkpoint's; springs carry over
     if (refresh) sim.refresh_forces();
   } else {
@@ -220,6 +223,18 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   info["outcome"] = {{"status", to_string(result.outcome)},
                      {"message", result.message}, {"steps", result.steps}, {"final_step", sim.step},
                      {"time", sim.time}, {"restart", options.restart ? options.restart->string() : ""}};
+  {
+    const Simulation& state = sim;  // the final (or, after a blow-up, the failing) state
+    const Energies e = energies(state);
+    std::vector<double> stresses;
+    for (int w = 0; w < Box::kWalls; ++w) stresses.push_back(state.box.stress(w));
+    info["final"] = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
+                     {"unbalanced_force_ratio", unbalanced_force_ratio(state)},
+                     {"coordination", state.grains.size() ? 2.0 * state.last_report().contacts.touching /
+                                                                state.grains.size() : 0.0},
+                     {"wall_stress", stresses},
+                     {"box", {state.box.length(0), state.box.length(1), state.box.length(2)}}};
+  }
   info["timing"] = {{"seconds", result.seconds},
                     {"grain_steps_per_s", result.seconds > 0 ? sim.grains.size() * result.steps / result.seconds : 0.0}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};

@@ -230,7 +230,7 @@ void read_walls(Section s, Scene& scene) {
   scene.servo.gain = s.number("servo_gain", scene.servo.gain, [](double v) { return v > 0 && v < 2; },
                               "a servo gain in (0, 2) (0.5 is critically safe)");
   scene.servo.max_speed = s.number("servo_max_speed", 0.0, non_negative,
-                                   "a speed cap >= 0 (m/s; 0: 1e-4 of the smallest radius per step)");
+                                   "a speed cap >= 0 (m/s; 0: that of an inertial number 5e-3)");
   s.finish();
 }
 

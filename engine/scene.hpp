@@ -54,7 +54,7 @@ struct Scene {
   Material material;
   std::optional<Vec3> box_min, box_max;  // from [box], or the packing file's header
   std::array<WallSpec, 6> walls;
-  ServoSettings servo;  // max_speed 0 means 1e-4 R_min per step
+  ServoSettings servo;  // max_speed 0: the speed of an inertial number 5e-3 (scene_setup.cpp)
   // [run]
   std::optional<double> dt;  // s; absent: dt_safety * dt_crit
   double dt_safety = 0.3;

@@ -85,6 +85,30 @@ void check_overlaps(const Scene& scene, const std::vector<PackedGrain>& grains, 
   }
 }
 
+// The servo's speed cap: the strain rate at which the sample's inertial number I = rate R
+// sqrt(rho / sigma) (PHYSICS.md section 5, R the mean radius) would be kServoInertialNumber at the
+// largest servo target. Faster walls hit the grains hard enough to make them ring; slower ones take
+// long to close a loose cloud.
+constexpr double kServoInertialNumber = 5e-3;
+
+double default_servo_speed(const Simulation& s) {
+  double target = 0.0;
+  for (const Wall& w : s.box.walls)
+    if (w.control == WallControl::servo) target = std::max(target, w.target_stress);
+  double r_sum = 0.0, density = 0.0;
+  for (std::size_t i = 0; i < s.grains.size(); ++i) {
+    r_sum += s.grains.radius[i];
+    if (!s.grains.fixed(i) && density == 0.0) {
+      const double r = s.grains.radius[i];
+      density = 1.0 / (s.grains.inv_mass[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+    }
+  }
+  const double r_mean = r_sum / static_cast<double>(s.grains.size());
+  const double half = 0.5 * std::min({s.box.length(0), s.box.length(1), s.box.length(2)});
+  if (target <= 0.0 || density <= 0.0) return 1e-4 * r_mean / s.dt;
+  return kServoInertialNumber / (r_mean * std::sqrt(density / target)) * half;
+}
+
 }  // namespace
 
 void build_state(const Scene& scene, Rng& rng, Simulation& s) {
@@ -107,7 +131,9 @@ StableStep apply_settings(const Scene& scene, Simulation& s) {
     Wall& wall = s.box.walls[w];
     wall.control = scene.walls[w].control;
     wall.target_stress = scene.walls[w].stress;
-    wall.inward_speed = wall.control == WallControl::velocity ? scene.walls[w].inward_speed : 0.0;
+    // A servo wall keeps the speed it has (a continued run goes on where it was).
+    if (wall.control == WallControl::velocity) wall.inward_speed = scene.walls[w].inward_speed;
+    if (wall.control == WallControl::fixed) wall.inward_speed = 0.0;
   }
   const StableStep stable = stable_step(s.grains, s.material, s.stages_omega2());
   if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
@@ -118,7 +144,7 @@ StableStep apply_settings(const Scene& scene, Simulation& s) {
   const double r_min = *std::min_element(s.grains.radius.begin(), s.grains.radius.end());
   s.skin = scene.skin > 0.0 ? scene.skin : 0.1 * r_min;
   s.box.servo.gain = scene.servo.gain;
-  s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : 1e-4 * r_min / s.dt;
+  s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : default_servo_speed(s);
   return stable;
 }
 

@@ -1,3 +1,4 @@
+#include "engine/reduce.hpp"
 #include "engine/simulation.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
 void half_kick(Grains& g, double dt) {
   const std::int64_t n = static_cast<std::int64_t>(g.size());
   const double h = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
   for (std::int64_t i = 0; i < n; ++i) {
     g.velocity[i] += (h * g.inv_mass[i]) * g.force[i];
     g.angular_velocity[i] += (h * g.inv_inertia[i]) * g.torque[i];
@@ -30,7 +31,7 @@ bool drift(Grains& g, double dt, const NeighbourList& list) {
   const double limit2 = list.stale_distance2();
   if (reference.size() != g.size()) return true;
   bool stale = false;
-#pragma omp parallel for schedule(static) reduction(|| : stale)
+#pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(parallel_threshold))
   for (std::int64_t i = 0; i < n; ++i) {
     g.position[i] += dt * g.velocity[i];
     stale = stale || !(norm2(g.position[i] - reference[i]) <= limit2);

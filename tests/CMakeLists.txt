@@ -10,7 +10,16 @@ function(quicksand_test name)
 endfunction()
 
 # Engine physics (PHYSICS.md sections 1-2).
+quicksand_test(test_collision engine/collision_test.cpp)
+quicksand_test(test_conservation engine/conservation_test.cpp)
+quicksand_test(test_friction engine/friction_test.cpp)
+quicksand_test(test_rolling engine/rolling_test.cpp)
+quicksand_test(test_servo_stress engine/servo_stress_test.cpp)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt AND TARGET quicksand_pore)
   add_subdirectory(pore)
 endif()
+
+# Scenes, run loop, checkpoints.
+quicksand_test(test_scene engine/scene_test.cpp)
+quicksand_test(test_run engine/run_test.cpp)

@@ -1,0 +1,115 @@
+// The run loop: checkpoints restart bit-identically, a blow-up is caught with the last good state
+// kept on disk, an interrupted run leaves a checkpoint, and a corrupt checkpoint is named.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/runner.hpp"
+#include "engine/scene.hpp"
+
+using namespace quicksand;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("quicksand-test-" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+// The dense 2000-grain packing, squeezed by servo walls at 8 kPa (so grains move), friction and
+// rolling resistance on: every kind of state (springs, walls, servo) takes part.
+std::string packing_scene(const std::string& run_extra, const std::string& limits = "") {
+  return std::string("[grains]\nfile = \"") + QUICKSAND_TEST_DATA + "/packing5k_2000.txt\"\n" +
+         "[material]\nrolling_stiffness = 0.12\n[walls]\nall = { control = \"servo\", stress = 8.0e3 }\n" +
+         "[run]\n" + run_extra + "\n[output]\ninterval = 50\n[limits]\n" + limits + "\n";
+}
+
+RunResult run(const std::string& text, const fs::path& out, std::optional<fs::path> restart = {},
+              const std::atomic<bool>* stop = nullptr) {
+  const Scene scene = parse_scene(text, (out.string() + ".toml"));
+  RunOptions o;
+  o.out_dir = out;
+  o.restart = restart;
+  o.stop = stop;
+  std::ostringstream log;
+  return run_scene(scene, o, log);
+}
+
+}  // namespace
+
+TEST(Run, CheckpointRestartIsBitIdentical) {
+  const fs::path straight = scratch("straight"), first = scratch("first"), second = scratch("second");
+  ASSERT_EQ(run(packing_scene("steps = 400"), straight).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(packing_scene("steps = 200"), first).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(packing_scene("steps = 200"), second, first / "checkpoint.h5").outcome, RunOutcome::completed);
+  const Snapshot a = read_checkpoint((straight / "checkpoint.h5").string());
+  const Snapshot b = read_checkpoint((second / "checkpoint.h5").string());
+  EXPECT_EQ(a.step, 400);
+  EXPECT_EQ(b.step, 400);
+  EXPECT_EQ(a.grains.id, b.grains.id);
+  EXPECT_EQ(a.grains.position, b.grains.position);  // bit for bit
+  EXPECT_EQ(a.grains.velocity, b.grains.velocity);
+  EXPECT_EQ(a.grains.angular_velocity, b.grains.angular_velocity);
+  EXPECT_EQ(a.time, b.time);
+  for (int w = 0; w < 6; ++w) EXPECT_EQ(a.box.walls[w].position, b.box.walls[w].position);
+  ASSERT_EQ(a.springs.size(), b.springs.size());
+  ASSERT_GT(a.springs.size(), 1000u);  // friction history really was carried
+  for (std::size_t k = 0; k < a.springs.size(); ++k) {
+    EXPECT_EQ(a.springs[k].springs.tangential, b.springs[k].springs.tangential);
+    EXPECT_EQ(a.springs[k].springs.rolling, b.springs[k].springs.rolling);
+  }
+}
+
+TEST(Run, BlowUpIsCaughtAndTheLastGoodStateKept) {
+  // dt = 5e-6 s is about 10 dt_crit: the dense packing explodes within a few steps.
+  const fs::path out = scratch("blowup");
+  const RunResult r = run(packing_scene("steps = 2000\ndt = 5e-6\nstability_study = true", "check_interval = 10"), out);
+  ASSERT_EQ(r.outcome, RunOutcome::blew_up);
+  EXPECT_NE(r.message.find("blew up"), std::string::npos);
+  EXPECT_NE(r.message.find("last good state"), std::string::npos);
+  EXPECT_LT(r.steps, 2000);
+  const Snapshot good = read_checkpoint((out / "checkpoint.h5").string());
+  EXPECT_LT(good.step, r.steps);
+  for (const Vec3& x : good.grains.position) ASSERT_TRUE(std::isfinite(norm2(x)));
+  EXPECT_TRUE(fs::exists(out / "run.json"));
+}
+
+TEST(Run, StableStepDoesNotTripTheGuard) {
+  const RunResult r = run(packing_scene("steps = 600", "check_interval = 10"), scratch("stable"));
+  EXPECT_EQ(r.outcome, RunOutcome::completed) << r.message;
+}
+
+TEST(Run, InterruptedRunLeavesACheckpointToResumeFrom) {
+  const std::atomic<bool> stop{true};
+  const fs::path out = scratch("interrupt");
+  const RunResult r = run(packing_scene("steps = 1000"), out, {}, &stop);
+  EXPECT_EQ(r.outcome, RunOutcome::interrupted);
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 1);
+  EXPECT_NE(r.message.find("--restart"), std::string::npos);
+}
+
+TEST(Run, CorruptCheckpointIsNamed) {
+  const fs::path dir = scratch("corrupt");
+  fs::create_directories(dir);
+  const fs::path junk = dir / "junk.h5";
+  std::ofstream(junk) << "not a checkpoint";
+  try {
+    read_checkpoint(junk.string());
+    FAIL();
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.h5"), std::string::npos);
+  }
+  // A real checkpoint cut short.
+  const fs::path out = scratch("truncated");
+  ASSERT_EQ(run(packing_scene("steps = 5"), out).outcome, RunOutcome::completed);
+  const auto size = fs::file_size(out / "checkpoint.h5");
+  fs::resize_file(out / "checkpoint.h5", size / 2);
+  EXPECT_THROW(read_checkpoint((out / "checkpoint.h5").string()), CheckpointError);
+  EXPECT_THROW(read_checkpoint((dir / "missing.h5").string()), CheckpointError);
+}

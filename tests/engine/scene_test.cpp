@@ -1,0 +1,147 @@
+// Scene files: every class of bad input stops with a message naming the file, the line, the key
+// and what was expected; good files give the settings they say.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "engine/random.hpp"
+#include "engine/scene.hpp"
+#include "engine/scene_setup.hpp"
+
+using namespace quicksand;
+
+namespace {
+
+const std::string kGood = R"(
+seed = 7
+[grains]
+count = 50
+radius = [0.45e-3, 0.9e-3]
+solid_fraction = 0.2
+[material]
+mu = 0.3
+[walls]
+all = { control = "servo", stress = 5.0e3 }
+z = { control = "velocity", velocity = 0.01 }
+[run]
+steps = 10
+)";
+
+// The message of the SceneError that parsing (and setting up) `text` throws.
+std::string error_of(const std::string& text) {
+  try {
+    const Scene s = parse_scene(text, "bad.toml");
+    Simulation sim;
+    Rng rng(s.seed);
+    build_state(s, rng, sim);
+    apply_settings(s, sim);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& text, std::initializer_list<std::string> parts) {
+  const std::string msg = error_of(text);
+  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
+  for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+const std::string kListed = R"(
+[grains]
+list = [[0.002, 0.002, 0.002, 0.001], [0.0041, 0.002, 0.002, 0.001]]
+[box]
+size = [0.01, 0.01, 0.01]
+[run]
+steps = 10
+)";
+
+}  // namespace
+
+TEST(Scene, GoodFileGivesItsSettings) {
+  const Scene s = parse_scene(kGood, "good.toml");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.grains.count, 50);
+  EXPECT_DOUBLE_EQ(s.material.mu, 0.3);
+  EXPECT_DOUBLE_EQ(s.material.kn, 1e6);  // Table I default
+  EXPECT_EQ(s.walls[0].control, WallControl::servo);
+  EXPECT_DOUBLE_EQ(s.walls[3].stress, 5e3);
+  EXPECT_EQ(s.walls[4].control, WallControl::velocity);  // "z" overrides "all"
+  EXPECT_DOUBLE_EQ(s.walls[5].inward_speed, 0.01);
+  EXPECT_EQ(error_of(kGood), "");
+}
+
+TEST(Scene, UnknownKeyIsNamedWithItsLine) {
+  expect_error(replace(kGood, "mu = 0.3", "muu = 0.3"), {"bad.toml:8:", "unknown key 'material.muu'", "expected one of", "mu"});
+  expect_error(kGood + "[outptu]\ninterval = 3\n", {"unknown key 'outptu'"});
+}
+
+TEST(Scene, WrongTypeSaysWhatWasExpected) {
+  expect_error(replace(kGood, "mu = 0.3", "mu = \"high\""), {"bad.toml:8:", "key 'material.mu'", "expected a friction coefficient >= 0", "high"});
+  expect_error(replace(kGood, "steps = 10", "steps = 1.5"), {"key 'run.steps'", "expected a number of steps >= 1"});
+  expect_error(replace(kGood, "count = 50", "count = [50]"), {"key 'grains.count'"});
+}
+
+TEST(Scene, ImpossibleValuesAreRefused) {
+  expect_error(replace(kGood, "radius = [0.45e-3, 0.9e-3]", "radius = [-0.45e-3, 0.9e-3]"), {"key 'grains.radius'", "0 < r_min <= r_max"});
+  expect_error(replace(kGood, "mu = 0.3", "mu = -0.1"), {"key 'material.mu'", ">= 0", "-0.1"});
+  expect_error(replace(kGood, "mu = 0.3", "restitution = 1.5"), {"key 'material.restitution'", "(0, 1]"});
+  expect_error(replace(kGood, "mu = 0.3", "restitution = 0"), {"key 'material.restitution'"});
+  expect_error(replace(kGood, "mu = 0.3", "kn = -1e6"), {"key 'material.kn'"});
+  expect_error(replace(kGood, "stress = 5.0e3", "stress = -5.0e3"), {"key 'walls.all.stress'"});
+  expect_error(replace(kGood, "control = \"servo\"", "control = \"spring\""), {"key 'walls.all.control'", "'servo'"});
+}
+
+TEST(Scene, OverlappingListedGrainsAreNamed) {
+  // Centres 2.1 mm apart, radii 1 mm each: no overlap; 1.9 mm: 0.1 mm overlap.
+  EXPECT_EQ(error_of(kListed), "");
+  expect_error(replace(kListed, "0.0041", "0.0039"), {"key 'grains.list'", "grains 0 and 1 overlap", "max_initial_overlap"});
+}
+
+TEST(Scene, BoxTooSmallForTheGrains) {
+  expect_error(replace(kListed, "size = [0.01, 0.01, 0.01]", "size = [0.004, 0.01, 0.01]"), {"key 'box'", "too small", "grain 1"});
+  expect_error(replace(kGood, "solid_fraction = 0.2", "solid_fraction = 0.2\n[box]\nsize = [0.002, 0.002, 0.002]"), {"key 'box'", "too small"});
+  expect_error(replace(kGood, "solid_fraction = 0.2", "solid_fraction = 0.7"), {"key 'grains.solid_fraction'", "(0, 0.5]"});
+}
+
+TEST(Scene, TimeStepAboveTheStabilityLimitIsRefused) {
+  // dt_crit for these grains is about 4.7e-7 s; 1e-6 s is above it.
+  expect_error(replace(kGood, "steps = 10", "steps = 10\ndt = 1e-6"), {"key 'run.dt'", "stability limit dt_crit", "stability_study"});
+  EXPECT_EQ(error_of(replace(kGood, "steps = 10", "steps = 10\ndt = 1e-6\nstability_study = true")), "");
+  expect_error(replace(kGood, "steps = 10", "steps = 10\ndt_safety = 2"), {"key 'run.dt_safety'"});
+}
+
+TEST(Scene, BrokenFilesAndMissingParts) {
+  expect_error("[grains\ncount = 3", {"bad.toml:1:", "not valid TOML"});
+  expect_error(replace(kGood, "[run]\nsteps = 10", ""), {"key 'run.steps'", "number of steps"});
+  expect_error("[grains]\nfile = \"no-such-packing.txt\"\n[run]\nsteps = 1\n", {"key 'grains.file'", "no-such-packing.txt"});
+  expect_error(replace(kGood, "count = 50", "count = 50\nfile = \"x.txt\""), {"exactly one of"});
+  try {
+    load_scene("/no/such/scene.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("/no/such/scene.toml"), std::string::npos);
+  }
+}
+
+TEST(Scene, GeneratorIsSeededAndLoose) {
+  const Scene s = parse_scene(kGood, "good.toml");
+  Simulation a, b;
+  Rng ra(s.seed), rb(s.seed);
+  build_state(s, ra, a);
+  build_state(s, rb, b);
+  ASSERT_EQ(a.grains.size(), 50u);
+  EXPECT_EQ(a.grains.position, b.grains.position);  // same seed, same cloud, bit for bit
+  for (std::size_t i = 0; i < a.grains.size(); ++i) {
+    EXPECT_GE(a.grains.radius[i], 0.45e-3);
+    EXPECT_LE(a.grains.radius[i], 0.9e-3);
+    for (std::size_t j = i + 1; j < a.grains.size(); ++j)
+      EXPECT_GE(norm(a.grains.position[i] - a.grains.position[j]), a.grains.radius[i] + a.grains.radius[j]);
+  }
+}
