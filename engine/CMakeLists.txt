@@ -26,3 +26,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt)
   add_subdirectory(pore)
 endif()
 target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT_VERSION}")
+# The contact batch loop (contact_batch.hpp) vectorises only if sqrt sets no errno and the
+# compiler may evaluate both sides of a select (no floating-point traps are used). Values are
+# unchanged: IEEE results, no reassociation, no fast-math.
+target_compile_options(quicksand_engine PUBLIC -fno-math-errno -fno-trapping-math)

@@ -62,29 +62,11 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
   const auto partner = list_.partner_pairs();
   const std::int64_t n = static_cast<std::int64_t>(g.size());
   const std::int64_t pairs = static_cast<std::int64_t>(list_.size());
-  auto pair = [&](std::int64_t p, PairResponse& r) {
-    const std::int32_t i = first[p], j = second[p];
-    Vec3 no_rolling;
-    Vec3& rolling = Rolling ? rolling_[p] : no_rolling;
-    if (evaluate_pair<Rolling>(c, g.position[i], g.position[j], g.velocity[i], g.velocity[j],
-                               g.angular_velocity[i], g.angular_velocity[j], g.radius[i],
-                               g.radius[j], dashpot_[p], tangential_[p], rolling, r))
-      return true;
-    tangential_[p] = Vec3{};  // separated: history dropped
-    if constexpr (Rolling) rolling = Vec3{};
-    return false;
-  };
   std::int64_t touching = 0;
   double max_ratio = 0.0;
 
 #pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(parallel_threshold))
   {
-    // Defined inside the region so that it updates this thread's reduction copies.
-    auto count = [&](std::int64_t p, const PairResponse& r) {
-      ++touching;
-      max_ratio =
-          std::max(max_ratio, r.overlap / std::min(g.radius[first[p]], g.radius[second[p]]));
-    };
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     auto range_start = [&](int k) {  // grain ranges balanced on pair counts
       if (k >= threads) return n;
@@ -93,19 +75,55 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
     };
     const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
 
-    for (std::int64_t i = begin; i < end; ++i)  // crossing pairs: stored for their second grain
-      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) {
-        PairResponse r;
-        if (pair(p, r)) {
-          force_i_[p] = r.force_on_i();
-          torque_i_[p] = r.torque_i;
-          torque_j_[p] = r.torque_j;
-          count(p, r);
-        } else {
-          force_i_[p] = torque_i_[p] = torque_j_[p] = Vec3{};
+    // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
+    // evaluated again but still take their place in the order of the sums.
+    ContactBatch<Rolling> batch;
+    std::int64_t queue[ContactBatch<Rolling>::kLanes * 2];
+    bool stored[ContactBatch<Rolling>::kLanes * 2];
+    int queued = 0;
+    auto enqueue = [&](std::int64_t p, bool is_stored) {
+      queue[queued] = p;
+      stored[queued++] = is_stored;
+      if (is_stored) return;
+      const std::int32_t i = first[p], j = second[p];
+      batch.add(g.position[i], g.position[j], g.velocity[i], g.velocity[j], g.angular_velocity[i],
+                g.angular_velocity[j], g.radius[i], g.radius[j], dashpot_[p], tangential_[p],
+                Rolling ? rolling_[p] : Vec3{});
+    };
+    // Evaluates the batch and hands each queued pair, in order, to `use(p, lane or -1)`.
+    auto flush = [&](auto&& use) {
+      batch.evaluate(c);
+      for (int q = 0, lane = 0; q < queued; ++q) {
+        const std::int64_t p = queue[q];
+        if (stored[q]) {
+          use(p, -1);
+          continue;
         }
+        tangential_[p] = batch.tangential(lane);
+        if constexpr (Rolling) rolling_[p] = batch.rolling(lane);
+        touching += batch.touching(lane);
+        max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
+        use(p, lane++);
       }
+      batch.size = 0;
+      queued = 0;
+    };
+
+    // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
+    auto store = [&](std::int64_t p, int lane) {
+      if (lane < 0) return;  // (phase 1 queues no stored pair)
+      force_i_[p] = batch.force(lane);
+      torque_i_[p] = batch.torque_i(lane);
+      torque_j_[p] = batch.torque_j(lane);
+    };
+    for (std::int64_t i = begin; i < end; ++i)
+      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) {
+        enqueue(p, false);
+        if (batch.full()) flush(store);
+      }
+    flush(store);
 #pragma omp barrier
+    // 2. Each grain first takes the crossing pairs of earlier ranges where it is second.
     for (std::int64_t i = begin; i < end; ++i) {
       Vec3 f, tq;
       for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
@@ -117,27 +135,25 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
       g.force[i] = f;
       g.torque[i] = tq;
     }
-    for (std::int64_t i = begin; i < end; ++i) {
-      Vec3 f = g.force[i], tq = g.torque[i];
-      for (std::int64_t p = own[i]; p < own[i + 1]; ++p) {
-        const std::int32_t j = second[p];
-        if (j >= end) {
-          f += force_i_[p];
-          tq += torque_i_[p];
-          continue;
-        }
-        PairResponse r;
-        if (!pair(p, r)) continue;
-        const Vec3 fp = r.force_on_i();
-        f += fp;
-        tq += r.torque_i;
-        g.force[j] -= fp;
-        g.torque[j] += r.torque_j;
-        count(p, r);
+    // 3. Then every pair of the range in pair order: added to first, subtracted from second.
+    auto scatter = [&](std::int64_t p, int lane) {
+      const std::int32_t i = first[p], j = second[p];
+      if (lane < 0) {
+        g.force[i] += force_i_[p];
+        g.torque[i] += torque_i_[p];
+        return;
       }
-      g.force[i] = f;
-      g.torque[i] = tq;
+      const Vec3 f = batch.force(lane);
+      g.force[i] += f;
+      g.torque[i] += batch.torque_i(lane);
+      g.force[j] -= f;
+      g.torque[j] += batch.torque_j(lane);
+    };
+    for (std::int64_t p = own[begin]; p < own[end]; ++p) {
+      enqueue(p, second[p] >= end);
+      if (batch.full() || queued == 2 * ContactBatch<Rolling>::kLanes) flush(scatter);
     }
+    flush(scatter);
   }
   return {touching, max_ratio};
 }

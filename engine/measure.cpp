@@ -65,9 +65,19 @@ Energies energies(const Simulation& s) {
     const ContactForce c = contact_force(s, p);
     if (!c.touching) return 0.0;
     const auto rolling = s.contacts().rolling_springs();
-    const double roll2 = rolling.empty() ? 0.0 : norm2(rolling[p]);
+    double roll = 0.0;
+    if (!rolling.empty()) {
+      // The spring grows with R_e (w_i - w_j) x n but its torques act through each grain's own
+      // radius (Eq. 9), so they do R_mean / R_e times the spring's work: the energy stored is
+      // that much more than 1/2 beta kt xi_r^2 (exact for equal radii, where no energy exists
+      // otherwise; PHYSICS.md section 1).
+      const Grains& g = s.grains;
+      const double ri = g.radius[s.contacts().first()[p]], rj = g.radius[s.contacts().second()[p]];
+      const double mean_over_effective = 0.5 * (ri + rj) * (ri + rj) / (ri * rj);
+      roll = mean_over_effective * m.rolling_stiffness * m.kt * norm2(rolling[p]);
+    }
     return 0.5 * (m.kn * c.overlap * c.overlap + m.kt * norm2(s.contacts().tangential_springs()[p]) +
-                  m.rolling_stiffness * m.kt * roll2);
+                  roll);
   });
   e.wall = s.box.energy(g, m).elastic;
   for (const auto& stage : s.stages) e.stages += stage->energy();

@@ -19,10 +19,15 @@ struct CellGrid {
   std::vector<std::int32_t> members;
 
   CellGrid(std::span<const Vec3> position, Bounds b, double spacing) : origin(b.lo) {
+    // A huge, sparse box (a few free grains) must not allocate a huge grid: widen the cells until
+    // there are at most about 4 per grain (bigger cells only cost more distance tests).
+    const double volume = std::max(b.hi[0] - b.lo[0], spacing) * std::max(b.hi[1] - b.lo[1], spacing) *
+                          std::max(b.hi[2] - b.lo[2], spacing);
+    const double max_cells = 4.0 * static_cast<double>(position.size()) + 64.0;
+    spacing = std::max(spacing, std::cbrt(volume / max_cells));
     for (int a = 0; a < 3; ++a) {
       const double extent = std::max(b.hi[a] - b.lo[a], spacing);
-      // Cap the cell count so that a huge, sparse box does not allocate a huge grid.
-      count[a] = std::clamp(static_cast<int>(extent / spacing), 1, 1024);
+      count[a] = std::max(1, static_cast<int>(extent / spacing));
       inv_size[a] = count[a] / extent;
     }
     const std::size_t cells = static_cast<std::size_t>(count[0]) * count[1] * count[2];

@@ -15,6 +15,8 @@ quicksand_test(test_conservation engine/conservation_test.cpp)
 quicksand_test(test_friction engine/friction_test.cpp)
 quicksand_test(test_rolling engine/rolling_test.cpp)
 quicksand_test(test_servo_stress engine/servo_stress_test.cpp)
+quicksand_test(test_threads engine/threads_test.cpp)
+quicksand_test(test_stability engine/stability_test.cpp)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt AND TARGET quicksand_pore)
   add_subdirectory(pore)

@@ -1,0 +1,194 @@
+// The constraint on whole meshes: forces as the energy's gradient, pressures per part, aggregates,
+// determinism across thread counts, and the stiffness bound.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "engine/pore/pore_constraint.hpp"
+#include "pore_test_support.hpp"
+
+namespace quicksand::pore {
+namespace {
+
+using test::det_volume;
+
+std::vector<Vec3> pore_forces(PoreConstraint& pc, const std::vector<Vec3>& x) {
+  std::vector<Vec3> f(x.size());
+  pc.add_forces(x, f);
+  return f;
+}
+
+TEST(PoreConstraint, ForcesAreMinusTheEnergyGradient) {
+  const std::vector<Vec3> x0 = test::random_points(300, 0.05, 7);
+  const double kw = 1.0e7;
+  for (const double nc : {1.0, 8.0}) {
+    const PoreMesh mesh = build_pore_mesh(x0, nc, 1, nullptr);
+    PoreConstraint pc(mesh, kw, x0.size());
+    const std::vector<Vec3> x = test::jiggled(x0, 0.01, 11);
+    const std::vector<Vec3> f = pore_forces(pc, x);
+    // E is quadratic in any one coordinate (each V_P is affine in it), so the central difference is
+    // exact up to rounding, ~1e-16 E / h = 1e-10 of the force here; asked: 1e-6 relative to the
+    // grain's largest force component.
+    const double h = 1e-6;
+    for (std::size_t g = 0; g < x.size(); g += 29) {
+      const double largest = std::max({std::abs(f[g].x), std::abs(f[g].y), std::abs(f[g].z)});
+      ASSERT_GT(largest, 0.0) << "grain " << g;
+      for (int axis = 0; axis < 3; ++axis) {
+        std::vector<Vec3> plus = x, minus = x;
+        plus[g][axis] += h;
+        minus[g][axis] -= h;
+        const double de =
+            (test::pore_energy(mesh, plus, kw) - test::pore_energy(mesh, minus, kw)) / (2 * h);
+        EXPECT_NEAR(f[g][axis], -de, 1e-6 * largest)
+            << "Nc " << nc << " grain " << g << " axis " << axis;
+      }
+    }
+  }
+}
+
+TEST(PoreConstraint, EachPartsPressureIsMinusKwTimesItsStrain) {
+  const std::vector<Vec3> x0 = test::packing2000();
+  const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
+  const double kw = 1.0e7;
+  PoreConstraint pc(mesh, kw, x0.size());
+  // At the reference positions every V_P is summed as V0_P was: exactly no pressure, no force.
+  const std::vector<Vec3> at_rest = pore_forces(pc, x0);
+  EXPECT_TRUE(
+      std::all_of(at_rest.begin(), at_rest.end(), [](const Vec3& f) { return f == Vec3{}; }));
+  EXPECT_EQ(pc.energy(), 0.0);
+  // Move every 7th grain by up to 2% of a mean radius (~0.6 mm).
+  std::vector<Vec3> x = x0;
+  const std::vector<Vec3> moved = test::jiggled(x0, 1.2e-5, 3);
+  for (std::size_t g = 0; g < x.size(); g += 7) x[g] = moved[g];
+  pore_forces(pc, x);
+
+  std::vector<double> v0(static_cast<std::size_t>(mesh.n_parts), 0.0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) v0[mesh.part[c]] += mesh.reference_volume[c];
+  const std::vector<double> v = test::part_volumes(mesh, x);
+  double largest_strain = 0.0, energy = 0.0, uv = 0.0, volume = 0.0, reference = 0.0;
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
+    const double eps = (v[p] - v0[p]) / v0[p];
+    largest_strain = std::max(largest_strain, std::abs(eps));
+    // u_P = -Kw eps_v; the two volume sums differ by rounding, ~1e-15 in eps: 1e-12 in eps.
+    EXPECT_NEAR(pc.part_pressure(p), -kw * eps, 1e-12 * kw) << "part " << p;
+    EXPECT_NEAR(pc.part_volume(p), v[p], 1e-12 * v0[p]);
+    EXPECT_DOUBLE_EQ(pc.part_reference_volume(p), v0[p]);
+    energy += kw * (v[p] - v0[p]) * (v[p] - v0[p]) / (2 * v0[p]);
+    uv += -kw * eps * v[p];
+    volume += v[p];
+    reference += v0[p];
+  }
+  ASSERT_GT(largest_strain, 1e-4);  // the test moves something
+  // Aggregates against the same sums done here: 1e-9 relative (rounding of 1e-13 per strain).
+  EXPECT_NEAR(pc.energy(), energy, 1e-9 * energy);
+  EXPECT_NEAR(pc.pressure_volume_sum(), uv, 1e-9 * kw * largest_strain * volume);
+  EXPECT_NEAR(pc.mean_pressure(), uv / volume, 1e-9 * kw * largest_strain);
+  EXPECT_NEAR(pc.volumetric_strain(), volume / reference - 1.0, 1e-12);
+  for (std::size_t c = 0; c < mesh.cells.size(); c += 13) {
+    EXPECT_NEAR(pc.cell_volume(c), det_volume(x, mesh.cells[c]), 1e-12 * v0[mesh.part[c]]);
+    EXPECT_EQ(pc.part_of_cell(c), mesh.part[c]);
+  }
+  // The wall layers give slivers, a few of which the moves turn inside out.
+  std::size_t inverted = 0;
+  for (const Cell& c : mesh.cells) inverted += det_volume(x, c) <= 0.0;
+  EXPECT_EQ(pc.inverted_cells(), inverted);
+}
+
+TEST(PoreConstraint, CountsInvertedCells) {
+  const std::vector<Vec3> x0 = test::random_points(200, 0.08, 5);
+  const PoreMesh mesh = build_pore_mesh(x0, 8, 1, nullptr);
+  PoreConstraint pc(mesh, 1e6, x0.size());
+  pore_forces(pc, x0);
+  EXPECT_EQ(pc.inverted_cells(), 0u);
+  // Push one grain far across its neighbours: some of its cells turn inside out.
+  std::vector<Vec3> x = x0;
+  x[17] += Vec3{0.3, 0.2, -0.1};
+  pore_forces(pc, x);
+  std::size_t inverted = 0;
+  for (const Cell& c : mesh.cells) inverted += det_volume(x, c) <= 0.0;
+  ASSERT_GT(inverted, 0u);
+  EXPECT_EQ(pc.inverted_cells(), inverted);
+}
+
+TEST(PoreConstraint, SameBitsForAnyThreadCount) {
+  const std::vector<Vec3> x0 = test::packing2000();
+  const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
+  PoreConstraint pc(mesh, 1e7, x0.size());
+  const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const std::vector<Vec3> one = pore_forces(pc, x);
+  const double energy_one = pc.energy();
+  omp_set_num_threads(4);
+  const std::vector<Vec3> four = pore_forces(pc, x);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one, four);  // bitwise
+  EXPECT_EQ(energy_one, pc.energy());
+}
+
+// The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely, its largest
+// eigenvalue under the bound.
+TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
+  const std::vector<Vec3> x = test::random_points(40, 0.1, 21);
+  const double kw = 1e6;
+  const PoreMesh mesh = build_pore_mesh(x, 3, 1, nullptr);
+  PoreConstraint pc(mesh, kw, x.size());
+  std::vector<double> inv_mass(x.size());
+  for (std::size_t g = 0; g < x.size(); ++g)
+    inv_mass[g] = g % 5 == 0 ? 0.0 : 1.0 + 0.1 * double(g % 7);
+
+  const auto n = static_cast<Eigen::Index>(3 * x.size());
+  Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(n, mesh.n_parts);  // column P: dV_P/dx
+  Eigen::VectorXd v0 = Eigen::VectorXd::Zero(mesh.n_parts);
+  const double h = 1e-6;  // V is affine in each coordinate: the difference is exact to rounding
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    v0[mesh.part[c]] += mesh.reference_volume[c];
+    for (const std::int32_t g : mesh.cells[c]) {
+      for (int axis = 0; axis < 3; ++axis) {
+        std::vector<Vec3> plus = x, minus = x;
+        plus[g][axis] += h;
+        minus[g][axis] -= h;
+        gradient(3 * g + axis, mesh.part[c]) +=
+            (det_volume(plus, mesh.cells[c]) - det_volume(minus, mesh.cells[c])) / (2 * h);
+      }
+    }
+  }
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p)
+    k += kw / v0[p] * gradient.col(p) * gradient.col(p).transpose();
+  Eigen::VectorXd root_inv_mass(n);
+  for (Eigen::Index i = 0; i < n; ++i) root_inv_mass[i] = std::sqrt(inv_mass[i / 3]);
+  const Eigen::MatrixXd scaled = root_inv_mass.asDiagonal() * k * root_inv_mass.asDiagonal();
+  const double largest =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled).eigenvalues().maxCoeff();
+  const double bound = pc.max_stiffness_over_mass(x, inv_mass);
+  // A bound (1e-9 for the rounding of the finite differences), and not a loose one: within 10x.
+  EXPECT_GE(bound, largest * (1 - 1e-9));
+  EXPECT_LE(bound, 10 * largest);
+}
+
+TEST(PoreConstraint, RejectsBadArguments) {
+  const std::vector<Vec3> x = test::random_points(50, 0.1, 2);
+  const PoreMesh mesh = build_pore_mesh(x, 8, 1, nullptr);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] {
+              PoreConstraint(mesh, -1.0, x.size());
+            }).find("Kw"),
+            std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] {
+              PoreConstraint(mesh, 1e6, 10);
+            }).find("outside [0, 10)"),
+            std::string::npos);
+  PoreConstraint pc(mesh, 1e6, x.size());
+  std::vector<Vec3> too_few(x.size() - 1), forces(x.size());
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] {
+              pc.add_forces(too_few, forces);
+            }).find("positions has 49 entries for 50 grains"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace quicksand::pore
