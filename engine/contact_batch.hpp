@@ -79,11 +79,16 @@ struct ContactBatch {
   }
 
  private:
-  // Brings a spring into the tangent plane keeping its length (before > 0), adds the increment,
-  // then caps its force -k s at `cap`, shortening it (the slider). Returns the capped force.
-  [[gnu::always_inline]] static inline void spring(double& x, double& y, double& z, double nx, double ny, double nz,
-                            double ix, double iy, double iz, double k, double cap, double& fx_,
-                            double& fy_, double& fz_, double& slid) {
+  // A spring brought into the tangent plane keeping its length, plus the increment, then capped:
+  // its force -k s is limited to `cap` by shortening it (the slider).
+  struct Spring {
+    double x, y, z;     // new elongation
+    double fx, fy, fz;  // its (capped) force
+    bool slid;
+  };
+  [[gnu::always_inline]] static inline Spring spring(double x, double y, double z, double nx,
+                                                     double ny, double nz, double ix, double iy,
+                                                     double iz, double k, double cap) {
     const double before = x * x + y * y + z * z;
     const double along = x * nx + y * ny + z * nz;
     double px = x - along * nx, py = y - along * ny, pz = z - along * nz;
@@ -92,14 +97,12 @@ struct ContactBatch {
     const double root = std::sqrt(before / (after > 0.0 ? after : 1.0));
     const double keep = ((before > 0.0) & (after > 0.0)) ? root : 1.0;
     px = px * keep + ix, py = py * keep + iy, pz = pz * keep + iz;
-    double gx = -k * px, gy = -k * py, gz = -k * pz;
+    const double gx = -k * px, gy = -k * py, gz = -k * pz;
     const double f2 = gx * gx + gy * gy + gz * gz;
     const bool slide = f2 > cap * cap;
     const double capped = cap / std::sqrt(f2 > 0.0 ? f2 : 1.0);
     const double scale = slide ? capped : 1.0;
-    x = px * scale, y = py * scale, z = pz * scale;
-    fx_ = gx * scale, fy_ = gy * scale, fz_ = gz * scale;
-    slid = slide ? 1.0 : 0.0;
+    return {px * scale, py * scale, pz * scale, gx * scale, gy * scale, gz * scale, slide};
   }
 
   [[gnu::always_inline]] inline void lane(const ContactConstants& c, int k) {
@@ -121,9 +124,9 @@ struct ContactBatch {
     const double vn = vrx * nx + vry * ny + vrz * nz;
     const double fn = c.kn * delta;  // elastic normal force magnitude; the caps use it alone
     const double viscous = -dashpot[k] * vn;
-    double ffx, ffy, ffz, slid;
-    spring(sx[k], sy[k], sz[k], nx, ny, nz, c.dt * (vrx - vn * nx), c.dt * (vry - vn * ny),
-           c.dt * (vrz - vn * nz), c.kt, c.mu * fn, ffx, ffy, ffz, slid);
+    const Spring t = spring(sx[k], sy[k], sz[k], nx, ny, nz, c.dt * (vrx - vn * nx),
+                            c.dt * (vry - vn * ny), c.dt * (vrz - vn * nz), c.kt, c.mu * fn);
+    const double ffx = t.fx, ffy = t.fy, ffz = t.fz;
     const double normal = viscous - fn;  // along n, on i
     // Torques: r_i x F_f = a n x F_f on i; r_j x (-F_f) = (d - a) n x F_f on j.
     const double cx = ny * ffz - nz * ffy, cy = nz * ffx - nx * ffz, cz = nx * ffy - ny * ffx;
@@ -134,24 +137,24 @@ struct ContactBatch {
       const double re = ri[k] * rj[k] / reach;
       const double ux = wix[k] - wjx[k], uy = wiy[k] - wjy[k], uz = wiz[k] - wjz[k];
       const double s = c.dt * re;
-      double frx, fry, frz, rolled;
-      spring(rsx[k], rsy[k], rsz[k], nx, ny, nz, s * (uy * nz - uz * ny), s * (uz * nx - ux * nz),
-             s * (ux * ny - uy * nx), c.rolling_kt, c.rolling_cap_factor * fn, frx, fry, frz, rolled);
-      const double qx = ny * frz - nz * fry, qy = nz * frx - nx * frz, qz = nx * fry - ny * frx;
+      const Spring r = spring(rsx[k], rsy[k], rsz[k], nx, ny, nz, s * (uy * nz - uz * ny),
+                              s * (uz * nx - ux * nz), s * (ux * ny - uy * nx), c.rolling_kt,
+                              c.rolling_cap_factor * fn);
+      const double qx = ny * r.fz - nz * r.fy, qy = nz * r.fx - nx * r.fz, qz = nx * r.fy - ny * r.fx;
       t_ix += ri[k] * qx, t_iy += ri[k] * qy, t_iz += ri[k] * qz;
       t_jx -= rj[k] * qx, t_jy -= rj[k] * qy, t_jz -= rj[k] * qz;
-      rsx[k] = touch ? rsx[k] : 0.0, rsy[k] = touch ? rsy[k] : 0.0, rsz[k] = touch ? rsz[k] : 0.0;
+      rsx[k] = touch ? r.x : 0.0, rsy[k] = touch ? r.y : 0.0, rsz[k] = touch ? r.z : 0.0;
     }
     // A pair that does not touch exerts nothing and loses its history.
     const double on = touch ? 1.0 : 0.0;
     fx[k] = on * (normal * nx + ffx), fy[k] = on * (normal * ny + ffy), fz[k] = on * (normal * nz + ffz);
     tix[k] = on * t_ix, tiy[k] = on * t_iy, tiz[k] = on * t_iz;
     tjx[k] = on * t_jx, tjy[k] = on * t_jy, tjz[k] = on * t_jz;
-    sx[k] = touch ? sx[k] : 0.0, sy[k] = touch ? sy[k] : 0.0, sz[k] = touch ? sz[k] : 0.0;
+    sx[k] = touch ? t.x : 0.0, sy[k] = touch ? t.y : 0.0, sz[k] = touch ? t.z : 0.0;
     overlap[k] = delta;
     overlap_ratio[k] = delta / (ri[k] < rj[k] ? ri[k] : rj[k]);
     lever[k] = a;
-    sliding[k] = on * slid;
+    sliding[k] = (touch & t.slid) ? 1.0 : 0.0;
     viscous_n[k] = on * viscous;
   }
 };

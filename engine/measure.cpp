@@ -71,7 +71,6 @@ Energies energies(const Simulation& s) {
       // radius (Eq. 9), so they do R_mean / R_e times the spring's work: the energy stored is
       // that much more than 1/2 beta kt xi_r^2 (exact for equal radii, where no energy exists
       // otherwise; PHYSICS.md section 1).
-      const Grains& g = s.grains;
       const double ri = g.radius[s.contacts().first()[p]], rj = g.radius[s.contacts().second()[p]];
       const double mean_over_effective = 0.5 * (ri + rj) * (ri + rj) / (ri * rj);
       roll = mean_over_effective * m.rolling_stiffness * m.kt * norm2(rolling[p]);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/measure.hpp"
+#include "engine/reduce.hpp"
 #include "engine/simulation.hpp"
 #include "engine_test_support.hpp"
 
@@ -64,6 +65,9 @@ bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
   const int saved = omp_get_max_threads();
+  // 2000 grains are below the size where the engine starts a team: thread every loop here.
+  const std::size_t saved_threshold = parallel_threshold;
+  parallel_threshold = 0;
   const State one = run(1);
   for (const int threads : {2, 3}) {
     const State many = run(threads);
@@ -80,6 +84,7 @@ TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
     EXPECT_EQ(many.relists, one.relists);
   }
   omp_set_num_threads(saved);
+  parallel_threshold = saved_threshold;
   // The scene did exercise what it should: contacts relisted, the servo wall moved.
   EXPECT_GT(one.relists, 0);
   EXPECT_NE(one.wall_speed, 0.0);
