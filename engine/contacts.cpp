@@ -81,17 +81,26 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
     std::int64_t queue[ContactBatch<Rolling>::kLanes * 2];
     bool stored[ContactBatch<Rolling>::kLanes * 2];
     int queued = 0;
-    auto enqueue = [&](std::int64_t p, bool is_stored) {
+    // Raw pointers held locally: through the lambdas' references the compiler would reload them.
+    const Vec3* const x = g.position.data();
+    const Vec3* const v = g.velocity.data();
+    const Vec3* const w = g.angular_velocity.data();
+    const double* const r = g.radius.data();
+    const double* const dash = dashpot_.data();
+    Vec3* const spring_t = tangential_.data();
+    Vec3* const spring_r = rolling_.data();
+    const std::int32_t* const pf = first.data();
+    const std::int32_t* const ps = second.data();
+    auto enqueue = [&, x, v, w, r, dash, spring_t, spring_r, pf, ps](std::int64_t p, bool is_stored) {
       queue[queued] = p;
       stored[queued++] = is_stored;
       if (is_stored) return;
-      const std::int32_t i = first[p], j = second[p];
-      batch.add(g.position[i], g.position[j], g.velocity[i], g.velocity[j], g.angular_velocity[i],
-                g.angular_velocity[j], g.radius[i], g.radius[j], dashpot_[p], tangential_[p],
-                Rolling ? rolling_[p] : Vec3{});
+      const std::int32_t i = pf[p], j = ps[p];
+      batch.add(x[i], x[j], v[i], v[j], w[i], w[j], r[i], r[j], dash[p], spring_t[p],
+                Rolling ? spring_r[p] : Vec3{});
     };
     // Evaluates the batch and hands each queued pair, in order, to `use(p, lane or -1)`.
-    auto flush = [&](auto&& use) {
+    auto flush = [&, spring_t, spring_r](auto&& use) {
       batch.evaluate(c);
       for (int q = 0, lane = 0; q < queued; ++q) {
         const std::int64_t p = queue[q];
@@ -99,8 +108,8 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
           use(p, -1);
           continue;
         }
-        tangential_[p] = batch.tangential(lane);
-        if constexpr (Rolling) rolling_[p] = batch.rolling(lane);
+        spring_t[p] = batch.tangential(lane);
+        if constexpr (Rolling) spring_r[p] = batch.rolling(lane);
         touching += batch.touching(lane);
         max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
         use(p, lane++);
@@ -136,18 +145,20 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
       g.torque[i] = tq;
     }
     // 3. Then every pair of the range in pair order: added to first, subtracted from second.
-    auto scatter = [&](std::int64_t p, int lane) {
-      const std::int32_t i = first[p], j = second[p];
+    Vec3* const force = g.force.data();
+    Vec3* const torque = g.torque.data();
+    auto scatter = [&, pf, ps, force, torque](std::int64_t p, int lane) {
+      const std::int32_t i = pf[p], j = ps[p];
       if (lane < 0) {
-        g.force[i] += force_i_[p];
-        g.torque[i] += torque_i_[p];
+        force[i] += force_i_[p];
+        torque[i] += torque_i_[p];
         return;
       }
       const Vec3 f = batch.force(lane);
-      g.force[i] += f;
-      g.torque[i] += batch.torque_i(lane);
-      g.force[j] -= f;
-      g.torque[j] += batch.torque_j(lane);
+      force[i] += f;
+      torque[i] += batch.torque_i(lane);
+      force[j] -= f;
+      torque[j] += batch.torque_j(lane);
     };
     for (std::int64_t p = own[begin]; p < own[end]; ++p) {
       enqueue(p, second[p] >= end);

@@ -24,17 +24,21 @@ void half_kick(Grains& g, double dt) {
   }
 }
 
-// Moves the grains; returns whether one has left its neighbour-list reference (NaN counts).
-bool drift(Grains& g, double dt, const NeighbourList& list) {
+// The first half kick and the drift in one pass over the grains (the arrays are read once);
+// returns whether a grain has left its neighbour-list reference (NaN counts).
+bool kick_and_drift(Grains& g, double dt, const NeighbourList& list) {
   const std::int64_t n = static_cast<std::int64_t>(g.size());
   const auto reference = list.reference();
+  const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
-  if (reference.size() != g.size()) return true;
-  bool stale = false;
+  const double h = 0.5 * dt;
+  bool stale = !listed;
 #pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(parallel_threshold))
   for (std::int64_t i = 0; i < n; ++i) {
+    g.velocity[i] += (h * g.inv_mass[i]) * g.force[i];
+    g.angular_velocity[i] += (h * g.inv_inertia[i]) * g.torque[i];
     g.position[i] += dt * g.velocity[i];
-    stale = stale || !(norm2(g.position[i] - reference[i]) <= limit2);
+    stale = stale || !listed || !(norm2(g.position[i] - reference[i]) <= limit2);
   }
   return stale;
 }
@@ -86,8 +90,7 @@ ContactStats Simulation::evaluate_forces(double spring_dt) {
 }
 
 StepReport Simulation::advance() {
-  half_kick(grains, dt);
-  report_.relisted = drift(grains, dt, contacts_.list());
+  report_.relisted = kick_and_drift(grains, dt, contacts_.list());
   wall_work += box.advance(dt);
   if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
   evaluate_forces(dt);
