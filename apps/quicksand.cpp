@@ -9,6 +9,7 @@
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
+#include "engine/pore_stage.hpp"
 #include "engine/random.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene_setup.hpp"
@@ -41,7 +42,16 @@ int check_command(const std::string& scene_path) {
   quicksand::Simulation sim;
   quicksand::Rng rng(scene.seed);
   quicksand::build_state(scene, rng, sim);
-  const quicksand::StableStep stable = quicksand::apply_settings(scene, sim);
+  quicksand::apply_settings(scene, sim);
+  // The run's order: the pore mesh is built on the sorted grains, and the stability limit
+  // includes it.
+  sim.prepare();
+  if (scene.pore_water) {
+    quicksand::pore::MeshReport report;
+    sim.stages.push_back(quicksand::PoreStage::build(*scene.pore_water, sim.grains, &report));
+    std::cout << scene_path << ": pore water mesh: " << quicksand::summary(report) << "\n";
+  }
+  const quicksand::StableStep stable = quicksand::apply_time_step(scene, sim);
   std::cout << scene_path << ": valid; " << sim.grains.size() << " grains in a box of "
             << sim.box.length(0) << " x " << sim.box.length(1) << " x " << sim.box.length(2)
             << " m; stability limit dt_crit = " << stable.dt_crit << " s, dt = " << sim.dt

@@ -1,7 +1,9 @@
 // The common benchmark scene of ../shared/bench/peers (dense 5 kPa packing, Kn = Kt = 1e6 N/m,
 // mu 0.2, e 0.2, rho 3000, fixed frictionless walls at 0 and L, dt = 1e-7 s, no gravity), run once:
 // prints `RESULT {json}` with the timed steps' seconds (set-up excluded). compare_peers.py runs it
-// beside LAMMPS, LIGGGHTS and YADE.
+// beside LAMMPS, LIGGGHTS and YADE. With --pore-water KW the pore-water constraint (PHYSICS.md
+// section 3) is built on the prepared packing (pore_build_s: triangulation + partition, which
+// setup_s includes) and the timed steps carry it.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -10,7 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/packing_file.hpp"
+#include "engine/pore_stage.hpp"
 #include "engine/simulation.hpp"
+#include "engine/stability.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Quicksand on the peers' benchmark scene"};
@@ -18,11 +22,16 @@ int main(int argc, char** argv) {
   int steps = 3000, threads = 1;
   bool rolling = false;
   double skin = 0.0;
+  double kw = -1.0, cells_per_part = 33.0;
   app.add_option("--packing", packing, "packing file (x y z r, header Lx= Ly= Lz=)")->required();
   app.add_option("--steps", steps, "timed steps")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   app.add_flag("--rolling", rolling, "rolling resistance on (beta 0.12, eta 1)");
   app.add_option("--skin", skin, "neighbour-list skin, m (default: the engine's, 0.1 R_min)");
+  app.add_option("--pore-water", kw, "pore-water constraint with this Kw (Pa); default: dry")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--cells-per-part", cells_per_part, "Nc of the pore-water partition")
+      ->check(CLI::Range(1.0, 1e9));
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
 
@@ -43,6 +52,21 @@ int main(int argc, char** argv) {
   sim.dt = 1e-7;
   sim.skin = skin > 0 ? skin : 0.1 * r_min;
   sim.prepare();
+  // After prepare(): the mesh holds the sorted grains' local indices.
+  const bool pore = kw >= 0.0;
+  quicksand::pore::MeshReport mesh;
+  if (pore) {
+    sim.stages.push_back(quicksand::PoreStage::build({kw, cells_per_part, 1}, sim.grains, &mesh));
+    sim.refresh_forces();
+  }
+  // The peers' fixed dt must be stable here too: the pore stiffness lowers the limit (at Nc = 3
+  // below 1e-7 s on the 14000-grain packing), and a blown-up run times nothing.
+  const double dt_crit = quicksand::stable_step(sim.grains, sim.material, sim.stages_omega2()).dt_crit;
+  if (sim.dt > dt_crit) {
+    std::cerr << "dt = " << sim.dt << " s is above the stability limit " << dt_crit
+              << " s of this scene\n";
+    return 2;
+  }
   const auto t1 = std::chrono::steady_clock::now();
   std::int64_t relists = 0;
   for (int s = 0; s < steps; ++s) relists += sim.advance().relisted;
@@ -57,7 +81,18 @@ int main(int argc, char** argv) {
   r["rolling"] = rolling;
   r["skin_m"] = sim.skin;
   r["loop_s"] = loop;
+  r["dt_crit_s"] = dt_crit;
   r["setup_s"] = std::chrono::duration<double>(t1 - t0).count();
+  if (pore) {
+    r["pore_kw"] = kw;
+    r["pore_cells_per_part"] = cells_per_part;
+    r["pore_build_s"] = mesh.triangulation_seconds + mesh.partition_seconds;
+    r["pore_triangulation_s"] = mesh.triangulation_seconds;
+    r["pore_partition_s"] = mesh.partition_seconds;
+    r["pore_cells"] = mesh.n_cells;
+    r["pore_parts"] = mesh.n_parts;
+    r["pore_inverted_cells"] = quicksand::pore_measures(sim).inverted_cells;
+  }
   r["grain_steps_per_s"] = n * steps / loop;
   r["contacts_per_grain"] = 2.0 * sim.last_report().contacts.touching / n;
   r["listed_pairs_per_grain"] = sim.contacts().listed() / n;

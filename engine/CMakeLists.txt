@@ -15,6 +15,7 @@ add_library(quicksand_engine STATIC
   checkpoint.cpp
   series.cpp
   runner.cpp
+  pore_stage.cpp
 )
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
@@ -22,9 +23,10 @@ target_link_libraries(quicksand_engine
   PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 nlohmann_json::nlohmann_json
   PRIVATE quicksand_warnings)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt)
-  add_subdirectory(pore)
-endif()
+# The pore-water constraint is a library of its own (it includes only engine/vec3.hpp, so the
+# dependency runs one way: engine -> pore); pore_stage.cpp wires it in as a force stage.
+add_subdirectory(pore)
+target_link_libraries(quicksand_engine PUBLIC quicksand_pore)
 target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT_VERSION}")
 # The contact batch loop (contact_batch.hpp) vectorises only if sqrt sets no errno and the
 # compiler may evaluate both sides of a select (no floating-point traps are used). Values are

@@ -2,8 +2,11 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 namespace quicksand {
@@ -24,6 +27,16 @@ class Handle {
  private:
   hid_t id_;
   herr_t (*close_)(hid_t);
+};
+
+// "group/name" is attribute `name` of `group`; a plain name is an attribute of the file.
+struct AttributePath {
+  std::string object, attribute;
+  explicit AttributePath(const std::string& name) {
+    const auto slash = name.find_last_of('/');
+    object = slash == std::string::npos ? "." : name.substr(0, slash);
+    attribute = slash == std::string::npos ? name : name.substr(slash + 1);
+  }
 };
 
 struct Writer {
@@ -59,13 +72,14 @@ struct Writer {
   void attribute(const std::string& name, const std::string& v) {
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(type, std::max<std::size_t>(v.size(), 1));
-    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle a(H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!a.ok() || H5Awrite(a, type, v.empty() ? "" : v.data()) < 0) fail(name);
+    scalar_attribute(name, type, v.empty() ? "" : v.data());
   }
   void scalar_attribute(const std::string& name, hid_t type, const void* v) {
+    const AttributePath at(name);
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle a(H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    Handle a(H5Acreate_by_name(file, at.object.c_str(), at.attribute.c_str(), type, space,
+                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
     if (!a.ok() || H5Awrite(a, type, v) < 0) fail(name);
   }
 };
@@ -105,10 +119,15 @@ struct Reader {
   std::vector<std::int64_t> ints(const std::string& name, long long rows) {
     return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
   }
+  hid_t open_attribute(const std::string& name) const {
+    const AttributePath at(name);
+    if (H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) <= 0)
+      fail(name, "an attribute");
+    return H5Aopen_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  }
   template <class T>
   T scalar(const std::string& name, hid_t type) {
-    if (H5Aexists(file, name.c_str()) <= 0) fail(name, "an attribute");
-    Handle a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    Handle a(open_attribute(name), H5Aclose);
     T v{};
     if (H5Aread(a, type, &v) < 0) fail(name, "a number");
     return v;
@@ -116,8 +135,7 @@ struct Reader {
   double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
   std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
   std::string text(const std::string& name) {
-    if (H5Aexists(file, name.c_str()) <= 0) fail(name, "an attribute");
-    Handle a(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose);
+    Handle a(open_attribute(name), H5Aclose);
     Handle type(H5Aget_type(a), H5Tclose);
     if (H5Tget_class(type) != H5T_STRING) fail(name, "a string");
     std::string v(H5Tget_size(type), '\0');
@@ -197,6 +215,20 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.doubles("walls/force", force);
     w.doubles("walls/elastic_force", elastic);
     w.doubles("walls/servo", {snap.box.servo.gain, snap.box.servo.max_speed});
+
+    if (snap.pore_water) {
+      const PoreWaterRecord& pw = *snap.pore_water;
+      const pore::PoreMesh& mesh = pw.mesh;
+      w.group("pore_water");
+      w.dataset("pore_water/cells", H5T_NATIVE_INT32, mesh.cells.data(), mesh.cells.size(), 4);
+      w.dataset("pore_water/part", H5T_NATIVE_INT32, mesh.part.data(), mesh.part.size(), 0);
+      w.doubles("pore_water/reference_volume", mesh.reference_volume);
+      w.attribute("pore_water/n_parts", std::int64_t{mesh.n_parts});
+      w.attribute("pore_water/kw", pw.kw);
+      w.attribute("pore_water/cells_per_part", pw.cells_per_part);
+      w.attribute("pore_water/seed", std::int64_t{pw.seed});
+      w.attribute("pore_water/stiffness_over_mass", pw.stiffness_over_mass);
+    }
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
   }
   std::error_code ec;
@@ -261,6 +293,35 @@ Snapshot read_checkpoint(const std::string& path) {
                       force[w], elastic[w], contacts[w]};
   }
   s.box.servo = {servo[0], servo[1]};
+
+  // A checkpoint without the group comes from a dry run.
+  if (H5Lexists(file, "pore_water", H5P_DEFAULT) > 0) {
+    PoreWaterRecord pw;
+    auto cells = r.dataset<pore::Cell>("pore_water/cells", H5T_NATIVE_INT32, -1, 4, 1);
+    const long long n_cells = static_cast<long long>(cells.size());
+    auto part = r.dataset<std::int32_t>("pore_water/part", H5T_NATIVE_INT32, n_cells, 0, 1);
+    auto volume = r.doubles("pore_water/reference_volume", n_cells);
+    const std::int64_t n_parts = r.integer("pore_water/n_parts");
+    if (n_parts < 1 || n_parts > n_cells)
+      r.fail("pore_water/n_parts", "between 1 and the number of cells");
+    try {
+      pw.mesh = pore::make_pore_mesh(std::move(cells), std::move(part), std::move(volume),
+                                     static_cast<std::int32_t>(n_parts), g.size());
+    } catch (const std::invalid_argument& e) {
+      r.fail("pore_water", std::string("a valid pore mesh (") + e.what() + ")");
+    }
+    pw.kw = r.number("pore_water/kw");
+    pw.cells_per_part = r.number("pore_water/cells_per_part");
+    const std::int64_t seed = r.integer("pore_water/seed");
+    if (seed < 0 || seed > std::numeric_limits<int>::max())
+      r.fail("pore_water/seed", "a METIS seed");
+    pw.seed = static_cast<int>(seed);
+    pw.stiffness_over_mass = r.number("pore_water/stiffness_over_mass");
+    for (const double v : {pw.kw, pw.stiffness_over_mass})
+      if (!(v >= 0.0) || !std::isfinite(v))
+        r.fail("pore_water", "a finite kw >= 0 and stiffness_over_mass >= 0");
+    s.pore_water = std::move(pw);
+  }
   return s;
 }
 

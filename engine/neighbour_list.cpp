@@ -48,8 +48,9 @@ struct CellGrid {
     std::array<int, 3> c{};
     for (int a = 0; a < 3; ++a) {
       const double s = (x[a] - origin[a]) * inv_size[a];
-      // NaN compares false everywhere: clamp it (and strays) into the grid instead of indexing out.
-      c[a] = s >= 0.0 ? std::min(static_cast<int>(s), count[a] - 1) : 0;
+      // Strays, infinities and NaN (which compares false) are clamped into the grid: a blown-up
+      // state must reach the blow-up guard, not index out of the grid.
+      c[a] = s >= 0.0 ? (s < count[a] ? static_cast<int>(s) : count[a] - 1) : 0;
     }
     return c;
   }

@@ -7,10 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <ostream>
+#include <sstream>
 
 #include "engine/atomic_file.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
+#include "engine/pore_stage.hpp"
 #include "engine/random.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/series.hpp"
@@ -42,6 +44,7 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
   j["walls"]["servo_gain"] = s.box.servo.gain;
   j["walls"]["servo_max_speed"] = s.box.servo.max_speed;
   j["run"] = {{"dt", s.dt}, {"dt_crit", stable.dt_crit}, {"dt_over_dt_crit", s.dt / stable.dt_crit},
+              {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
               {"stability_study", sc.stability_study}, {"steps", sc.steps},
               {"until", sc.until_equilibrium ? "equilibrium" : "steps"}, {"skin", s.skin},
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
@@ -82,10 +85,75 @@ bool at_equilibrium(const Simulation& s, const EquilibriumCriteria& c, const Ene
          unbalanced_force_ratio(s) < c.unbalanced;
 }
 
-std::string fixed3(double v) {
+std::string digits(double v, int precision = 3) {
   std::ostringstream s;
-  s << std::setprecision(3) << v;
+  s << std::setprecision(precision) << v;
   return s.str();
+}
+
+struct PoreWaterSetup {
+  nlohmann::json info;          // run.json's "pore_water"; null for a dry run
+  bool changed_forces = false;  // the state's forces were computed without (or with another) stage
+};
+
+// A restart continues the checkpoint's pore water exactly as it was built.
+void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
+  const PoreWaterSpec& spec = *scene.pore_water;
+  auto same = [&](const std::string& key, double asked, double kept) {
+    if (asked == kept) return;
+    throw SceneError(scene.path + ": key 'pore_water." + key + "': expected the checkpoint's " +
+                     digits(kept, 6) + ", got " + digits(asked, 6) + ": a restart continues the " +
+                     "checkpoint's pore water as it was built (a new mesh or partition would act "
+                     "as a drainage event, PHYSICS.md section 3); start from a dry run's "
+                     "checkpoint to build another");
+  };
+  same("kw", spec.kw, stored.kw);
+  same("cells_per_part", spec.cells_per_part, stored.cells_per_part);
+  same("seed", spec.seed, stored.seed);
+}
+
+// The scene's pore water, on grains in their final order: the checkpoint's mesh when it has one
+// (never rebuilt on restart), else one built from the current centres.
+PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterRecord> stored,
+                                 Simulation& sim, std::ostream& log) {
+  PoreWaterSetup out;
+  if (!scene.pore_water) {
+    if (stored) {
+      log << "quicksand: the scene has no [pore_water]: the checkpoint's pore water is dropped "
+             "(drained from here on)\n";
+      out.changed_forces = true;
+    }
+    return out;
+  }
+  const PoreWaterSpec& spec = *scene.pore_water;
+  const bool continued = stored.has_value();
+  if (continued) {
+    check_continuation(scene, *stored);
+    sim.stages.push_back(std::make_unique<PoreStage>(std::move(*stored), sim.grains));
+    out.info["source"] = "checkpoint";
+  } else {
+    pore::MeshReport r;
+    sim.stages.push_back(PoreStage::build(spec, sim.grains, &r));
+    log << "quicksand: pore water mesh: " << summary(r) << "\n";
+    out.info = {{"source", "built"}, {"slivers", r.n_slivers},
+                {"min_relative_volume", r.min_relative_volume},
+                {"cells_per_part_mean", r.cells_per_part_mean},
+                {"cells_per_part_std", r.cells_per_part_std},
+                {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
+                {"triangulation_seconds", r.triangulation_seconds},
+                {"partition_seconds", r.partition_seconds},
+                {"seconds", r.triangulation_seconds + r.partition_seconds}};
+    out.changed_forces = true;
+  }
+  const PoreStage& stage = *find_pore_stage(sim);
+  out.info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
+                   {"build", "start"}, {"cells", stage.constraint().n_cells()},
+                   {"parts", stage.constraint().n_parts()},
+                   {"stiffness_over_mass", stage.max_stiffness_over_mass(sim.grains)}});
+  log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << stage.constraint().n_cells()
+      << " cells in " << stage.constraint().n_parts() << " parts"
+      << (continued ? ", continued from the checkpoint" : "") << "\n";
+  return out;
 }
 
 }  // namespace
@@ -105,10 +173,12 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   Simulation sim;
   Rng rng(scene.seed);
   bool refresh = true;
+  std::optional<PoreWaterRecord> stored_pore;
   if (options.restart) {
-    const Snapshot snap = read_checkpoint(options.restart->string());
+    Snapshot snap = read_checkpoint(options.restart->string());
     restore(sim, snap);
     rng.set_state(snap.rng_state);
+    stored_pore = std::move(snap.pore_water);
     // A continuation with the same material keeps the stored forces, so it is bit-identical; a
     // new stage (another material) evaluates them anew.
     const Material& a = snap.material;
@@ -119,15 +189,21 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     build_state(scene, rng, sim);
   }
   const ServoSettings stored_servo = sim.box.servo;
-  const StableStep stable = apply_settings(scene, sim);
+  apply_settings(scene, sim);
   if (options.restart) {
-    // The servo's default speed cap follows the box a run starts with: a continuation keeps it.
-    if (scene.servo.max_speed == 0.0) sim.box.servo.max_speed = stored_servo.max_speed;
     sim.relist();  // the skin or material may differ from the checkpoint's; springs carry over
-    if (refresh) sim.refresh_forces();
   } else {
-    sim.prepare();
+    sim.prepare();  // sorts the grains: the pore mesh below holds their final local indices
+    refresh = false;
   }
+  // Pore water after the grains have their final order and before the time step, whose stability
+  // limit includes the pore stiffness.
+  const PoreWaterSetup pore = attach_pore_water(scene, std::move(stored_pore), sim, log);
+  if (refresh || pore.changed_forces) sim.refresh_forces();
+  const StableStep stable = apply_time_step(scene, sim);
+  // The servo's default speed cap follows the box a run starts with: a continuation keeps it.
+  if (options.restart && scene.servo.max_speed == 0.0)
+    sim.box.servo.max_speed = stored_servo.max_speed;
 
   std::filesystem::create_directories(options.out_dir);
   const auto dir = options.out_dir;
@@ -138,7 +214,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   if (!options.restart) series.write(sim, reference);
 
   log << "quicksand: " << sim.grains.size() << " grains, dt = " << sim.dt << " s ("
-      << fixed3(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
+      << digits(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
       << " s), " << scene.steps << " steps" << (scene.until_equilibrium ? " at most" : "") << "\n";
 
   const double energy0 = energies(sim).total();
@@ -160,12 +236,12 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     const StepReport& rep = sim.advance();
     const double overlap = rep.contacts.max_overlap_ratio;
     if (!(overlap <= scene.overlap_stop)) {
-      blow_up("an overlap reached " + fixed3(overlap) + " of the smaller radius (limits.overlap_stop = " +
-              fixed3(scene.overlap_stop) + ")");
+      blow_up("an overlap reached " + digits(overlap) + " of the smaller radius (limits.overlap_stop = " +
+              digits(scene.overlap_stop) + ")");
       break;
     }
     if (overlap > scene.overlap_warn && !warned) {
-      log << "quicksand: warning: at step " << sim.step << " an overlap reached " << fixed3(overlap)
+      log << "quicksand: warning: at step " << sim.step << " an overlap reached " << digits(overlap)
           << " of the smaller radius (limits.overlap_warn = " << scene.overlap_warn
           << "); the contacts are stiffer than the paper's (it kept below 1e-4)\n";
       warned = true;
@@ -179,14 +255,14 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         break;
       }
       if (mechanical > scene.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
-        blow_up("the energy grew to " + fixed3(mechanical) + " J, over " + fixed3(scene.energy_growth) +
-                " times what the start and the walls' work supplied (" + fixed3(budget) + " J)");
+        blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene.energy_growth) +
+                " times what the start and the walls' work supplied (" + digits(budget) + " J)");
         break;
       }
       last_good = capture(sim, rng.state());
       if (scene.until_equilibrium && at_equilibrium(sim, scene.equilibrium, e)) {
         result.outcome = RunOutcome::equilibrium;
-        result.message = "at equilibrium (walls within " + fixed3(100 * scene.equilibrium.stress_tolerance) +
+        result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +
                          "% of their targets, at rest) after " + std::to_string(k) + " steps";
         if ((sim.step - first) % interval != 0) series.write(sim, reference);
         break;
@@ -234,7 +310,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
                                                                 state.grains.size() : 0.0},
                      {"wall_stress", stresses},
                      {"box", {state.box.length(0), state.box.length(1), state.box.length(2)}}};
+    if (!pore.info.is_null()) {
+      const PoreMeasures m = pore_measures(state);
+      info["final"]["pore_water"] = {{"eps_v_cells", m.eps_v_cells}, {"u_b", m.u_b},
+                                     {"inverted_cells", m.inverted_cells}, {"e_pore", m.energy}};
+    }
   }
+  if (!pore.info.is_null()) info["pore_water"] = pore.info;
   info["timing"] = {{"seconds", result.seconds},
                     {"grain_steps_per_s", result.seconds > 0 ? sim.grains.size() * result.steps / result.seconds : 0.0}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -269,6 +270,22 @@ void read_limits(Section s, Scene& scene) {
   s.finish();
 }
 
+void read_pore_water(Section s, Scene& scene) {
+  if (!s.present()) return;
+  PoreWaterSpec w;
+  w.kw = s.number("kw", w.kw, non_negative,
+                  "a bulk modulus of the water >= 0 (Pa; 0: drained-like)");
+  w.cells_per_part = s.number("cells_per_part", w.cells_per_part, [](double v) { return v >= 1.0; },
+                              "a mean number of cells per part >= 1 (Nc)");
+  const std::int64_t seed = s.integer("seed", w.seed, 0, "a METIS seed in [0, 2147483647]");
+  if (seed > std::numeric_limits<int>::max()) s.fail("seed", "a METIS seed in [0, 2147483647]");
+  w.seed = static_cast<int>(seed);
+  // The one policy: build at the start of the run (see PoreWaterSpec for why there is no rebuild).
+  s.text("build", "start", {"start"});
+  s.finish();
+  scene.pore_water = w;
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& path) {
@@ -315,6 +332,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (!root.contains("run")) throw SceneError(path + ": missing table [run] (at least 'steps')");
   read_output(top.sub("output"), scene);
   read_limits(top.sub("limits"), scene);
+  read_pore_water(top.sub("pore_water"), scene);
   top.finish();
   return scene;
 }

@@ -47,6 +47,18 @@ struct EquilibriumCriteria {
   double kinetic_ratio = 1e-2;     // kinetic over elastic energy below
 };
 
+// [pore_water] (PHYSICS.md section 3): the undrained pore-water constraint on the Delaunay cells of
+// the grain centres. The mesh is built from the centres at the start of the run (`build = "start"`,
+// after set-up or restart) unless the restarted checkpoint holds one, which then carries on. It is
+// never rebuilt during a run: the paper's strains are small, and a rebuild must conserve water
+// (PHYSICS.md section 3 item 3), which no scene has needed yet; series.csv counts inverted cells
+// to show when one would.
+struct PoreWaterSpec {
+  double kw = 10e6;              // Pa, bulk modulus of the water (Table I)
+  double cells_per_part = 33.0;  // Nc, mean cells per part (the paper: 33; 3 in its conclusion)
+  int seed = 1;                  // METIS seed
+};
+
 struct Scene {
   std::string path;  // the file it came from
   std::uint64_t seed = 1;
@@ -71,6 +83,7 @@ struct Scene {
   double overlap_stop = 1e-2;
   double energy_growth = 10.0;  // stop when E_kin + E_elastic exceeds this times (E_0 + wall work)
   std::int64_t check_interval = 100;  // steps between blow-up checks (and last-good copies)
+  std::optional<PoreWaterSpec> pore_water;  // absent: a dry run, never triangulated
 };
 
 Scene load_scene(const std::string& path);

@@ -125,7 +125,7 @@ void build_state(const Scene& scene, Rng& rng, Simulation& s) {
   s.box = Box::around(lo, hi);
 }
 
-StableStep apply_settings(const Scene& scene, Simulation& s) {
+void apply_settings(const Scene& scene, Simulation& s) {
   s.material = scene.material;
   for (int w = 0; w < Box::kWalls; ++w) {
     Wall& wall = s.box.walls[w];
@@ -135,15 +135,18 @@ StableStep apply_settings(const Scene& scene, Simulation& s) {
     if (wall.control == WallControl::velocity) wall.inward_speed = scene.walls[w].inward_speed;
     if (wall.control == WallControl::fixed) wall.inward_speed = 0.0;
   }
+  const double r_min = *std::min_element(s.grains.radius.begin(), s.grains.radius.end());
+  s.skin = scene.skin > 0.0 ? scene.skin : 0.1 * r_min;
+  s.box.servo.gain = scene.servo.gain;
+}
+
+StableStep apply_time_step(const Scene& scene, Simulation& s) {
   const StableStep stable = stable_step(s.grains, s.material, s.stages_omega2());
   if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
     throw SceneError(scene.path + ": key 'run.dt': expected at most the stability limit dt_crit = " +
                      metres(stable.dt_crit) + " s (PHYSICS.md section 2), got " + metres(*scene.dt) +
                      " s; set run.stability_study = true to run it anyway");
   s.dt = scene.dt ? *scene.dt : scene.dt_safety * stable.dt_crit;
-  const double r_min = *std::min_element(s.grains.radius.begin(), s.grains.radius.end());
-  s.skin = scene.skin > 0.0 ? scene.skin : 0.1 * r_min;
-  s.box.servo.gain = scene.servo.gain;
   s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : default_servo_speed(s);
   return stable;
 }

@@ -12,7 +12,11 @@ namespace quicksand {
 // Fills s with the scene's grains, material and walls (SceneError on what cannot be run).
 void build_state(const Scene& scene, Rng& rng, Simulation& s);
 // Settings of the scene that apply to a state however it was made (fresh or from a checkpoint):
-// material, wall control, servo, time step and skin. Returns the stability limit it checked.
-StableStep apply_settings(const Scene& scene, Simulation& s);
+// material, wall control, servo gain and skin: what listing the contacts needs.
+void apply_settings(const Scene& scene, Simulation& s);
+// The time step: run.dt checked against the stability limit, or dt_safety times the limit, and the
+// servo's default speed cap (which follows dt). The limit includes the stages' stiffness
+// (pore water), so this comes after the stages are attached. Returns the limit it checked.
+StableStep apply_time_step(const Scene& scene, Simulation& s);
 
 }  // namespace quicksand

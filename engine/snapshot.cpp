@@ -14,6 +14,7 @@ Snapshot capture(const Simulation& s, const std::string& rng_state) {
   snap.wall_work = s.wall_work;
   snap.step = s.step;
   snap.rng_state = rng_state;
+  if (const PoreStage* pore = find_pore_stage(s)) snap.pore_water = pore->record();
   return snap;
 }
 

@@ -4,12 +4,14 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/contacts.hpp"
 #include "engine/grains.hpp"
 #include "engine/material.hpp"
+#include "engine/pore_stage.hpp"
 #include "engine/simulation.hpp"
 #include "engine/walls.hpp"
 
@@ -23,10 +25,12 @@ struct Snapshot {
   double dt = 0.0, skin = 0.0, time = 0.0, wall_work = 0.0;
   std::int64_t step = 0;
   std::string rng_state;  // the scene RNG (std::mt19937_64 text form)
+  std::optional<PoreWaterRecord> pore_water;  // the pore stage, when the run has one
 };
 
 Snapshot capture(const Simulation& s, const std::string& rng_state);
-// Puts the snapshot's state into s (stages are left as they are) and relists its contacts.
+// Puts the snapshot's state into s and relists its contacts. Stages are left as they are: the
+// caller decides whether the scene continues the snapshot's pore water (PoreStage from the record).
 void restore(Simulation& s, const Snapshot& snap);
 
 }  // namespace quicksand

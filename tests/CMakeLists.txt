@@ -18,10 +18,12 @@ quicksand_test(test_servo_stress engine/servo_stress_test.cpp)
 quicksand_test(test_threads engine/threads_test.cpp)
 quicksand_test(test_stability engine/stability_test.cpp)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pore/CMakeLists.txt AND TARGET quicksand_pore)
-  add_subdirectory(pore)
-endif()
+add_subdirectory(pore)
 
 # Scenes, run loop, checkpoints.
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
+
+# The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
+quicksand_test(test_pore_water engine/pore_water_test.cpp)
+target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json

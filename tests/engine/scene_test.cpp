@@ -35,6 +35,7 @@ std::string error_of(const std::string& text) {
     Rng rng(s.seed);
     build_state(s, rng, sim);
     apply_settings(s, sim);
+    apply_time_step(s, sim);
   } catch (const SceneError& e) {
     return e.what();
   }

@@ -1,0 +1,61 @@
+#include "engine/pore_stage.hpp"
+
+#include <sstream>
+#include <utility>
+#include <vector>
+
+namespace quicksand {
+
+PoreStage::PoreStage(PoreWaterRecord record, const Grains& g)
+    : constraint_(std::move(record.mesh), record.kw, g.size()),
+      cells_per_part_(record.cells_per_part),
+      seed_(record.seed),
+      stiffness_over_mass_(record.stiffness_over_mass) {
+  std::vector<Vec3> discarded(g.size());
+  constraint_.add_forces(g.position, discarded);
+}
+
+PoreWaterRecord PoreStage::record() const {
+  return {constraint_.mesh(), constraint_.kw(), cells_per_part_, seed_, stiffness_over_mass_};
+}
+
+std::unique_ptr<PoreStage> PoreStage::build(const PoreWaterSpec& spec, const Grains& g,
+                                            pore::MeshReport* report) {
+  PoreWaterRecord r;
+  r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report);
+  r.kw = spec.kw;
+  r.cells_per_part = spec.cells_per_part;
+  r.seed = spec.seed;
+  // The bound needs the constraint's boundary faces: evaluate it on the stage, then keep it.
+  auto stage = std::make_unique<PoreStage>(std::move(r), g);
+  stage->stiffness_over_mass_ = stage->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
+  return stage;
+}
+
+const PoreStage* find_pore_stage(const Simulation& s) {
+  for (const auto& stage : s.stages)
+    if (const auto* p = dynamic_cast<const PoreStage*>(stage.get())) return p;
+  return nullptr;
+}
+
+PoreMeasures pore_measures(const Simulation& s) {
+  const PoreStage* stage = find_pore_stage(s);
+  if (!stage) return {};
+  const pore::PoreConstraint& c = stage->constraint();
+  // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
+  return {0.0 - c.volumetric_strain(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
+          c.energy()};
+}
+
+std::string summary(const pore::MeshReport& r) {
+  std::ostringstream s;
+  s.precision(3);
+  s << r.n_cells << " cells (" << r.n_slivers << " slivers, smallest " << r.min_relative_volume
+    << " of the mean volume), " << r.n_parts << " parts of " << r.cells_per_part_mean << " +- "
+    << r.cells_per_part_std << " cells, built in " << r.triangulation_seconds + r.partition_seconds
+    << " s (triangulation " << r.triangulation_seconds << " s, partition " << r.partition_seconds
+    << " s)";
+  return s.str();
+}
+
+}  // namespace quicksand

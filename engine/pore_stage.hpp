@@ -1,0 +1,80 @@
+// The pore-water constraint of engine/pore (PHYSICS.md section 3) as a force stage of the
+// simulation, and what a checkpoint keeps of it. CGAL stays behind build_pore_mesh.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "engine/pore/pore_constraint.hpp"
+#include "engine/pore/pore_mesh.hpp"
+#include "engine/scene.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stage.hpp"
+
+namespace quicksand {
+
+// The stage as plain data: the mesh with its partition and reference volumes (a restart must reuse
+// them: rebuilding would act as a drainage event), the settings it was built with, and the pore
+// stiffness bound of the state it was built on.
+struct PoreWaterRecord {
+  pore::PoreMesh mesh;
+  double kw = 0.0;                   // Pa
+  double cells_per_part = 0.0;       // Nc asked for (the mesh has its own achieved mean)
+  int seed = 0;                      // METIS seed
+  double stiffness_over_mass = 0.0;  // 1/s^2
+};
+
+class PoreStage final : public ForceStage {
+ public:
+  // Validates the record against the grains (std::invalid_argument) and evaluates the cell volumes
+  // at the grains' positions, so that energy() and the measures describe this state from the start
+  // (a restored state keeps its stored forces, which already hold the pore forces).
+  PoreStage(PoreWaterRecord record, const Grains& g);
+  // Triangulates the grains' current centres and partitions the cells (build_pore_mesh; `report`
+  // may be null), then bounds the pore stiffness on them. The mesh holds local grain indices: the
+  // grains must be in their final order (Simulation::prepare sorts them), never reordered after.
+  static std::unique_ptr<PoreStage> build(const PoreWaterSpec& spec, const Grains& g,
+                                          pore::MeshReport* report);
+
+  const char* name() const override { return "pore_water"; }
+  void add_forces(const Grains& g, std::span<Vec3> force) override {
+    constraint_.add_forces(g.position, force);
+  }
+  // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
+  // and a restart must choose the same one to continue bit-identically. The bound moves with the
+  // strain only as much as the cell volumes do (small, PHYSICS.md section 3).
+  double max_stiffness_over_mass(const Grains&) const override { return stiffness_over_mass_; }
+  double energy() const override { return constraint_.energy(); }
+
+  const pore::PoreConstraint& constraint() const { return constraint_; }
+  double cells_per_part() const { return cells_per_part_; }
+  int seed() const { return seed_; }
+  PoreWaterRecord record() const;
+
+ private:
+  pore::PoreConstraint constraint_;
+  double cells_per_part_;
+  int seed_;
+  double stiffness_over_mass_;
+};
+
+// The simulation's pore stage, or null for a dry run.
+const PoreStage* find_pore_stage(const Simulation& s);
+
+// The pore-water measures of PHYSICS.md section 4 after the last force evaluation; all zero for a
+// dry run (series.csv has no blanks).
+struct PoreMeasures {
+  // Volumetric strain of the pore network, 1 - sum V / sum V0: compression positive like the
+  // sample's eps_v (PoreConstraint::volumetric_strain is the opposite, the sign of Eq. 20).
+  double eps_v_cells = 0.0;
+  double u_b = 0.0;  // Pa, bulk pore pressure: sum over cells of u V over the box volume
+  std::size_t inverted_cells = 0;  // cells with V <= 0
+  double energy = 0.0;             // J, stored in the water
+};
+PoreMeasures pore_measures(const Simulation& s);
+
+// One line for the log: cells, slivers, parts and their spread, build time.
+std::string summary(const pore::MeshReport& r);
+
+}  // namespace quicksand

@@ -1,0 +1,394 @@
+// The pore-water constraint as an engine stage (PHYSICS.md section 3): an undamped run conserves
+// kinetic + contact + wall + pore energy, the water keeps the volume of a squeezed packing, the
+// stable step includes the pore stiffness, the scene keys, and checkpoints that carry the mesh and
+// continue bit-identically.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/checkpoint.hpp"
+#include "engine/measure.hpp"
+#include "engine/pore_stage.hpp"
+#include "engine/runner.hpp"
+#include "engine/scene.hpp"
+#include "engine/series.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stability.hpp"
+#include "engine_test_support.hpp"
+
+namespace quicksand {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kKw = 10e6;  // Pa, Table I
+
+// Builds the pore stage on the prepared grains and evaluates the forces with it.
+const PoreStage& add_pore_water(Simulation& s, double kw, double cells_per_part) {
+  s.stages.push_back(PoreStage::build({kw, cells_per_part, 1}, s.grains, nullptr));
+  s.refresh_forces();
+  return *find_pore_stage(s);
+}
+
+double dt_crit(const Simulation& s) {
+  return stable_step(s.grains, s.material, s.stages_omega2()).dt_crit;
+}
+
+double total_mass(const Grains& g) {
+  double m = 0.0;
+  for (double im : g.inv_mass) m += 1.0 / im;
+  return m;
+}
+
+// (a) The undamped (e = 1), frictionless dense packing in its fixed walls with random velocities
+// (kinetic energy about the stored elastic energy) and the constraint at Kw = 10 MPa, Nc = 33: the
+// pore forces are minus the gradient of E_w, so velocity Verlet keeps kinetic + contact + wall +
+// pore energy within its bounded O(dt^2) error. dt = 0.08 dt_crit, dt_crit including the pore
+// stiffness (0.81 of the dry one here), as for the dry packing in conservation_test. Measured: max
+// error 3.4e-5 over 1e4 steps, with E_w reaching 1.7% of E(0).
+TEST(PoreWater, UndampedPackingConservesEnergy) {
+  const test::SingleThread serial;
+  Simulation s;
+  test::load_packing(s, test::paper_material(/*mu=*/0.0, /*e=*/1.0), 1.0);
+  s.prepare();
+  const Energies at_rest = energies(s);
+  add_pore_water(s, kKw, 33);
+  s.dt = 0.08 * dt_crit(s);
+  const double elastic = at_rest.contact + at_rest.wall;
+  test::randomise_velocities(s.grains, std::sqrt(2.0 * elastic / (3.0 * total_mass(s.grains))), 0.0,
+                             20240611);
+  s.refresh_forces();
+  const double e0 = energies(s).total();
+  double max_error = 0.0, max_pore = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    s.advance();
+    const Energies e = energies(s);
+    max_error = std::max(max_error, std::abs(e.total() - e0) / e0);
+    max_pore = std::max(max_pore, e.stages);
+  }
+  EXPECT_LT(max_error, 1e-4);
+  EXPECT_GT(max_pore, 1e-3 * e0);  // the water does take part in the exchange
+  std::printf(
+      "energy error over 1e4 steps at 0.08 dt_crit (with pore water): max %.3e; max E_w "
+      "%.3e of E(0)\n",
+      max_error, max_pore / e0);
+}
+
+// z_max moves inward at `speed` (m/s), z_min stays, the four lateral walls are servo-controlled to
+// `lateral` (Pa); runs `steps` steps and watches for a blow-up the way the run loop's guard does.
+struct Squeeze {
+  double eps_cells = 0.0;  // 1 - sum V / sum V0 at the end
+  double max_overlap = 0.0;
+  double max_energy_ratio = 0.0;  // E / (E(0) + the walls' work)
+  bool finite = true;
+};
+
+Squeeze squeeze(Simulation& s, double speed, double lateral, int steps) {
+  for (int w = 0; w < 4; ++w) {
+    s.box.walls[w].control = WallControl::servo;
+    s.box.walls[w].target_stress = lateral;
+  }
+  s.box.walls[5].control = WallControl::velocity;
+  s.box.walls[5].inward_speed = speed;
+  s.box.servo.max_speed = 5.0 * speed;
+  const double e0 = energies(s).total();
+  Squeeze out;
+  for (int k = 0; k < steps && out.finite; ++k) {
+    const StepReport r = s.advance();
+    out.max_overlap = std::max(out.max_overlap, r.contacts.max_overlap_ratio);
+    const double e = energies(s).total();
+    out.finite = std::isfinite(e);
+    out.max_energy_ratio = std::max(out.max_energy_ratio, e / (e0 + s.wall_work));
+  }
+  out.eps_cells = -find_pore_stage(s)->constraint().volumetric_strain();
+  return out;
+}
+
+// The packing spread by 1% about its centre, walls too: no grain touches another, so the skeleton
+// offers no resistance to a change of volume and only the water can.
+void loosened_packing(Simulation& s) {
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+  const Bounds b = s.box.bounds();
+  const Vec3 centre = 0.5 * (b.lo + b.hi);
+  auto spread = [&](const Vec3& x) { return centre + 1.01 * (x - centre); };
+  for (Vec3& x : s.grains.position) x = spread(x);
+  s.box = Box::around(spread(b.lo), spread(b.hi));
+  s.prepare();
+}
+
+double det_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  Eigen::Matrix3d m;
+  m << b.x - a.x, c.x - a.x, d.x - a.x,  //
+      b.y - a.y, c.y - a.y, d.y - a.y,   //
+      b.z - a.z, c.z - a.z, d.z - a.z;
+  return m.determinant() / 6.0;
+}
+
+// (b) The constraint works. The loosened packing squeezed by z_max at 0.03 m/s (strain rate 1.8/s,
+// the paper's inertial number 1e-3) for 20000 steps (0.4% axial strain), the lateral walls servo-
+// controlled to zero stress so the sample can keep its volume by bulging: with Kw = 0 the cells
+// compact with the wall (measured: eps_v_cells = 4.2e-3), with Kw = 10 MPa they keep their volume
+// to within |u| / Kw (measured: 4e-6 at the end, at most 3e-5 on the way). Each part's u is
+// -Kw eps_v of that part, eps_v from volumes computed here (Eigen determinants).
+// Why not the dense packing: at 5 kPa its skeleton is itself stiffer in compression than the
+// water (Skempton's B measured about 0.03 under 8 kPa servo walls), and its dilatancy under shear
+// is resisted by p' about as much as by the water (measured ratios 3.5 to 5 with mu = 0.3 to 0.5
+// in the paper's undrained triaxial at 0.4 to 0.6% axial strain): the water dominates where the
+// skeleton is loose, which is where the paper's liquefaction happens.
+TEST(PoreWater, WaterKeepsTheVolumeOfASqueezedPacking) {
+  const test::SingleThread serial;
+  constexpr double kSpeed = 0.03;
+  constexpr int kSteps = 20000;
+  Simulation wet, dry;
+  loosened_packing(wet);
+  loosened_packing(dry);
+  const PoreStage& water = add_pore_water(wet, kKw, 33);
+  add_pore_water(dry, 0.0, 33);
+  // One dt for both, the default fraction of the stable step with the water.
+  wet.dt = dry.dt = Scene{}.dt_safety * dt_crit(wet);
+  const Squeeze drained = squeeze(dry, kSpeed, 0.0, kSteps);
+  const Squeeze undrained = squeeze(wet, kSpeed, 0.0, kSteps);
+  EXPECT_GT(drained.eps_cells, 2e-3);  // the wall did squeeze the cells (0.4% strain)
+  EXPECT_LT(std::abs(undrained.eps_cells), 0.1 * drained.eps_cells);
+
+  const pore::PoreConstraint& c = water.constraint();
+  const pore::PoreMesh& mesh = c.mesh();
+  std::vector<double> v(c.n_parts(), 0.0), v0(c.n_parts(), 0.0);
+  const auto& x = wet.grains.position;
+  for (std::size_t k = 0; k < mesh.cells.size(); ++k) {
+    const pore::Cell& cell = mesh.cells[k];
+    v[mesh.part[k]] += det_volume(x[cell[0]], x[cell[1]], x[cell[2]], x[cell[3]]);
+    v0[mesh.part[k]] += mesh.reference_volume[k];
+  }
+  double max_u = 0.0, max_error = 0.0;
+  for (std::int32_t p = 0; p < c.n_parts(); ++p) {
+    max_u = std::max(max_u, std::abs(c.part_pressure(p)));
+    max_error = std::max(max_error, std::abs(c.part_pressure(p) + kKw * (v[p] - v0[p]) / v0[p]));
+  }
+  EXPECT_GT(max_u, 10.0);              // the parts are under pressure (Pa)...
+  EXPECT_LT(max_error, 1e-6 * max_u);  // ...each -Kw eps_v of its own part
+  std::printf(
+      "squeeze to 0.4%% axial strain: eps_v_cells %.3e with Kw = 0, %.3e with Kw = 10 MPa "
+      "(ratio %.0f); parts' max |u| %.3e Pa, max |u + Kw eps_v| %.2e Pa\n",
+      drained.eps_cells, undrained.eps_cells, drained.eps_cells / std::abs(undrained.eps_cells),
+      max_u, max_error);
+}
+
+// (c) The pore stiffness enters the stable step: dt_crit falls below the dry one (hull parts with
+// large faces are the stiffest: measured 0.81 of it at Nc = 33, 0.29 at Nc = 3), and the default dt
+// (0.3 of it) keeps the dense packing stable under the paper's undrained squeeze (z_max at 0.03
+// m/s, lateral walls servo-controlled at the packing's 5 kPa) with both Nc. Measured: at Nc = 3
+// that squeeze runs stable at 1.0 of this dt_crit and blows up at 1.3 of it, so the bound is close.
+TEST(PoreWater, StableStepIncludesThePoreStiffness) {
+  const test::SingleThread serial;
+  for (const double nc : {33.0, 3.0}) {
+    Simulation s;
+    test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+    s.prepare();
+    const double dry = dt_crit(s);
+    double stress = 0.0;
+    for (int w = 0; w < Box::kWalls; ++w) stress += s.box.stress(w) / Box::kWalls;
+    add_pore_water(s, kKw, nc);
+    const double wet = dt_crit(s);
+    EXPECT_LT(wet, dry) << "Nc = " << nc;
+    s.dt = Scene{}.dt_safety * wet;
+    const Squeeze r = squeeze(s, 0.03, stress, 4000);
+    EXPECT_TRUE(r.finite) << "Nc = " << nc;
+    EXPECT_LT(r.max_overlap, 1e-2) << "Nc = " << nc;  // limits.overlap_stop
+    EXPECT_LT(r.max_energy_ratio, 2.0) << "Nc = " << nc;
+    std::printf(
+        "Nc = %.0f: dt_crit %.4e s with pore water, %.4e s dry (ratio %.3f); squeeze at "
+        "0.3 of it: max overlap %.2e R, max E / (E0 + wall work) %.3f\n",
+        nc, wet, dry, wet / dry, r.max_overlap, r.max_energy_ratio);
+  }
+}
+
+// --- Scenes -------------------------------------------------------------------------------------
+
+const std::string kTwoGrains = R"([grains]
+list = [[0.002, 0.002, 0.002, 0.001], [0.0041, 0.002, 0.002, 0.001]]
+[box]
+size = [0.01, 0.01, 0.01]
+[run]
+steps = 10
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& table, std::initializer_list<std::string> parts) {
+  const std::string msg = error_of(kTwoGrains + table);
+  ASSERT_FALSE(msg.empty()) << "no error for:\n" << table;
+  for (const auto& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+}
+
+// (d) [pore_water] parses with the paper's defaults; absent, there is no pore water; bad values
+// name the key, its line and what was expected.
+TEST(PoreWater, SceneKeys) {
+  EXPECT_FALSE(parse_scene(kTwoGrains, "dry.toml").pore_water);
+  const Scene defaults = parse_scene(kTwoGrains + "[pore_water]\n", "wet.toml");
+  ASSERT_TRUE(defaults.pore_water);
+  EXPECT_EQ(defaults.pore_water->kw, 10e6);
+  EXPECT_EQ(defaults.pore_water->cells_per_part, 33.0);
+  EXPECT_EQ(defaults.pore_water->seed, 1);
+  const Scene set = parse_scene(
+      kTwoGrains + "[pore_water]\nkw = 2e7\ncells_per_part = 3\nseed = 5\nbuild = \"start\"\n",
+      "wet.toml");
+  ASSERT_TRUE(set.pore_water);
+  EXPECT_EQ(set.pore_water->kw, 2e7);
+  EXPECT_EQ(set.pore_water->cells_per_part, 3.0);
+  EXPECT_EQ(set.pore_water->seed, 5);
+
+  expect_error("[pore_water]\nkw = -1\n", {"bad.toml:8:", "key 'pore_water.kw'", ">= 0", "-1"});
+  expect_error("[pore_water]\nkw = \"stiff\"\n", {"key 'pore_water.kw'", "bulk modulus"});
+  expect_error("[pore_water]\ncells_per_part = 0.5\n",
+               {"bad.toml:8:", "key 'pore_water.cells_per_part'", ">= 1"});
+  expect_error("[pore_water]\nseed = -1\n", {"key 'pore_water.seed'", "METIS seed"});
+  expect_error("[pore_water]\nseed = 1.5\n", {"key 'pore_water.seed'"});
+  expect_error("[pore_water]\nseed = 3000000000\n", {"key 'pore_water.seed'", "2147483647"});
+  expect_error("[pore_water]\nbuild = \"always\"\n", {"key 'pore_water.build'", "'start'"});
+  expect_error("[pore_water]\nkww = 1e7\n", {"bad.toml:8:", "unknown key 'pore_water.kww'", "kw"});
+  const std::string not_a_table = error_of("pore_water = 1e7\n" + kTwoGrains);
+  EXPECT_NE(not_a_table.find("bad.toml:1:"), std::string::npos) << not_a_table;
+  EXPECT_NE(not_a_table.find("key 'pore_water': expected a table"), std::string::npos)
+      << not_a_table;
+}
+
+// --- Runs and checkpoints -----------------------------------------------------------------------
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("quicksand-pore-test-" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+// The dense packing squeezed by servo walls at 8 kPa (so grains move and the water is pressed),
+// friction on, with pore water unless `pore` is empty.
+std::string pore_scene(const std::string& steps, const std::string& pore = "kw = 10e6") {
+  std::string text =
+      std::string("[grains]\nfile = \"") + QUICKSAND_TEST_DATA + "/packing5k_2000.txt\"\n" +
+      "[walls]\nall = { control = \"servo\", stress = 8.0e3 }\n[run]\nsteps = " + steps +
+      "\n[output]\ninterval = 50\n";
+  if (!pore.empty()) text += "[pore_water]\n" + pore + "\n";
+  return text;
+}
+
+RunResult run(const std::string& text, const fs::path& out, std::optional<fs::path> restart = {}) {
+  RunOptions o;
+  o.out_dir = out;
+  o.restart = restart;
+  std::ostringstream log;
+  return run_scene(parse_scene(text, out.string() + ".toml"), o, log);
+}
+
+nlohmann::json run_json(const fs::path& dir) {
+  std::ifstream in(dir / "run.json");
+  return nlohmann::json::parse(in);
+}
+
+// The series' header and last row, split at the commas.
+std::vector<std::vector<std::string>> series_ends(const fs::path& dir) {
+  std::ifstream in(dir / "series.csv");
+  std::string line, header, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  std::vector<std::vector<std::string>> out(2);
+  for (int k = 0; k < 2; ++k) {
+    std::stringstream s(k == 0 ? header : last);
+    for (std::string field; std::getline(s, field, ',');) out[k].push_back(field);
+  }
+  return out;
+}
+
+double column(const std::vector<std::vector<std::string>>& ends, const std::string& name) {
+  const auto at = std::find(ends[0].begin(), ends[0].end(), name);
+  EXPECT_NE(at, ends[0].end()) << name;
+  return std::stod(ends[1].at(at - ends[0].begin()));
+}
+
+// (e) 400 steps straight and 200 + 200 from the checkpoint end bit for bit the same: the checkpoint
+// carries the mesh, its partition, V0 and the pore stiffness bound (so the restart picks the same
+// dt), and the restart rebuilds the constraint from them rather than re-triangulating.
+TEST(PoreWater, CheckpointRestartIsBitIdentical) {
+  const fs::path straight = scratch("straight"), first = scratch("first"),
+                 second = scratch("second");
+  ASSERT_EQ(run(pore_scene("400"), straight).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(pore_scene("200"), first).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(pore_scene("200"), second, first / "checkpoint.h5").outcome, RunOutcome::completed);
+  const Snapshot a = read_checkpoint((straight / "checkpoint.h5").string());
+  const Snapshot b = read_checkpoint((second / "checkpoint.h5").string());
+  EXPECT_EQ(b.step, 400);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.grains.id, b.grains.id);
+  EXPECT_EQ(a.grains.position, b.grains.position);  // bit for bit
+  EXPECT_EQ(a.grains.velocity, b.grains.velocity);
+  EXPECT_EQ(a.grains.force, b.grains.force);
+  for (int w = 0; w < 6; ++w) EXPECT_EQ(a.box.walls[w].position, b.box.walls[w].position);
+  ASSERT_TRUE(a.pore_water && b.pore_water);
+  EXPECT_EQ(a.pore_water->mesh.cells, b.pore_water->mesh.cells);
+  EXPECT_EQ(a.pore_water->mesh.part, b.pore_water->mesh.part);
+  EXPECT_EQ(a.pore_water->mesh.reference_volume, b.pore_water->mesh.reference_volume);
+  EXPECT_EQ(a.pore_water->stiffness_over_mass, b.pore_water->stiffness_over_mass);
+  EXPECT_EQ(a.pore_water->kw, 10e6);
+  EXPECT_EQ(a.pore_water->cells_per_part, 33.0);
+
+  EXPECT_EQ(run_json(first)["pore_water"]["source"], "built");
+  EXPECT_EQ(run_json(second)["pore_water"]["source"], "checkpoint");
+  EXPECT_GT(run_json(first)["pore_water"]["cells"].get<int>(), 10000);
+  // The series: the water is pressed by the walls, every pore column filled.
+  const auto ends = series_ends(second);
+  std::string header;
+  for (const auto& f : ends[0]) header += (header.empty() ? "" : ",") + f;
+  EXPECT_EQ(header, SeriesWriter::kColumns);
+  EXPECT_GT(column(ends, "e_pore"), 0.0);
+  EXPECT_NE(column(ends, "u_b"), 0.0);
+  EXPECT_NE(column(ends, "eps_v_cells"), 0.0);
+}
+
+// A dry run's checkpoint gets its mesh at the start of the pore-water run that continues it; a
+// continuation must keep the checkpoint's water as built; a scene without [pore_water] drops it.
+TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
+  const fs::path dry = scratch("dry"), wet = scratch("wet"), changed = scratch("changed"),
+                 drained = scratch("drained");
+  ASSERT_EQ(run(pore_scene("50", ""), dry).outcome, RunOutcome::completed);
+  EXPECT_FALSE(read_checkpoint((dry / "checkpoint.h5").string()).pore_water);
+  EXPECT_FALSE(run_json(dry).contains("pore_water"));
+  const auto dry_ends = series_ends(dry);
+  for (const char* name : {"eps_v_cells", "u_b", "inverted_cells", "e_pore"})
+    EXPECT_EQ(column(dry_ends, name), 0.0) << name;
+
+  ASSERT_EQ(run(pore_scene("50"), wet, dry / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(run_json(wet)["pore_water"]["source"], "built");
+  EXPECT_TRUE(read_checkpoint((wet / "checkpoint.h5").string()).pore_water);
+
+  try {
+    run(pore_scene("50", "kw = 2e7"), changed, wet / "checkpoint.h5");
+    ADD_FAILURE() << "a changed Kw was accepted on restart";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'pore_water.kw'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("drainage"), std::string::npos) << e.what();
+  }
+
+  ASSERT_EQ(run(pore_scene("50", ""), drained, wet / "checkpoint.h5").outcome,
+            RunOutcome::completed);
+  EXPECT_FALSE(read_checkpoint((drained / "checkpoint.h5").string()).pore_water);
+}
+
+}  // namespace
+}  // namespace quicksand
