@@ -65,6 +65,7 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
   std::int64_t touching = 0;
   double max_ratio = 0.0;
 
+  crossing_.resize(std::max<std::size_t>(crossing_.size(), omp_get_max_threads()));
 #pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(parallel_threshold))
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
@@ -119,17 +120,29 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
     };
 
     // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
+    // Only the earlier ranges have them, so all threads share their evaluation evenly.
     auto store = [&](std::int64_t p, int lane) {
       if (lane < 0) return;  // (phase 1 queues no stored pair)
       force_i_[p] = batch.force(lane);
       torque_i_[p] = batch.torque_i(lane);
       torque_j_[p] = batch.torque_j(lane);
     };
+    std::vector<std::int64_t>& mine = crossing_[t];
+    mine.clear();
     for (std::int64_t i = begin; i < end; ++i)
-      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) {
-        enqueue(p, false);
+      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
+#pragma omp barrier
+    std::size_t total = 0;
+    for (int k = 0; k < threads; ++k) total += crossing_[k].size();
+    const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
+    for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
+      const auto& list = crossing_[k];
+      for (std::size_t q = 0; q < list.size(); ++q, ++at) {
+        if (at < from || at >= to) continue;
+        enqueue(list[q], false);
         if (batch.full()) flush(store);
       }
+    }
     flush(store);
 #pragma omp barrier
     // 2. Each grain first takes the crossing pairs of earlier ranges where it is second.

@@ -55,6 +55,7 @@ class Contacts {
   std::vector<double> dashpot_;  // m_e gamma_n per pair, N s/m
   // Results of the pairs that cross thread ranges (only those are written, see contacts.cpp).
   std::vector<Vec3> force_i_, torque_i_, torque_j_;
+  std::vector<std::vector<std::int64_t>> crossing_;  // per thread range, rebuilt every evaluation
 };
 
 }  // namespace quicksand
