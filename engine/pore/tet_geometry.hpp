@@ -10,7 +10,9 @@ namespace quicksand::pore {
 // Positive when x3 lies on the side of the plane (x0, x1, x2) that (x1 - x0) x (x2 - x0) points to:
 // CGAL's POSITIVE orientation.
 inline double tet_volume(const Vec3& x0, const Vec3& x1, const Vec3& x2, const Vec3& x3) {
-  return dot(x1 - x0, cross(x2 - x0, x3 - x0)) / 6.0;
+  // A multiplication, not a division by 6: this runs for every cell every step (both the
+  // reference and the current volumes use it, so a part is at exactly V0 where it was built).
+  return dot(x1 - x0, cross(x2 - x0, x3 - x0)) * (1.0 / 6.0);
 }
 
 // For corner k, the other three corners (a, b, c) such that (k, a, b, c) is an even permutation
