@@ -80,4 +80,14 @@ inline std::size_t local_index(const Grains& g, std::int64_t id) {
   return static_cast<std::size_t>(std::find(g.id.begin(), g.id.end(), id) - g.id.begin());
 }
 
+// A scene of two listed grains of 1 mm radius, 0.1 mm apart, in a 1 cm box: the smallest valid
+// scene, for tests that vary one table.
+inline const std::string kTwoListedGrains = R"([grains]
+list = [[0.002, 0.002, 0.002, 0.001], [0.0041, 0.002, 0.002, 0.001]]
+[box]
+size = [0.01, 0.01, 0.01]
+[run]
+steps = 10
+)";
+
 }  // namespace quicksand::test

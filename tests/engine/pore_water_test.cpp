@@ -214,13 +214,7 @@ TEST(PoreWater, StableStepIncludesThePoreStiffness) {
 
 // --- Scenes -------------------------------------------------------------------------------------
 
-const std::string kTwoGrains = R"([grains]
-list = [[0.002, 0.002, 0.002, 0.001], [0.0041, 0.002, 0.002, 0.001]]
-[box]
-size = [0.01, 0.01, 0.01]
-[run]
-steps = 10
-)";
+const std::string& kTwoGrains = test::kTwoListedGrains;
 
 std::string error_of(const std::string& text) {
   try {

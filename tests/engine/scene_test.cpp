@@ -7,6 +7,7 @@
 #include "engine/random.hpp"
 #include "engine/scene.hpp"
 #include "engine/scene_setup.hpp"
+#include "engine_test_support.hpp"
 
 using namespace quicksand;
 
@@ -54,14 +55,7 @@ std::string replace(std::string text, const std::string& from, const std::string
   return text.replace(at, from.size(), to);
 }
 
-const std::string kListed = R"(
-[grains]
-list = [[0.002, 0.002, 0.002, 0.001], [0.0041, 0.002, 0.002, 0.001]]
-[box]
-size = [0.01, 0.01, 0.01]
-[run]
-steps = 10
-)";
+const std::string& kListed = test::kTwoListedGrains;
 
 }  // namespace
 
