@@ -14,14 +14,15 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
   v = std::move(out);
 }
 
+void half_kick(Grains& g, std::size_t i, double dt) {
+  g.velocity[i] += (0.5 * dt * g.inv_mass[i]) * g.force[i];
+  g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
+}
+
 void half_kick(Grains& g, double dt) {
   const std::int64_t n = static_cast<std::int64_t>(g.size());
-  const double h = 0.5 * dt;
 #pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
-  for (std::int64_t i = 0; i < n; ++i) {
-    g.velocity[i] += (h * g.inv_mass[i]) * g.force[i];
-    g.angular_velocity[i] += (h * g.inv_inertia[i]) * g.torque[i];
-  }
+  for (std::int64_t i = 0; i < n; ++i) half_kick(g, static_cast<std::size_t>(i), dt);
 }
 
 // The first half kick and the drift in one pass over the grains (the arrays are read once);
@@ -31,12 +32,10 @@ bool kick_and_drift(Grains& g, double dt, const NeighbourList& list) {
   const auto reference = list.reference();
   const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
-  const double h = 0.5 * dt;
   bool stale = !listed;
 #pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(parallel_threshold))
   for (std::int64_t i = 0; i < n; ++i) {
-    g.velocity[i] += (h * g.inv_mass[i]) * g.force[i];
-    g.angular_velocity[i] += (h * g.inv_inertia[i]) * g.torque[i];
+    half_kick(g, static_cast<std::size_t>(i), dt);
     g.position[i] += dt * g.velocity[i];
     stale = stale || !listed || !(norm2(g.position[i] - reference[i]) <= limit2);
   }
@@ -81,11 +80,17 @@ void Simulation::relist() {
   report_ = {};
 }
 
-ContactStats Simulation::evaluate_forces(double spring_dt) {
+ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
   report_.contacts =
       contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
+  if (stages.empty() && kick_dt > 0.0) {
+    // Walls are the last forces: each grain takes its half kick as soon as it has them.
+    box.add_contact_forces(grains, material, [&](std::size_t i) { half_kick(grains, i, kick_dt); });
+    return report_.contacts;
+  }
   box.add_contact_forces(grains, material);
   for (auto& s : stages) s->add_forces(grains, grains.force);
+  if (kick_dt > 0.0) half_kick(grains, kick_dt);
   return report_.contacts;
 }
 
@@ -93,8 +98,7 @@ StepReport Simulation::advance() {
   report_.relisted = kick_and_drift(grains, dt, contacts_.list());
   wall_work += box.advance(dt);
   if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
-  evaluate_forces(dt);
-  half_kick(grains, dt);
+  evaluate_forces(dt, dt);
   box.update_servo(material.kn, dt);
   ++step;
   time += dt;

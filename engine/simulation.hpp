@@ -40,7 +40,7 @@ class Simulation {
   StepReport advance();
   // Re-evaluates the forces of the current state without advancing any spring (the start of a
   // run, or after a change of material or stages).
-  ContactStats refresh_forces() { return evaluate_forces(0.0); }
+  ContactStats refresh_forces() { return evaluate_forces(0.0, 0.0); }
 
   const Contacts& contacts() const { return contacts_; }
   Contacts& contacts() { return contacts_; }
@@ -50,8 +50,9 @@ class Simulation {
 
  private:
   Bounds list_bounds() const;
-  // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step).
-  ContactStats evaluate_forces(double spring_dt);
+  // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step), and
+  // with kick_dt > 0 the velocities then take the half kick of velocity Verlet.
+  ContactStats evaluate_forces(double spring_dt, double kick_dt);
   Contacts contacts_;
   StepReport report_;
 };

@@ -3,25 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/reduce.hpp"
 
 namespace quicksand {
-namespace {
-
-struct WallSums {
-  std::array<double, Box::kWalls> force{}, elastic{};
-  std::array<std::int64_t, Box::kWalls> contacts{};
-  WallSums& operator+=(const WallSums& o) {
-    for (int w = 0; w < Box::kWalls; ++w) {
-      force[w] += o.force[w];
-      elastic[w] += o.elastic[w];
-      contacts[w] += o.contacts[w];
-    }
-    return *this;
-  }
-};
-
-}  // namespace
 
 std::string to_string(WallControl c) {
   switch (c) {
@@ -61,33 +44,10 @@ Bounds Box::bounds() const {
 }
 
 void Box::add_contact_forces(Grains& g, const Material& m) {
-  const double factor = m.damping_factor();
-  // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
-  std::array<double, 3> middle{};
-  for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
-  // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
-  // reduction, so both are independent of the thread count.
-  const WallSums sums = deterministic_block_sum<WallSums>(g.size(), [&](std::size_t begin,
-                                                                         std::size_t end) {
-    WallSums s;
-    for (std::size_t i = begin; i < end; ++i) {
-      for (int a = 0; a < 3; ++a) {
-        const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
-        const double overlap = g.radius[i] - gap(w, g.position[i]);
-        if (!(overlap > 0.0)) continue;
-        const double out = outward(w);
-        const double dashpot = g.inv_mass[i] > 0.0 ? factor * std::sqrt(m.kn / g.inv_mass[i]) : 0.0;
-        // Approach speed of the grain towards the wall (the wall's own motion included).
-        const double approach = out * g.velocity[i][a] + walls[w].inward_speed;
-        const double push = m.kn * overlap + dashpot * approach;  // on the wall, outward
-        g.force[i][a] -= out * push;
-        s.force[w] += push;
-        s.elastic[w] += m.kn * overlap;
-        ++s.contacts[w];
-      }
-    }
-    return s;
-  });
+  add_contact_forces(g, m, [](std::size_t) {});
+}
+
+void Box::record(const WallSums& sums) {
   for (int w = 0; w < kWalls; ++w) {
     walls[w].force = sums.force[w];
     walls[w].elastic_force = sums.elastic[w];

@@ -5,12 +5,14 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
 #include "engine/grains.hpp"
 #include "engine/material.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/reduce.hpp"
 
 namespace quicksand {
 
@@ -31,6 +33,20 @@ struct Wall {
 struct ServoSettings {
   double gain = 0.5;        // alpha in v = alpha A (sigma - target) / (Kn N_contacts dt)
   double max_speed = 0.0;   // m/s cap on the servo's wall speed (set from the grains if 0)
+};
+
+// Per-wall totals of one force evaluation (summed in fixed blocks).
+struct WallSums {
+  std::array<double, 6> force{}, elastic{};
+  std::array<std::int64_t, 6> contacts{};
+  WallSums& operator+=(const WallSums& o) {
+    for (int w = 0; w < 6; ++w) {
+      force[w] += o.force[w];
+      elastic[w] += o.elastic[w];
+      contacts[w] += o.contacts[w];
+    }
+    return *this;
+  }
 };
 
 struct WallEnergy {
@@ -58,12 +74,50 @@ class Box {
 
   // Adds every wall's contact force to the grains' forces and records each wall's force and count.
   void add_contact_forces(Grains& g, const Material& m);
+  // The same, calling then(i) once grain i has its wall forces: the integrator's half kick rides
+  // along instead of making another pass over the grains.
+  template <class Then>
+  void add_contact_forces(Grains& g, const Material& m, Then&& then);
   // Sets the servo walls' speed from their last elastic stress: the dashpot part of a wall force
   // follows the wall's own speed and, fed back, would make the servo ring.
   void update_servo(double kn, double dt);
   // Moves the walls over dt; returns the work they did on the grains (J), for the energy budget.
   double advance(double dt);
   WallEnergy energy(const Grains& g, const Material& m) const;
+
+ private:
+  void record(const WallSums& sums);
 };
+
+template <class Then>
+void Box::add_contact_forces(Grains& g, const Material& m, Then&& then) {
+  const double factor = m.damping_factor();
+  // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
+  std::array<double, 3> middle{};
+  for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
+  // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
+  // reduction, so both are independent of the thread count.
+  record(deterministic_block_sum<WallSums>(g.size(), [&](std::size_t begin, std::size_t end) {
+    WallSums s;
+    for (std::size_t i = begin; i < end; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
+        const double overlap = g.radius[i] - gap(w, g.position[i]);
+        if (!(overlap > 0.0)) continue;
+        const double out = outward(w);
+        const double dashpot = g.inv_mass[i] > 0.0 ? factor * std::sqrt(m.kn / g.inv_mass[i]) : 0.0;
+        // Approach speed of the grain towards the wall (the wall's own motion included).
+        const double approach = out * g.velocity[i][a] + walls[w].inward_speed;
+        const double push = m.kn * overlap + dashpot * approach;  // on the wall, outward
+        g.force[i][a] -= out * push;
+        s.force[w] += push;
+        s.elastic[w] += m.kn * overlap;
+        ++s.contacts[w];
+      }
+      then(i);
+    }
+    return s;
+  }));
+}
 
 }  // namespace quicksand
