@@ -1,32 +1,34 @@
 #include "engine/snapshot.hpp"
 
 namespace quicksand {
+namespace {
+
+// The plain fields a simulation and its snapshot share, copied either way.
+template <class To, class From>
+void copy_plain_state(To& to, const From& from) {
+  to.grains = from.grains;
+  to.box = from.box;
+  to.material = from.material;
+  to.dt = from.dt;
+  to.skin = from.skin;
+  to.time = from.time;
+  to.wall_work = from.wall_work;
+  to.step = from.step;
+}
+
+}  // namespace
 
 Snapshot capture(const Simulation& s, const std::string& rng_state) {
   Snapshot snap;
-  snap.grains = s.grains;
+  copy_plain_state(snap, s);
   snap.springs = s.contacts().records(s.grains);
-  snap.box = s.box;
-  snap.material = s.material;
-  snap.dt = s.dt;
-  snap.skin = s.skin;
-  snap.time = s.time;
-  snap.wall_work = s.wall_work;
-  snap.step = s.step;
   snap.rng_state = rng_state;
   if (const PoreStage* pore = find_pore_stage(s)) snap.pore_water = pore->record();
   return snap;
 }
 
 void restore(Simulation& s, const Snapshot& snap) {
-  s.grains = snap.grains;
-  s.box = snap.box;
-  s.material = snap.material;
-  s.dt = snap.dt;
-  s.skin = snap.skin;
-  s.time = snap.time;
-  s.wall_work = snap.wall_work;
-  s.step = snap.step;
+  copy_plain_state(s, snap);
   s.relist();
   s.contacts().restore(s.grains, snap.springs);
 }
