@@ -27,3 +27,17 @@ quicksand_test(test_run engine/run_test.cpp)
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
+
+# The `quicksand` command end to end: help, a valid and a broken scene, a short run.
+add_test(NAME cli.help COMMAND quicksand --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "run.*check")
+add_test(NAME cli.check COMMAND quicksand check ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_compress.toml)
+set_tests_properties(cli.check PROPERTIES PASS_REGULAR_EXPRESSION "valid; 60 grains.*dt_crit")
+add_test(NAME cli.bad_scene COMMAND quicksand check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.toml)
+set_tests_properties(cli.bad_scene PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.bad_scene_message COMMAND quicksand check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.toml)
+set_tests_properties(cli.bad_scene_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5")
+add_test(NAME cli.run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_compress.toml
+  -o ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
+set_tests_properties(cli.run PROPERTIES PASS_REGULAR_EXPRESSION "completed 2000 steps.*checkpoint.h5")
