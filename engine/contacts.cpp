@@ -1,4 +1,3 @@
-#include "engine/reduce.hpp"
 #include "engine/contacts.hpp"
 
 #include <omp.h>
@@ -8,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+
+#include "engine/reduce.hpp"
 
 namespace quicksand {
 

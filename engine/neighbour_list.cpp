@@ -1,4 +1,3 @@
-#include "engine/reduce.hpp"
 #include "engine/neighbour_list.hpp"
 
 #include <algorithm>
@@ -6,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+
+#include "engine/reduce.hpp"
 
 namespace quicksand {
 namespace {

@@ -1,8 +1,9 @@
-#include "engine/reduce.hpp"
 #include "engine/simulation.hpp"
 
 #include <algorithm>
 #include <numeric>
+
+#include "engine/reduce.hpp"
 
 namespace quicksand {
 namespace {
