@@ -1,3 +1,8 @@
 # Benchmarks: never run as tests (tests never fail because a machine is slow).
 add_executable(quicksand_bench_run quicksand_bench_run.cpp)
 target_link_libraries(quicksand_bench_run PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
+
+find_package(benchmark REQUIRED)
+add_executable(quicksand_micro_benchmarks micro_benchmarks.cpp)
+target_link_libraries(quicksand_micro_benchmarks PRIVATE quicksand_engine benchmark::benchmark quicksand_warnings)
+target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
