@@ -19,13 +19,15 @@ namespace {
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested = true; }
 
-int run_command(const std::string& scene_path, const std::string& out, const std::string& restart) {
+int run_command(const std::string& scene_path, const std::string& out, const std::string& restart,
+                bool overwrite) {
   const quicksand::Scene scene = quicksand::load_scene(scene_path);
   quicksand::RunOptions options;
   options.out_dir = out;
   if (!restart.empty()) options.restart = restart;
   options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
   options.stop = &stop_requested;
+  options.overwrite = overwrite;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   const quicksand::RunResult r = quicksand::run_scene(scene, options, std::cerr);
@@ -75,16 +77,22 @@ int main(int argc, char** argv) {
                   "continue from a checkpoint.h5 (its grains, contacts and walls; the scene's "
                   "material, walls' control and run settings)");
 
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite, "replace the run already in the output directory");
+
   auto* check = app.add_subcommand("check", "Validate a scene file and print its grains, box and time step");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
 
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
   try {
-    if (run->parsed()) return run_command(scene_path, out, restart);
+    if (run->parsed()) return run_command(scene_path, out, restart, overwrite);
     if (check->parsed()) return check_command(scene_path);
   } catch (const quicksand::SceneError& e) {
     std::cerr << "quicksand: scene error: " << e.what() << "\n";
+    return 2;
+  } catch (const quicksand::RunDirectoryError& e) {
+    std::cerr << "quicksand: " << e.what() << "\n";
     return 2;
   } catch (const quicksand::CheckpointError& e) {
     std::cerr << "quicksand: checkpoint error: " << e.what() << "\n";

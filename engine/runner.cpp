@@ -169,6 +169,16 @@ std::string to_string(RunOutcome o) {
 }
 
 RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
+  namespace fs = std::filesystem;
+  if (!options.overwrite && fs::exists(options.out_dir / "run.json")) {
+    const bool own_checkpoint =
+        options.restart && fs::exists(*options.restart) &&
+        fs::equivalent(fs::absolute(*options.restart).parent_path(), fs::absolute(options.out_dir));
+    if (!own_checkpoint)
+      throw RunDirectoryError(options.out_dir.string() + " holds a run already (run.json): expected "
+                              "a new directory, its own checkpoint to continue (--restart " +
+                              (options.out_dir / "checkpoint.h5").string() + "), or --overwrite");
+  }
   const auto started = Clock::now();
   Simulation sim;
   Rng rng(scene.seed);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "engine/scene.hpp"
@@ -16,6 +17,9 @@ struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::filesystem::path> restart;  // a checkpoint.h5 to continue from
   bool progress = false;  // a progress line on the log (for a terminal)
+  // A directory that holds a run already (its run.json) is refused unless this is set, or the run
+  // continues that directory's own checkpoint: a new run must not overwrite results.
+  bool overwrite = false;
   // Set (from a signal handler) to stop after the current step, writing a checkpoint to resume from.
   const std::atomic<bool>* stop = nullptr;
 };
@@ -31,7 +35,13 @@ struct RunResult {
   double seconds = 0.0;
 };
 
-// Throws SceneError / CheckpointError on bad input before anything is computed; a run that blows
+class RunDirectoryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws SceneError / CheckpointError / RunDirectoryError on bad input before anything is
+// computed; a run that blows
 // up returns blew_up with the last good state written to out_dir/checkpoint.h5.
 RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log);
 

@@ -5,7 +5,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$root/scripts/setup.sh"
 scene=${1:-$root/scenes/quick/compress.toml}
 out=${2:-$root/runs/demo}
-"$build/apps/quicksand" run "$scene" -o "$out"
+"$build/apps/quicksand" run "$scene" -o "$out" --overwrite
 python3 - "$out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1] + '/run.json'))

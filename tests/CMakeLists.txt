@@ -39,5 +39,5 @@ add_test(NAME cli.bad_scene_message COMMAND quicksand check ${CMAKE_CURRENT_SOUR
 set_tests_properties(cli.bad_scene_message PROPERTIES
   PASS_REGULAR_EXPRESSION "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5")
 add_test(NAME cli.run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_compress.toml
-  -o ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
+  -o ${CMAKE_CURRENT_BINARY_DIR}/cli-run --overwrite)
 set_tests_properties(cli.run PROPERTIES PASS_REGULAR_EXPRESSION "completed 2000 steps.*checkpoint.h5")

@@ -113,3 +113,26 @@ TEST(Run, CorruptCheckpointIsNamed) {
   EXPECT_THROW(read_checkpoint((out / "checkpoint.h5").string()), CheckpointError);
   EXPECT_THROW(read_checkpoint((dir / "missing.h5").string()), CheckpointError);
 }
+
+TEST(Run, ExistingRunIsNotOverwritten) {
+  const fs::path out = scratch("existing");
+  ASSERT_EQ(run(packing_scene("steps = 5"), out).outcome, RunOutcome::completed);
+  try {
+    run(packing_scene("steps = 5"), out);
+    FAIL() << "a second run overwrote the first";
+  } catch (const RunDirectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a run already"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("--overwrite"), std::string::npos);
+  }
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 5);  // nothing was lost
+  // Continuing the directory's own checkpoint is allowed, and so is an explicit overwrite.
+  EXPECT_EQ(run(packing_scene("steps = 5"), out, out / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 10);
+  const Scene scene = parse_scene(packing_scene("steps = 5"), "overwrite.toml");
+  RunOptions o;
+  o.out_dir = out;
+  o.overwrite = true;
+  std::ostringstream log;
+  EXPECT_EQ(run_scene(scene, o, log).outcome, RunOutcome::completed);
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 5);
+}
