@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numbers>
 
 #include "engine/reduce.hpp"
 
@@ -120,6 +121,67 @@ Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
   }
   const Eigen::Matrix3d sigma = sum.m / s.box.volume();
   return 0.5 * (sigma + sigma.transpose());
+}
+
+bool Region::contains(const Vec3& x) const {
+  if (shape == Shape::sphere) return norm2(x - centre) <= radius * radius;
+  return x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y && x.z >= lo.z && x.z <= hi.z;
+}
+
+double Region::volume() const {
+  if (shape == Shape::sphere) return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  return (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+}
+
+Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region) {
+  const Grains& g = s.grains;
+  const Tensor sum = deterministic_sum<Tensor>(s.contacts().listed(), [&](std::size_t p) {
+    const ContactForce c = contact_force(s, p);
+    if (!c.touching) return Tensor{};
+    const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
+    const double d2 = norm2(c.branch), d = std::sqrt(d2);
+    const double a = 0.5 * (g.radius[i] * g.radius[i] - g.radius[j] * g.radius[j] + d2) / d;
+    const Vec3 point = g.position[i] + (a / d) * c.branch;
+    return region.contains(point) ? Tensor{outer(c.f, c.branch)} : Tensor{};
+  });
+  const Eigen::Matrix3d sigma = sum.m / region.volume();
+  return 0.5 * (sigma + sigma.transpose());
+}
+
+ContactCounts contact_counts(const Simulation& s) {
+  const Grains& g = s.grains;
+  ContactCounts n{std::vector<int>(g.size(), 0), std::vector<int>(g.size(), 0)};
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    if (!contact_force(s, p).touching) continue;
+    ++n.grains[s.contacts().first()[p]];
+    ++n.grains[s.contacts().second()[p]];
+  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (int w = 0; w < Box::kWalls; ++w)
+      if (g.radius[i] - s.box.gap(w, g.position[i]) > 0.0) ++n.walls[i];
+  return n;
+}
+
+Coordination coordination(const Simulation& s) {
+  const ContactCounts n = contact_counts(s);
+  const std::size_t grains = s.grains.size();
+  Coordination c;
+  if (grains == 0) return c;
+  std::vector<bool> rattler(grains);
+  std::size_t pairs = 0, kept = 0;
+  for (std::size_t i = 0; i < grains; ++i) {
+    rattler[i] = n.grains[i] + n.walls[i] < 2;
+    c.rattlers += rattler[i];
+    pairs += n.grains[i];
+  }
+  c.cn = static_cast<double>(pairs) / static_cast<double>(grains);  // pairs counted twice
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
+    if (!rattler[i] && !rattler[j] && contact_force(s, p).touching) ++kept;
+  }
+  const std::size_t rest = grains - c.rattlers;
+  c.cn_mech = rest ? 2.0 * static_cast<double>(kept) / static_cast<double>(rest) : 0.0;
+  return c;
 }
 
 Eigen::Matrix3d wall_stress(const Box& box) {

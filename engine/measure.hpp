@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "engine/simulation.hpp"
 
@@ -25,8 +26,38 @@ Vec3 angular_momentum(const Grains& g);  // about the origin, orbital + spin
 // force of the grain on the wall, b from the centre to the contact point on the plane). Divided by
 // the box volume and symmetrised: the effective stress, compression positive, Pa.
 Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls = true);
+// A sub-volume to measure in: a box or a sphere, with its volume.
+struct Region {
+  enum class Shape { box, sphere } shape = Shape::box;
+  Vec3 lo, hi;         // box corners, m
+  Vec3 centre;         // sphere centre, m
+  double radius = 0.0; // sphere radius, m
+  static Region box(Vec3 lo, Vec3 hi) { return {Shape::box, lo, hi, {}, 0.0}; }
+  static Region sphere(Vec3 centre, double radius) { return {Shape::sphere, {}, {}, centre, radius}; }
+  bool contains(const Vec3& x) const;
+  double volume() const;
+};
+// The same sum over the grain-grain contacts whose contact point (on the plane of the
+// intersection circle) lies inside the region, divided by the region's volume (PHYSICS.md s. 4).
+Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region);
+
 // Diagonal stress tensor from the wall forces (force on a wall over its current area), Pa.
 Eigen::Matrix3d wall_stress(const Box& box);
+
+// Contacts per grain: grain-grain ones and wall ones, by local index.
+struct ContactCounts {
+  std::vector<int> grains, walls;
+};
+ContactCounts contact_counts(const Simulation& s);
+
+// Coordination numbers (PHYSICS.md section 4): cn = 2 (grain-grain contacts) / grains; cn_mech
+// leaves out the rattlers (fewer than 2 contacts, wall contacts counted) in one pass, then
+// 2 (grain-grain contacts among the rest) / (the rest).
+struct Coordination {
+  double cn = 0.0, cn_mech = 0.0;
+  std::size_t rattlers = 0;
+};
+Coordination coordination(const Simulation& s);
 
 // Mean resultant force on the free grains over the mean grain-grain contact force.
 double unbalanced_force_ratio(const Simulation& s);

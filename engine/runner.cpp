@@ -312,12 +312,12 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   {
     const Simulation& state = sim;  // the final (or, after a blow-up, the failing) state
     const Energies e = energies(state);
+    const Coordination cn = coordination(state);
     std::vector<double> stresses;
     for (int w = 0; w < Box::kWalls; ++w) stresses.push_back(state.box.stress(w));
     info["final"] = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
                      {"unbalanced_force_ratio", unbalanced_force_ratio(state)},
-                     {"coordination", state.grains.size() ? 2.0 * state.last_report().contacts.touching /
-                                                                state.grains.size() : 0.0},
+                     {"coordination", cn.cn}, {"mechanical_coordination", cn.cn_mech},
                      {"wall_stress", stresses},
                      {"box", {state.box.length(0), state.box.length(1), state.box.length(2)}}};
     if (!pore.info.is_null()) {

@@ -27,11 +27,11 @@ void SeriesWriter::write(const Simulation& s, const Reference& ref) {
   const StressInvariants total = invariants(wall_stress(s.box));
   const StressInvariants effective = invariants(contact_stress(s, true));
   const PoreMeasures pore = pore_measures(s);
-  const double cn = s.grains.size() ? 2.0 * s.last_report().contacts.touching / s.grains.size() : 0.0;
+  const Coordination cn = coordination(s);
   out_ << s.step << ',' << s.time << ',' << 1.0 - s.box.length(2) / ref.length[2] << ','
        << 1.0 - s.box.volume() / ref.volume << ',' << pore.eps_v_cells << ',' << total.p << ','
-       << total.q << ',' << effective.p << ',' << effective.q << ',' << pore.u_b << ',' << cn << ','
-       << pore.inverted_cells << ',' << e.kinetic << ',' << e.contact + e.wall << ','
+       << total.q << ',' << effective.p << ',' << effective.q << ',' << pore.u_b << ',' << cn.cn << ','
+       << cn.cn_mech << ',' << pore.inverted_cells << ',' << e.kinetic << ',' << e.contact + e.wall << ','
        << pore.energy << ',' << s.last_report().contacts.max_overlap_ratio;
   for (int w = 0; w < Box::kWalls; ++w) out_ << ',' << s.box.stress(w);
   for (int a = 0; a < 3; ++a) out_ << ',' << s.box.length(a);

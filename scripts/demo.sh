@@ -10,9 +10,9 @@ python3 - "$out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1] + '/run.json'))
 f = d['final']
-print('what it shows: %d grains after %d steps (%s); wall stresses %s Pa; coordination number %.2f; '
+print('what it shows: %d grains after %d steps (%s); wall stresses %s Pa; coordination number %.2f (%.2f without rattlers); '
       'unbalanced force ratio %.1e; kinetic/elastic energy %.1e'
       % (d['grains']['count'], d['outcome']['steps'], d['outcome']['status'],
-         ', '.join('%.0f' % s for s in f['wall_stress']), f['coordination'], f['unbalanced_force_ratio'],
+         ', '.join('%.0f' % s for s in f['wall_stress']), f['coordination'], f['mechanical_coordination'], f['unbalanced_force_ratio'],
          f['kinetic_energy'] / max(f['elastic_energy'], 1e-300)))
 PY

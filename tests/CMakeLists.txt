@@ -23,6 +23,7 @@ add_subdirectory(pore)
 # Scenes, run loop, checkpoints.
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
+quicksand_test(test_measure engine/measure_test.cpp)
 
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)

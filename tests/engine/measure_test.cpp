@@ -1,0 +1,109 @@
+// Measurements on hand-built assemblies (PHYSICS.md section 4): the Christoffersen stress of a
+// sub-volume (box, sphere) from the contacts whose contact point it holds, contact counts, and the
+// coordination numbers with and without rattlers.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "engine/measure.hpp"
+
+namespace quicksand {
+namespace {
+
+constexpr double kR = 1e-3, kDelta = 1e-6, kKn = 1e6;
+
+// Grains at rest (so the springs are empty and f = kn delta n) in a box far from them unless
+// `walls` puts the box's x walls to touch the first and last grain by kDelta.
+Simulation assembly(const std::vector<std::pair<Vec3, double>>& grains, bool walls = false) {
+  Simulation s;
+  s.material = {kKn, kKn, 0.5, 0.5, 0.0, 1.0};
+  for (std::size_t k = 0; k < grains.size(); ++k)
+    s.grains.add(static_cast<std::int64_t>(k), grains[k].first, grains[k].second, 3000.0);
+  s.box = Box::around({-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01});
+  if (walls) {
+    s.box.walls[0].position = grains.front().first.x - grains.front().second + kDelta;
+    s.box.walls[1].position = grains[2].first.x + grains[2].second - kDelta;
+  }
+  s.dt = 1e-8;
+  s.skin = 1e-5;
+  s.prepare(false);
+  return s;
+}
+
+// Two grains of radii ri, rj overlapping by kDelta along x, i at the origin.
+Simulation pair(double ri, double rj) {
+  return assembly({{{0, 0, 0}, ri}, {{ri + rj - kDelta, 0, 0}, rj}});
+}
+
+TEST(Measure, RegionVolumes) {
+  EXPECT_DOUBLE_EQ(Region::box({0, 0, 0}, {1, 2, 3}).volume(), 6.0);
+  EXPECT_DOUBLE_EQ(Region::sphere({1, 1, 1}, 2.0).volume(), 32.0 / 3.0 * std::numbers::pi);
+  EXPECT_TRUE(Region::sphere({1, 1, 1}, 2.0).contains({2, 2, 2}));
+  EXPECT_FALSE(Region::sphere({1, 1, 1}, 1.0).contains({2, 2, 2}));
+}
+
+TEST(Measure, SubVolumeStressOfOneContact) {
+  const Simulation s = pair(kR, kR);
+  const double d = 2 * kR - kDelta;
+  // Equal radii: the contact point is half way, at x = d / 2. The force j receives is kn delta
+  // along +x and the branch is d along +x: only sigma_xx = kn delta d / V. Tolerance 1e-9
+  // relative: the overlap, recomputed from positions of ~1e-3 m, keeps about 13 digits of 1e-6.
+  const Region box = Region::box({0, -kR, -kR}, {d, kR, kR});
+  const Eigen::Matrix3d sigma = contact_stress(s, box);
+  const double expected_box = kKn * kDelta * d / box.volume();
+  EXPECT_NEAR(sigma(0, 0), expected_box, 1e-9 * expected_box);
+  EXPECT_EQ(sigma(1, 1), 0.0);
+  EXPECT_EQ(sigma(0, 1), 0.0);
+  const Region sphere = Region::sphere({d / 2, 0, 0}, 0.5 * kR);
+  const double expected_sphere = kKn * kDelta * d / sphere.volume();
+  EXPECT_NEAR(contact_stress(s, sphere)(0, 0), expected_sphere, 1e-9 * expected_sphere);
+  // A region beside the contact point holds nothing.
+  EXPECT_EQ(contact_stress(s, Region::box({d / 2 + 1e-7, -kR, -kR}, {d, kR, kR}))(0, 0), 0.0);
+}
+
+TEST(Measure, ContactPointLiesOnTheIntersectionPlane) {
+  // Unequal radii: the point is a = (ri^2 - rj^2 + d^2) / (2 d) from x_i, not half way.
+  const double ri = kR, rj = 0.5 * kR, d = ri + rj - kDelta;
+  const double a = (ri * ri - rj * rj + d * d) / (2 * d);
+  const Simulation s = pair(ri, rj);
+  const double eps = 1e-9;
+  EXPECT_GT(contact_stress(s, Region::box({a - eps, -kR, -kR}, {a + eps, kR, kR}))(0, 0), 0.0);
+  EXPECT_EQ(contact_stress(s, Region::box({a + eps, -kR, -kR}, {a + 3 * eps, kR, kR}))(0, 0), 0.0);
+  EXPECT_EQ(contact_stress(s, Region::box({a - 3 * eps, -kR, -kR}, {a - eps, kR, kR}))(0, 0), 0.0);
+}
+
+TEST(Measure, WholeBoxRegionEqualsTheSampleStressWithoutWalls) {
+  const Simulation s = assembly({{{0, 0, 0}, kR}, {{2 * kR - kDelta, 0, 0}, kR},
+                                 {{kR, 1.7 * kR, 0}, kR}, {{kR, 0.8 * kR, 1.6 * kR}, kR}});
+  const Eigen::Matrix3d whole = contact_stress(s, false);
+  const Eigen::Matrix3d region = contact_stress(s, Region::box(s.box.bounds().lo, s.box.bounds().hi));
+  ASSERT_GT(whole.norm(), 0.0);
+  EXPECT_LT((whole - region).norm(), 1e-12 * whole.norm());
+}
+
+TEST(Measure, CoordinationWithAndWithoutRattlers) {
+  // A chain of three touching grains and one far away.
+  const std::vector<std::pair<Vec3, double>> grains = {{{0, 0, 0}, kR},
+                                                       {{2 * kR - kDelta, 0, 0}, kR},
+                                                       {{4 * kR - 2 * kDelta, 0, 0}, kR},
+                                                       {{2 * kR, 5 * kR, 0}, kR}};
+  const Simulation loose = assembly(grains);
+  const ContactCounts n = contact_counts(loose);
+  EXPECT_EQ(n.grains, (std::vector<int>{1, 2, 1, 0}));
+  EXPECT_EQ(n.walls, (std::vector<int>{0, 0, 0, 0}));
+  Coordination c = coordination(loose);
+  EXPECT_DOUBLE_EQ(c.cn, 1.0);  // 2 x 2 contacts / 4 grains
+  EXPECT_EQ(c.rattlers, 3u);    // both ends (one contact) and the lone grain
+  EXPECT_DOUBLE_EQ(c.cn_mech, 0.0);
+  // With the x walls pressing the chain's ends, the ends have two contacts each: only the lone
+  // grain rattles, and the chain's two contacts count among three grains.
+  const Simulation walled = assembly(grains, true);
+  EXPECT_EQ(contact_counts(walled).walls, (std::vector<int>{1, 0, 1, 0}));
+  c = coordination(walled);
+  EXPECT_DOUBLE_EQ(c.cn, 1.0);
+  EXPECT_EQ(c.rattlers, 1u);
+  EXPECT_DOUBLE_EQ(c.cn_mech, 4.0 / 3.0);
+}
+
+}  // namespace
+}  // namespace quicksand
