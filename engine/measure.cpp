@@ -79,7 +79,7 @@ Energies energies(const Simulation& s) {
     return 0.5 * (m.kn * c.overlap * c.overlap + m.kt * norm2(s.contacts().tangential_springs()[p]) +
                   roll);
   });
-  e.wall = s.box.energy(g, m).elastic;
+  e.wall = s.box.elastic_energy(g, m);
   for (const auto& stage : s.stages) e.stages += stage->energy();
   return e;
 }

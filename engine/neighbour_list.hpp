@@ -35,7 +35,6 @@ class NeighbourList {
   std::span<const std::int32_t> partner_begin() const { return partner_begin_; }
   std::span<const std::int32_t> partner_pairs() const { return partner_pairs_; }
   std::size_t bytes() const;
-  double skin() const { return skin_; }
 
  private:
   std::vector<std::int32_t> first_, second_, own_begin_, partner_begin_, partner_pairs_;

@@ -77,8 +77,8 @@ double Box::advance(double dt) {
   return work;
 }
 
-WallEnergy Box::energy(const Grains& g, const Material& m) const {
-  const double e = deterministic_sum<double>(g.size(), [&](std::size_t i) {
+double Box::elastic_energy(const Grains& g, const Material& m) const {
+  return deterministic_sum<double>(g.size(), [&](std::size_t i) {
     double s = 0.0;
     for (int w = 0; w < kWalls; ++w) {
       const double overlap = g.radius[i] - gap(w, g.position[i]);
@@ -86,7 +86,6 @@ WallEnergy Box::energy(const Grains& g, const Material& m) const {
     }
     return s;
   });
-  return {e};
 }
 
 }  // namespace quicksand

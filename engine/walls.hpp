@@ -49,10 +49,6 @@ struct WallSums {
   }
 };
 
-struct WallEnergy {
-  double elastic = 0.0;  // J, 1/2 kn overlap^2 over wall contacts
-};
-
 class Box {
  public:
   static constexpr int kWalls = 6;
@@ -83,7 +79,8 @@ class Box {
   void update_servo(double kn, double dt);
   // Moves the walls over dt; returns the work they did on the grains (J), for the energy budget.
   double advance(double dt);
-  WallEnergy energy(const Grains& g, const Material& m) const;
+  // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.
+  double elastic_energy(const Grains& g, const Material& m) const;
 
  private:
   void record(const WallSums& sums);
