@@ -13,6 +13,9 @@
 #include "engine/random.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene_setup.hpp"
+#include "engine/snapshot.hpp"
+#include "engine/triaxial.hpp"
+#include "plot_command.hpp"
 
 namespace {
 
@@ -20,8 +23,12 @@ std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested = true; }
 
 int run_command(const std::string& scene_path, const std::string& out, const std::string& restart,
-                bool overwrite) {
-  const quicksand::Scene scene = quicksand::load_scene(scene_path);
+                const std::string& from, std::optional<std::uint64_t> seed, bool overwrite) {
+  quicksand::Scene scene = quicksand::load_scene(scene_path);
+  if (seed) scene.seed = *seed;
+  if (!from.empty() && !scene.triaxial)
+    throw quicksand::SceneError(scene_path + ": --from shears another run's compressed sample: "
+                                "expected a triaxial scene ([compression] and [shear])");
   quicksand::RunOptions options;
   options.out_dir = out;
   if (!restart.empty()) options.restart = restart;
@@ -30,17 +37,28 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   options.overwrite = overwrite;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  const quicksand::RunResult r = quicksand::run_scene(scene, options, std::cerr);
+  const quicksand::RunResult r =
+      scene.triaxial ? quicksand::run_triaxial(scene, options, from.empty() ? std::nullopt
+                                                                            : std::optional<std::filesystem::path>(from),
+                                               std::cerr)
+                     : quicksand::run_scene(scene, options, std::cerr);
   std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
             << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
-            << "(grains by id), series.csv (time series), run.json (resolved scene, timing)\n";
-  if (r.outcome == quicksand::RunOutcome::blew_up) return 3;
-  if (r.outcome == quicksand::RunOutcome::interrupted) return 130;
-  return 0;
+            << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
+            << "timing)" << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
+            << "\n";
+  switch (r.outcome) {
+    case quicksand::RunOutcome::blew_up: return 3;
+    case quicksand::RunOutcome::not_at_rest: return 4;
+    case quicksand::RunOutcome::interrupted: return 130;
+    default: return 0;
+  }
 }
 
+// A triaxial scene is checked as its compression stage (the shear starts from its result).
 int check_command(const std::string& scene_path) {
-  const quicksand::Scene scene = quicksand::load_scene(scene_path);
+  const quicksand::Scene loaded = quicksand::load_scene(scene_path);
+  const quicksand::Scene scene = loaded.triaxial ? quicksand::stage_scenes(loaded).compression : loaded;
   quicksand::Simulation sim;
   quicksand::Rng rng(scene.seed);
   quicksand::build_state(scene, rng, sim);
@@ -61,6 +79,30 @@ int check_command(const std::string& scene_path) {
   return 0;
 }
 
+// The measurements of PHYSICS.md section 4 of a checkpoint's state, for a look without ParaView.
+int measure_command(const std::string& checkpoint) {
+  const quicksand::Snapshot snap = quicksand::read_checkpoint(checkpoint);
+  quicksand::Simulation s;
+  quicksand::restore(s, snap);
+  if (snap.pore_water) s.stages.push_back(std::make_unique<quicksand::PoreStage>(*snap.pore_water, s.grains));
+  const Eigen::Matrix3d effective = quicksand::contact_stress(s, true), total = quicksand::wall_stress(s.box);
+  const auto eff = quicksand::invariants(effective), tot = quicksand::invariants(total);
+  const quicksand::Energies e = quicksand::energies(s);
+  const quicksand::Coordination cn = quicksand::coordination(s);
+  const Eigen::IOFormat rows(6, 0, " ", "\n", "    ");
+  std::cout << checkpoint << ": step " << snap.step << ", time " << snap.time << " s, "
+            << s.grains.size() << " grains\n"
+            << "  effective stress (Christoffersen, wall contacts included), Pa:\n" << effective.format(rows)
+            << "\n  total stress (walls), Pa:\n" << total.format(rows) << "\n"
+            << "  p = " << tot.p << " Pa, q = " << tot.q << " Pa, p' = " << eff.p << " Pa, q' = " << eff.q
+            << " Pa, u_b = " << quicksand::pore_measures(s).u_b << " Pa\n"
+            << "  Cn = " << cn.cn << ", mechanical Cn = " << cn.cn_mech << " (" << cn.rattlers << " rattlers)\n"
+            << "  E_kin = " << e.kinetic << " J (skeleton " << quicksand::skeleton_kinetic_energy(s)
+            << " J), E_elastic = " << e.contact + e.wall << " J, unbalanced force ratio "
+            << quicksand::unbalanced_force_ratio(s) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,17 +119,35 @@ int main(int argc, char** argv) {
                   "continue from a checkpoint.h5 (its grains, contacts and walls; the scene's "
                   "material, walls' control and run settings)");
 
+  std::optional<std::uint64_t> seed;
+  run->add_option("--seed", seed, "replace the scene's seed (the same study on another sample)");
+  std::string from;
+  run->add_option("--from", from,
+                  "a triaxial scene: shear the compressed sample of this run directory instead of "
+                  "compressing one (its seed, grains and compression must match the scene's)");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace the run already in the output directory");
 
   auto* check = app.add_subcommand("check", "Validate a scene file and print its grains, box and time step");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
 
+  auto* measure = app.add_subcommand("measure", "Print a checkpoint's stresses, coordination and energies");
+  std::string checkpoint;
+  measure->add_option("checkpoint", checkpoint, "a checkpoint.h5")->required();
+
+  auto* plot = app.add_subcommand("plot", "PNG plots of runs: q-p', p' and q, Cn and eps_v against eps_z");
+  std::vector<std::string> plotted;
+  std::string plot_dir = "plots";
+  plot->add_option("runs", plotted, "run directories (DIR or DIR=LABEL for the legend)")->required();
+  plot->add_option("-o,--output", plot_dir, "folder for the PNG files");
+
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
   try {
-    if (run->parsed()) return run_command(scene_path, out, restart, overwrite);
+    if (run->parsed()) return run_command(scene_path, out, restart, from, seed, overwrite);
     if (check->parsed()) return check_command(scene_path);
+    if (measure->parsed()) return measure_command(checkpoint);
+    if (plot->parsed()) return plot_command(plot_dir, plotted);
   } catch (const quicksand::SceneError& e) {
     std::cerr << "quicksand: scene error: " << e.what() << "\n";
     return 2;

@@ -14,6 +14,7 @@ add_library(quicksand_engine STATIC
   scene_setup.cpp
   checkpoint.cpp
   series.cpp
+  triaxial.cpp
   runner.cpp
   pore_stage.cpp
 )

@@ -9,145 +9,15 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/hdf5_file.hpp"
+
 namespace quicksand {
 namespace {
 
-// Owns an HDF5 handle; every call that fails throws with the file and the object's name.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-// "group/name" is attribute `name` of `group`; a plain name is an attribute of the file.
-struct AttributePath {
-  std::string object, attribute;
-  explicit AttributePath(const std::string& name) {
-    const auto slash = name.find_last_of('/');
-    object = slash == std::string::npos ? "." : name.substr(0, slash);
-    attribute = slash == std::string::npos ? name : name.substr(slash + 1);
-  }
-};
-
-struct Writer {
-  const std::string& path;
-  hid_t file;
-
-  void fail(const std::string& what) const {
-    throw CheckpointError(path + ": cannot write '" + what + "'");
-  }
-  void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
-    const hsize_t dims[2] = {rows, cols};
-    Handle space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
-    Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-               H5Dclose);
-    if (!set.ok() || (rows && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
-      fail(name);
-  }
-  void vec3s(const std::string& name, const std::vector<Vec3>& v) {
-    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 3);
-  }
-  void doubles(const std::string& name, const std::vector<double>& v) {
-    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 0);
-  }
-  void ints(const std::string& name, const std::vector<std::int64_t>& v) {
-    dataset(name, H5T_NATIVE_INT64, v.data(), v.size(), 0);
-  }
-  void group(const std::string& name) {
-    Handle g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    if (!g.ok()) fail(name);
-  }
-  void attribute(const std::string& name, double v) { scalar_attribute(name, H5T_NATIVE_DOUBLE, &v); }
-  void attribute(const std::string& name, std::int64_t v) { scalar_attribute(name, H5T_NATIVE_INT64, &v); }
-  void attribute(const std::string& name, const std::string& v) {
-    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type, std::max<std::size_t>(v.size(), 1));
-    scalar_attribute(name, type, v.empty() ? "" : v.data());
-  }
-  void scalar_attribute(const std::string& name, hid_t type, const void* v) {
-    const AttributePath at(name);
-    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle a(H5Acreate_by_name(file, at.object.c_str(), at.attribute.c_str(), type, space,
-                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Aclose);
-    if (!a.ok() || H5Awrite(a, type, v) < 0) fail(name);
-  }
-};
-
-struct Reader {
-  const std::string& path;
-  hid_t file;
-
-  [[noreturn]] void fail(const std::string& what, const std::string& expected) const {
-    throw CheckpointError(path + ": '" + what + "': expected " + expected +
-                          " (not a complete Quicksand checkpoint?)");
-  }
-  // Reads a dataset of `rows` x `cols` (cols 0: one-dimensional); rows < 0 takes what is there.
-  template <class T>
-  std::vector<T> dataset(const std::string& name, hid_t type, long long rows, hsize_t cols,
-                         std::size_t per_row) {
-    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) fail(name, "a dataset");
-    Handle set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
-    Handle space(H5Dget_space(set), H5Sclose);
-    hsize_t dims[2] = {0, 0};
-    const int rank = H5Sget_simple_extent_ndims(space);
-    if (rank != (cols ? 2 : 1)) fail(name, cols ? "a two-dimensional dataset" : "a one-dimensional dataset");
-    H5Sget_simple_extent_dims(space, dims, nullptr);
-    if ((cols && dims[1] != cols) || (rows >= 0 && dims[0] != static_cast<hsize_t>(rows)))
-      fail(name, std::to_string(rows) + " rows of " + std::to_string(cols ? cols : 1) + " values");
-    std::vector<T> out(dims[0] * per_row);
-    if (dims[0] && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-      fail(name, "readable values");
-    return out;
-  }
-  std::vector<Vec3> vec3s(const std::string& name, long long rows) {
-    return dataset<Vec3>(name, H5T_NATIVE_DOUBLE, rows, 3, 1);
-  }
-  std::vector<double> doubles(const std::string& name, long long rows) {
-    return dataset<double>(name, H5T_NATIVE_DOUBLE, rows, 0, 1);
-  }
-  std::vector<std::int64_t> ints(const std::string& name, long long rows) {
-    return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
-  }
-  hid_t open_attribute(const std::string& name) const {
-    const AttributePath at(name);
-    if (H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) <= 0)
-      fail(name, "an attribute");
-    return H5Aopen_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT);
-  }
-  template <class T>
-  T scalar(const std::string& name, hid_t type) {
-    Handle a(open_attribute(name), H5Aclose);
-    T v{};
-    if (H5Aread(a, type, &v) < 0) fail(name, "a number");
-    return v;
-  }
-  double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
-  std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
-  std::string text(const std::string& name) {
-    Handle a(open_attribute(name), H5Aclose);
-    Handle type(H5Aget_type(a), H5Tclose);
-    if (H5Tget_class(type) != H5T_STRING) fail(name, "a string");
-    std::string v(H5Tget_size(type), '\0');
-    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem, v.size());
-    if (H5Aread(a, mem, v.data()) < 0) fail(name, "a string");
-    while (!v.empty() && v.back() == '\0') v.pop_back();
-    return v;
-  }
-};
-
-void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+using Writer = hdf5::Writer<CheckpointError>;
+using Reader = hdf5::Reader<CheckpointError>;
+using hdf5::Handle;
+using hdf5::silence_hdf5;
 
 }  // namespace
 
@@ -215,6 +85,8 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.doubles("walls/force", force);
     w.doubles("walls/elastic_force", elastic);
     w.doubles("walls/servo", {snap.box.servo.gain, snap.box.servo.max_speed});
+    const auto& ref = snap.box.reference_length;
+    w.doubles("walls/reference_length", {ref[0], ref[1], ref[2]});
 
     if (snap.pore_water) {
       const PoreWaterRecord& pw = *snap.pore_water;
@@ -293,6 +165,8 @@ Snapshot read_checkpoint(const std::string& path) {
                       force[w], elastic[w], contacts[w]};
   }
   s.box.servo = {servo[0], servo[1]};
+  const auto reference = r.doubles("walls/reference_length", 3);
+  for (int a = 0; a < 3; ++a) s.box.reference_length[a] = reference[a];
 
   // A checkpoint without the group comes from a dry run.
   if (H5Lexists(file, "pore_water", H5P_DEFAULT) > 0) {

@@ -12,9 +12,10 @@ namespace quicksand {
 class CheckpointError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  static constexpr const char* kHint = " (not a complete Quicksand checkpoint?)";
 };
 
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: walls/reference_length
 
 void write_checkpoint(const std::string& path, const Snapshot& snap);
 Snapshot read_checkpoint(const std::string& path);

@@ -51,16 +51,17 @@ ContactForce contact_force(const Simulation& s, std::size_t p) {
           b, overlap};
 }
 
+double kinetic_energy(const Grains& g, std::size_t i) {
+  if (g.fixed(i)) return 0.0;
+  return 0.5 * (norm2(g.velocity[i]) / g.inv_mass[i] + norm2(g.angular_velocity[i]) / g.inv_inertia[i]);
+}
+
 }  // namespace
 
 Energies energies(const Simulation& s) {
   const Grains& g = s.grains;
   Energies e;
-  e.kinetic = deterministic_sum<double>(g.size(), [&](std::size_t i) {
-    if (g.fixed(i)) return 0.0;
-    return 0.5 * (norm2(g.velocity[i]) / g.inv_mass[i] +
-                  norm2(g.angular_velocity[i]) / g.inv_inertia[i]);
-  });
+  e.kinetic = deterministic_sum<double>(g.size(), [&](std::size_t i) { return kinetic_energy(g, i); });
   const Material& m = s.material;
   e.contact = deterministic_sum<double>(s.contacts().listed(), [&](std::size_t p) {
     const ContactForce c = contact_force(s, p);
@@ -162,15 +163,27 @@ ContactCounts contact_counts(const Simulation& s) {
   return n;
 }
 
+std::vector<bool> rattlers(const ContactCounts& n) {
+  std::vector<bool> out(n.grains.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = n.grains[i] + n.walls[i] < 2;
+  return out;
+}
+
+double skeleton_kinetic_energy(const Simulation& s) {
+  const std::vector<bool> rattler = rattlers(contact_counts(s));
+  return deterministic_sum<double>(s.grains.size(), [&](std::size_t i) {
+    return rattler[i] ? 0.0 : kinetic_energy(s.grains, i);
+  });
+}
+
 Coordination coordination(const Simulation& s) {
   const ContactCounts n = contact_counts(s);
   const std::size_t grains = s.grains.size();
   Coordination c;
   if (grains == 0) return c;
-  std::vector<bool> rattler(grains);
+  const std::vector<bool> rattler = rattlers(n);
   std::size_t pairs = 0, kept = 0;
   for (std::size_t i = 0; i < grains; ++i) {
-    rattler[i] = n.grains[i] + n.walls[i] < 2;
     c.rattlers += rattler[i];
     pairs += n.grains[i];
   }

@@ -41,6 +41,9 @@ struct Region {
 // intersection circle) lies inside the region, divided by the region's volume (PHYSICS.md s. 4).
 Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region);
 
+// Axial strain of the box from its reference length, compression positive.
+inline double axial_strain(const Box& box) { return 1.0 - box.length(2) / box.reference_length[2]; }
+
 // Diagonal stress tensor from the wall forces (force on a wall over its current area), Pa.
 Eigen::Matrix3d wall_stress(const Box& box);
 
@@ -58,6 +61,12 @@ struct Coordination {
   std::size_t rattlers = 0;
 };
 Coordination coordination(const Simulation& s);
+// The rattlers of PHYSICS.md section 4: grains with fewer than 2 contacts, wall contacts counted.
+std::vector<bool> rattlers(const ContactCounts& n);
+// Kinetic energy (translation + rotation) of the grains that carry load, rattlers left out: a
+// rattler spins freely in its cage (only sliding dissipates rotation) and says nothing about
+// whether the skeleton is at rest (PHYSICS.md section 5, "at rest").
+double skeleton_kinetic_energy(const Simulation& s);
 
 // Mean resultant force on the free grains over the mean grain-grain contact force.
 double unbalanced_force_ratio(const Simulation& s);

@@ -39,14 +39,18 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
   for (int w = 0; w < Box::kWalls; ++w) {
     const Wall& wall = s.box.walls[w];
     j["walls"][Box::name(w)] = {{"control", to_string(wall.control)}, {"position", wall.position},
-                                {"target_stress", wall.target_stress}, {"inward_speed", wall.inward_speed}};
+                                {"target_stress", wall.target_stress}, {"inward_speed", wall.inward_speed},
+                                {"velocity", wall.velocity}, {"ramp_acceleration", wall.acceleration}};
   }
+  j["box"] = {{"reference_length", s.box.reference_length},
+              {"length", {s.box.length(0), s.box.length(1), s.box.length(2)}}};
   j["walls"]["servo_gain"] = s.box.servo.gain;
   j["walls"]["servo_max_speed"] = s.box.servo.max_speed;
   j["run"] = {{"dt", s.dt}, {"dt_crit", stable.dt_crit}, {"dt_over_dt_crit", s.dt / stable.dt_crit},
               {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
               {"stability_study", sc.stability_study}, {"steps", sc.steps},
-              {"until", sc.until_equilibrium ? "equilibrium" : "steps"}, {"skin", s.skin},
+              {"until", sc.until_equilibrium ? "equilibrium" : sc.until_axial_strain > 0 ? "axial_strain" : "steps"},
+              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin},
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
@@ -81,7 +85,7 @@ bool at_equilibrium(const Simulation& s, const EquilibriumCriteria& c, const Ene
       return false;
   }
   const double elastic = e.contact + e.wall;
-  return elastic > 0.0 && e.kinetic < c.kinetic_ratio * elastic &&
+  return elastic > 0.0 && skeleton_kinetic_energy(s) < c.kinetic_ratio * elastic &&
          unbalanced_force_ratio(s) < c.unbalanced;
 }
 
@@ -164,17 +168,21 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::equilibrium: return "equilibrium";
     case RunOutcome::blew_up: return "blew_up";
     case RunOutcome::interrupted: return "interrupted";
+    case RunOutcome::axial_strain: return "axial_strain";
+    case RunOutcome::not_at_rest: return "not_at_rest";
   }
   return "?";
 }
 
 RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
   namespace fs = std::filesystem;
+  // A run that continues its own directory's checkpoint is the same stage going on: it keeps the
+  // stage's reference box and appends to its series. From any other checkpoint a new stage starts.
+  const bool continuation =
+      options.restart && fs::exists(*options.restart) && fs::exists(options.out_dir) &&
+      fs::equivalent(fs::absolute(*options.restart).parent_path(), fs::absolute(options.out_dir));
   if (!options.overwrite && fs::exists(options.out_dir / "run.json")) {
-    const bool own_checkpoint =
-        options.restart && fs::exists(*options.restart) &&
-        fs::equivalent(fs::absolute(*options.restart).parent_path(), fs::absolute(options.out_dir));
-    if (!own_checkpoint)
+    if (!continuation)
       throw RunDirectoryError(options.out_dir.string() + " holds a run already (run.json): expected "
                               "a new directory, its own checkpoint to continue (--restart " +
                               (options.out_dir / "checkpoint.h5").string() + "), or --overwrite");
@@ -187,6 +195,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   if (options.restart) {
     Snapshot snap = read_checkpoint(options.restart->string());
     restore(sim, snap);
+    if (!continuation) sim.box.set_reference();
     rng.set_state(snap.rng_state);
     stored_pore = std::move(snap.pore_water);
     // A continuation with the same material keeps the stored forces, so it is bit-identical; a
@@ -217,15 +226,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   std::filesystem::create_directories(options.out_dir);
   const auto dir = options.out_dir;
-  const Reference reference = reference_of(sim.box);
   const std::int64_t interval =
       scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
-  SeriesWriter series(dir / "series.csv", options.restart.has_value());
-  if (!options.restart) series.write(sim, reference);
+  SeriesWriter series(dir, continuation);
+  if (!continuation) series.write(sim);
 
   log << "quicksand: " << sim.grains.size() << " grains, dt = " << sim.dt << " s ("
       << digits(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
-      << " s), " << scene.steps << " steps" << (scene.until_equilibrium ? " at most" : "") << "\n";
+      << " s), " << scene.steps << " steps"
+      << (scene.until_equilibrium || scene.until_axial_strain > 0.0 ? " at most" : "") << "\n";
 
   const double energy0 = energies(sim).total();
   const double work0 = sim.wall_work;
@@ -234,6 +243,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   bool warned = false;
   auto last_progress = Clock::now();
   const std::int64_t first = sim.step;
+  const double eps_z0 = axial_strain(sim.box);
   auto blow_up = [&](const std::string& why) {
     result.outcome = RunOutcome::blew_up;
     result.message = "the run blew up at step " + std::to_string(sim.step) + ": " + why +
@@ -274,26 +284,40 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         result.outcome = RunOutcome::equilibrium;
         result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +
                          "% of their targets, at rest) after " + std::to_string(k) + " steps";
-        if ((sim.step - first) % interval != 0) series.write(sim, reference);
+        if ((sim.step - first) % interval != 0) series.write(sim);
         break;
       }
     }
-    if (k % interval == 0 || k == scene.steps) series.write(sim, reference);
-    if (scene.checkpoint_interval && k % scene.checkpoint_interval == 0)
+    const double eps_z = axial_strain(sim.box);
+    if (scene.until_axial_strain > 0.0 && eps_z >= scene.until_axial_strain) {
+      result.outcome = RunOutcome::axial_strain;
+      result.message = "reached the axial strain " + digits(scene.until_axial_strain) + " after " +
+                       std::to_string(k) + " steps";
+      series.write(sim);
+      break;
+    }
+    if (k % interval == 0 || k == scene.steps) series.write(sim);
+    if (scene.checkpoint_interval && k % scene.checkpoint_interval == 0) {
       write_checkpoint((dir / "checkpoint.h5").string(), capture(sim, rng.state()));
+      series.save_h5();
+    }
     if (options.stop && options.stop->load()) {
       result.outcome = RunOutcome::interrupted;
       result.message = "interrupted at step " + std::to_string(sim.step) + "; resume with --restart " +
                        (dir / "checkpoint.h5").string();
-      series.write(sim, reference);
+      series.write(sim);
       break;
     }
     if (options.progress && Clock::now() - last_progress > std::chrono::seconds(1)) {
       last_progress = Clock::now();
       const double elapsed = std::chrono::duration<double>(last_progress - started).count();
-      log << "\r  step " << k << "/" << scene.steps << "  " << std::fixed << std::setprecision(0)
-          << k / elapsed << " steps/s  ETA " << (scene.steps - k) * elapsed / k << " s   "
-          << std::defaultfloat << std::flush;
+      // The ETA of a strain-controlled stage follows the strain, not the step cap.
+      const double done = scene.until_axial_strain > 0.0
+                              ? std::max(eps_z - eps_z0, 1e-12) / (scene.until_axial_strain - eps_z0)
+                              : static_cast<double>(k) / static_cast<double>(scene.steps);
+      log << "\r  step " << sim.step << "  eps_z " << std::scientific << std::setprecision(3)
+          << eps_z << "  " << std::fixed << std::setprecision(0) << k / elapsed << " steps/s  ETA "
+          << elapsed * (1.0 - done) / done << " s   " << std::defaultfloat << std::flush;
     }
   }
   if (options.progress) log << "\n";
@@ -304,6 +328,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   const bool good = result.outcome != RunOutcome::blew_up;
   write_checkpoint((dir / "checkpoint.h5").string(), good ? capture(sim, rng.state()) : last_good);
+  series.save_h5();
   write_grains_csv(dir / "grains.csv", good ? sim.grains : last_good.grains);
   nlohmann::json info = describe(scene, sim, stable);
   info["outcome"] = {{"status", to_string(result.outcome)},

@@ -24,7 +24,7 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
-enum class RunOutcome { completed, equilibrium, blew_up, interrupted };
+enum class RunOutcome { completed, equilibrium, axial_strain, not_at_rest, blew_up, interrupted };
 
 std::string to_string(RunOutcome o);
 

@@ -210,9 +210,18 @@ WallSpec read_wall(Section s) {
     w.stress = s.number("stress", 0.0, non_negative, "a target stress >= 0 (Pa, compression positive)");
   } else if (control == "velocity") {
     w.control = WallControl::velocity;
-    if (!s.has("velocity")) s.fail("velocity", "a speed for a velocity-controlled wall (m/s)");
+    const std::string expected = "exactly one of 'velocity' (m/s), 'strain_rate' (1/s) or "
+                                 "'inertial_number' for a velocity-controlled wall";
+    if (s.has("velocity") + s.has("strain_rate") + s.has("inertial_number") != 1)
+      s.fail("velocity", expected);
     w.inward_speed = s.number("velocity", 0.0, [](double) { return true; },
                               "a speed (m/s, positive towards the sample)");
+    w.strain_rate = s.number("strain_rate", 0.0, positive, "a strain rate > 0 (1/s, compression)");
+    w.inertial_number = s.number("inertial_number", 0.0, positive, "an inertial number > 0");
+    w.ramp_strain = s.number("ramp_strain", 0.0, non_negative,
+                             "a strain >= 0 over which the speed ramps up (0: no ramp)");
+    if (w.ramp_strain > 0.0 && w.strain_rate == 0.0 && w.inertial_number == 0.0)
+      s.fail("ramp_strain", "a ramp only with 'strain_rate' or 'inertial_number'");
   }
   s.finish();
   return w;
@@ -235,6 +244,15 @@ void read_walls(Section s, Scene& scene) {
   s.finish();
 }
 
+void read_equilibrium(Section eq, EquilibriumCriteria& c) {
+  auto fraction = [](double v) { return v > 0 && v < 1; };
+  c.stress_tolerance = eq.number("stress_tolerance", c.stress_tolerance, fraction, "a fraction in (0, 1)");
+  c.unbalanced = eq.number("unbalanced", c.unbalanced, fraction, "a ratio in (0, 1)");
+  c.kinetic_ratio = eq.number("kinetic_ratio", c.kinetic_ratio, fraction, "a ratio in (0, 1)");
+  eq.finish();
+}
+
+// A triaxial scene's stages say how long they run: its [run] has only the integrator's settings.
 void read_run(Section s, Scene& scene) {
   if (s.has("dt")) scene.dt = s.number("dt", 0.0, positive, "a time step > 0 (s)");
   scene.dt_safety = s.number("dt_safety", scene.dt_safety, [](double v) { return v > 0; },
@@ -242,16 +260,49 @@ void read_run(Section s, Scene& scene) {
   scene.stability_study = s.boolean("stability_study", false);
   if (!scene.stability_study && scene.dt_safety > 1.0)
     s.fail("dt_safety", "at most 1 (dt_crit is the stability limit) unless stability_study = true");
+  scene.skin = s.number("skin", 0.0, non_negative, "a neighbour-list skin >= 0 (m; 0: 0.1 R_min)");
+  if (scene.triaxial) {
+    for (const char* key : {"steps", "until", "equilibrium", "axial_strain"})
+      if (s.has(key)) s.fail(key, "no stop condition in [run]: a triaxial scene's [compression] and "
+                                  "[shear] set their own");
+    s.finish();
+    return;
+  }
   scene.steps = s.integer("steps", 0, 1, "a number of steps >= 1");
   if (!s.has("steps")) s.fail("steps", "the number of steps to run (the most, with 'until')");
-  scene.until_equilibrium = s.text("until", "steps", {"steps", "equilibrium"}) == "equilibrium";
-  Section eq = s.sub("equilibrium");
-  auto fraction = [](double v) { return v > 0 && v < 1; };
-  scene.equilibrium.stress_tolerance = eq.number("stress_tolerance", scene.equilibrium.stress_tolerance, fraction, "a fraction in (0, 1)");
-  scene.equilibrium.unbalanced = eq.number("unbalanced", scene.equilibrium.unbalanced, fraction, "a ratio in (0, 1)");
-  scene.equilibrium.kinetic_ratio = eq.number("kinetic_ratio", scene.equilibrium.kinetic_ratio, fraction, "a ratio in (0, 1)");
-  eq.finish();
-  scene.skin = s.number("skin", 0.0, non_negative, "a neighbour-list skin >= 0 (m; 0: 0.1 R_min)");
+  const std::string until = s.text("until", "steps", {"steps", "equilibrium", "axial_strain"});
+  scene.until_equilibrium = until == "equilibrium";
+  read_equilibrium(s.sub("equilibrium"), scene.equilibrium);
+  if (until == "axial_strain") {
+    if (!s.has("axial_strain")) s.fail("axial_strain", "the axial strain to stop at, with until = 'axial_strain'");
+    scene.until_axial_strain = s.number("axial_strain", 0.0, [](double v) { return v > 0 && v < 1; },
+                                        "an axial strain in (0, 1)");
+  } else if (s.has("axial_strain")) {
+    s.fail("axial_strain", "until = 'axial_strain' to stop at an axial strain");
+  }
+  s.finish();
+}
+
+void read_compression(Section s, TriaxialSpec& t) {
+  t.compression_mu = s.number("mu", 0.0, non_negative, "mu0 >= 0, the friction while compressing");
+  t.stress = s.number("stress", t.stress, positive,
+                      "a total stress > 0 (Pa) to compress to, then the confining stress of the shear");
+  t.compression_steps = s.integer("steps", 0, 1, "a number of steps >= 1 (the most)");
+  if (!s.has("steps")) s.fail("steps", "the most steps the compression may take to come to rest");
+  read_equilibrium(s.sub("equilibrium"), t.equilibrium);
+  t.compression_interval = s.integer("interval", 0, 1, "a number of steps >= 1 between series rows");
+  s.finish();
+}
+
+void read_shear(Section s, TriaxialSpec& t) {
+  if (s.has("strain_rate") && s.has("inertial_number"))
+    s.fail("strain_rate", "either 'strain_rate' or 'inertial_number', not both");
+  t.inertial_number = s.number("inertial_number", t.inertial_number, positive, "an inertial number > 0");
+  t.strain_rate = s.number("strain_rate", 0.0, positive, "an axial strain rate > 0 (1/s)");
+  t.axial_strain = s.number("axial_strain", t.axial_strain, [](double v) { return v > 0 && v < 1; },
+                            "an axial strain in (0, 1) to shear to");
+  t.ramp_strain = s.number("ramp_strain", t.ramp_strain, non_negative, "a strain >= 0 (0: no ramp)");
+  t.shear_steps = s.integer("steps", 0, 1, "a number of steps >= 1 (the most)");
   s.finish();
 }
 
@@ -327,9 +378,21 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (scene.grains.kind == GrainSource::Kind::generate && !scene.box_min &&
       scene.grains.solid_fraction == 0.0)
     throw SceneError(path + ": [grains] needs 'solid_fraction' or a [box] to place generated grains in");
-  read_walls(top.sub("walls"), scene);
+  if (root.contains("compression") || root.contains("shear")) {
+    if (!root.contains("compression") || !root.contains("shear"))
+      throw SceneError(path + ": a triaxial scene needs both [compression] and [shear]");
+    Section walls = top.sub("walls");
+    if (walls.present())
+      throw SceneError(path + ": a triaxial scene sets its walls through [compression] and [shear]: "
+                       "expected no [walls] table");
+    TriaxialSpec& t = scene.triaxial.emplace();
+    read_compression(top.sub("compression"), t);
+    read_shear(top.sub("shear"), t);
+  } else {
+    read_walls(top.sub("walls"), scene);
+    if (!root.contains("run")) throw SceneError(path + ": missing table [run] (at least 'steps')");
+  }
   read_run(top.sub("run"), scene);
-  if (!root.contains("run")) throw SceneError(path + ": missing table [run] (at least 'steps')");
   read_output(top.sub("output"), scene);
   read_limits(top.sub("limits"), scene);
   read_pore_water(top.sub("pore_water"), scene);

@@ -38,7 +38,13 @@ struct GrainSource {
 struct WallSpec {
   WallControl control = WallControl::fixed;
   double stress = 0.0;        // Pa, servo target, compression positive
-  double inward_speed = 0.0;  // m/s, velocity control, positive towards the sample
+  // Velocity control: one of a speed, a strain rate of the wall's axis, or the inertial number
+  // I = rate R_mean sqrt(rho / p0) that gives the rate (PHYSICS.md section 5; p0 the largest
+  // servo target). Both walls of an axis share its rate.
+  double inward_speed = 0.0;     // m/s, positive towards the sample
+  double strain_rate = 0.0;      // 1/s, compression positive
+  double inertial_number = 0.0;
+  double ramp_strain = 0.0;      // the speed ramps up linearly while the axis strains this much
 };
 
 struct EquilibriumCriteria {
@@ -59,6 +65,25 @@ struct PoreWaterSpec {
   int seed = 1;                  // METIS seed
 };
 
+// The triaxial protocol (PHYSICS.md section 5) as two stages of one run: isotropic compression of
+// the grains to `stress` with friction `mu` until at rest, then undrained shearing with the
+// material's friction: the pore water (if any) built on the compressed sample, the z walls at a
+// constant axial strain rate, the lateral walls servo-controlled to `stress`.
+struct TriaxialSpec {
+  double stress = 5e3;  // Pa, the confining total stress
+  // compression
+  double compression_mu = 0.0;  // mu0
+  std::int64_t compression_steps = 0;  // the most
+  EquilibriumCriteria equilibrium;
+  std::int64_t compression_interval = 0;  // series rows every k steps (0: [output] interval)
+  // shear
+  double inertial_number = 1e-3;  // gives the axial strain rate; or:
+  double strain_rate = 0.0;       // 1/s (0: from the inertial number)
+  double axial_strain = 0.01;     // shear until eps_z reaches this
+  double ramp_strain = 1e-4;
+  std::int64_t shear_steps = 0;   // the most (0: no limit but the strain)
+};
+
 struct Scene {
   std::string path;  // the file it came from
   std::uint64_t seed = 1;
@@ -74,6 +99,7 @@ struct Scene {
   std::int64_t steps = 0;        // steps to run (the most, with an `until` condition)
   bool until_equilibrium = false;
   EquilibriumCriteria equilibrium;
+  double until_axial_strain = 0.0;  // > 0: stop when eps_z (from the stage's start) reaches it
   double skin = 0.0;  // m; 0 means 0.1 R_min
   // [output]
   std::int64_t output_interval = 0;      // series rows every k steps (0: steps / 100)
@@ -84,6 +110,9 @@ struct Scene {
   double energy_growth = 10.0;  // stop when E_kin + E_elastic exceeds this times (E_0 + wall work)
   std::int64_t check_interval = 100;  // steps between blow-up checks (and last-good copies)
   std::optional<PoreWaterSpec> pore_water;  // absent: a dry run, never triangulated
+  // Present: [compression] and [shear] replace [walls] and the stop condition of [run]; the
+  // stages are derived by stage_scenes() (engine/triaxial.hpp).
+  std::optional<TriaxialSpec> triaxial;
 };
 
 Scene load_scene(const std::string& path);

@@ -85,28 +85,76 @@ void check_overlaps(const Scene& scene, const std::vector<PackedGrain>& grains, 
   }
 }
 
-// The servo's speed cap: the strain rate at which the sample's inertial number I = rate R
-// sqrt(rho / sigma) (PHYSICS.md section 5, R the mean radius) would be kServoInertialNumber at the
-// largest servo target. Faster walls hit the grains hard enough to make them ring; slower ones take
-// long to close a loose cloud.
+struct GrainScale {
+  double r_mean = 0.0;   // m, by number
+  double density = 0.0;  // kg/m^3, of the first free grain (a scene has one density)
+};
+
+GrainScale grain_scale(const Grains& g) {
+  GrainScale out;
+  double r_sum = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    r_sum += g.radius[i];
+    if (!g.fixed(i) && out.density == 0.0) {
+      const double r = g.radius[i];
+      out.density = 1.0 / (g.inv_mass[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+    }
+  }
+  out.r_mean = r_sum / static_cast<double>(g.size());
+  return out;
+}
+
+double largest_servo_target(const Box& box) {
+  double target = 0.0;
+  for (const Wall& w : box.walls)
+    if (w.control == WallControl::servo) target = std::max(target, w.target_stress);
+  return target;
+}
+
+// The strain rate of inertial number I = rate R sqrt(rho / p0) (PHYSICS.md section 5, R the mean
+// radius), 0 where the box has no stress to scale with.
+double inertial_strain_rate(const Simulation& s, double inertial_number) {
+  const GrainScale scale = grain_scale(s.grains);
+  const double p0 = largest_servo_target(s.box);
+  if (p0 <= 0.0 || scale.density <= 0.0) return 0.0;
+  return inertial_number / (scale.r_mean * std::sqrt(scale.density / p0));
+}
+
+// The servo's speed cap: that of the strain rate at inertial number kServoInertialNumber over the
+// half-box. Faster walls hit the grains hard enough to make them ring; slower ones take long to
+// close a loose cloud.
 constexpr double kServoInertialNumber = 5e-3;
 
 double default_servo_speed(const Simulation& s) {
-  double target = 0.0;
-  for (const Wall& w : s.box.walls)
-    if (w.control == WallControl::servo) target = std::max(target, w.target_stress);
-  double r_sum = 0.0, density = 0.0;
-  for (std::size_t i = 0; i < s.grains.size(); ++i) {
-    r_sum += s.grains.radius[i];
-    if (!s.grains.fixed(i) && density == 0.0) {
-      const double r = s.grains.radius[i];
-      density = 1.0 / (s.grains.inv_mass[i] * 4.0 / 3.0 * std::numbers::pi * r * r * r);
-    }
-  }
-  const double r_mean = r_sum / static_cast<double>(s.grains.size());
   const double half = 0.5 * std::min({s.box.length(0), s.box.length(1), s.box.length(2)});
-  if (target <= 0.0 || density <= 0.0) return 1e-4 * r_mean / s.dt;
-  return kServoInertialNumber / (r_mean * std::sqrt(density / target)) * half;
+  const double rate = inertial_strain_rate(s, kServoInertialNumber);
+  if (rate <= 0.0) return 1e-4 * grain_scale(s.grains).r_mean / s.dt;
+  return rate * half;
+}
+
+// A velocity wall's full speed and ramp from its spec: a strain rate (given, or from the inertial
+// number) shared by the walls of its axis, over the stage's reference length.
+void set_wall_velocity(const Scene& scene, int w, Simulation& s) {
+  const WallSpec& spec = scene.walls[w];
+  Wall& wall = s.box.walls[w];
+  double rate = spec.strain_rate;
+  if (spec.inertial_number > 0.0) {
+    rate = inertial_strain_rate(s, spec.inertial_number);
+    if (rate <= 0.0)
+      throw SceneError(scene.path + ": wall " + Box::name(w) + ": 'inertial_number' needs a servo " +
+                       "wall's target stress as p0 (I = rate R sqrt(rho / p0)): expected a servo wall");
+  }
+  if (rate == 0.0) {
+    wall.velocity = spec.inward_speed;
+    wall.acceleration = 0.0;
+    return;
+  }
+  const int a = Box::axis(w);
+  const int moving = (scene.walls[2 * a].control == WallControl::velocity) +
+                     (scene.walls[2 * a + 1].control == WallControl::velocity);
+  wall.velocity = rate * s.box.reference_length[a] / moving;
+  // A linear ramp covers ramp_strain in 2 ramp_strain / rate seconds.
+  wall.acceleration = spec.ramp_strain > 0.0 ? wall.velocity * rate / (2.0 * spec.ramp_strain) : 0.0;
 }
 
 }  // namespace
@@ -131,9 +179,15 @@ void apply_settings(const Scene& scene, Simulation& s) {
     Wall& wall = s.box.walls[w];
     wall.control = scene.walls[w].control;
     wall.target_stress = scene.walls[w].stress;
-    // A servo wall keeps the speed it has (a continued run goes on where it was).
-    if (wall.control == WallControl::velocity) wall.inward_speed = scene.walls[w].inward_speed;
+    // A servo wall keeps the speed it has (a continued run goes on where it was); a velocity wall
+    // with a ramp starts from it too.
     if (wall.control == WallControl::fixed) wall.inward_speed = 0.0;
+  }
+  for (int w = 0; w < Box::kWalls; ++w) {
+    Wall& wall = s.box.walls[w];
+    if (wall.control != WallControl::velocity) continue;
+    set_wall_velocity(scene, w, s);
+    if (wall.acceleration == 0.0) wall.inward_speed = wall.velocity;
   }
   const double r_min = *std::min_element(s.grains.radius.begin(), s.grains.radius.end());
   s.skin = scene.skin > 0.0 ? scene.skin : 0.1 * r_min;

@@ -1,35 +1,55 @@
-// The run's time series: one row of measurements every k steps, to series.csv.
+// The run's time series: one row of measurements every k steps, appended to series.csv as it
+// goes (a log that survives a crash) and written whole to series.h5 (HDF5, one dataset per
+// column with its unit) at every checkpoint and at the end.
 #pragma once
 
 #include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "engine/simulation.hpp"
 
 namespace quicksand {
 
-// Strains are relative to the box at the start of the run (compression positive).
-struct Reference {
-  std::array<double, 3> length{};
-  double volume = 0.0;
+struct SeriesColumn {
+  const char* name;
+  const char* unit;  // "1" for dimensionless
 };
-Reference reference_of(const Box& box);
+
+// Strains are relative to the box's reference lengths (the stage's start; compression positive).
+inline constexpr std::array<SeriesColumn, 26> kSeriesColumns{{
+    {"step", "1"}, {"time", "s"}, {"eps_z", "1"}, {"eps_v", "1"}, {"eps_v_cells", "1"},
+    {"p", "Pa"}, {"q", "Pa"}, {"p_eff", "Pa"}, {"q_eff", "Pa"}, {"u_b", "Pa"}, {"cn", "1"},
+    {"cn_mech", "1"}, {"inverted_cells", "1"}, {"e_kin", "J"}, {"e_contact", "J"}, {"e_pore", "J"},
+    {"max_overlap_ratio", "1"}, {"sigma_x_min", "Pa"}, {"sigma_x_max", "Pa"}, {"sigma_y_min", "Pa"},
+    {"sigma_y_max", "Pa"}, {"sigma_z_min", "Pa"}, {"sigma_z_max", "Pa"}, {"lx", "m"}, {"ly", "m"},
+    {"lz", "m"}}};
+
+std::string series_header();  // the column names, comma-separated
+
+using SeriesRow = std::array<double, kSeriesColumns.size()>;
+
+// The measurements of one row (PHYSICS.md section 4) of the state after its last force evaluation.
+SeriesRow measure_row(const Simulation& s);
 
 class SeriesWriter {
  public:
-  static constexpr const char* kColumns =
-      "step,time,eps_z,eps_v,eps_v_cells,p,q,p_eff,q_eff,u_b,cn,cn_mech,inverted_cells,e_kin,e_contact,"
-      "e_pore,max_overlap_ratio,sigma_x_min,sigma_x_max,sigma_y_min,sigma_y_max,sigma_z_min,"
-      "sigma_z_max,lx,ly,lz";
-  // Appends to an existing series (a restarted run) or starts one with its header.
-  SeriesWriter(const std::filesystem::path& path, bool append);
-  void write(const Simulation& s, const Reference& ref);
+  // Appends to the directory's series (a continued run: its rows are read back for series.h5) or
+  // starts one.
+  SeriesWriter(const std::filesystem::path& dir, bool append);
+  void write(const Simulation& s);
+  void save_h5() const;  // series.h5, written under a temporary name and renamed
+  const std::vector<SeriesRow>& rows() const { return rows_; }
 
  private:
-  std::ofstream out_;
-  std::filesystem::path path_;
+  std::filesystem::path dir_;
+  std::ofstream csv_;
+  std::vector<SeriesRow> rows_;
 };
+
+// Reads a series.csv back (std::runtime_error naming the file and line on anything else).
+std::vector<SeriesRow> read_series_csv(const std::filesystem::path& path);
 
 }  // namespace quicksand

@@ -100,7 +100,7 @@ StepReport Simulation::advance() {
   wall_work += box.advance(dt);
   if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
   evaluate_forces(dt, dt);
-  box.update_servo(material.kn, dt);
+  box.update_speeds(material.kn, dt);
   ++step;
   time += dt;
   return report_;

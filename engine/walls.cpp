@@ -26,6 +26,7 @@ Box Box::around(Vec3 lo, Vec3 hi) {
     b.walls[2 * a].position = lo[a];
     b.walls[2 * a + 1].position = hi[a];
   }
+  b.set_reference();
   return b;
 }
 
@@ -55,9 +56,15 @@ void Box::record(const WallSums& sums) {
   }
 }
 
-void Box::update_servo(double kn, double dt) {
+void Box::update_speeds(double kn, double dt) {
   for (int w = 0; w < kWalls; ++w) {
     Wall& wall = walls[w];
+    if (wall.control == WallControl::velocity) {
+      // A linear ramp: a wall started at full speed hits the grains at rest with a dashpot spike
+      // and sends a stress wave through the sample (PHYSICS.md section 5).
+      const double step = wall.acceleration > 0.0 ? wall.acceleration * dt : std::abs(wall.velocity - wall.inward_speed);
+      wall.inward_speed += std::clamp(wall.velocity - wall.inward_speed, -step, step);
+    }
     if (wall.control != WallControl::servo) continue;
     const double excess = wall.elastic_force / area(w) - wall.target_stress;  // > 0: move out
     const double gain =

@@ -22,12 +22,16 @@ std::string to_string(WallControl c);
 struct Wall {
   WallControl control = WallControl::fixed;
   double position = 0.0;        // m, coordinate of the plane on its axis
-  double inward_speed = 0.0;    // m/s; prescribed for `velocity`, set by the servo for `servo`
+  double inward_speed = 0.0;    // m/s, its speed now; set by the servo for `servo`
   double target_stress = 0.0;   // Pa, compression positive (servo)
   // Results of the last force evaluation:
   double force = 0.0;           // N, normal force the grains exert on the wall, outward positive
   double elastic_force = 0.0;   // N, its elastic part (kn overlap), which the servo controls
   std::int64_t contacts = 0;
+  // Velocity control: the speed the wall runs at once its ramp is over, and the ramp's
+  // acceleration (m/s^2; 0: no ramp). Settings of the scene, applied on every start.
+  double velocity = 0.0;
+  double acceleration = 0.0;
 };
 
 struct ServoSettings {
@@ -58,6 +62,9 @@ class Box {
 
   std::array<Wall, kWalls> walls;
   ServoSettings servo;
+  // Lengths at the start of the run's stage (m): strains are measured from them and a strain-rate
+  // wall's speed follows from them; a continued run keeps them.
+  std::array<double, 3> reference_length{};
 
   static Box around(Vec3 lo, Vec3 hi);
   double length(int a) const { return walls[2 * a + 1].position - walls[2 * a].position; }
@@ -74,9 +81,12 @@ class Box {
   // along instead of making another pass over the grains.
   template <class Then>
   void add_contact_forces(Grains& g, const Material& m, Then&& then);
-  // Sets the servo walls' speed from their last elastic stress: the dashpot part of a wall force
-  // follows the wall's own speed and, fed back, would make the servo ring.
-  void update_servo(double kn, double dt);
+  void set_reference() { for (int a = 0; a < 3; ++a) reference_length[a] = length(a); }
+  double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
+  // Sets the servo walls' speed from their last elastic stress (the dashpot part of a wall force
+  // follows the wall's own speed and, fed back, would make the servo ring) and moves the velocity
+  // walls' speed along their ramp.
+  void update_speeds(double kn, double dt);
   // Moves the walls over dt; returns the work they did on the grains (J), for the energy budget.
   double advance(double dt);
   // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.

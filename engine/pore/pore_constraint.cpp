@@ -9,6 +9,7 @@
 
 #include "engine/pore/cell_graph.hpp"
 #include "engine/pore/tet_geometry.hpp"
+#include "engine/reduce.hpp"
 
 namespace quicksand::pore {
 namespace {
@@ -97,8 +98,9 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, std::span<Vec3>
   const auto n_faces = static_cast<std::ptrdiff_t>(faces_.size());
   const auto n_grains = static_cast<std::ptrdiff_t>(n_grains_);
   // Each loop writes only its own entries, each sum runs in a fixed order: no atomics and no
-  // reduction whose result depends on the number of threads.
-#pragma omp parallel
+  // reduction whose result depends on the number of threads. A small mesh stays on one thread
+  // (the engine's threshold: a team woken every step costs more than it saves).
+#pragma omp parallel if (n_grains > static_cast<std::ptrdiff_t>(quicksand::parallel_threshold))
   {
 #pragma omp for schedule(static)
     for (std::ptrdiff_t p = 0; p < n_parts; ++p) {

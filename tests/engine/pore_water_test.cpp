@@ -98,7 +98,7 @@ Squeeze squeeze(Simulation& s, double speed, double lateral, int steps) {
     s.box.walls[w].target_stress = lateral;
   }
   s.box.walls[5].control = WallControl::velocity;
-  s.box.walls[5].inward_speed = speed;
+  s.box.walls[5].velocity = s.box.walls[5].inward_speed = speed;
   s.box.servo.max_speed = 5.0 * speed;
   const double e0 = energies(s).total();
   Squeeze out;
@@ -349,7 +349,7 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
   const auto ends = series_ends(second);
   std::string header;
   for (const auto& f : ends[0]) header += (header.empty() ? "" : ",") + f;
-  EXPECT_EQ(header, SeriesWriter::kColumns);
+  EXPECT_EQ(header, series_header());
   EXPECT_GT(column(ends, "e_pore"), 0.0);
   EXPECT_NE(column(ends, "u_b"), 0.0);
   EXPECT_NE(column(ends, "eps_v_cells"), 0.0);

@@ -114,7 +114,7 @@ TEST(Scene, TimeStepAboveTheStabilityLimitIsRefused) {
 
 TEST(Scene, BrokenFilesAndMissingParts) {
   expect_error("[grains\ncount = 3", {"bad.toml:1:", "not valid TOML"});
-  expect_error(replace(kGood, "[run]\nsteps = 10", ""), {"key 'run.steps'", "number of steps"});
+  expect_error(replace(kGood, "[run]\nsteps = 10", ""), {"missing table [run]", "steps"});
   expect_error("[grains]\nfile = \"no-such-packing.txt\"\n[run]\nsteps = 1\n", {"key 'grains.file'", "no-such-packing.txt"});
   expect_error(replace(kGood, "count = 50", "count = 50\nfile = \"x.txt\""), {"exactly one of"});
   try {

@@ -1,0 +1,101 @@
+"""Plots of triaxial runs (PHYSICS.md sections 4-5) from their series.csv, one legend entry per run:
+q against p' with the total stress path, p' and q against eps_z, Cn against eps_z, eps_v against
+eps_z. Run by `quicksand plot` (which embeds this file); matplotlib's Agg backend needs no display.
+
+usage: plot_runs.py OUT_DIR RUN_DIR[=LABEL] ...
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+
+COLUMNS = ("eps_z", "eps_v", "eps_v_cells", "p", "q", "p_eff", "q_eff", "u_b", "cn", "cn_mech")
+
+
+def read_run(spec):
+    path, _, label = spec.partition("=")
+    series = os.path.join(path, "series.csv")
+    try:
+        with open(series, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        sys.exit(f"quicksand plot: {series}: cannot read it ({e.strerror}): expected a run directory")
+    if not rows:
+        sys.exit(f"quicksand plot: {series}: no rows")
+    missing = [c for c in COLUMNS if c not in rows[0]]
+    if missing:
+        sys.exit(f"quicksand plot: {series}: missing columns {', '.join(missing)}")
+    data = {c: [float(r[c]) for r in rows] for c in COLUMNS}
+    # Strains in per cent, stresses in kPa: the paper's axes.
+    for c in ("eps_z", "eps_v", "eps_v_cells"):
+        data[c] = [100.0 * v for v in data[c]]
+    for c in ("p", "q", "p_eff", "q_eff", "u_b"):
+        data[c] = [1e-3 * v for v in data[c]]
+    return label or os.path.basename(os.path.normpath(path)), data
+
+
+def figure(out_dir, name, runs, draw, xlabel, ylabel, title, styles):
+    """One colour and one legend entry per run; `styles` says what each line style shows."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (_, data) in enumerate(runs):
+        draw(ax, data, colours[k % len(colours)])
+    by_run = ax.legend([Line2D([], [], color=colours[k % len(colours)]) for k in range(len(runs))],
+                       [label for label, _ in runs], fontsize="small", loc="upper right")
+    ax.add_artist(by_run)
+    ax.legend([Line2D([], [], color="grey", linestyle=style) for style, _ in styles],
+              [what for _, what in styles], fontsize="small", loc="upper left")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(out_dir, name)
+    fig.savefig(path + ".partial.png")
+    os.replace(path + ".partial.png", path)  # a reader never sees half a file
+    plt.close(fig)
+    print(path)
+
+
+def main(argv):
+    if len(argv) < 3:
+        sys.exit(__doc__)
+    out_dir = argv[1]
+    os.makedirs(out_dir, exist_ok=True)
+    runs = [read_run(spec) for spec in argv[2:]]
+
+    def stress_path(ax, d, colour):
+        ax.plot(d["p_eff"], d["q_eff"], color=colour)
+        ax.plot(d["p"], d["q"], color=colour, linestyle="--", alpha=0.6)
+
+    def stress_strain(ax, d, colour):
+        ax.plot(d["eps_z"], d["p_eff"], color=colour)
+        ax.plot(d["eps_z"], d["q_eff"], color=colour, linestyle="--")
+
+    def coordination(ax, d, colour):
+        ax.plot(d["eps_z"], d["cn"], color=colour)
+        ax.plot(d["eps_z"], d["cn_mech"], color=colour, linestyle=":")
+
+    def volumetric(ax, d, colour):
+        ax.plot(d["eps_z"], d["eps_v_cells"], color=colour)
+        ax.plot(d["eps_z"], d["eps_v"], color=colour, linestyle="--", alpha=0.6)
+
+    figure(out_dir, "q_p.png", runs, stress_path, "mean stress p', p (kPa)", "deviatoric stress q (kPa)",
+           "Stress paths", [("-", "effective (p', q)"), ("--", "total (p, q)")])
+    figure(out_dir, "stress_strain.png", runs, stress_strain, "axial strain eps_z (%)",
+           "p', q (kPa)", "Effective mean and deviatoric stress", [("-", "p'"), ("--", "q")])
+    figure(out_dir, "coordination.png", runs, coordination, "axial strain eps_z (%)",
+           "coordination number", "Coordination number",
+           [("-", "Cn"), (":", "mechanical Cn (rattlers out)")])
+    figure(out_dir, "volumetric.png", runs, volumetric, "axial strain eps_z (%)",
+           "volumetric strain eps_v (%, compression positive)", "Volumetric strain",
+           [("-", "Delaunay cells"), ("--", "walls")])
+
+
+if __name__ == "__main__":
+    main(sys.argv)
