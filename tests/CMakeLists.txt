@@ -24,10 +24,16 @@ add_subdirectory(pore)
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
 quicksand_test(test_measure engine/measure_test.cpp)
+quicksand_test(test_protocol engine/protocol_test.cpp)
+target_link_libraries(test_protocol PRIVATE HDF5::HDF5)  # reads series.h5
 
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
+
+# The triaxial protocol end to end on the quick scenes, three seeds each (the issue's acceptance).
+quicksand_test(test_triaxial protocol/triaxial_test.cpp)
+target_compile_definitions(test_triaxial PRIVATE QUICKSAND_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 
 # The `quicksand` command end to end: help, a valid and a broken scene, a short run.
 add_test(NAME cli.help COMMAND quicksand --help)

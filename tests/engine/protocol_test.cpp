@@ -1,0 +1,172 @@
+// The pieces of the triaxial protocol (PHYSICS.md section 5) on tiny scenes: strain-rate walls and
+// their ramp, the inertial number's rate, the axial-strain stop, the triaxial scene's checks,
+// the compressed-sample check of --from, and series.h5.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/hdf5_file.hpp"
+#include "engine/measure.hpp"
+#include "engine/scene_setup.hpp"
+#include "engine/series.hpp"
+#include "engine/triaxial.hpp"
+
+namespace quicksand {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One grain of radius 0.5 mm in a 1 cm box: the walls never touch it.
+const std::string kOneGrain = R"(
+[grains]
+list = [[0.005, 0.005, 0.005, 0.5e-3]]
+[box]
+size = [0.01, 0.01, 0.01]
+[walls]
+x = { control = "servo", stress = 5.0e3 }
+y = { control = "servo", stress = 5.0e3 }
+z = { control = "velocity", strain_rate = 2.0, ramp_strain = 1.0e-4 }
+[run]
+steps = 100000
+until = "axial_strain"
+axial_strain = 0.002
+)";
+
+Simulation set_up(const Scene& scene) {
+  Simulation s;
+  Rng rng(scene.seed);
+  build_state(scene, rng, s);
+  apply_settings(scene, s);
+  s.prepare();
+  apply_time_step(scene, s);
+  return s;
+}
+
+// Both z walls share the axis' rate: 2 /s over 1 cm is 0.02 m/s, half of it each.
+// The ramp is linear and covers ramp_strain (1e-4) in 2 ramp_strain / rate = 1e-4 s; after it the
+// walls run at full speed. Tolerance: one step's worth of speed and strain.
+TEST(Protocol, StrainRateWallsRampUpLinearly) {
+  const Scene scene = parse_scene(kOneGrain, "one-grain.toml");
+  Simulation s = set_up(scene);
+  const double full = 2.0 * 0.01 / 2.0;
+  EXPECT_DOUBLE_EQ(s.box.walls[5].velocity, full);
+  EXPECT_DOUBLE_EQ(s.box.walls[4].velocity, full);
+  const double ramp_time = 2.0 * 1e-4 / 2.0;
+  while (s.time < 0.5 * ramp_time) s.advance();
+  EXPECT_NEAR(s.box.walls[5].inward_speed, full * s.time / ramp_time, full * s.dt / ramp_time);
+  while (s.time < ramp_time) s.advance();
+  const double ramp_strain = axial_strain(s.box);
+  EXPECT_NEAR(ramp_strain, 1e-4, 2.0 * 2.0 * s.dt);  // rate x dt of strain per step, both walls
+  for (int k = 0; k < 10; ++k) s.advance();
+  EXPECT_DOUBLE_EQ(s.box.walls[5].inward_speed, full);
+}
+
+// rate = I / (R_mean sqrt(rho / p0)), p0 the servo target: 1e-3 / (0.5e-3 sqrt(3000 / 5000)).
+TEST(Protocol, InertialNumberGivesTheStrainRate) {
+  std::string text = kOneGrain;
+  text.replace(text.find("strain_rate = 2.0"), 17, "inertial_number = 1.0e-3");
+  const Simulation s = set_up(parse_scene(text, "one-grain.toml"));
+  const double rate = 1e-3 / (0.5e-3 * std::sqrt(3000.0 / 5e3));
+  EXPECT_NEAR(s.box.walls[5].velocity, rate * 0.01 / 2.0, 1e-12 * rate);
+}
+
+// The run stops at the first step whose axial strain reaches the target, and says so.
+TEST(Protocol, RunStopsAtTheAxialStrain) {
+  const fs::path dir = fs::temp_directory_path() / "quicksand-protocol-stop";
+  RunOptions options;
+  options.out_dir = dir;
+  options.overwrite = true;
+  std::ostringstream log;
+  const Scene scene = parse_scene(kOneGrain, "one-grain.toml");
+  const RunResult r = run_scene(scene, options, log);
+  EXPECT_EQ(r.outcome, RunOutcome::axial_strain) << r.message;
+  const auto rows = read_series_csv(dir / "series.csv");
+  const double eps = rows.back()[2];
+  EXPECT_GE(eps, 0.002);
+  EXPECT_LT(eps, 0.002 + 2.0 * 2.0 * 1e-6);  // less than one step of strain past it (dt < 1e-6 s)
+
+  // series.h5 holds the same rows, one dataset per column with its unit.
+  hdf5::silence_hdf5();
+  const std::string h5 = (dir / "series.h5").string();
+  hdf5::Handle file(H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  hdf5::Reader<CheckpointError> reader{h5, file};
+  const auto eps_z = reader.doubles("series/eps_z", static_cast<long long>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_NEAR(eps_z[k], rows[k][2], 1e-11 * std::abs(rows[k][2]) + 1e-300);
+  EXPECT_EQ(reader.text("series/p_eff/unit"), "Pa");
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "s.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kTriaxial = R"(
+[grains]
+count = 10
+radius = [0.45e-3, 0.9e-3]
+solid_fraction = 0.3
+[compression]
+mu = 0.2
+steps = 1000
+[shear]
+axial_strain = 0.01
+)";
+
+TEST(Protocol, TriaxialSceneIsChecked) {
+  const Scene ok = parse_scene(kTriaxial, "s.toml");
+  ASSERT_TRUE(ok.triaxial.has_value());
+  const StageScenes stages = stage_scenes(ok);
+  EXPECT_EQ(stages.compression.material.mu, 0.2);
+  EXPECT_TRUE(stages.compression.until_equilibrium);
+  EXPECT_EQ(stages.shear.walls[5].control, WallControl::velocity);
+  EXPECT_EQ(stages.shear.walls[5].inertial_number, 1e-3);
+  EXPECT_EQ(stages.shear.walls[0].stress, 5e3);
+  EXPECT_EQ(stages.shear.until_axial_strain, 0.01);
+
+  EXPECT_NE(error_of(kTriaxial + "[walls]\nall = { control = \"fixed\" }\n").find("expected no [walls] table"), std::string::npos);
+  EXPECT_NE(error_of(kTriaxial + "[run]\nsteps = 5\n").find("key 'run.steps'"), std::string::npos);
+  EXPECT_NE(error_of(kTriaxial.substr(0, kTriaxial.find("[shear]"))).find("needs both [compression] and [shear]"),
+            std::string::npos);
+  std::string both = kTriaxial;
+  both.replace(both.find("axial_strain = 0.01"), 19, "strain_rate = 1.0\ninertial_number = 1e-3");
+  EXPECT_NE(error_of(both).find("key 'shear.strain_rate'"), std::string::npos);
+  std::string wall = kOneGrain;
+  wall.replace(wall.find("strain_rate = 2.0"), 17, "strain_rate = 2.0, velocity = 1.0");
+  EXPECT_NE(error_of(wall).find("exactly one of 'velocity'"), std::string::npos);
+}
+
+// --from must shear the sample the scene describes: another mu0 is named with both values.
+TEST(Protocol, CompressedSampleMustMatchTheScene) {
+  const fs::path dir = fs::temp_directory_path() / "quicksand-protocol-from";
+  fs::create_directories(dir);
+  auto write = [&](const std::string& status) {
+    std::ofstream(dir / "run.json") << R"({"outcome": {"status": ")" << status
+                                    << R"("}, "seed": 1, "grains": {"count": 10}, "material": {"mu": 0.1},
+                                          "walls": {"z_max": {"target_stress": 5000.0}}})";
+  };
+  const Scene scene = parse_scene(kTriaxial, "s.toml");
+  write("equilibrium");
+  try {
+    compressed_sample(scene, dir);
+    ADD_FAILURE() << "a sample compressed with mu0 = 0.1 was accepted for mu0 = 0.2";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'compression.mu': expected the compressed sample's 0.1"),
+              std::string::npos) << e.what();
+  }
+  write("completed");
+  EXPECT_THROW(compressed_sample(scene, dir), RunDirectoryError);
+}
+
+}  // namespace
+}  // namespace quicksand

@@ -1,0 +1,135 @@
+// The acceptance of the triaxial protocol (PHYSICS.md section 5) on the quick scenes of
+// scenes/quick/ (2000 grains), for three seeds each: the paper's results must not hang on one lucky
+// sample. Each seed's loose sample is compressed once and sheared twice (undrained Kw = 10 MPa and
+// Kw = 0), as the studies do with `--from`. Thresholds are the issue's; the values measured on this
+// machine are in the comments and in docs/results.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/measure.hpp"
+#include "engine/pore_stage.hpp"
+#include "engine/series.hpp"
+#include "engine/snapshot.hpp"
+#include "engine/triaxial.hpp"
+
+namespace quicksand {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum Column { kEpsZ = 2, kEpsVCells = 4, kP = 5, kPEff = 7, kUB = 9, kCn = 10 };
+
+struct Series {
+  std::vector<SeriesRow> rows;
+  std::vector<double> column(Column c) const {
+    std::vector<double> v;
+    for (const SeriesRow& r : rows) v.push_back(r[c]);
+    return v;
+  }
+};
+
+Scene quick_scene(const std::string& name, std::uint64_t seed) {
+  Scene s = load_scene(std::string(QUICKSAND_SCENES) + "/quick/" + name + ".toml");
+  s.seed = seed;
+  return s;
+}
+
+// Runs a quick triaxial scene into a fresh directory; `from` shears that run's sample.
+Series shear(const std::string& name, std::uint64_t seed, const fs::path& dir,
+             const std::optional<fs::path>& from = std::nullopt) {
+  RunOptions options;
+  options.out_dir = dir;
+  options.overwrite = true;
+  std::ostringstream log;
+  const RunResult r = run_triaxial(quick_scene(name, seed), options, from, log);
+  EXPECT_EQ(r.outcome, RunOutcome::axial_strain) << r.message << "\n" << log.str();
+  return {read_series_csv(dir / "series.csv")};
+}
+
+fs::path run_dir(const std::string& name, std::uint64_t seed) {
+  return fs::temp_directory_path() / "quicksand-triaxial-test" / (name + "-" + std::to_string(seed));
+}
+
+// At the end of the isotropic compression (at rest), Christoffersen's stress with the wall contacts
+// included equals the walls' stress: each normal component and p within 2% (measured: < 0.5%).
+void expect_stress_matches_walls(const fs::path& checkpoint) {
+  const Snapshot snap = read_checkpoint(checkpoint.string());
+  Simulation s;
+  restore(s, snap);
+  const Eigen::Matrix3d effective = contact_stress(s, true), walls = wall_stress(s.box);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(effective(a, a), walls(a, a), 0.02 * walls(a, a)) << "axis " << a << " of " << checkpoint;
+  EXPECT_NEAR(invariants(effective).p, invariants(walls).p, 0.02 * invariants(walls).p);
+}
+
+// The cells' volumetric strain is exactly minus the V0-weighted mean pore pressure over Kw
+// (u_P = -Kw (V_P - V0_P) / V0_P summed with weights V0_P), to rounding (1e-9 relative).
+void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
+  const Snapshot snap = read_checkpoint(checkpoint.string());
+  ASSERT_TRUE(snap.pore_water.has_value());
+  Simulation s;
+  restore(s, snap);
+  const PoreStage stage(*snap.pore_water, s.grains);
+  const pore::PoreConstraint& water = stage.constraint();
+  double weighted = 0.0, v0 = 0.0;
+  for (std::int32_t p = 0; p < water.n_parts(); ++p) {
+    weighted += water.part_pressure(p) * water.part_reference_volume(p);
+    v0 += water.part_reference_volume(p);
+  }
+  const double eps_cells = pore_measures(s).eps_v_cells;  // compression positive
+  EXPECT_NEAR(eps_cells, weighted / v0 / kw, 1e-9 * std::abs(eps_cells) + 1e-15);
+}
+
+class Seeded : public testing::TestWithParam<int> {};
+
+// Loose (mu0 = 0.2), Kw = 10 MPa, Nc = 33: by eps_z = 1% p' falls below 10% of its peak (measured
+// 6.0-6.6%), u_b reaches 90% of the total mean stress (0.93), Cn falls below half its start
+// (0.28-0.35 of it); the cells' volumetric strain stays below 1e-3 (6e-4: u of about 5 kPa over
+// 10 MPa). The same sample with Kw = 0 does not liquefy: p' stays above half its start and u_b
+// below 5% of p (it is zero: no water stiffness, no pressure).
+TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
+  const int seed = GetParam();
+  const fs::path loose_dir = run_dir("loose", seed);
+  const Series loose = shear("loose", seed, loose_dir);
+  ASSERT_GT(loose.rows.size(), 10u);
+  EXPECT_GE(loose.rows.back()[kEpsZ], 0.01);
+  const auto p_eff = loose.column(kPEff), p = loose.column(kP), u_b = loose.column(kUB),
+             cn = loose.column(kCn), eps_cells = loose.column(kEpsVCells);
+  const double peak = *std::max_element(p_eff.begin(), p_eff.end());
+  EXPECT_LT(*std::min_element(p_eff.begin(), p_eff.end()), 0.1 * peak);
+  double u_ratio = 0.0, eps_cells_max = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    u_ratio = std::max(u_ratio, u_b[k] / p[k]);
+    eps_cells_max = std::max(eps_cells_max, std::abs(eps_cells[k]));
+  }
+  EXPECT_GT(u_ratio, 0.9);
+  EXPECT_LT(*std::min_element(cn.begin(), cn.end()), 0.5 * cn.front());
+  EXPECT_LT(eps_cells_max, 1e-3);
+  expect_stress_matches_walls(loose_dir / "compression" / "checkpoint.h5");
+  expect_cells_follow_the_water(loose_dir / "checkpoint.h5", 10e6);
+
+  const Series drained = shear("drained", seed, run_dir("drained", seed), loose_dir);
+  const auto d_p_eff = drained.column(kPEff), d_p = drained.column(kP), d_u = drained.column(kUB);
+  EXPECT_GT(*std::min_element(d_p_eff.begin(), d_p_eff.end()), 0.5 * d_p_eff.front());
+  for (std::size_t k = 0; k < d_p.size(); ++k) EXPECT_LT(std::abs(d_u[k]), 0.05 * d_p[k]);
+}
+
+// Dense (mu0 = 0), Kw = 10 MPa: the sample dilates against the water and hardens: p' at
+// eps_z = 1% above its start.
+TEST_P(Seeded, DenseSampleHardens) {
+  const int seed = GetParam();
+  const fs::path dir = run_dir("dense", seed);
+  const Series dense = shear("dense", seed, dir);
+  const auto p_eff = dense.column(kPEff);
+  EXPECT_GT(p_eff.back(), p_eff.front());
+  expect_stress_matches_walls(dir / "compression" / "checkpoint.h5");
+}
+
+INSTANTIATE_TEST_SUITE_P(Triaxial, Seeded, testing::Values(1, 2, 3));
+
+}  // namespace
+}  // namespace quicksand
