@@ -28,6 +28,8 @@ quicksand_test(test_measure engine/measure_test.cpp)
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
+# Pore water on lattices and coplanar wall layers: degenerate Delaunay ties (issue 6).
+quicksand_test(test_degenerate_mesh engine/degenerate_mesh_test.cpp)
 
 # The `quicksand` command end to end: help, a valid and a broken scene, a short run.
 add_test(NAME cli.help COMMAND quicksand --help)
