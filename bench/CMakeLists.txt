@@ -6,3 +6,8 @@ find_package(benchmark REQUIRED)
 add_executable(quicksand_micro_benchmarks micro_benchmarks.cpp)
 target_link_libraries(quicksand_micro_benchmarks PRIVATE quicksand_engine benchmark::benchmark quicksand_warnings)
 target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
+add_executable(quicksand_stability_sweep stability_sweep.cpp)
+target_link_libraries(quicksand_stability_sweep PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
+target_compile_definitions(quicksand_stability_sweep PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,16 +1,24 @@
 // The stability limit dt_crit (PHYSICS.md section 2): its value for the paper's grains, a run well
-// below it that stays bounded, and one above it that blows up.
+// below it that stays bounded, and one above it that blows up; through the run loop, dry and with
+// pore water, the estimate is safe and within 3x of the real limit, and the guard catches a run
+// beyond it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
+#include <sstream>
+#include <string>
 
+#include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
+#include "engine/runner.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stability.hpp"
 #include "engine_test_support.hpp"
+#include "stability_scene.hpp"
 
 namespace quicksand {
 namespace {
@@ -83,6 +91,46 @@ TEST(Stability, BoundedBelowTheLimitBlowsUpAboveIt) {
               "after %d steps (overlap ratio %.2e, E/E0 %.2e)\n",
               safe.max_overlap_ratio, safe.energy_growth, safe.steps_run, unsafe.steps_run,
               unsafe.max_overlap_ratio, unsafe.energy_growth);
+}
+
+RunResult run_case(const test::StabilityCase& c, double fraction, std::int64_t steps,
+                   const std::filesystem::path& dir) {
+  RunOptions o;
+  o.out_dir = dir;
+  o.overwrite = true;
+  std::ostringstream log;
+  const std::string packing = std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt";
+  return run_scene(parse_scene(test::stability_scene(packing, c, fraction, steps), "stability.toml"),
+                   o, log);
+}
+
+// The dense packing at rest in fixed walls, through the run loop and its guard, dry and with pore
+// water (Kw = 10, 100 MPa; Nc = 33, 3). At dt_crit (which includes the pore stiffness) 2000 steps
+// complete; at 3 dt_crit the guard fires within the first check (100 steps), so the real limit
+// lies below 3 dt_crit. bench/stability_sweep.cpp bisects the real limit with 3000-step runs:
+// 2.55 dt_crit dry, 1.81 and 1.23 at Nc = 33 (Kw = 10, 100 MPa), 1.30 and 1.27 at Nc = 3
+// (docs/stability.md). Beyond it the run stops with blew_up, says why and where the last good
+// state is, and that state (the last check before the blow-up) is on disk and finite.
+TEST(Stability, EstimateIsSafeAndWithinThreeTimesOfTheRealLimit) {
+  const test::SingleThread serial;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "quicksand-test-limit";
+  for (const test::StabilityCase& c : test::kStabilityCases) {
+    SCOPED_TRACE(c.name);
+    const RunResult safe = run_case(c, 1.0, 2000, dir);
+    EXPECT_EQ(safe.outcome, RunOutcome::completed) << safe.message;
+    const RunResult beyond = run_case(c, 3.0, 2000, dir);
+    ASSERT_EQ(beyond.outcome, RunOutcome::blew_up) << beyond.message;
+    EXPECT_LE(beyond.steps, 100);
+    EXPECT_NE(beyond.message.find("blew up at step"), std::string::npos) << beyond.message;
+    EXPECT_NE(beyond.message.find("last good state (step 0)"), std::string::npos) << beyond.message;
+    const Snapshot good = read_checkpoint((dir / "checkpoint.h5").string());
+    EXPECT_EQ(good.step, 0);
+    EXPECT_EQ(good.pore_water.has_value(), c.kw >= 0.0);
+    for (const Vec3& x : good.grains.position) ASSERT_TRUE(std::isfinite(norm2(x)));
+    std::printf("%-14s 1.0 dt_crit: %s; 3.0 dt_crit: %s\n", c.name, safe.message.c_str(),
+                beyond.message.substr(0, beyond.message.find(". The last")).c_str());
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
