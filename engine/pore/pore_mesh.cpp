@@ -1,6 +1,7 @@
 #include "engine/pore/pore_mesh.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,8 @@
 
 namespace quicksand::pore {
 namespace {
+
+std::atomic<std::size_t> meshes_built{0};
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("pore mesh: " + what);
@@ -139,6 +142,7 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
 
   const auto t0 = std::chrono::steady_clock::now();
   PoreMesh mesh;
+  meshes_built.fetch_add(1, std::memory_order_relaxed);
   mesh.cells = delaunay_cells(centres);
   for (Cell& c : mesh.cells) c = canonical(c);
   // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
@@ -190,5 +194,7 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
   }
   return mesh;
 }
+
+std::size_t pore_meshes_built() { return meshes_built.load(std::memory_order_relaxed); }
 
 }  // namespace quicksand::pore

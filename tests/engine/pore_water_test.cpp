@@ -357,10 +357,14 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
 
 // A dry run's checkpoint gets its mesh at the start of the pore-water run that continues it; a
 // continuation must keep the checkpoint's water as built; a scene without [pore_water] drops it.
+// A dry scene never triangulates (a stage it does not enable costs nothing), nor does a run that
+// continues or drops a checkpoint's mesh: only the run that builds one does, once.
 TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
   const fs::path dry = scratch("dry"), wet = scratch("wet"), changed = scratch("changed"),
-                 drained = scratch("drained");
+                 drained = scratch("drained"), continued = scratch("continued");
+  const std::size_t built = pore::pore_meshes_built();
   ASSERT_EQ(run(pore_scene("50", ""), dry).outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built);
   EXPECT_FALSE(read_checkpoint((dry / "checkpoint.h5").string()).pore_water);
   EXPECT_FALSE(run_json(dry).contains("pore_water"));
   const auto dry_ends = series_ends(dry);
@@ -368,8 +372,11 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
     EXPECT_EQ(column(dry_ends, name), 0.0) << name;
 
   ASSERT_EQ(run(pore_scene("50"), wet, dry / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
   EXPECT_EQ(run_json(wet)["pore_water"]["source"], "built");
   EXPECT_TRUE(read_checkpoint((wet / "checkpoint.h5").string()).pore_water);
+  ASSERT_EQ(run(pore_scene("50"), continued, wet / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
 
   try {
     run(pore_scene("50", "kw = 2e7"), changed, wet / "checkpoint.h5");
@@ -382,6 +389,7 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
   ASSERT_EQ(run(pore_scene("50", ""), drained, wet / "checkpoint.h5").outcome,
             RunOutcome::completed);
   EXPECT_FALSE(read_checkpoint((drained / "checkpoint.h5").string()).pore_water);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
 }
 
 }  // namespace
