@@ -47,6 +47,29 @@ PoreMeasures pore_measures(const Simulation& s) {
           c.energy()};
 }
 
+InversionWatch::InversionWatch(const Simulation& s) {
+  if (const PoreStage* stage = find_pore_stage(s)) {
+    at_start_ = stage->constraint().inverted_cells();
+    done_ = false;
+  }
+}
+
+std::string InversionWatch::check(const Simulation& s, const Reference& start) {
+  if (done_) return {};
+  const std::size_t now = find_pore_stage(s)->constraint().inverted_cells();
+  if (now <= at_start_) return {};
+  done_ = true;
+  std::ostringstream w;
+  w.precision(3);
+  w << "quicksand: warning: at step " << s.step << " (axial strain eps_z = "
+    << 1.0 - s.box.length(2) / start.length[2] << ") " << now - at_start_
+    << " pore cell(s) turned inside out (V <= 0, " << now << " of "
+    << find_pore_stage(s)->constraint().n_cells()
+    << " now): the fixed mesh no longer follows the pore space there; series.csv counts them "
+       "(inverted_cells)\n";
+  return w.str();
+}
+
 std::string summary(const pore::MeshReport& r) {
   std::ostringstream s;
   s.precision(3);

@@ -9,6 +9,7 @@
 #include "engine/pore/pore_constraint.hpp"
 #include "engine/pore/pore_mesh.hpp"
 #include "engine/scene.hpp"
+#include "engine/series.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stage.hpp"
 
@@ -73,6 +74,23 @@ struct PoreMeasures {
   double energy = 0.0;             // J, stored in the water
 };
 PoreMeasures pore_measures(const Simulation& s);
+
+// The mesh is kept fixed (PHYSICS.md section 3: the paper's strains are small), so at large strain
+// grains move through the faces of their cells and fold them over (V <= 0). An inverted cell does
+// no numerical harm (only a part's V0_P is divided by), but it shows that the mesh no longer
+// describes the pore space around it. The run loop asks this watch at each check: it gives one
+// warning line, with the step and the axial strain, the first time more cells are inverted than at
+// the start of the run (a lattice's slivers, or a continued large-strain run, may start inverted).
+class InversionWatch {
+ public:
+  explicit InversionWatch(const Simulation& s);
+  // The warning, once; empty before, after and in a dry run.
+  std::string check(const Simulation& s, const Reference& start);
+
+ private:
+  std::size_t at_start_ = 0;
+  bool done_ = true;
+};
 
 // One line for the log: cells, slivers, parts and their spread, build time.
 std::string summary(const pore::MeshReport& r);

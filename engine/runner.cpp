@@ -227,6 +227,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       << digits(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
       << " s), " << scene.steps << " steps" << (scene.until_equilibrium ? " at most" : "") << "\n";
 
+  InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_stage.hpp)
   const double energy0 = energies(sim).total();
   const double work0 = sim.wall_work;
   Snapshot last_good = capture(sim, rng.state());
@@ -270,6 +271,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         break;
       }
       last_good = capture(sim, rng.state());
+      log << inversions.check(sim, reference);
       if (scene.until_equilibrium && at_equilibrium(sim, scene.equilibrium, e)) {
         result.outcome = RunOutcome::equilibrium;
         result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +

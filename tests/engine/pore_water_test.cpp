@@ -212,6 +212,42 @@ TEST(PoreWater, StableStepIncludesThePoreStiffness) {
   }
 }
 
+// (f) The first inverted cell of a run is reported once, with the step and the axial strain: one
+// grain of the dense packing reflected through the face opposite it in its first cell turns that
+// cell (at least) inside out.
+TEST(PoreWater, FirstInvertedCellIsReportedOnce) {
+  const test::SingleThread serial;
+  Simulation s;
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+  s.prepare();
+  const PoreStage& water = add_pore_water(s, kKw, 33);
+  const Reference start = reference_of(s.box);
+  InversionWatch watch(s);
+  ASSERT_EQ(water.constraint().inverted_cells(), 0u);
+  EXPECT_EQ(watch.check(s, start), "");
+  const pore::Cell& cell = water.constraint().mesh().cells[0];
+  const Vec3 a = s.grains.position[cell[1]], b = s.grains.position[cell[2]],
+             c = s.grains.position[cell[3]];
+  const Vec3 n = cross(b - a, c - a) * (1.0 / norm(cross(b - a, c - a)));
+  Vec3& x = s.grains.position[cell[0]];
+  x -= (2.0 * dot(x - a, n)) * n;
+  s.step = 1234;
+  s.refresh_forces();
+  const std::size_t inverted = water.constraint().inverted_cells();
+  ASSERT_GT(inverted, 0u);
+  const std::string warning = watch.check(s, start);
+  EXPECT_NE(warning.find("warning: at step 1234 (axial strain eps_z = 0)"), std::string::npos)
+      << warning;
+  EXPECT_NE(warning.find(std::to_string(inverted) + " pore cell(s) turned inside out"),
+            std::string::npos)
+      << warning;
+  EXPECT_EQ(watch.check(s, start), "");  // once
+  Simulation dry;
+  test::load_packing(dry, test::paper_material(0.2, 0.2), 1.0);
+  dry.prepare();
+  EXPECT_EQ(InversionWatch(dry).check(dry, reference_of(dry.box)), "");
+}
+
 // --- Scenes -------------------------------------------------------------------------------------
 
 const std::string& kTwoGrains = test::kTwoListedGrains;
