@@ -2,7 +2,7 @@
 """Chart of bench/stability_sweep.cpp's CSV: for each configuration, the runs' dt / dt_crit (log
 axis) marked stable or blown up, and the bracket of the real limit. Usage:
   build/bench/quicksand_stability_sweep --csv docs/stability_sweep.csv
-  bench/plot_stability_sweep.py docs/stability_sweep.csv docs/stability_sweep.png
+  bench/plot_stability_sweep.py docs/stability_sweep.csv docs/stability_sweep.png [TITLE]
 """
 import csv
 import sys
@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def main(csv_path, png_path):
+def main(csv_path, png_path, title):
     rows = list(csv.DictReader(open(csv_path)))
     names = list(dict.fromkeys(r["configuration"] for r in rows))
     fig, ax = plt.subplots(figsize=(8, 0.7 * len(names) + 1.6))
@@ -35,7 +35,7 @@ def main(csv_path, png_path):
     ax.set_xscale("log")
     ax.set_yticks(range(len(names)), names, fontsize=8)
     ax.set_xlabel("dt / dt_crit")
-    ax.set_title("Dense 5 kPa packing (2000 grains), 3000-step runs through the run loop")
+    ax.set_title(title)
     ax.set_ylim(-1.1, len(names) - 0.5)  # room for the legend under the lowest row
     ax.legend(fontsize=8, loc="lower center", ncol=4)
     fig.tight_layout()
@@ -43,4 +43,5 @@ def main(csv_path, png_path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(sys.argv[1], sys.argv[2],
+         sys.argv[3] if len(sys.argv) > 3 else "Dense 5 kPa packing, 3000-step runs through the run loop")

@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -61,11 +62,13 @@ int main(int argc, char** argv) {
   std::string csv = "stability_sweep.csv";
   std::int64_t steps = 3000;
   int threads = 1, bisections = 6;
+  std::vector<std::string> only;
   app.add_option("--packing", packing, "packing file (x y z r, header Lx= Ly= Lz=)");
   app.add_option("--steps", steps, "steps per run")->check(CLI::PositiveNumber);
   app.add_option("--bisections", bisections, "bisection steps after the grid")->check(CLI::NonNegativeNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   app.add_option("--csv", csv, "output CSV");
+  app.add_option("--cases", only, "configurations to run (default: all)")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
   packing = fs::absolute(packing).string();
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
          "message\n";
   out.precision(8);
   for (const test::StabilityCase& c : test::kStabilityCases) {
+    if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
     auto record = [&](const char* phase, const Trial& t) {
       out << c.name << ',' << (c.kw < 0 ? 0.0 : c.kw) << ',' << c.cells_per_part << ',' << phase
           << ',' << t.fraction << ',' << t.dt << ',' << t.dt_crit << ',' << t.dt_crit_dry << ','
