@@ -236,6 +236,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       << " s), " << scene.steps << " steps"
       << (scene.until_equilibrium || scene.until_axial_strain > 0.0 ? " at most" : "") << "\n";
 
+  InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_stage.hpp)
   const double energy0 = energies(sim).total();
   const double work0 = sim.wall_work;
   Snapshot last_good = capture(sim, rng.state());
@@ -280,6 +281,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         break;
       }
       last_good = capture(sim, rng.state());
+      log << inversions.check(sim, reference);
       if (scene.until_equilibrium && at_equilibrium(sim, scene.equilibrium, e)) {
         result.outcome = RunOutcome::equilibrium;
         result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +

@@ -30,6 +30,8 @@ target_link_libraries(test_protocol PRIVATE HDF5::HDF5)  # reads series.h5
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
+# Pore water on lattices and coplanar wall layers: degenerate Delaunay ties (issue 6).
+quicksand_test(test_degenerate_mesh engine/degenerate_mesh_test.cpp)
 
 # The triaxial protocol end to end on the quick scenes, three seeds each (the issue's acceptance).
 quicksand_test(test_triaxial protocol/triaxial_test.cpp)

@@ -212,6 +212,42 @@ TEST(PoreWater, StableStepIncludesThePoreStiffness) {
   }
 }
 
+// (f) The first inverted cell of a run is reported once, with the step and the axial strain: one
+// grain of the dense packing reflected through the face opposite it in its first cell turns that
+// cell (at least) inside out.
+TEST(PoreWater, FirstInvertedCellIsReportedOnce) {
+  const test::SingleThread serial;
+  Simulation s;
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+  s.prepare();
+  const PoreStage& water = add_pore_water(s, kKw, 33);
+  const Reference start = reference_of(s.box);
+  InversionWatch watch(s);
+  ASSERT_EQ(water.constraint().inverted_cells(), 0u);
+  EXPECT_EQ(watch.check(s, start), "");
+  const pore::Cell& cell = water.constraint().mesh().cells[0];
+  const Vec3 a = s.grains.position[cell[1]], b = s.grains.position[cell[2]],
+             c = s.grains.position[cell[3]];
+  const Vec3 n = cross(b - a, c - a) * (1.0 / norm(cross(b - a, c - a)));
+  Vec3& x = s.grains.position[cell[0]];
+  x -= (2.0 * dot(x - a, n)) * n;
+  s.step = 1234;
+  s.refresh_forces();
+  const std::size_t inverted = water.constraint().inverted_cells();
+  ASSERT_GT(inverted, 0u);
+  const std::string warning = watch.check(s, start);
+  EXPECT_NE(warning.find("warning: at step 1234 (axial strain eps_z = 0)"), std::string::npos)
+      << warning;
+  EXPECT_NE(warning.find(std::to_string(inverted) + " pore cell(s) turned inside out"),
+            std::string::npos)
+      << warning;
+  EXPECT_EQ(watch.check(s, start), "");  // once
+  Simulation dry;
+  test::load_packing(dry, test::paper_material(0.2, 0.2), 1.0);
+  dry.prepare();
+  EXPECT_EQ(InversionWatch(dry).check(dry, reference_of(dry.box)), "");
+}
+
 // --- Scenes -------------------------------------------------------------------------------------
 
 const std::string& kTwoGrains = test::kTwoListedGrains;
@@ -357,10 +393,14 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
 
 // A dry run's checkpoint gets its mesh at the start of the pore-water run that continues it; a
 // continuation must keep the checkpoint's water as built; a scene without [pore_water] drops it.
+// A dry scene never triangulates (a stage it does not enable costs nothing), nor does a run that
+// continues or drops a checkpoint's mesh: only the run that builds one does, once.
 TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
   const fs::path dry = scratch("dry"), wet = scratch("wet"), changed = scratch("changed"),
-                 drained = scratch("drained");
+                 drained = scratch("drained"), continued = scratch("continued");
+  const std::size_t built = pore::pore_meshes_built();
   ASSERT_EQ(run(pore_scene("50", ""), dry).outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built);
   EXPECT_FALSE(read_checkpoint((dry / "checkpoint.h5").string()).pore_water);
   EXPECT_FALSE(run_json(dry).contains("pore_water"));
   const auto dry_ends = series_ends(dry);
@@ -368,8 +408,11 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
     EXPECT_EQ(column(dry_ends, name), 0.0) << name;
 
   ASSERT_EQ(run(pore_scene("50"), wet, dry / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
   EXPECT_EQ(run_json(wet)["pore_water"]["source"], "built");
   EXPECT_TRUE(read_checkpoint((wet / "checkpoint.h5").string()).pore_water);
+  ASSERT_EQ(run(pore_scene("50"), continued, wet / "checkpoint.h5").outcome, RunOutcome::completed);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
 
   try {
     run(pore_scene("50", "kw = 2e7"), changed, wet / "checkpoint.h5");
@@ -382,6 +425,7 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
   ASSERT_EQ(run(pore_scene("50", ""), drained, wet / "checkpoint.h5").outcome,
             RunOutcome::completed);
   EXPECT_FALSE(read_checkpoint((drained / "checkpoint.h5").string()).pore_water);
+  EXPECT_EQ(pore::pore_meshes_built(), built + 1);
 }
 
 }  // namespace
