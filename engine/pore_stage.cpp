@@ -4,6 +4,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/measure.hpp"
+
 namespace quicksand {
 
 PoreStage::PoreStage(PoreWaterRecord record, const Grains& g)
@@ -54,7 +56,7 @@ InversionWatch::InversionWatch(const Simulation& s) {
   }
 }
 
-std::string InversionWatch::check(const Simulation& s, const Reference& start) {
+std::string InversionWatch::check(const Simulation& s) {
   if (done_) return {};
   const std::size_t now = find_pore_stage(s)->constraint().inverted_cells();
   if (now <= at_start_) return {};
@@ -62,7 +64,7 @@ std::string InversionWatch::check(const Simulation& s, const Reference& start) {
   std::ostringstream w;
   w.precision(3);
   w << "quicksand: warning: at step " << s.step << " (axial strain eps_z = "
-    << 1.0 - s.box.length(2) / start.length[2] << ") " << now - at_start_
+    << axial_strain(s.box) << ") " << now - at_start_
     << " pore cell(s) turned inside out (V <= 0, " << now << " of "
     << find_pore_stage(s)->constraint().n_cells()
     << " now): the fixed mesh no longer follows the pore space there; series.csv counts them "

@@ -85,7 +85,7 @@ class InversionWatch {
  public:
   explicit InversionWatch(const Simulation& s);
   // The warning, once; empty before, after and in a dry run.
-  std::string check(const Simulation& s, const Reference& start);
+  std::string check(const Simulation& s);
 
  private:
   std::size_t at_start_ = 0;

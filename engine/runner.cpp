@@ -281,7 +281,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         break;
       }
       last_good = capture(sim, rng.state());
-      log << inversions.check(sim, reference);
+      log << inversions.check(sim);
       if (scene.until_equilibrium && at_equilibrium(sim, scene.equilibrium, e)) {
         result.outcome = RunOutcome::equilibrium;
         result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +

@@ -221,10 +221,9 @@ TEST(PoreWater, FirstInvertedCellIsReportedOnce) {
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
   s.prepare();
   const PoreStage& water = add_pore_water(s, kKw, 33);
-  const Reference start = reference_of(s.box);
   InversionWatch watch(s);
   ASSERT_EQ(water.constraint().inverted_cells(), 0u);
-  EXPECT_EQ(watch.check(s, start), "");
+  EXPECT_EQ(watch.check(s), "");
   const pore::Cell& cell = water.constraint().mesh().cells[0];
   const Vec3 a = s.grains.position[cell[1]], b = s.grains.position[cell[2]],
              c = s.grains.position[cell[3]];
@@ -235,17 +234,17 @@ TEST(PoreWater, FirstInvertedCellIsReportedOnce) {
   s.refresh_forces();
   const std::size_t inverted = water.constraint().inverted_cells();
   ASSERT_GT(inverted, 0u);
-  const std::string warning = watch.check(s, start);
+  const std::string warning = watch.check(s);
   EXPECT_NE(warning.find("warning: at step 1234 (axial strain eps_z = 0)"), std::string::npos)
       << warning;
   EXPECT_NE(warning.find(std::to_string(inverted) + " pore cell(s) turned inside out"),
             std::string::npos)
       << warning;
-  EXPECT_EQ(watch.check(s, start), "");  // once
+  EXPECT_EQ(watch.check(s), "");  // once
   Simulation dry;
   test::load_packing(dry, test::paper_material(0.2, 0.2), 1.0);
   dry.prepare();
-  EXPECT_EQ(InversionWatch(dry).check(dry, reference_of(dry.box)), "");
+  EXPECT_EQ(InversionWatch(dry).check(dry), "");
 }
 
 // --- Scenes -------------------------------------------------------------------------------------

@@ -73,8 +73,8 @@ void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
   ASSERT_TRUE(snap.pore_water.has_value());
   Simulation s;
   restore(s, snap);
-  const PoreStage stage(*snap.pore_water, s.grains);
-  const pore::PoreConstraint& water = stage.constraint();
+  s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains));
+  const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
   double weighted = 0.0, v0 = 0.0;
   for (std::int32_t p = 0; p < water.n_parts(); ++p) {
     weighted += water.part_pressure(p) * water.part_reference_volume(p);
