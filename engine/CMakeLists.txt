@@ -7,6 +7,7 @@ add_library(quicksand_engine STATIC
   stability.cpp
   simulation.cpp
   measure.cpp
+  contact_records.cpp
   packing_file.cpp
   scene.cpp
   snapshot.cpp
@@ -22,6 +23,9 @@ target_link_libraries(quicksand_engine
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 nlohmann_json::nlohmann_json
   PRIVATE quicksand_warnings)
+if(HDF5_IS_PARALLEL)
+  target_link_libraries(quicksand_engine PRIVATE MPI::MPI_C)
+endif()
 
 # The pore-water constraint is a library of its own (it includes only engine/vec3.hpp, so the
 # dependency runs one way: engine -> pore); pore_stage.cpp wires it in as a force stage.

@@ -39,6 +39,8 @@ class Contacts {
   std::span<const Vec3> tangential_springs() const { return tangential_; }
   // Empty while the material has no rolling resistance (it costs nothing then).
   std::span<const Vec3> rolling_springs() const { return rolling_; }
+  // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
+  std::span<const double> dashpots() const { return dashpot_; }
   std::size_t listed() const { return list_.size(); }
   std::size_t bytes() const;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/contact_geometry.hpp"
 #include "engine/reduce.hpp"
 
 namespace quicksand {
@@ -32,25 +33,6 @@ Eigen::Matrix3d outer(const Vec3& a, const Vec3& b) {
   return m;
 }
 
-// Elastic normal + friction force that i exerts on j, from the state alone: kn delta n + kt xi
-// (friction on i is -kt xi, the stored spring being already capped).
-struct ContactForce {
-  bool touching;
-  Vec3 f, branch;
-  double overlap;
-};
-ContactForce contact_force(const Simulation& s, std::size_t p) {
-  const Grains& g = s.grains;
-  const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
-  const Vec3 b = g.position[j] - g.position[i];
-  const double d = norm(b);
-  const double overlap = g.radius[i] + g.radius[j] - d;
-  if (!(overlap > 0.0)) return {false, {}, b, 0.0};
-  const Vec3 n = (1.0 / d) * b;
-  return {true, (s.material.kn * overlap) * n + s.material.kt * s.contacts().tangential_springs()[p],
-          b, overlap};
-}
-
 }  // namespace
 
 Energies energies(const Simulation& s) {
@@ -63,7 +45,7 @@ Energies energies(const Simulation& s) {
   });
   const Material& m = s.material;
   e.contact = deterministic_sum<double>(s.contacts().listed(), [&](std::size_t p) {
-    const ContactForce c = contact_force(s, p);
+    const PairContact c = pair_contact(s, p);
     if (!c.touching) return 0.0;
     const auto rolling = s.contacts().rolling_springs();
     double roll = 0.0;
@@ -100,22 +82,15 @@ Vec3 angular_momentum(const Grains& g) {
 
 Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
   Tensor sum = deterministic_sum<Tensor>(s.contacts().listed(), [&](std::size_t p) {
-    const ContactForce c = contact_force(s, p);
-    return c.touching ? Tensor{outer(c.f, c.branch)} : Tensor{};
+    const PairContact c = pair_contact(s, p);
+    return c.touching ? Tensor{outer(c.force(), c.branch)} : Tensor{};
   });
   if (with_walls) {
-    const Grains& g = s.grains;
-    const Box& box = s.box;
-    sum += deterministic_sum<Tensor>(g.size(), [&](std::size_t i) {
+    sum += deterministic_sum<Tensor>(s.grains.size(), [&](std::size_t i) {
       Tensor t;
-      for (int w = 0; w < Box::kWalls; ++w) {
-        const double gap = box.gap(w, g.position[i]);
-        const double overlap = g.radius[i] - gap;
-        if (!(overlap > 0.0)) continue;
-        Vec3 normal;
-        normal[Box::axis(w)] = Box::outward(w);
-        t.m += outer((s.material.kn * overlap) * normal, gap * normal);
-      }
+      for_each_wall_contact(s, i, [&](const WallContact& c) {
+        t.m += outer((s.material.kn * c.overlap) * c.normal, c.gap * c.normal);
+      });
       return t;
     });
   }
@@ -134,15 +109,11 @@ double Region::volume() const {
 }
 
 Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region) {
-  const Grains& g = s.grains;
   const Tensor sum = deterministic_sum<Tensor>(s.contacts().listed(), [&](std::size_t p) {
-    const ContactForce c = contact_force(s, p);
+    const PairContact c = pair_contact(s, p);
     if (!c.touching) return Tensor{};
-    const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
-    const double d2 = norm2(c.branch), d = std::sqrt(d2);
-    const double a = 0.5 * (g.radius[i] * g.radius[i] - g.radius[j] * g.radius[j] + d2) / d;
-    const Vec3 point = g.position[i] + (a / d) * c.branch;
-    return region.contains(point) ? Tensor{outer(c.f, c.branch)} : Tensor{};
+    return region.contains(contact_point(s, p, c.branch)) ? Tensor{outer(c.force(), c.branch)}
+                                                          : Tensor{};
   });
   const Eigen::Matrix3d sigma = sum.m / region.volume();
   return 0.5 * (sigma + sigma.transpose());
@@ -152,13 +123,12 @@ ContactCounts contact_counts(const Simulation& s) {
   const Grains& g = s.grains;
   ContactCounts n{std::vector<int>(g.size(), 0), std::vector<int>(g.size(), 0)};
   for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
-    if (!contact_force(s, p).touching) continue;
+    if (!pair_contact(s, p).touching) continue;
     ++n.grains[s.contacts().first()[p]];
     ++n.grains[s.contacts().second()[p]];
   }
   for (std::size_t i = 0; i < g.size(); ++i)
-    for (int w = 0; w < Box::kWalls; ++w)
-      if (g.radius[i] - s.box.gap(w, g.position[i]) > 0.0) ++n.walls[i];
+    for_each_wall_contact(s, i, [&](const WallContact&) { ++n.walls[i]; });
   return n;
 }
 
@@ -177,7 +147,7 @@ Coordination coordination(const Simulation& s) {
   c.cn = static_cast<double>(pairs) / static_cast<double>(grains);  // pairs counted twice
   for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
     const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
-    if (!rattler[i] && !rattler[j] && contact_force(s, p).touching) ++kept;
+    if (!rattler[i] && !rattler[j] && pair_contact(s, p).touching) ++kept;
   }
   const std::size_t rest = grains - c.rattlers;
   c.cn_mech = rest ? 2.0 * static_cast<double>(kept) / static_cast<double>(rest) : 0.0;
@@ -206,8 +176,8 @@ double unbalanced_force_ratio(const Simulation& s) {
     return g.fixed(i) ? Mean{} : Mean{norm(g.force[i]), 1};
   });
   const Mean contact = deterministic_sum<Mean>(s.contacts().listed(), [&](std::size_t p) {
-    const ContactForce c = contact_force(s, p);
-    return c.touching ? Mean{norm(c.f), 1} : Mean{};
+    const PairContact c = pair_contact(s, p);
+    return c.touching ? Mean{norm(c.force()), 1} : Mean{};
   });
   if (contact.count == 0 || resultant.count == 0) return std::numeric_limits<double>::infinity();
   return (resultant.sum / resultant.count) / (contact.sum / contact.count);

@@ -47,6 +47,20 @@ PoreMeasures pore_measures(const Simulation& s) {
           c.energy()};
 }
 
+std::vector<PoreCellRecord> pore_records(const Simulation& s) {
+  const PoreStage* stage = find_pore_stage(s);
+  if (!stage) return {};
+  const pore::PoreConstraint& c = stage->constraint();
+  const pore::PoreMesh& mesh = c.mesh();
+  std::vector<PoreCellRecord> out(c.n_cells());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double v = c.cell_volume(k), v0 = mesh.reference_volume[k];
+    out[k] = {mesh.cells[k], mesh.part[k], c.part_pressure(mesh.part[k]), 1.0 - v / v0, v, v0,
+              v <= 0.0};
+  }
+  return out;
+}
+
 std::string summary(const pore::MeshReport& r) {
   std::ostringstream s;
   s.precision(3);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/pore/pore_constraint.hpp"
 #include "engine/pore/pore_mesh.hpp"
@@ -73,6 +74,19 @@ struct PoreMeasures {
   double energy = 0.0;             // J, stored in the water
 };
 PoreMeasures pore_measures(const Simulation& s);
+
+// One pore cell after the last force evaluation, as the pores file of a snapshot holds it.
+struct PoreCellRecord {
+  pore::Cell grains;                // local grain indices of the corners
+  std::int32_t partition = 0;       // the cell's part
+  double pore_pressure = 0.0;       // Pa, its part's u_P
+  double volumetric_strain = 0.0;   // of the cell, 1 - V / V0: compression positive like eps_v
+  double volume = 0.0;              // V, m^3, signed
+  double reference_volume = 0.0;    // V0, m^3
+  bool inverted = false;            // V <= 0
+};
+// Every cell in mesh order; empty for a dry run.
+std::vector<PoreCellRecord> pore_records(const Simulation& s);
 
 // One line for the log: cells, slivers, parts and their spread, build time.
 std::string summary(const pore::MeshReport& r);

@@ -67,6 +67,15 @@ class Box {
   // Distance from x to wall w's plane, positive inside the box.
   double gap(int w, const Vec3& x) const { return -outward(w) * (x[axis(w)] - walls[w].position); }
   Bounds bounds() const;
+  // The normal law of a wall contact (PHYSICS.md section 1, the grain's own mass as m_e): the
+  // dashpot m gamma_n (N s/m, 0 for a fixed grain; `factor` is Material::damping_factor()) and the
+  // approach speed of a grain of velocity v towards wall w, the wall's own motion included.
+  static double contact_dashpot(double factor, double kn, double inv_mass) {
+    return inv_mass > 0.0 ? factor * std::sqrt(kn / inv_mass) : 0.0;
+  }
+  double approach_speed(int w, const Vec3& v) const {
+    return outward(w) * v[axis(w)] + walls[w].inward_speed;
+  }
 
   // Adds every wall's contact force to the grains' forces and records each wall's force and count.
   void add_contact_forces(Grains& g, const Material& m);
@@ -101,12 +110,9 @@ void Box::add_contact_forces(Grains& g, const Material& m, Then&& then) {
         const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
         const double overlap = g.radius[i] - gap(w, g.position[i]);
         if (!(overlap > 0.0)) continue;
-        const double out = outward(w);
-        const double dashpot = g.inv_mass[i] > 0.0 ? factor * std::sqrt(m.kn / g.inv_mass[i]) : 0.0;
-        // Approach speed of the grain towards the wall (the wall's own motion included).
-        const double approach = out * g.velocity[i][a] + walls[w].inward_speed;
-        const double push = m.kn * overlap + dashpot * approach;  // on the wall, outward
-        g.force[i][a] -= out * push;
+        const double push = m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
+                                                  approach_speed(w, g.velocity[i]);  // on the wall, outward
+        g.force[i][a] -= outward(w) * push;
         s.force[w] += push;
         s.elastic[w] += m.kn * overlap;
         ++s.contacts[w];

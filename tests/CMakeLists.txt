@@ -24,6 +24,7 @@ add_subdirectory(pore)
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
 quicksand_test(test_measure engine/measure_test.cpp)
+quicksand_test(test_contact_records engine/contact_records_test.cpp)
 
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
