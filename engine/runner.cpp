@@ -50,7 +50,8 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
-  j["output"] = {{"interval", sc.output_interval}, {"checkpoint_interval", sc.checkpoint_interval}};
+  j["output"] = {{"interval", sc.output_interval}, {"checkpoint_interval", sc.checkpoint_interval},
+                 {"snapshot_interval", sc.snapshot_interval}};
   j["limits"] = {{"overlap_warn", sc.overlap_warn}, {"overlap_stop", sc.overlap_stop},
                  {"energy_growth", sc.energy_growth}, {"check_interval", sc.check_interval}};
   return j;
@@ -242,6 +243,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
                      "; lower run.dt or run.dt_safety";
   };
 
+  // Snapshot hook (RunOptions::snapshot_hook).
+  std::int64_t snapped = -1;
+  auto snapshot = [&](const Simulation& state) {
+    if (!options.snapshot_hook || state.step == snapped) return;
+    snapped = state.step;
+    options.snapshot_hook(state, reference);
+  };
+  if (!options.restart && scene.snapshot_interval) snapshot(sim);
+
   for (std::int64_t k = 1; k <= scene.steps; ++k) {
     const StepReport& rep = sim.advance();
     const double overlap = rep.contacts.max_overlap_ratio;
@@ -281,6 +291,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     if (k % interval == 0 || k == scene.steps) series.write(sim, reference);
     if (scene.checkpoint_interval && k % scene.checkpoint_interval == 0)
       write_checkpoint((dir / "checkpoint.h5").string(), capture(sim, rng.state()));
+    if (scene.snapshot_interval && sim.step % scene.snapshot_interval == 0) snapshot(sim);
     if (options.stop && options.stop->load()) {
       result.outcome = RunOutcome::interrupted;
       result.message = "interrupted at step " + std::to_string(sim.step) + "; resume with --restart " +
@@ -305,6 +316,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   const bool good = result.outcome != RunOutcome::blew_up;
   write_checkpoint((dir / "checkpoint.h5").string(), good ? capture(sim, rng.state()) : last_good);
   write_grains_csv(dir / "grains.csv", good ? sim.grains : last_good.grains);
+  if (good) {
+    snapshot(sim);
+  } else if (options.snapshot_hook) {
+    Simulation kept;
+    restore_with_pore_water(kept, last_good);
+    snapshot(kept);
+  }
   nlohmann::json info = describe(scene, sim, stable);
   info["outcome"] = {{"status", to_string(result.outcome)},
                      {"message", result.message}, {"steps", result.steps}, {"final_step", sim.step},

@@ -4,14 +4,21 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "engine/scene.hpp"
+#include "engine/series.hpp"
+#include "engine/simulation.hpp"
 
 namespace quicksand {
+
+// Receives a state to write out (apps write the run's VTK snapshots) and the box the run's strains
+// are relative to.
+using SnapshotHook = std::function<void(const Simulation& state, const Reference& reference)>;
 
 struct RunOptions {
   std::filesystem::path out_dir;
@@ -22,6 +29,10 @@ struct RunOptions {
   bool overwrite = false;
   // Set (from a signal handler) to stop after the current step, writing a checkpoint to resume from.
   const std::atomic<bool>* stop = nullptr;
+  // Called at the start of a fresh run and every `[output] snapshot_interval` steps (when > 0),
+  // and at the end: with the final state, the state it stopped at on interrupt, or the last good
+  // state after a blow-up. Never twice for one step. Empty: no snapshots.
+  SnapshotHook snapshot_hook;
 };
 
 enum class RunOutcome { completed, equilibrium, blew_up, interrupted };

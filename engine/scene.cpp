@@ -258,6 +258,8 @@ void read_run(Section s, Scene& scene) {
 void read_output(Section s, Scene& scene) {
   scene.output_interval = s.integer("interval", 0, 1, "a number of steps >= 1");
   scene.checkpoint_interval = s.integer("checkpoint_interval", 0, 1, "a number of steps >= 1");
+  scene.snapshot_interval =
+      s.integer("snapshot_interval", 0, 0, "a number of steps >= 0 (0: a snapshot at the end only)");
   s.finish();
 }
 

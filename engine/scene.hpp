@@ -78,6 +78,7 @@ struct Scene {
   // [output]
   std::int64_t output_interval = 0;      // series rows every k steps (0: steps / 100)
   std::int64_t checkpoint_interval = 0;  // 0: only at the end
+  std::int64_t snapshot_interval = 0;    // VTK snapshots every k steps; 0: only at the end
   // [limits] (PHYSICS.md section 2)
   double overlap_warn = 1e-4;   // of the smaller radius
   double overlap_stop = 1e-2;

@@ -33,4 +33,10 @@ void restore(Simulation& s, const Snapshot& snap) {
   s.contacts().restore(s.grains, snap.springs);
 }
 
+void restore_with_pore_water(Simulation& s, const Snapshot& snap) {
+  restore(s, snap);
+  s.stages.clear();
+  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains));
+}
+
 }  // namespace quicksand

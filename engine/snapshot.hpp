@@ -32,5 +32,8 @@ Snapshot capture(const Simulation& s, const std::string& rng_state);
 // Puts the snapshot's state into s and relists its contacts. Stages are left as they are: the
 // caller decides whether the scene continues the snapshot's pore water (PoreStage from the record).
 void restore(Simulation& s, const Snapshot& snap);
+// restore() with the snapshot's own pore water as the stage: the state exactly as it was, to look
+// at (the last good state of a blown-up run), not to continue with another scene.
+void restore_with_pore_water(Simulation& s, const Snapshot& snap);
 
 }  // namespace quicksand
