@@ -13,10 +13,19 @@ endif()
 option(QUICKSAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUICKSAND_BUILD_BENCH "Build the Google Benchmark and whole-run benchmarks" ON)
 option(QUICKSAND_NATIVE "Tune for the building machine's CPU (-march=native): the contact batch loop runs 2x faster with AVX-512 than with SSE2" ON)
-# Parts that depend on VTK, ParaView or Qt (docs/architecture.md, "Build routes").
-option(QUICKSAND_WITH_VTK "Build the run-directory export and the VTK analysis filters" OFF)
-option(QUICKSAND_WITH_PARAVIEW "Build vtkfilters as a ParaView 5.11 plugin (implies VTK from ParaView's SDK)" OFF)
+# Parts that depend on VTK, ParaView or Qt (docs/architecture.md, "Build routes"). The default is
+# route 1 of BUILD-NOTES: one tree on ParaView 5.11's SDK, whose VTK 9.2 every VTK target uses.
+option(QUICKSAND_WITH_PARAVIEW "Use ParaView 5.11's SDK (its VTK) for the export, render and filters, and build the plugin" ON)
+option(QUICKSAND_WITH_VTK "Without ParaView: the export, render and filters on the system VTK 9.1" OFF)
 option(QUICKSAND_WITH_QT "Build the optional Qt viewer (needs VTK)" OFF)
+set(QUICKSAND_USES_VTK OFF)
+if(QUICKSAND_WITH_PARAVIEW OR QUICKSAND_WITH_VTK)
+  set(QUICKSAND_USES_VTK ON)
+endif()
+if(QUICKSAND_USES_VTK)
+  # A ParaView plugin is a shared library loaded at run time: it cannot be built from static parts.
+  set(BUILD_SHARED_LIBS ON)
+endif()
 
 add_library(quicksand_warnings INTERFACE)
 target_compile_options(quicksand_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
@@ -29,13 +38,38 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-# The serial HDF5 flavour; a ParaView-SDK tree switches to the MPI one (BUILD-NOTES, route 1).
+# The serial HDF5 flavour; a ParaView-SDK tree switches to the OpenMPI one, which ParaView's VTK
+# links: two HDF5 libraries in one process would clash (BUILD-NOTES, route 1).
 set(HDF5_PREFER_PARALLEL ${QUICKSAND_WITH_PARAVIEW})
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_IS_PARALLEL)
+  # The parallel HDF5 headers include mpi.h: whatever links HDF5 links MPI too.
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+
+if(QUICKSAND_WITH_PARAVIEW)
+  # Without COMPONENTS: ParaView's config then finds every dependency of its VTK modules itself
+  # (the -dev packages of scripts/packages.txt), and defines the VTK:: targets.
+  find_package(ParaView 5.11 REQUIRED)
+  if(NOT HDF5_IS_PARALLEL)
+    message(FATAL_ERROR "QUICKSAND_WITH_PARAVIEW needs the OpenMPI HDF5 (libhdf5-mpi-dev) that "
+      "ParaView's VTK links; found the serial one: ${HDF5_C_LIBRARIES}")
+  endif()
+elseif(QUICKSAND_WITH_VTK)
+  # Plain Debian VTK 9.1 (libvtk9-dev), which links the serial HDF5.
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersCore
+    FiltersGeneral RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+    InteractionStyle IOImage)
+endif()
 
 add_subdirectory(engine)
-if(QUICKSAND_WITH_VTK OR QUICKSAND_WITH_PARAVIEW)
-  add_subdirectory(vtkfilters)
+if(QUICKSAND_USES_VTK)
+  add_subdirectory(export)
+  add_subdirectory(render)
+  # The analysis module is built once it exists as a VTK module (vtkfilters/vtk.module).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/vtkfilters/vtk.module)
+    add_subdirectory(vtkfilters)
+  endif()
 endif()
 if(QUICKSAND_WITH_QT)
   add_subdirectory(gui)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "engine/checkpoint.hpp"
@@ -13,6 +14,11 @@
 #include "engine/random.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene_setup.hpp"
+#ifdef QUICKSAND_HAS_VTK
+#include "apps/render_command.hpp"
+#include "export/snapshot_writer.hpp"
+#include "render/run_reader.hpp"
+#endif
 
 namespace {
 
@@ -28,12 +34,26 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
   options.stop = &stop_requested;
   options.overwrite = overwrite;
+#ifdef QUICKSAND_HAS_VTK
+  // A run continued in its own directory adds its snapshots to that directory's run.pvd.
+  namespace fs = std::filesystem;
+  const bool continues_here = !restart.empty() && fs::exists(restart) && fs::exists(out) &&
+                              fs::equivalent(fs::absolute(restart).parent_path(), out);
+  quicksand::vtk_export::SnapshotWriter snapshots(out, continues_here);
+  options.snapshot_hook = [&](const quicksand::Simulation& s, const quicksand::Reference& r) {
+    snapshots.write(s, r);
+  };
+#endif
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   const quicksand::RunResult r = quicksand::run_scene(scene, options, std::cerr);
   std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
             << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
-            << "(grains by id), series.csv (time series), run.json (resolved scene, timing)\n";
+            << "(grains by id), series.csv (time series), run.json (resolved scene, timing)"
+#ifdef QUICKSAND_HAS_VTK
+            << ", run.pvd (" << snapshots.snapshots() << " VTK snapshots in snapshots/)"
+#endif
+            << "\n";
   if (r.outcome == quicksand::RunOutcome::blew_up) return 3;
   if (r.outcome == quicksand::RunOutcome::interrupted) return 130;
   return 0;
@@ -83,11 +103,22 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a scene file and print its grains, box and time step");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
 
+#ifdef QUICKSAND_HAS_VTK
+  quicksand::apps::RenderArgs render_args;
+  auto* render = quicksand::apps::add_render_command(app, render_args);
+#endif
+
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
   try {
     if (run->parsed()) return run_command(scene_path, out, restart, overwrite);
     if (check->parsed()) return check_command(scene_path);
+#ifdef QUICKSAND_HAS_VTK
+    if (render->parsed()) return quicksand::apps::render_command(render_args, argc, argv);
+  } catch (const quicksand::render::RunReadError& e) {
+    std::cerr << "quicksand: " << e.what() << "\n";
+    return 2;
+#endif
   } catch (const quicksand::SceneError& e) {
     std::cerr << "quicksand: scene error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,99 @@
+#include "apps/render_command.hpp"
+
+#include <vtkRenderWindow.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "render/frame.hpp"
+#include "render/headless.hpp"
+#include "render/run_reader.hpp"
+
+namespace quicksand::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `last`, `all`, or N: N snapshots spread evenly over the run, the first and last included.
+std::vector<render::SnapshotEntry> choose(const std::vector<render::SnapshotEntry>& all,
+                                          const std::string& frames) {
+  if (frames == "last") return {all.back()};
+  if (frames == "all") return all;
+  const std::size_t n = std::min<std::size_t>(std::stoul(frames), all.size());
+  std::set<std::size_t> picked;
+  for (std::size_t k = 0; k < n; ++k)
+    picked.insert(n == 1 ? all.size() - 1 : (k * (all.size() - 1) + (n - 1) / 2) / (n - 1));
+  std::vector<render::SnapshotEntry> out;
+  for (std::size_t k : picked) out.push_back(all[k]);
+  return out;
+}
+
+std::string frame_name(const std::string& field, long long step) {
+  std::ostringstream s;
+  s << field << "_step_" << std::setw(10) << std::setfill('0') << step << ".png";
+  return s.str();
+}
+
+}  // namespace
+
+CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
+  auto* render = app.add_subcommand("render", "Render PNG frames of a run directory (offscreen; "
+                                              "under xvfb-run when there is no X display)");
+  render->add_option("run", args.run_dir, "run directory written by `quicksand run`")->required();
+  render->add_option("-o,--output", args.out_dir, "directory for the PNG frames (created)");
+  render->add_option("--field", args.fields,
+                     "colour by (several: a frame each); default pore_pressure with pore water, "
+                     "else coordination")
+      ->check(CLI::IsMember({"pore_pressure", "partition", "coordination", "velocity", "force"}));
+  render->add_option("--frames", args.frames, "last, all, or N frames spread over the run")
+      ->check([](const std::string& v) {
+        if (v == "last" || v == "all") return std::string();
+        const bool number = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos &&
+                            std::stoul(v) > 0;
+        return number ? std::string() : "expected last, all or a number of frames >= 1, got " + v;
+      });
+  render->add_option("--clip", args.clip, "cut the sample at the middle of this axis and look "
+                                          "along it (none: the whole sample from +y)")
+      ->check(CLI::IsMember({"x", "y", "z", "none"}));
+  render->add_option("--size", args.size, "frame size in pixels, WxH")->check([](const std::string& v) {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream in(v);
+    const bool ok = (in >> w >> x >> h) && x == 'x' && in.peek() == EOF && w >= 16 && h >= 16 &&
+                    w <= 8192 && h <= 8192;
+    return ok ? std::string() : "expected WxH with 16 <= W, H <= 8192, e.g. 1024x768, got " + v;
+  });
+  return render;
+}
+
+int render_command(const RenderArgs& args, int argc, char** argv) {
+  // Read before looking for a display: a bad run directory is reported without starting Xvfb.
+  const auto all = render::read_run_collection(args.run_dir);
+  const auto chosen = choose(all, args.frames);
+  render::FrameOptions options;
+  options.clip_axis = args.clip == "none" ? -1 : args.clip[0] - 'x';
+  char x = 0;
+  std::istringstream(args.size) >> options.width >> x >> options.height;
+  return render::with_display(argc, argv, [&](void* display) {
+    const auto window = render::offscreen_window(display);
+    fs::create_directories(args.out_dir);
+    for (const render::SnapshotEntry& e : chosen) {
+      const render::SnapshotData snap = render::read_snapshot(e.vtm);
+      std::vector<std::string> fields = args.fields;
+      if (fields.empty()) fields = {snap.pores ? "pore_pressure" : "coordination"};
+      for (const std::string& field : fields) {
+        options.field = field;
+        const fs::path png = fs::path(args.out_dir) / frame_name(field, snap.step);
+        render::render_frame(snap, options, window, png);
+        std::cout << png.string() << "\n";
+      }
+    }
+    return 0;
+  });
+}
+
+}  // namespace quicksand::apps

@@ -1,0 +1,19 @@
+// `quicksand render RUN`: PNG frames of a run directory's snapshots (render/).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace quicksand::apps {
+
+struct RenderArgs {
+  std::string run_dir, out_dir = "frames", frames = "last", clip = "y", size = "1024x768";
+  std::vector<std::string> fields;
+};
+
+CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
+// Exit status: 0, 1 (no display, failed write), 2 (bad run directory: RunReadError propagates).
+int render_command(const RenderArgs& args, int argc, char** argv);
+
+}  // namespace quicksand::apps

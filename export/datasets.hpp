@@ -1,0 +1,24 @@
+// The VTK datasets of one snapshot, built from the engine's state exactly as the README's "Run
+// directory" lists them: grains (points), contacts (lines), pores (tetrahedra on the grain
+// centres), walls (quads). Each carries the field data TimeValue (s), step, box_size and
+// reference_box_size (m). Every physical array, points included, is Float64: Float32 positions
+// at 3 cm err by ~2e-9 m against overlaps of ~1e-8 m.
+#pragma once
+
+#include <vtkSmartPointer.h>
+
+#include "engine/series.hpp"
+#include "engine/simulation.hpp"
+
+class vtkPolyData;
+class vtkUnstructuredGrid;
+
+namespace quicksand::vtk_export {
+
+vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s, const Reference& reference);
+vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s, const Reference& reference);
+// Null for a dry run (no pore stage).
+vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s, const Reference& reference);
+vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s, const Reference& reference);
+
+}  // namespace quicksand::vtk_export

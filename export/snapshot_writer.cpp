@@ -1,0 +1,121 @@
+#include "export/snapshot_writer.hpp"
+
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/atomic_file.hpp"
+#include "export/datasets.hpp"
+
+namespace quicksand::vtk_export {
+namespace {
+
+namespace fs = std::filesystem;
+
+// zlib level 1: the files come out about 10% larger than at the default level 5, in a third of the
+// time (a snapshot of 14000 grains with pore water is ~20 MB of arrays).
+constexpr int kCompressionLevel = 1;
+
+template <class Writer, class Data>
+void write_xml(const fs::path& path, Data* data) {
+  const fs::path temporary = path.string() + ".partial";
+  vtkNew<Writer> writer;
+  writer->SetInputData(data);
+  writer->SetFileName(temporary.c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  writer->SetCompressorTypeToZLib();
+  writer->SetCompressionLevel(kCompressionLevel);
+  writer->SetHeaderTypeToUInt64();
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+    throw std::runtime_error(temporary.string() + ": cannot write the VTK file");
+  fs::rename(temporary, path);
+}
+
+std::string step_name(std::int64_t step) {
+  std::ostringstream s;
+  s << "step_" << std::setw(10) << std::setfill('0') << step;
+  return s.str();
+}
+
+std::string xml_header(const char* type) {
+  return std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"") + type +
+         "\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+}
+
+}  // namespace
+
+SnapshotWriter::SnapshotWriter(fs::path run_dir, bool append)
+    : dir_(std::move(run_dir)), append_(append) {}
+
+// Deferred to the first snapshot: the run has validated its directory by then (it never
+// overwrites a run it was not asked to).
+void SnapshotWriter::start() {
+  started_ = true;
+  const fs::path pvd = dir_ / "run.pvd";
+  if (!append_) {
+    fs::remove_all(dir_ / "snapshots");
+    fs::remove(pvd);
+  } else if (fs::exists(pvd)) {
+    std::ifstream in(pvd);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in || text.find("<Collection>") == std::string::npos)
+      throw std::runtime_error(pvd.string() + ": expected a ParaView collection (VTKFile type=\"Collection\") "
+                               "to append the continued run's snapshots to");
+    static const std::regex entry(R"re(<DataSet timestep="([^"]+)"[^>]*file="([^"]+)")re");
+    for (std::sregex_iterator m(text.begin(), text.end(), entry), end; m != end; ++m)
+      entries_.push_back({std::stod((*m)[1]), (*m)[2]});
+  }
+  fs::create_directories(dir_ / "snapshots");
+}
+
+void SnapshotWriter::write(const Simulation& s, const Reference& reference) {
+  if (!started_) start();
+  const std::string name = step_name(s.step);
+  const fs::path pieces = dir_ / "snapshots" / name;
+  fs::create_directories(pieces);
+  std::vector<std::pair<std::string, std::string>> blocks;  // block name, file relative to the .vtm
+  auto piece = [&](const char* block, const char* extension) {
+    const std::string file = std::string(block) + extension;
+    blocks.emplace_back(block, name + "/" + file);
+    return pieces / file;
+  };
+  write_xml<vtkXMLPolyDataWriter>(piece("grains", ".vtp"), grains_dataset(s, reference).Get());
+  write_xml<vtkXMLPolyDataWriter>(piece("contacts", ".vtp"), contacts_dataset(s, reference).Get());
+  if (const auto pores = pores_dataset(s, reference))
+    write_xml<vtkXMLUnstructuredGridWriter>(piece("pores", ".vtu"), pores.Get());
+  write_xml<vtkXMLPolyDataWriter>(piece("walls", ".vtp"), walls_dataset(s, reference).Get());
+
+  const std::string vtm = "snapshots/" + name + ".vtm";
+  write_atomically(dir_ / vtm, [&](std::ostream& out) {
+    out << xml_header("vtkMultiBlockDataSet") << "  <vtkMultiBlockDataSet>\n";
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      out << "    <DataSet index=\"" << b << "\" name=\"" << blocks[b].first << "\" file=\""
+          << blocks[b].second << "\"/>\n";
+    out << "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
+  });
+  std::erase_if(entries_, [&](const Entry& e) { return e.time >= s.time || e.file == vtm; });
+  entries_.push_back({s.time, vtm});
+  write_collection();
+}
+
+void SnapshotWriter::write_collection() const {
+  write_atomically(dir_ / "run.pvd", [&](std::ostream& out) {
+    out << xml_header("Collection") << "  <Collection>\n" << std::setprecision(17);
+    for (const Entry& e : entries_)
+      out << "    <DataSet timestep=\"" << e.time << "\" group=\"\" part=\"0\" file=\"" << e.file
+          << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+  });
+}
+
+}  // namespace quicksand::vtk_export

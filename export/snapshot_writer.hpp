@@ -1,0 +1,44 @@
+// Writes the VTK snapshots of a run directory (README, "Run directory"): each snapshot is
+// snapshots/step_NNNNNNNNNN.vtm, a multiblock of the grains, contacts, pores (not in a dry run) and
+// walls files in snapshots/step_NNNNNNNNNN/, and run.pvd at the top lists every snapshot with its
+// time. Appended raw binary, zlib. Every file is written under a temporary name and renamed, the
+// .vtm after its pieces and run.pvd last, so a reader never sees half a snapshot.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/series.hpp"
+#include "engine/simulation.hpp"
+
+namespace quicksand::vtk_export {
+
+class SnapshotWriter {
+ public:
+  // `append`: a run continued in its own directory adds to its run.pvd (entries at or after a new
+  // snapshot's time are replaced: they belong to a continuation that is being redone). Otherwise
+  // the first snapshot starts a new run.pvd and removes the snapshots/ of a run it overwrites.
+  SnapshotWriter(std::filesystem::path run_dir, bool append);
+  // Writes one snapshot of the state and updates run.pvd; throws std::runtime_error naming the
+  // file it could not write (or the run.pvd it could not read).
+  void write(const Simulation& s, const Reference& reference);
+
+  std::size_t snapshots() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    double time;
+    std::string file;  // relative to the run directory
+  };
+  void start();
+  void write_collection() const;
+
+  std::filesystem::path dir_;
+  bool append_;
+  bool started_ = false;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace quicksand::vtk_export

@@ -1,0 +1,350 @@
+#include "render/frame.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkClipPolyData.h>
+#include <vtkCutter.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkMath.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPlane.h>
+#include <vtkPointData.h>
+#include <vtkPointGaussianMapper.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string_view>
+#include <vector>
+
+namespace quicksand::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_pore_field(std::string_view field) { return field == "pore_pressure" || field == "partition"; }
+
+std::string title_of(std::string_view field) {
+  if (field == "pore_pressure") return "pore pressure (Pa)";
+  if (field == "partition") return "partition (part id)";
+  if (field == "coordination") return "coordination (contacts)";
+  if (field == "velocity") return "|velocity| (m/s)";
+  return "|force| (N)";
+}
+
+// Sphere impostors: the splat is a disc of the grain's radius, shaded as a sphere seen head-on.
+constexpr const char* kSphereSplat =
+    "//VTK::Color::Impl\n"
+    "float dist2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+    "if (dist2 > 1.0) { discard; }\n"
+    "float shade = sqrt(1.0 - dist2);\n"
+    "ambientColor *= shade;\n"
+    "diffuseColor *= shade;\n";
+
+// Keeps the part of `data` above (or below) the plane x[axis] = origin.
+vtkSmartPointer<vtkPolyData> keep_side(vtkPolyData* data, int axis, double origin, bool above) {
+  vtkNew<vtkPlane> plane;
+  double o[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  o[axis] = origin;
+  n[axis] = above ? 1.0 : -1.0;  // vtkClipPolyData keeps the side the normal points to
+  plane->SetOrigin(o);
+  plane->SetNormal(n);
+  vtkNew<vtkClipPolyData> clip;
+  clip->SetInputData(data);
+  clip->SetClipFunction(plane);
+  clip->Update();
+  return clip->GetOutput();
+}
+
+// The pore cells cut by the plane x[axis] = origin: polygons carrying the cells' arrays.
+vtkSmartPointer<vtkPolyData> slice(vtkUnstructuredGrid* pores, int axis, double origin) {
+  vtkNew<vtkPlane> plane;
+  double o[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+  o[axis] = origin;
+  n[axis] = 1.0;
+  plane->SetOrigin(o);
+  plane->SetNormal(n);
+  vtkNew<vtkCutter> cut;
+  cut->SetInputData(pores);
+  cut->SetCutFunction(plane);
+  cut->GenerateTrianglesOff();
+  cut->Update();
+  return cut->GetOutput();
+}
+
+// The strong force network in a slab: contacts whose contact point lies in `lo` <= x[axis] <= `hi`
+// and x[across] >= `from`, with |force| at least the mean of all contacts; a `magnitude` array.
+vtkSmartPointer<vtkPolyData> force_chains(vtkPolyData* contacts, int axis, double lo, double hi,
+                                          int across, double from) {
+  vtkDataArray* force = contacts->GetCellData()->GetArray("force");
+  vtkDataArray* point = contacts->GetCellData()->GetArray("contact_point");
+  const vtkIdType n = contacts->GetNumberOfCells();
+  std::vector<double> magnitude(static_cast<std::size_t>(n));
+  double mean = 0.0;
+  for (vtkIdType k = 0; k < n; ++k) {
+    const double* f = force->GetTuple3(k);
+    magnitude[k] = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    mean += magnitude[k] / static_cast<double>(n);
+  }
+  vtkNew<vtkPoints> ends;
+  ends->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkDoubleArray> kept;
+  kept->SetName("magnitude");
+  for (vtkIdType k = 0; k < n; ++k) {
+    const double* c = point->GetTuple3(k);
+    if (magnitude[k] < mean || c[axis] < lo || c[axis] > hi || c[across] < from) continue;
+    vtkIdType line[2];
+    const vtkIdType* ids = nullptr;
+    vtkIdType count = 0;
+    contacts->GetCellPoints(k, count, ids);
+    for (int e = 0; e < 2; ++e) line[e] = ends->InsertNextPoint(contacts->GetPoint(ids[e]));
+    lines->InsertNextCell(2, line);
+    kept->InsertNextValue(magnitude[k]);
+  }
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->SetPoints(ends);
+  out->SetLines(lines);
+  out->GetCellData()->SetScalars(kept);
+  return out;
+}
+
+vtkSmartPointer<vtkScalarBarActor> colour_bar(vtkLookupTable* lut, const std::string& title,
+                                              bool horizontal, int font_size) {
+  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lut);
+  bar->SetTitle(title.c_str());
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%.3g");
+  bar->UnconstrainedFontSizeOn();
+  for (vtkTextProperty* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    t->SetColor(0, 0, 0);
+    t->SetFontSize(font_size);
+    t->ItalicOff();
+    t->BoldOff();
+    t->ShadowOff();
+  }
+  if (horizontal) {
+    bar->SetOrientationToHorizontal();
+    bar->SetPosition(0.15, 0.0);
+    bar->SetPosition2(0.5, 0.09);
+  } else {
+    bar->SetPosition(0.82, 0.15);
+    bar->SetPosition2(0.17, 0.7);
+  }
+  return bar;
+}
+
+// A lookup table for part ids: neighbouring ids get unrelated colours (golden-ratio hues).
+vtkSmartPointer<vtkLookupTable> partition_colours(double max_id) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  const int n = std::max(1, std::min(1024, static_cast<int>(max_id) + 1));
+  lut->SetNumberOfTableValues(n);
+  lut->SetTableRange(0, n - 1);
+  for (int k = 0; k < n; ++k) {
+    double rgb[3];
+    const double hue = std::fmod(0.618033988749895 * k, 1.0);
+    vtkMath::HSVToRGB(hue, 0.55 + 0.35 * ((k * 7) % 3) / 2.0, 0.95, rgb, rgb + 1, rgb + 2);
+    lut->SetTableValue(k, rgb[0], rgb[1], rgb[2]);
+  }
+  return lut;
+}
+
+vtkSmartPointer<vtkLookupTable> ramp(double lo, double hi, double hue_from, double hue_to) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetTableRange(lo, hi > lo ? hi : lo + 1.0);
+  lut->SetHueRange(hue_from, hue_to);
+  lut->SetNumberOfTableValues(256);
+  lut->Build();
+  return lut;
+}
+
+double magnitude_range_max(vtkDataArray* a) {
+  double hi = 0.0;
+  for (vtkIdType k = 0; k < a->GetNumberOfTuples(); ++k) {
+    const double* t = a->GetTuple(k);
+    double s = 0.0;
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c) s += t[c] * t[c];
+    hi = std::max(hi, std::sqrt(s));
+  }
+  return hi;
+}
+
+void write_png(vtkRenderWindow* window, const fs::path& png) {
+  vtkNew<vtkWindowToImageFilter> image;
+  image->SetInput(window);
+  image->ReadFrontBufferOff();
+  image->Update();
+  const fs::path temporary = png.string() + ".partial";
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(image->GetOutputPort());
+  writer->SetFileName(temporary.c_str());
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !fs::exists(temporary))
+    throw std::runtime_error(temporary.string() + ": cannot write the PNG file");
+  fs::rename(temporary, png);
+}
+
+}  // namespace
+
+vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display) {
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetDisplayId(display);
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);  // identical pixels from run to run (the regression test)
+  return window;
+}
+
+void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRenderWindow* window,
+                  const fs::path& png) {
+  const std::string& field = options.field;
+  const bool pore_field = is_pore_field(field);
+  const bool pores = snap.pores != nullptr;
+  if (pore_field && !pores)
+    throw RunReadError(snap.vtm.string() + ": no pores block (a dry run): cannot colour by '" +
+                       field + "'; expected a run with [pore_water]");
+  require_point_array(snap.grains, "radius", snap.grains_file);
+  if (!pore_field) require_point_array(snap.grains, field.c_str(), snap.grains_file);
+  require_cell_array(snap.contacts, "force", snap.contacts_file);
+  require_cell_array(snap.contacts, "contact_point", snap.contacts_file);
+  const char* cell_field = pore_field ? field.c_str() : "partition";
+  if (pores) require_cell_array(snap.pores, cell_field, snap.pores_file);
+
+  double bounds[6];
+  snap.walls->GetBounds(bounds);
+  auto middle = [&](int a) { return 0.5 * (bounds[2 * a] + bounds[2 * a + 1]); };
+  const int cut = options.clip_axis;
+  const int look = cut >= 0 ? cut : 1;  // the camera looks along this axis, from its high side
+  const int up = look == 2 ? 1 : 2;
+  const int across = 3 - look - up;  // the view's horizontal axis
+
+  // The sample in the left 80% of the frame, over a white backdrop that holds the colour bars
+  // and the text (a layer above 0 does not clear its background).
+  vtkNew<vtkRenderer> renderer, overlay;
+  overlay->SetBackground(1, 1, 1);
+  renderer->SetLayer(1);
+  renderer->SetViewport(0.0, 0.08, 0.8, 0.94);
+  const int font = std::max(11, options.height / 45);  // pixels
+
+  // Grains: with a cut, those below the cut plane in one half of the view, so that the cut
+  // face shows the inside of the packing.
+  vtkSmartPointer<vtkPolyData> grains = snap.grains;
+  if (cut >= 0)
+    grains = keep_side(keep_side(snap.grains, cut, middle(cut), false), across, middle(across), false);
+  vtkNew<vtkPointGaussianMapper> grain_mapper;
+  grain_mapper->SetInputData(grains);
+  grain_mapper->SetScaleArray("radius");
+  grain_mapper->SetScaleFactor(1.0);
+  grain_mapper->SetSplatShaderCode(kSphereSplat);
+  grain_mapper->EmissiveOff();
+  vtkSmartPointer<vtkLookupTable> field_lut;
+  if (pore_field) {
+    grain_mapper->ScalarVisibilityOff();
+  } else {
+    vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
+    const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
+    field_lut = ramp(0.0, hi, 0.667, 0.0);
+    if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
+    grain_mapper->SetLookupTable(field_lut);
+    grain_mapper->SetScalarModeToUsePointFieldData();
+    grain_mapper->SelectColorArray(field.c_str());
+    grain_mapper->UseLookupTableScalarRangeOn();
+    grain_mapper->ScalarVisibilityOn();
+  }
+  vtkNew<vtkActor> grain_actor;
+  grain_actor->SetMapper(grain_mapper);
+  grain_actor->GetProperty()->SetColor(0.75, 0.75, 0.72);
+  renderer->AddActor(grain_actor);
+
+  // The other half of the view: the pore cells sliced on the cut plane and, in front of the
+  // slice, the strong force chains of a slab two grain diameters deep.
+  vtkNew<vtkPolyDataMapper> slice_mapper, chain_mapper;
+  vtkNew<vtkActor> slice_actor, chain_actor;
+  vtkSmartPointer<vtkLookupTable> chain_lut;
+  if (cut >= 0) {
+    if (pores) {
+      const auto half = keep_side(slice(snap.pores, cut, middle(cut)), across, middle(across), true);
+      const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
+      const auto lut = pore_field && field == "pore_pressure" ? ramp(range[0], range[1], 0.667, 0.0)
+                                                              : partition_colours(range[1]);
+      slice_mapper->SetInputData(half);
+      slice_mapper->SetLookupTable(lut);
+      slice_mapper->SetScalarModeToUseCellFieldData();
+      slice_mapper->SelectColorArray(cell_field);
+      slice_mapper->UseLookupTableScalarRangeOn();
+      slice_mapper->ScalarVisibilityOn();
+      slice_actor->SetMapper(slice_mapper);
+      renderer->AddActor(slice_actor);
+      if (pore_field) field_lut = lut;
+    }
+    const double r_max = snap.grains->GetPointData()->GetArray("radius")->GetRange(0)[1];
+    const auto chains =
+        force_chains(snap.contacts, cut, middle(cut), middle(cut) + 4.0 * r_max, across, middle(across));
+    if (chains->GetNumberOfCells() > 0) {
+      const double* range = chains->GetCellData()->GetScalars()->GetRange(0);
+      chain_lut = ramp(range[0], range[1], 0.15, 0.0);
+      chain_lut->SetSaturationRange(0.3, 1.0);
+      chain_lut->SetValueRange(0.5, 0.15);
+      chain_lut->Build();
+      chain_mapper->SetInputData(chains);
+      chain_mapper->SetLookupTable(chain_lut);
+      chain_mapper->UseLookupTableScalarRangeOn();
+      chain_actor->SetMapper(chain_mapper);
+      chain_actor->GetProperty()->SetLineWidth(std::max(2.0, options.height / 250.0));
+      renderer->AddActor(chain_actor);
+      overlay->AddActor2D(colour_bar(chain_lut, "force chains: contact |force| (N)", true, font));
+    }
+  }
+  if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(field), false, font));
+
+  char corner[160];
+  std::snprintf(corner, sizeof corner, "t = %.4g s   axial strain = %.4g   step %lld", snap.time,
+                snap.axial_strain, snap.step);
+  vtkNew<vtkTextActor> text;
+  text->SetInput(corner);
+  text->GetTextProperty()->SetColor(0, 0, 0);
+  text->GetTextProperty()->SetFontSize(font);
+  text->SetDisplayPosition(10, options.height - 10 - font);
+  overlay->AddActor2D(text);
+
+  vtkCamera* camera = renderer->GetActiveCamera();
+  double focus[3], eye[3], view_up[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) focus[a] = eye[a] = middle(a);
+  eye[look] += 4.0 * (bounds[2 * look + 1] - bounds[2 * look]);
+  view_up[up] = 1.0;
+  camera->SetFocalPoint(focus);
+  camera->SetPosition(eye);
+  camera->SetViewUp(view_up);
+  camera->ParallelProjectionOn();
+  renderer->ResetCamera(bounds);
+  const double aspect = 0.8 * options.width / (0.86 * options.height);
+  camera->SetParallelScale(0.55 * std::max(bounds[2 * up + 1] - bounds[2 * up],
+                                           (bounds[2 * across + 1] - bounds[2 * across]) / aspect));
+
+  window->SetSize(options.width, options.height);
+  window->SetNumberOfLayers(2);
+  window->AddRenderer(renderer);
+  window->AddRenderer(overlay);
+  window->Render();
+  write_png(window, png);
+  window->RemoveRenderer(overlay);
+  window->RemoveRenderer(renderer);
+}
+
+}  // namespace quicksand::render
