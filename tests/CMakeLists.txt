@@ -23,12 +23,24 @@ add_subdirectory(pore)
 # Scenes, run loop, checkpoints.
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
+quicksand_test(test_snapshot_hook engine/snapshot_hook_test.cpp)
 quicksand_test(test_measure engine/measure_test.cpp)
 quicksand_test(test_contact_records engine/contact_records_test.cpp)
 
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
+
+# The run directory's VTK files (export/) and the rendered frames (render/).
+if(QUICKSAND_USES_VTK)
+  quicksand_test(test_snapshot_files export/snapshot_files_test.cpp)
+  target_link_libraries(test_snapshot_files PRIVATE quicksand_export VTK::IOXML)
+  target_include_directories(test_snapshot_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+  quicksand_test(test_render render/render_test.cpp)
+  target_link_libraries(test_render PRIVATE VTK::IOXML VTK::IOImage)
+  target_compile_definitions(test_render PRIVATE QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
+  add_dependencies(test_render quicksand)
+endif()
 
 # The `quicksand` command end to end: help, a valid and a broken scene, a short run.
 add_test(NAME cli.help COMMAND quicksand --help)

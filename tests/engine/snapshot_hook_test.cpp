@@ -1,0 +1,109 @@
+// The run loop's snapshot hook (RunOptions::snapshot_hook): which states it receives. At the start
+// of a fresh run, every snapshot_interval steps, and once at the end (the last good state after a
+// blow-up, the stopping state on interrupt), never twice for one step.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "engine/checkpoint.hpp"
+#include "engine/pore_stage.hpp"
+#include "engine/runner.hpp"
+#include "engine/scene.hpp"
+#include "engine_test_support.hpp"
+
+namespace quicksand {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("quicksand-hook-" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string scene_text(const std::string& run, const std::string& output, bool pore_water = false) {
+  return std::string("[grains]\nfile = \"") + QUICKSAND_TEST_DATA + "/packing5k_2000.txt\"\n" +
+         "[walls]\nall = { control = \"servo\", stress = 8.0e3 }\n[run]\n" + run + "\n[output]\n" +
+         output + "\n[limits]\ncheck_interval = 10\n" +
+         (pore_water ? "[pore_water]\ncells_per_part = 33\n" : "");
+}
+
+struct Seen {
+  std::vector<std::int64_t> steps;
+  std::vector<bool> with_pores;
+};
+
+RunResult run(const std::string& text, const fs::path& out, Seen& seen,
+              std::optional<fs::path> restart = {}, const std::atomic<bool>* stop = nullptr) {
+  const test::SingleThread serial;
+  RunOptions o;
+  o.out_dir = out;
+  o.restart = restart;
+  o.stop = stop;
+  o.snapshot_hook = [&](const Simulation& s, const Reference& reference) {
+    seen.steps.push_back(s.step);
+    seen.with_pores.push_back(find_pore_stage(s) != nullptr);
+    EXPECT_GT(reference.volume, 0.0);
+  };
+  std::ostringstream log;
+  return run_scene(parse_scene(text, out.string() + ".toml"), o, log);
+}
+
+TEST(SnapshotHook, StartIntervalsAndEndOnce) {
+  Seen a, b, c;
+  run(scene_text("steps = 250", "snapshot_interval = 100"), scratch("a"), a);
+  EXPECT_EQ(a.steps, (std::vector<std::int64_t>{0, 100, 200, 250}));
+  run(scene_text("steps = 200", "snapshot_interval = 100"), scratch("b"), b);
+  EXPECT_EQ(b.steps, (std::vector<std::int64_t>{0, 100, 200}));  // the end is step 200 itself
+  run(scene_text("steps = 50", ""), scratch("c"), c);
+  EXPECT_EQ(c.steps, (std::vector<std::int64_t>{50}));  // 0: only at the end
+}
+
+TEST(SnapshotHook, RestartContinuesWithoutRepeatingItsStart) {
+  Seen first, second;
+  const fs::path out = scratch("restart");
+  run(scene_text("steps = 100", "snapshot_interval = 60"), out, first);
+  EXPECT_EQ(first.steps, (std::vector<std::int64_t>{0, 60, 100}));
+  // Steps count on from the checkpoint's: the multiples of the interval stay the same.
+  run(scene_text("steps = 100", "snapshot_interval = 60"), out, second, out / "checkpoint.h5");
+  EXPECT_EQ(second.steps, (std::vector<std::int64_t>{120, 180, 200}));
+}
+
+TEST(SnapshotHook, BlowUpGivesTheLastGoodStateWithItsPoreWater) {
+  // dt about 10 dt_crit: the packing explodes within a few steps (as in run_test).
+  Seen seen;
+  const fs::path out = scratch("blowup");
+  const RunResult r = run(scene_text("steps = 2000\ndt = 5e-6\nstability_study = true", "", true),
+                          out, seen);
+  ASSERT_EQ(r.outcome, RunOutcome::blew_up);
+  ASSERT_EQ(seen.steps.size(), 1u);
+  EXPECT_EQ(seen.steps[0], read_checkpoint((out / "checkpoint.h5").string()).step);
+  EXPECT_LT(seen.steps[0], r.steps);
+  EXPECT_TRUE(seen.with_pores[0]);
+}
+
+TEST(SnapshotHook, InterruptGivesTheStoppingState) {
+  const std::atomic<bool> stop{true};
+  Seen seen;
+  const RunResult r = run(scene_text("steps = 1000", ""), scratch("interrupt"), seen, {}, &stop);
+  EXPECT_EQ(r.outcome, RunOutcome::interrupted);
+  EXPECT_EQ(seen.steps, (std::vector<std::int64_t>{1}));
+}
+
+TEST(SnapshotHook, IntervalKeyIsValidated) {
+  EXPECT_THROW(parse_scene(test::kTwoListedGrains + "[output]\nsnapshot_interval = -1\n", "s.toml"),
+               SceneError);
+  try {
+    parse_scene(test::kTwoListedGrains + "[output]\nsnapshot_interval = 1.5\n", "s.toml");
+    FAIL() << "a fractional interval was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("output.snapshot_interval"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_scene(test::kTwoListedGrains + "[output]\nsnapshot_interval = 0\n", "s.toml")
+                .snapshot_interval, 0);
+}
+
+}  // namespace
+}  // namespace quicksand
