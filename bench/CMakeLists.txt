@@ -6,3 +6,10 @@ find_package(benchmark REQUIRED)
 add_executable(quicksand_micro_benchmarks micro_benchmarks.cpp)
 target_link_libraries(quicksand_micro_benchmarks PRIVATE quicksand_engine benchmark::benchmark quicksand_warnings)
 target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+
+if(QUICKSAND_USES_VTK)
+  # Writing one snapshot and rendering one frame of the 14000-grain packing with pore water.
+  add_executable(quicksand_snapshot_bench snapshot_bench.cpp)
+  target_link_libraries(quicksand_snapshot_bench PRIVATE quicksand_export quicksand_render CLI11::CLI11
+    nlohmann_json::nlohmann_json quicksand_warnings)
+endif()
