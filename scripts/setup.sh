@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Quicksand needs (only the missing ones; needs root for that), then
-# configures and builds it in build/. Sourced by demo.sh and test.sh; BUILD_DIR overrides build/.
+# configures and builds it in build/ on ParaView's SDK (docs/architecture.md, "Build routes").
+# Sourced by demo.sh and test.sh; BUILD_DIR overrides build/.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
@@ -22,6 +23,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${QUICKSAND_CMAKE_ARGS:-} >/dev/null
+# Route 1: everything VTK on ParaView 5.11's SDK (QUICKSAND_CMAKE_ARGS=-DQUICKSAND_WITH_PARAVIEW=OFF
+# builds without VTK).
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DQUICKSAND_WITH_PARAVIEW=ON \
+  ${QUICKSAND_CMAKE_ARGS:-} >/dev/null
 # CGAL's translation unit needs about 1 GB of compiler memory: plenty here, but not per core.
 cmake --build "$build" -j "$jobs"
