@@ -48,7 +48,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   render->add_option("--field", args.fields,
                      "colour by (several: a frame each); default pore_pressure with pore water, "
                      "else coordination")
-      ->check(CLI::IsMember({"pore_pressure", "partition", "coordination", "velocity", "force"}));
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(render::kFields), std::end(render::kFields))));
   render->add_option("--frames", args.frames, "last, all, or N frames spread over the run")
       ->check([](const std::string& v) {
         if (v == "last" || v == "all") return std::string();

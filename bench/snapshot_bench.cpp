@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 20; ++k) sim.advance();  // friction springs and pore pressures
     const quicksand::Reference reference = quicksand::reference_of(sim.box);
 
+    const double records = median_seconds(repeats, [&] {
+      return quicksand::contact_records(sim).size() + quicksand::pore_records(sim).size();
+    });
     std::filesystem::remove_all(out);
     quicksand::vtk_export::SnapshotWriter writer(out, false);
     const double write = median_seconds(repeats, [&] { writer.write(sim, reference); });
@@ -85,6 +88,7 @@ int main(int argc, char** argv) {
     r["contacts"] = quicksand::contact_records(sim).size();
     r["pore_cells"] = quicksand::pore_records(sim).size();
     r["snapshot_bytes"] = bytes;
+    r["records_s"] = records;  // part of writing: the engine's contact and pore-cell records
     r["write_snapshot_s"] = write;
     r["read_snapshot_s"] = read;
     r["render_frame_1024x768_s"] = render;

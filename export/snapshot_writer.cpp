@@ -6,7 +6,6 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
-#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <regex>

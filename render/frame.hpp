@@ -14,8 +14,8 @@ class vtkRenderWindow;
 
 namespace quicksand::render {
 
-// Fields a frame can be coloured by: pore fields colour the pore slice (grains grey), grain
-// fields colour the grains (the slice by partition).
+// Fields a frame can be coloured by: pore fields colour the pore slice (the grains stay grey),
+// grain fields colour the grains (the slice is then coloured by partition).
 inline constexpr const char* kFields[] = {"pore_pressure", "partition", "coordination", "velocity",
                                           "force"};
 
