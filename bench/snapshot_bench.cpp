@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -23,16 +24,31 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The process's CPU seconds (all threads: llvmpipe renders on several), which a machine busy with
+// other work inflates less than the wall-clock seconds.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Timing {
+  double wall, cpu;  // medians, s
+};
+
 template <class F>
-double median_seconds(int repeats, F&& f) {
-  std::vector<double> t;
+Timing median_seconds(int repeats, F&& f) {
+  std::vector<double> wall, cpu;
   for (int k = 0; k < repeats; ++k) {
     const auto start = Clock::now();
+    const double cpu_start = cpu_seconds();
     f();
-    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    cpu.push_back(cpu_seconds() - cpu_start);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - start).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 }  // namespace
@@ -64,34 +80,36 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 20; ++k) sim.advance();  // friction springs and pore pressures
     const quicksand::Reference reference = quicksand::reference_of(sim.box);
 
-    const double records = median_seconds(repeats, [&] {
+    const Timing records = median_seconds(repeats, [&] {
       return quicksand::contact_records(sim).size() + quicksand::pore_records(sim).size();
     });
     std::filesystem::remove_all(out);
     quicksand::vtk_export::SnapshotWriter writer(out, false);
-    const double write = median_seconds(repeats, [&] { writer.write(sim, reference); });
+    const Timing write = median_seconds(repeats, [&] { writer.write(sim, reference); });
     std::uintmax_t bytes = 0;
     for (const auto& f : std::filesystem::recursive_directory_iterator(out / std::filesystem::path("snapshots")))
       if (f.is_regular_file()) bytes += f.file_size();
 
     const auto entries = quicksand::render::read_run_collection(out);
     quicksand::render::SnapshotData snap;
-    const double read = median_seconds(repeats, [&] { snap = quicksand::render::read_snapshot(entries.back().vtm); });
+    const Timing read = median_seconds(repeats, [&] { snap = quicksand::render::read_snapshot(entries.back().vtm); });
     const auto window = quicksand::render::offscreen_window(display);
     quicksand::render::FrameOptions options;  // pore_pressure, cut along y, 1024x768
     const std::filesystem::path png = std::filesystem::path(out) / "frame.png";
     quicksand::render::render_frame(snap, options, window, png);  // first frame: shader compilation
-    const double render = median_seconds(repeats, [&] { quicksand::render::render_frame(snap, options, window, png); });
+    const Timing render = median_seconds(repeats, [&] { quicksand::render::render_frame(snap, options, window, png); });
 
     nlohmann::json r;
     r["grains"] = sim.grains.size();
     r["contacts"] = quicksand::contact_records(sim).size();
     r["pore_cells"] = quicksand::pore_records(sim).size();
     r["snapshot_bytes"] = bytes;
-    r["records_s"] = records;  // part of writing: the engine's contact and pore-cell records
-    r["write_snapshot_s"] = write;
-    r["read_snapshot_s"] = read;
-    r["render_frame_1024x768_s"] = render;
+    r["records_s"] = records.wall;  // part of writing: the engine's contact and pore-cell records
+    r["write_snapshot_s"] = write.wall;
+    r["write_snapshot_cpu_s"] = write.cpu;
+    r["read_snapshot_s"] = read.wall;
+    r["render_frame_1024x768_s"] = render.wall;
+    r["render_frame_1024x768_cpu_s"] = render.cpu;
     r["repeats"] = repeats;
     std::cout << "RESULT " << r.dump() << "\n";
     return 0;
