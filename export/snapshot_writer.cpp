@@ -20,8 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// zlib level 1: the files come out about 10% larger than at the default level 5, in a third of the
-// time (a snapshot of 14000 grains with pore water is ~20 MB of arrays).
+// zlib level 1: on the 14000-grain snapshot with pore water the files come out 1% larger than at
+// the default level 5 (11.0 MB against 10.8 MB: Float64 data hardly compresses) for 0.33 s of CPU
+// instead of 0.52 s (bench/snapshot_bench.cpp).
 constexpr int kCompressionLevel = 1;
 
 template <class Writer, class Data>

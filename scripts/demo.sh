@@ -6,6 +6,8 @@ source "$root/scripts/setup.sh"
 scene=${1:-$root/scenes/quick/compress.toml}
 out=${2:-$root/runs/demo}
 "$build/apps/quicksand" run "$scene" -o "$out" --overwrite
+# The last snapshot as a picture (under xvfb-run when there is no X display).
+"$build/apps/quicksand" render "$out" -o "$out/frames"
 python3 - "$out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1] + '/run.json'))
