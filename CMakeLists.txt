@@ -13,9 +13,10 @@ endif()
 option(QUICKSAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUICKSAND_BUILD_BENCH "Build the Google Benchmark and whole-run benchmarks" ON)
 option(QUICKSAND_NATIVE "Tune for the building machine's CPU (-march=native): the contact batch loop runs 2x faster with AVX-512 than with SSE2" ON)
-# Parts that depend on VTK, ParaView or Qt (docs/architecture.md, "Build routes"). The default is
-# route 1 of BUILD-NOTES: one tree on ParaView 5.11's SDK, whose VTK 9.2 every VTK target uses.
-option(QUICKSAND_WITH_PARAVIEW "Use ParaView 5.11's SDK (its VTK) for the export, render and filters, and build the plugin" ON)
+# Parts that depend on VTK, ParaView or Qt (docs/architecture.md, "Build routes"). The project's
+# build (scripts/setup.sh, CI) is route 1 of BUILD-NOTES: one tree on ParaView 5.11's SDK, whose
+# VTK 9.2 every VTK target uses. Without either option nothing uses VTK.
+option(QUICKSAND_WITH_PARAVIEW "Use ParaView 5.11's SDK (its VTK) for the export, render and filters, and build the plugin" OFF)
 option(QUICKSAND_WITH_VTK "Without ParaView: the export, render and filters on the system VTK 9.1" OFF)
 option(QUICKSAND_WITH_QT "Build the optional Qt viewer (needs VTK)" OFF)
 set(QUICKSAND_USES_VTK OFF)
