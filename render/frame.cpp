@@ -42,7 +42,7 @@ bool is_pore_field(std::string_view field) { return field == "pore_pressure" || 
 
 std::string title_of(std::string_view field) {
   if (field == "pore_pressure") return "pore pressure (Pa)";
-  if (field == "partition") return "partition (part id)";
+  if (field == "partition") return "partition (id)";
   if (field == "coordination") return "coordination (contacts)";
   if (field == "velocity") return "|velocity| (m/s)";
   return "|force| (N)";
@@ -145,8 +145,8 @@ vtkSmartPointer<vtkScalarBarActor> colour_bar(vtkLookupTable* lut, const std::st
     bar->SetPosition(0.15, 0.0);
     bar->SetPosition2(0.5, 0.09);
   } else {
-    bar->SetPosition(0.82, 0.15);
-    bar->SetPosition2(0.17, 0.7);
+    bar->SetPosition(0.8, 0.15);
+    bar->SetPosition2(0.19, 0.7);
   }
   return bar;
 }
