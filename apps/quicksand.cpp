@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "engine/checkpoint.hpp"
@@ -16,6 +17,11 @@
 #include "engine/snapshot.hpp"
 #include "engine/triaxial.hpp"
 #include "plot_command.hpp"
+#ifdef QUICKSAND_HAS_VTK
+#include "apps/render_command.hpp"
+#include "export/snapshot_writer.hpp"
+#include "render/run_reader.hpp"
+#endif
 
 namespace {
 
@@ -35,6 +41,16 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
   options.stop = &stop_requested;
   options.overwrite = overwrite;
+#ifdef QUICKSAND_HAS_VTK
+  // A run continued in its own directory adds its snapshots to that directory's run.pvd.
+  namespace fs = std::filesystem;
+  const bool continues_here = !restart.empty() && fs::exists(restart) && fs::exists(out) &&
+                              fs::equivalent(fs::absolute(restart).parent_path(), out);
+  quicksand::vtk_export::SnapshotWriter snapshots(out, continues_here);
+  options.snapshot_hook = [&](const quicksand::Simulation& s) {
+    snapshots.write(s);
+  };
+#endif
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   const quicksand::RunResult r =
@@ -45,7 +61,11 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
             << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
             << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
-            << "timing)" << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
+            << "timing)"
+#ifdef QUICKSAND_HAS_VTK
+            << ", run.pvd (" << snapshots.snapshots() << " VTK snapshots in snapshots/)"
+#endif
+            << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
             << "\n";
   switch (r.outcome) {
     case quicksand::RunOutcome::blew_up: return 3;
@@ -141,6 +161,11 @@ int main(int argc, char** argv) {
   plot->add_option("runs", plotted, "run directories (DIR or DIR=LABEL for the legend)")->required();
   plot->add_option("-o,--output", plot_dir, "folder for the PNG files");
 
+#ifdef QUICKSAND_HAS_VTK
+  quicksand::apps::RenderArgs render_args;
+  auto* render = quicksand::apps::add_render_command(app, render_args);
+#endif
+
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
   try {
@@ -148,6 +173,12 @@ int main(int argc, char** argv) {
     if (check->parsed()) return check_command(scene_path);
     if (measure->parsed()) return measure_command(checkpoint);
     if (plot->parsed()) return plot_command(plot_dir, plotted);
+#ifdef QUICKSAND_HAS_VTK
+    if (render->parsed()) return quicksand::apps::render_command(render_args, argc, argv);
+  } catch (const quicksand::render::RunReadError& e) {
+    std::cerr << "quicksand: " << e.what() << "\n";
+    return 2;
+#endif
   } catch (const quicksand::SceneError& e) {
     std::cerr << "quicksand: scene error: " << e.what() << "\n";
     return 2;

@@ -16,3 +16,10 @@ target_link_libraries(quicksand_stage_cost PRIVATE quicksand_engine CLI11::CLI11
 target_compile_definitions(quicksand_stage_cost PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_executable(quicksand_inverted_cells inverted_cells.cpp)
 target_link_libraries(quicksand_inverted_cells PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
+
+if(QUICKSAND_USES_VTK)
+  # Writing one snapshot and rendering one frame of the 14000-grain packing with pore water.
+  add_executable(quicksand_snapshot_bench snapshot_bench.cpp)
+  target_link_libraries(quicksand_snapshot_bench PRIVATE quicksand_export quicksand_render CLI11::CLI11
+    nlohmann_json::nlohmann_json quicksand_warnings)
+endif()

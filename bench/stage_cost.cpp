@@ -85,14 +85,13 @@ Bookkeeping bookkeeping(const Scene& scene, const fs::path& dir, int calls) {
   Simulation sim;
   prepare(scene, sim);
   fs::create_directories(dir);
-  SeriesWriter series(dir / "series.csv", false);
-  const Reference start = reference_of(sim.box);
+  SeriesWriter series(dir, false);
   Bookkeeping b;
   b.step = seconds_of([&] {
     for (int k = 0; k < calls; ++k) sim.advance();
   }) / calls;
   b.series_row = seconds_of([&] {
-    for (int k = 0; k < calls; ++k) series.write(sim, start);
+    for (int k = 0; k < calls; ++k) series.write(sim);
   }) / calls;
   double sink = 0.0;
   b.guard = seconds_of([&] {

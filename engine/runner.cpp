@@ -54,7 +54,8 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
-  j["output"] = {{"interval", sc.output_interval}, {"checkpoint_interval", sc.checkpoint_interval}};
+  j["output"] = {{"interval", sc.output_interval}, {"checkpoint_interval", sc.checkpoint_interval},
+                 {"snapshot_interval", sc.snapshot_interval}};
   j["limits"] = {{"overlap_warn", sc.overlap_warn}, {"overlap_stop", sc.overlap_stop},
                  {"energy_growth", sc.energy_growth}, {"check_interval", sc.check_interval}};
   return j;
@@ -253,6 +254,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
                      "; lower run.dt or run.dt_safety";
   };
 
+  // Snapshot hook (RunOptions::snapshot_hook).
+  std::int64_t snapped = -1;
+  auto snapshot = [&](const Simulation& state) {
+    if (!options.snapshot_hook || state.step == snapped) return;
+    snapped = state.step;
+    options.snapshot_hook(state);
+  };
+  if (!continuation && scene.snapshot_interval) snapshot(sim);
+
   for (std::int64_t k = 1; k <= scene.steps; ++k) {
     const StepReport& rep = sim.advance();
     const double overlap = rep.contacts.max_overlap_ratio;
@@ -303,6 +313,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       write_checkpoint((dir / "checkpoint.h5").string(), capture(sim, rng.state()));
       series.save_h5();
     }
+    if (scene.snapshot_interval && sim.step % scene.snapshot_interval == 0) snapshot(sim);
     if (options.stop && options.stop->load()) {
       result.outcome = RunOutcome::interrupted;
       result.message = "interrupted at step " + std::to_string(sim.step) + "; resume with --restart " +
@@ -332,6 +343,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   write_checkpoint((dir / "checkpoint.h5").string(), good ? capture(sim, rng.state()) : last_good);
   series.save_h5();
   write_grains_csv(dir / "grains.csv", good ? sim.grains : last_good.grains);
+  if (good) {
+    snapshot(sim);
+  } else if (options.snapshot_hook) {
+    Simulation kept;
+    restore_with_pore_water(kept, last_good);
+    snapshot(kept);
+  }
   nlohmann::json info = describe(scene, sim, stable);
   info["outcome"] = {{"status", to_string(result.outcome)},
                      {"message", result.message}, {"steps", result.steps}, {"final_step", sim.step},

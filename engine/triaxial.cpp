@@ -118,6 +118,9 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
         << " Pa with mu0 = " << scene.triaxial->compression_mu << " -> " << compression_dir.string() << "\n";
     stage.out_dir = compression_dir;
     stage.restart = continues_compression ? options.restart : std::nullopt;
+    // The hook writes the run directory's snapshots (run.pvd): the shear's. The compression
+    // keeps its checkpoint and series in compression/.
+    stage.snapshot_hook = nullptr;
     const RunResult compressed = run_scene(stages.compression, stage, log);
     if (compressed.outcome != RunOutcome::equilibrium) {
       RunResult r = compressed;
@@ -136,6 +139,7 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
       << " from " << sample.string() << " -> " << dir.string() << "\n";
   stage.out_dir = dir;
   stage.restart = sample;
+  stage.snapshot_hook = options.snapshot_hook;
   const RunResult sheared = run_scene(stages.shear, stage, log);
   nlohmann::json info = read_json(dir / "run.json");
   info["triaxial"] = {{"compressed_sample", fs::absolute(sample).lexically_normal().string()},
