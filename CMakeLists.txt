@@ -33,6 +33,13 @@ find_package(CLI11 REQUIRED)
 set(HDF5_PREFER_PARALLEL ${QUICKSAND_WITH_PARAVIEW})
 find_package(HDF5 REQUIRED COMPONENTS C)
 
+if(QUICKSAND_WITH_PARAVIEW)
+  # Route 1 (BUILD-NOTES): ParaView's SDK, whose VTK 9.2 provides every VTK:: target.
+  find_package(ParaView 5.11 REQUIRED)
+elseif(QUICKSAND_WITH_VTK)
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonTransforms)
+endif()
+
 add_subdirectory(engine)
 if(QUICKSAND_WITH_VTK OR QUICKSAND_WITH_PARAVIEW)
   add_subdirectory(vtkfilters)

@@ -20,6 +20,11 @@ quicksand_test(test_stability engine/stability_test.cpp)
 
 add_subdirectory(pore)
 
+# The VTK analysis filters and their ParaView plugin (built on the ParaView route only).
+if(QUICKSAND_WITH_PARAVIEW)
+  add_subdirectory(vtkfilters)
+endif()
+
 # Scenes, run loop, checkpoints.
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)

@@ -1,3 +1,25 @@
-# The VTK analysis module and its ParaView plugin (docs/architecture.md, "Build routes").
-message(FATAL_ERROR "QUICKSAND_WITH_VTK / QUICKSAND_WITH_PARAVIEW: the VTK filters and the ParaView "
-  "plugin are not part of this version yet; configure without these options.")
+# The analysis filters as a VTK module (no engine headers: they read any run directory), and the
+# same module as a ParaView plugin (docs/architecture.md, "vtkfilters").
+# VTK (or ParaView's SDK) is found by the top level.
+# vtk_module_build's default destinations are built from these.
+include(GNUInstallDirs)
+# A static module cannot be loaded by ParaView as a plugin.
+set(BUILD_SHARED_LIBS ON)
+vtk_module_scan(
+  MODULE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/module/vtk.module
+  REQUEST_MODULES Quicksand::Filters
+  PROVIDES_MODULES quicksand_filter_modules)
+vtk_module_build(
+  MODULES ${quicksand_filter_modules}
+  INSTALL_HEADERS OFF)
+
+if(QUICKSAND_WITH_PARAVIEW)
+  paraview_plugin_scan(
+    PLUGIN_FILES ${CMAKE_CURRENT_SOURCE_DIR}/paraview/paraview.plugin
+    ENABLE_BY_DEFAULT ON
+    PROVIDES_PLUGINS quicksand_plugins)
+  paraview_plugin_build(
+    PLUGINS ${quicksand_plugins}
+    LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+    ADD_INSTALL_RPATHS ON)
+endif()

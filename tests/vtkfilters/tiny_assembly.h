@@ -1,0 +1,31 @@
+// A hand-made snapshot of five grains in a 2 x 2.5 x 2 m box, with the run directory's arrays
+// (README, "Run directory"), small enough that every measured value is worked out by hand in
+// tiny_assembly.cxx's comments and in the tests.
+//
+//   grain  id  centre              radius  contacts
+//   0      10  (0.45, 0.6, 0.6)    0.5     grain 1 (c0), grain 2 (c1), wall x_min (c2)
+//   1      11  (1.35, 0.6, 0.6)    0.5     grain 0                -> 1 contact: rattler
+//   2      12  (0.45, 1.5, 0.6)    0.5     grain 0, wall x_min (c3)
+//   3      13  (1.5, 1.5, 1.5)     0.3     none                   -> rattler
+//   4      14  (1.5, 2.0, 0.4)     0.45    wall z_min (c4)        -> rattler
+#pragma once
+
+#include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
+
+namespace quicksand::test
+{
+struct TinyAssembly
+{
+  vtkSmartPointer<vtkPolyData> grains, contacts;
+};
+TinyAssembly MakeTinyAssembly();
+
+// The sum of f (outer) b (row = force component) over the contacts listed, hand-computed.
+//   c0: f = (2, 0.5, 0),   b = (0.9, 0, 0)    -> xx 1.8,  yx 0.45
+//   c1: f = (0, 3, -1),    b = (0, 0.9, 0)    -> yy 2.7,  zy -0.9
+//   c2: f = (-1.5, 0, 0),  b = (-0.45, 0, 0)  -> xx 0.675
+//   c3: f = (-0.5, 0.2, 0), b = (-0.45, 0, 0) -> xx 0.225, yx -0.09
+//   c4: f = (0, 0, -0.8),  b = (0, 0, -0.4)   -> zz 0.32
+constexpr double sample_volume = 2.0 * 2.5 * 2.0;  // the box, m^3
+}

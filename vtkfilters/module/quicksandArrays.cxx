@@ -1,0 +1,53 @@
+#include "quicksandArrays.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkNew.h"
+#include "vtkFieldData.h"
+
+namespace quicksand
+{
+vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char* where,
+  const char* name, int components, vtkIdType tuples)
+{
+  if (!name || !*name)
+  {
+    vtkErrorWithObjectMacro(filter, "No array name set for an array of the " << where << ".");
+    return nullptr;
+  }
+  vtkAbstractArray* found = data ? data->GetAbstractArray(name) : nullptr;
+  if (!found)
+  {
+    vtkErrorWithObjectMacro(filter, "The " << where << " has no array '" << name << "'.");
+    return nullptr;
+  }
+  auto* numeric = vtkDataArray::SafeDownCast(found);
+  if (!numeric || numeric->GetNumberOfComponents() != components)
+  {
+    vtkErrorWithObjectMacro(filter, "Array '" << name << "' of the " << where << " is a "
+                                              << found->GetClassName() << " with "
+                                              << found->GetNumberOfComponents()
+                                              << " components; expected a numeric array with "
+                                              << components << ".");
+    return nullptr;
+  }
+  if (numeric->GetNumberOfTuples() < tuples)
+  {
+    vtkErrorWithObjectMacro(filter, "Array '" << name << "' of the " << where << " has "
+                                              << numeric->GetNumberOfTuples()
+                                              << " tuples; expected " << tuples << ".");
+    return nullptr;
+  }
+  return numeric;
+}
+
+void SetFieldValue(vtkFieldData* data, const char* name, const double* values, int components)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  array->InsertNextTuple(values);
+  data->AddArray(array);
+}
+}
