@@ -191,10 +191,10 @@ TEST(Stress, WrongTypeArrayIsAnErrorNamingIt)
 TEST(Stress, WholeSampleNeedsTheBoxDimensions)
 {
   const TinyAssembly a = MakeTinyAssembly();
-  a.contacts->GetFieldData()->RemoveArray("box_dimensions");
+  a.contacts->GetFieldData()->RemoveArray("box_size");
   auto stress = StressOf(a);
   vtkNew<ErrorLog> log;
   EXPECT_FALSE(RunFilter(stress, log));
-  EXPECT_NE(log->text.find("'box_dimensions'"), std::string::npos) << log->text;
+  EXPECT_NE(log->text.find("'box_size'"), std::string::npos) << log->text;
 }
 }

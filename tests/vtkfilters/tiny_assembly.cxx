@@ -46,11 +46,11 @@ vtkSmartPointer<Array> Scalars(const char* name, std::initializer_list<Value> va
 void AddSnapshotFields(vtkPolyData* data)
 {
   const double box[3] = { 2.0, 2.5, 2.0 };
-  vtkNew<vtkDoubleArray> dimensions;
-  dimensions->SetName("box_dimensions");
-  dimensions->SetNumberOfComponents(3);
-  dimensions->InsertNextTuple(box);
-  data->GetFieldData()->AddArray(dimensions);
+  vtkNew<vtkDoubleArray> size;
+  size->SetName("box_size");
+  size->SetNumberOfComponents(3);
+  size->InsertNextTuple(box);
+  data->GetFieldData()->AddArray(size);
   vtkNew<vtkDoubleArray> time;
   time->SetName("TimeValue");
   time->InsertNextValue(0.25);

@@ -24,7 +24,7 @@ vtkQuicksandStress::vtkQuicksandStress()
   this->SetNormalForceArrayName("normal_force");
   this->SetTangentialForceArrayName("tangential_force");
   this->SetWallArrayName("wall");
-  this->SetBoxDimensionsArrayName("box_dimensions");
+  this->SetBoxSizeArrayName("box_size");
 }
 
 vtkQuicksandStress::~vtkQuicksandStress()
@@ -35,7 +35,7 @@ vtkQuicksandStress::~vtkQuicksandStress()
   this->SetNormalForceArrayName(nullptr);
   this->SetTangentialForceArrayName(nullptr);
   this->SetWallArrayName(nullptr);
-  this->SetBoxDimensionsArrayName(nullptr);
+  this->SetBoxSizeArrayName(nullptr);
 }
 
 vtkMTimeType vtkQuicksandStress::GetMTime()
@@ -71,7 +71,7 @@ int vtkQuicksandStress::RequestData(
   if (region.IsWholeSample())
   {
     vtkDataArray* box = quicksand::RequireArray(this, contacts->GetFieldData(),
-      "contacts field data", this->BoxDimensionsArrayName, 3, 1);
+      "contacts field data", this->BoxSizeArrayName, 3, 1);
     if (!box)
     {
       return 0;
@@ -89,7 +89,7 @@ int vtkQuicksandStress::RequestData(
   if (!(volume > 0.0))
   {
     vtkErrorMacro("No volume to divide by: "
-      << (region.IsWholeSample() ? "the box dimensions give none"
+      << (region.IsWholeSample() ? "the box size gives none"
                                  : "the volume of this implicit function is not computed (only a "
                                    "box's or a sphere's is); set Volume"));
     return 0;
@@ -134,5 +134,5 @@ void vtkQuicksandStress::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NormalForceArrayName: " << quicksand::OrNone(this->NormalForceArrayName) << "\n";
   os << indent << "TangentialForceArrayName: " << quicksand::OrNone(this->TangentialForceArrayName) << "\n";
   os << indent << "WallArrayName: " << quicksand::OrNone(this->WallArrayName) << "\n";
-  os << indent << "BoxDimensionsArrayName: " << quicksand::OrNone(this->BoxDimensionsArrayName) << "\n";
+  os << indent << "BoxSizeArrayName: " << quicksand::OrNone(this->BoxSizeArrayName) << "\n";
 }

@@ -3,7 +3,7 @@
  * @brief Christoffersen effective stress, p' and q of the contacts inside a sub-volume.
  *
  * Input: the contacts of a Quicksand snapshot (one cell per contact, cell data `contact_point`,
- * `branch`, `normal_force`, `tangential_force`, `wall`; field data `box_dimensions`).
+ * `branch`, `normal_force`, `tangential_force`, `wall`; field data `box_size`).
  * Output: the input, with field data `effective_stress` (9 components, symmetric, row-major,
  * Pa, compression positive), `principal_stress` (s1 >= s2 >= s3, Pa), `p_eff` and `q_eff`
  * (PHYSICS.md Eqs. 1-2, Pa), `region_volume` (m^3) and `contacts_in_region`.
@@ -14,7 +14,7 @@
  *   (function value <= 0); V is the volume of a vtkBox or vtkSphere (also under a linear
  *   transform), or the Volume property for any other function (an error if it is not set).
  * - Whole sample (no function, or WholeSample on): every contact, wall contacts included, and
- *   V the box volume, the product of the `box_dimensions` field data.
+ *   V the box volume, the product of the `box_size` field data.
  */
 #ifndef vtkQuicksandStress_h
 #define vtkQuicksandStress_h
@@ -63,8 +63,8 @@ public:
   vtkGetStringMacro(TangentialForceArrayName);
   vtkSetStringMacro(WallArrayName);
   vtkGetStringMacro(WallArrayName);
-  vtkSetStringMacro(BoxDimensionsArrayName);
-  vtkGetStringMacro(BoxDimensionsArrayName);
+  vtkSetStringMacro(BoxSizeArrayName);
+  vtkGetStringMacro(BoxSizeArrayName);
   ///@}
 
   /// Includes the implicit function's modification time.
@@ -92,7 +92,7 @@ protected:
   char* NormalForceArrayName = nullptr;
   char* TangentialForceArrayName = nullptr;
   char* WallArrayName = nullptr;
-  char* BoxDimensionsArrayName = nullptr;
+  char* BoxSizeArrayName = nullptr;
 
 private:
   vtkQuicksandStress(const vtkQuicksandStress&) = delete;

@@ -87,8 +87,8 @@
         </ArrayListDomain>
         <Documentation>Wall index of a contact, -1 between two grains.</Documentation>
       </StringVectorProperty>
-      <StringVectorProperty name="BoxDimensionsArray" command="SetBoxDimensionsArrayName"
-                            number_of_elements="1" default_values="box_dimensions"
+      <StringVectorProperty name="BoxSizeArray" command="SetBoxSizeArrayName"
+                            number_of_elements="1" default_values="box_size"
                             panel_visibility="advanced">
         <Documentation>Field data array with the box's current lengths (m), for the whole
         sample's volume.</Documentation>
