@@ -57,26 +57,17 @@ if(QUICKSAND_WITH_PARAVIEW)
   endif()
 elseif(QUICKSAND_WITH_VTK)
   # Plain Debian VTK 9.1 (libvtk9-dev), which links the serial HDF5.
-  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML FiltersCore
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
+    CommonTransforms IOXML FiltersCore
     FiltersGeneral RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
     InteractionStyle IOImage)
-endif()
-
-if(QUICKSAND_WITH_PARAVIEW)
-  # Route 1 (BUILD-NOTES): ParaView's SDK, whose VTK 9.2 provides every VTK:: target.
-  find_package(ParaView 5.11 REQUIRED)
-elseif(QUICKSAND_WITH_VTK)
-  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel CommonTransforms)
 endif()
 
 add_subdirectory(engine)
 if(QUICKSAND_USES_VTK)
   add_subdirectory(export)
   add_subdirectory(render)
-  # The analysis module is built once it exists as a VTK module (vtkfilters/vtk.module).
-  if(EXISTS ${PROJECT_SOURCE_DIR}/vtkfilters/vtk.module)
-    add_subdirectory(vtkfilters)
-  endif()
+  add_subdirectory(vtkfilters)
 endif()
 if(QUICKSAND_WITH_QT)
   add_subdirectory(gui)

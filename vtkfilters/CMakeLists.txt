@@ -1,10 +1,8 @@
 # The analysis filters as a VTK module (no engine headers: they read any run directory), and the
-# same module as a ParaView plugin (docs/architecture.md, "vtkfilters").
-# VTK (or ParaView's SDK) is found by the top level.
+# same module as a ParaView plugin (docs/architecture.md, "vtkfilters"). VTK, or ParaView's SDK,
+# is found by the top level, which also makes the module shared: ParaView loads no static one.
 # vtk_module_build's default destinations are built from these.
 include(GNUInstallDirs)
-# A static module cannot be loaded by ParaView as a plugin.
-set(BUILD_SHARED_LIBS ON)
 vtk_module_scan(
   MODULE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/module/vtk.module
   REQUEST_MODULES Quicksand::Filters
