@@ -1,10 +1,14 @@
 #include "quicksandArrays.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
+#include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
-#include "vtkNew.h"
 #include "vtkFieldData.h"
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
 
 namespace quicksand
 {
@@ -40,6 +44,38 @@ vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char*
     return nullptr;
   }
   return numeric;
+}
+
+vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char* what)
+{
+  if (auto* dataset = vtkDataSet::SafeDownCast(data))
+  {
+    return dataset;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(data);
+  vtkDataSet* leaf = nullptr;
+  int leaves = 0;
+  if (composite)
+  {
+    auto it = vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* dataset = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        leaf = dataset;
+        ++leaves;
+      }
+    }
+  }
+  if (leaves != 1)
+  {
+    vtkErrorWithObjectMacro(filter, "The " << what << " input must be one dataset (Extract Block "
+                                           << "of the snapshot's block); got "
+                                           << (data ? data->GetClassName() : "nothing") << " with "
+                                           << leaves << " datasets.");
+    return nullptr;
+  }
+  return leaf;
 }
 
 void SetFieldValue(vtkFieldData* data, const char* name, const double* values, int components)

@@ -8,6 +8,8 @@
 
 class vtkAlgorithm;
 class vtkDataArray;
+class vtkDataObject;
+class vtkDataSet;
 class vtkFieldData;
 
 namespace quicksand
@@ -17,6 +19,11 @@ namespace quicksand
 // ("contacts cell data", ...).
 vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char* where,
   const char* name, int components, vtkIdType tuples);
+
+// The one dataset in `data`: itself, or the single leaf of a composite dataset (what ParaView's
+// Extract Block makes of a snapshot's contacts block). nullptr after an error on `filter` naming
+// `what` when there is none or more than one.
+vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char* what);
 
 // Adds (or replaces) a one-tuple array `name` of `components` doubles to `data`: the filters
 // report their sums over a region as field data.

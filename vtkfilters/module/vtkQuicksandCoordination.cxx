@@ -69,9 +69,11 @@ vtkMTimeType vtkQuicksandCoordination::GetMTime()
   return this->ImplicitFunction ? std::max(own, this->ImplicitFunction->GetMTime()) : own;
 }
 
-int vtkQuicksandCoordination::FillInputPortInformation(int, vtkInformation* info)
+int vtkQuicksandCoordination::FillInputPortInformation(int port, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  // The contacts may come as a composite of one dataset (ParaView's Extract Block); the grains
+  // are taken block by block by the executive, as for any dataset filter.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 1 ? "vtkDataObject" : "vtkDataSet");
   return 1;
 }
 
@@ -81,11 +83,11 @@ int vtkQuicksandCoordination::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataSet* grains = vtkDataSet::GetData(inputVector[0]);
-  vtkDataSet* contacts = vtkDataSet::GetData(inputVector[1]);
+  vtkDataSet* contacts =
+    quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
   vtkDataSet* output = vtkDataSet::GetData(outputVector);
   if (!contacts)
   {
-    vtkErrorMacro("No contacts: connect them to input port 1 (SetContactsConnection).");
     return 0;
   }
   output->ShallowCopy(grains);

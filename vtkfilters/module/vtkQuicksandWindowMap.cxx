@@ -132,9 +132,11 @@ void vtkQuicksandWindowMap::SetContactsData(vtkDataObject* contacts)
   this->SetInputData(1, contacts);
 }
 
-int vtkQuicksandWindowMap::FillInputPortInformation(int, vtkInformation* info)
+int vtkQuicksandWindowMap::FillInputPortInformation(int port, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  // The contacts may come as a composite of one dataset (ParaView's Extract Block); the grains
+  // are taken block by block by the executive, as for any dataset filter.
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 1 ? "vtkDataObject" : "vtkDataSet");
   return 1;
 }
 
@@ -155,11 +157,11 @@ int vtkQuicksandWindowMap::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataSet* grains = vtkDataSet::GetData(inputVector[0]);
-  vtkDataSet* contacts = vtkDataSet::GetData(inputVector[1]);
+  vtkDataSet* contacts =
+    quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
   vtkImageData* image = vtkImageData::GetData(outputVector);
   if (!contacts)
   {
-    vtkErrorMacro("No contacts: connect them to input port 1 (SetContactsConnection).");
     return 0;
   }
   if (this->WindowCount[0] < 1 || this->WindowCount[1] < 1 || this->WindowCount[2] < 1)
