@@ -53,27 +53,24 @@ TEST(Coordination, WholeSampleAsTheEngineDefinesIt)
   // The counts from the contacts agree with the ones the writer stores per grain.
   EXPECT_EQ(PointValues(out, "contact_count"), PointValues(out, "coordination"));
   EXPECT_EQ(PointValues(out, "wall_contact_count"), PointValues(out, "wall_contacts"));
-  // cn = 2 x 2 contacts / 5 grains; cn_mech: only c1 joins two non-rattlers (grains 0, 2).
-  EXPECT_NEAR(FieldValue(out, "cn"), 0.8, tolerance);
-  EXPECT_NEAR(FieldValue(out, "cn_mech"), 1.0, tolerance);
+  EXPECT_NEAR(FieldValue(out, "cn"), sample_cn, tolerance);
+  EXPECT_NEAR(FieldValue(out, "cn_mech"), sample_cn_mech, tolerance);
   EXPECT_EQ(FieldValue(out, "grains_in_region"), 5);
   EXPECT_EQ(FieldValue(out, "rattlers_in_region"), 3);
 }
 
 TEST(Coordination, BoxMeansOverTheGrainsInside)
 {
-  // [0, 1.4] x [0, 1.2] x [0, 1.2] holds grains 0 (2 contacts) and 1 (1 contact, a rattler).
-  // Grain 0's mechanical contacts: c1 only (c0's partner is a rattler).
   const TinyAssembly a = MakeTinyAssembly();
   auto coordination = CoordinationOf(a);
   vtkNew<vtkBox> box;
-  box->SetBounds(0.0, 1.4, 0.0, 1.2, 0.0, 1.2);
+  box->SetBounds(box_bounds);
   coordination->SetImplicitFunction(box);
   coordination->Update();
   vtkDataObject* out = coordination->GetOutputDataObject(0);
   EXPECT_EQ(PointValues(out, "in_region"), (std::vector<double>{ 1, 1, 0, 0, 0 }));
-  EXPECT_NEAR(FieldValue(out, "cn"), 1.5, tolerance);
-  EXPECT_NEAR(FieldValue(out, "cn_mech"), 1.0, tolerance);
+  EXPECT_NEAR(FieldValue(out, "cn"), box_cn, tolerance);
+  EXPECT_NEAR(FieldValue(out, "cn_mech"), box_cn_mech, tolerance);
   EXPECT_EQ(FieldValue(out, "grains_in_region"), 2);
   EXPECT_EQ(FieldValue(out, "rattlers_in_region"), 1);
 }

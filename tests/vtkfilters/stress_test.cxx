@@ -13,45 +13,12 @@
 #include "vtkSphere.h"
 #include "vtkTransform.h"
 
-#include <cmath>
 
 namespace quicksand::test
 {
 namespace
 {
-// The expected stress from a hand-computed f (outer) b sum: its symmetric part over V, p the
-// trace over 3 and q = sqrt(3 J2), which equals Eq. 2's principal-value form without needing
-// the eigenvalues (the filter goes through them).
-struct Expected
-{
-  double sigma[9];
-  double p, q;
-};
-Expected FromSum(const double sum[9], double volume)
-{
-  Expected e{};
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int b = 0; b < 3; ++b)
-    {
-      e.sigma[3 * a + b] = 0.5 * (sum[3 * a + b] + sum[3 * b + a]) / volume;
-    }
-  }
-  e.p = (e.sigma[0] + e.sigma[4] + e.sigma[8]) / 3.0;
-  double dev2 = 0.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int b = 0; b < 3; ++b)
-    {
-      const double d = e.sigma[3 * a + b] - (a == b ? e.p : 0.0);
-      dev2 += d * d;
-    }
-  }
-  e.q = std::sqrt(1.5 * dev2);
-  return e;
-}
-
-void ExpectStress(vtkDataObject* out, const Expected& e, double volume, double contacts)
+void ExpectStress(vtkDataObject* out, const HandStress& e, double volume, double contacts)
 {
   for (int k = 0; k < 9; ++k)
   {
@@ -68,18 +35,6 @@ void ExpectStress(vtkDataObject* out, const Expected& e, double volume, double c
   EXPECT_NEAR(s1 + s2 + s3, 3.0 * e.p, tolerance);
 }
 
-// Row = force component, column = branch component (tiny_assembly.h).
-// Every contact, walls included: c0 + c1 + c2 + c3 + c4.
-constexpr double all_contacts[9] = { 2.7, 0.0, 0.0, 0.36, 2.7, 0.0, 0.0, -0.9, 0.32 };
-// The two grain-grain contacts c0 + c1.
-constexpr double grain_contacts[9] = { 1.8, 0.0, 0.0, 0.45, 2.7, 0.0, 0.0, -0.9, 0.0 };
-// c1 alone.
-constexpr double c1_alone[9] = { 0.0, 0.0, 0.0, 0.0, 2.7, 0.0, 0.0, -0.9, 0.0 };
-// The box [0, 1.4] x [0, 1.2] x [0, 1.2] holds the contact points of c0, c1 and the wall
-// contact c2 (a sub-volume leaves wall contacts out, as the engine).
-constexpr double box_bounds[6] = { 0.0, 1.4, 0.0, 1.2, 0.0, 1.2 };
-constexpr double box_volume = 1.4 * 1.2 * 1.2;
-
 vtkNew<vtkQuicksandStress> StressOf(const TinyAssembly& a)
 {
   vtkNew<vtkQuicksandStress> stress;
@@ -93,7 +48,7 @@ TEST(Stress, WholeSampleCountsWallContactsOverTheBoxVolume)
   const TinyAssembly a = MakeTinyAssembly();
   auto stress = StressOf(a);
   stress->Update();
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(all_contacts, sample_volume), sample_volume, 5);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(all_contacts_fb, sample_volume), sample_volume, 5);
   // By hand: sigma_xx = sigma_yy = 2.7 / 10, sigma_zz = 0.032, p = 0.572 / 3.
   EXPECT_NEAR(FieldValue(stress->GetOutputDataObject(0), "p_eff"), 0.572 / 3.0, tolerance);
 }
@@ -106,7 +61,7 @@ TEST(Stress, WholeSampleSwitchIgnoresTheFunction)
   stress->SetImplicitFunction(sphere);
   stress->WholeSampleOn();
   stress->Update();
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(all_contacts, sample_volume), sample_volume, 5);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(all_contacts_fb, sample_volume), sample_volume, 5);
 }
 
 TEST(Stress, BoxCountsGrainContactsInsideOverItsVolume)
@@ -117,7 +72,7 @@ TEST(Stress, BoxCountsGrainContactsInsideOverItsVolume)
   box->SetBounds(box_bounds);
   stress->SetImplicitFunction(box);
   stress->Update();
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(grain_contacts, box_volume), box_volume, 2);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(grain_contacts_fb, box_volume), box_volume, 2);
 }
 
 TEST(Stress, SphereCountsGrainContactsInsideOverItsVolume)
@@ -131,7 +86,7 @@ TEST(Stress, SphereCountsGrainContactsInsideOverItsVolume)
   stress->SetImplicitFunction(sphere);
   stress->Update();
   const double volume = vtkMath::Pi() / 6.0;  // 4/3 pi 0.5^3
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(c1_alone, volume), volume, 1);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(c1_fb, volume), volume, 1);
 }
 
 TEST(Stress, TransformedUnitBoxHasTheVolumeItCoversInTheWorld)
@@ -146,7 +101,7 @@ TEST(Stress, TransformedUnitBoxHasTheVolumeItCoversInTheWorld)
   box->SetTransform(to_unit);
   stress->SetImplicitFunction(box);
   stress->Update();
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(grain_contacts, box_volume), box_volume, 2);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(grain_contacts_fb, box_volume), box_volume, 2);
 }
 
 TEST(Stress, OtherFunctionsUseTheGivenVolume)
@@ -164,7 +119,7 @@ TEST(Stress, OtherFunctionsUseTheGivenVolume)
 
   stress->SetVolume(5.0);
   stress->Update();
-  ExpectStress(stress->GetOutputDataObject(0), FromSum(grain_contacts, 5.0), 5.0, 2);
+  ExpectStress(stress->GetOutputDataObject(0), StressFromSum(grain_contacts_fb, 5.0), 5.0, 2);
 }
 
 TEST(Stress, MissingArrayIsAnErrorNamingIt)

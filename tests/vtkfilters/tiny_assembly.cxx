@@ -11,6 +11,7 @@
 #include "vtkPoints.h"
 
 #include <array>
+#include <cmath>
 #include <initializer_list>
 
 namespace quicksand::test
@@ -128,5 +129,29 @@ TinyAssembly MakeTinyAssembly()
   contact_data->AddArray(Scalars<vtkIdTypeArray, vtkIdType>("id_j", { 11, 12, -1, -1, -1 }));
   AddSnapshotFields(a.contacts);
   return a;
+}
+
+HandStress StressFromSum(const double fb[9], double volume)
+{
+  HandStress e{};
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      e.sigma[3 * a + b] = 0.5 * (fb[3 * a + b] + fb[3 * b + a]) / volume;
+    }
+  }
+  e.p = (e.sigma[0] + e.sigma[4] + e.sigma[8]) / 3.0;
+  double dev2 = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      const double d = e.sigma[3 * a + b] - (a == b ? e.p : 0.0);
+      dev2 += d * d;
+    }
+  }
+  e.q = std::sqrt(1.5 * dev2);
+  return e;
 }
 }

@@ -1,0 +1,138 @@
+// The filters on a snapshot the engine wrote against the engine's own measurements of the same
+// state (engine/measure.hpp): the Christoffersen stress over a box, a sphere and the whole sample
+// (wall contacts included), p' and q, Cn and mechanical Cn. Relative 1e-9: the files hold every
+// physical array in Float64, so what differs is the order of the sums.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "engine/measure.hpp"
+#include "engine_run.hpp"
+#include "filter_test_support.h"
+
+#include "vtkBox.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataSet.h"
+#include "vtkInformation.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkQuicksandCoordination.h"
+#include "vtkQuicksandStress.h"
+#include "vtkSmartPointer.h"
+#include "vtkSphere.h"
+#include "vtkXMLMultiBlockDataReader.h"
+
+namespace quicksand::test {
+namespace {
+
+constexpr double kRelative = 1e-9;
+
+struct Snapshot {
+  vtkSmartPointer<vtkDataSet> grains, contacts;
+};
+
+Snapshot read_snapshot(const std::filesystem::path& vtm) {
+  vtkNew<vtkXMLMultiBlockDataReader> reader;
+  reader->SetFileName(vtm.c_str());
+  reader->Update();
+  auto* blocks = vtkMultiBlockDataSet::SafeDownCast(reader->GetOutput());
+  Snapshot snapshot;
+  for (unsigned b = 0; blocks && b < blocks->GetNumberOfBlocks(); ++b) {
+    const std::string name = blocks->GetMetaData(b)->Get(vtkCompositeDataSet::NAME());
+    auto* data = vtkDataSet::SafeDownCast(blocks->GetBlock(b));
+    if (name == "grains") snapshot.grains = data;
+    if (name == "contacts") snapshot.contacts = data;
+  }
+  EXPECT_TRUE(snapshot.grains && snapshot.contacts) << vtm << " lacks the grains or contacts block";
+  return snapshot;
+}
+
+vtkSmartPointer<vtkImplicitFunction> function_of(const Region& region) {
+  if (region.shape == Region::Shape::sphere) {
+    auto sphere = vtkSmartPointer<vtkSphere>::New();
+    sphere->SetCenter(region.centre.x, region.centre.y, region.centre.z);
+    sphere->SetRadius(region.radius);
+    return sphere;
+  }
+  auto box = vtkSmartPointer<vtkBox>::New();
+  box->SetBounds(region.lo.x, region.hi.x, region.lo.y, region.hi.y, region.lo.z, region.hi.z);
+  return box;
+}
+
+// The filter's stress, p' and q against the engine's tensor.
+void expect_stress(vtkDataObject* out, const Eigen::Matrix3d& engine, const char* what) {
+  Eigen::Matrix3d filter;
+  for (int k = 0; k < 9; ++k) filter(k / 3, k % 3) = FieldValue(out, "effective_stress", k);
+  ASSERT_GT(engine.norm(), 0.0) << what;
+  EXPECT_LE((filter - engine).norm(), kRelative * engine.norm()) << what;
+  const StressInvariants invariants_of_engine = invariants(engine);
+  EXPECT_NEAR(FieldValue(out, "p_eff"), invariants_of_engine.p, kRelative * engine.norm()) << what;
+  EXPECT_NEAR(FieldValue(out, "q_eff"), invariants_of_engine.q, kRelative * engine.norm()) << what;
+}
+
+class EngineCrossCheck : public ::testing::Test {
+ protected:
+  // One state and its files for the suite: stepping the packing is the costly part.
+  static void SetUpTestSuite() {
+    state_ = std::make_unique<Simulation>(stirred_packing());
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "quicksand_engine_crosscheck";
+    snapshot_ = std::make_unique<Snapshot>(read_snapshot(write_run(*state_, dir)));
+  }
+  static void TearDownTestSuite() {
+    snapshot_.reset();
+    state_.reset();
+  }
+  static inline std::unique_ptr<Simulation> state_;
+  static inline std::unique_ptr<Snapshot> snapshot_;
+};
+
+TEST_F(EngineCrossCheck, StressOverABoxAndASphere) {
+  for (const Region& region : {central_box(*state_), central_sphere(*state_)}) {
+    const char* what = region.shape == Region::Shape::box ? "box" : "sphere";
+    vtkNew<vtkQuicksandStress> stress;
+    stress->SetInputData(snapshot_->contacts);
+    stress->SetImplicitFunction(function_of(region));
+    stress->Update();
+    vtkDataObject* out = stress->GetOutputDataObject(0);
+    EXPECT_GT(FieldValue(out, "contacts_in_region"), 100) << what;
+    EXPECT_NEAR(FieldValue(out, "region_volume"), region.volume(), kRelative * region.volume());
+    expect_stress(out, contact_stress(*state_, region), what);
+  }
+}
+
+TEST_F(EngineCrossCheck, WholeSampleStressWithWallContacts) {
+  vtkNew<vtkQuicksandStress> stress;
+  stress->SetInputData(snapshot_->contacts);
+  stress->Update();
+  vtkDataObject* out = stress->GetOutputDataObject(0);
+  EXPECT_NEAR(FieldValue(out, "region_volume"), state_->box.volume(), kRelative * state_->box.volume());
+  expect_stress(out, contact_stress(*state_, /*with_walls=*/true), "whole sample");
+}
+
+TEST_F(EngineCrossCheck, CoordinationOfTheWholeSample) {
+  vtkNew<vtkQuicksandCoordination> filter;
+  filter->SetInputData(snapshot_->grains);
+  filter->SetContactsData(snapshot_->contacts);
+  filter->Update();
+  vtkDataObject* out = filter->GetOutputDataObject(0);
+  const Coordination engine = coordination(*state_);
+  ASSERT_GT(engine.cn, 1.0);
+  EXPECT_NEAR(FieldValue(out, "cn"), engine.cn, kRelative * engine.cn);
+  EXPECT_NEAR(FieldValue(out, "cn_mech"), engine.cn_mech, kRelative * engine.cn_mech);
+  EXPECT_EQ(FieldValue(out, "rattlers_in_region"), static_cast<double>(engine.rattlers));
+  // Per grain, the counts from the contacts equal the ones the writer took from the engine.
+  auto* grains = vtkDataSet::SafeDownCast(out)->GetPointData();
+  for (vtkIdType g = 0; g < vtkDataSet::SafeDownCast(out)->GetNumberOfPoints(); ++g) {
+    ASSERT_EQ(grains->GetArray("contact_count")->GetComponent(g, 0),
+              grains->GetArray("coordination")->GetComponent(g, 0)) << "grain " << g;
+    ASSERT_EQ(grains->GetArray("wall_contact_count")->GetComponent(g, 0),
+              grains->GetArray("wall_contacts")->GetComponent(g, 0)) << "grain " << g;
+  }
+}
+
+}  // namespace
+}  // namespace quicksand::test
