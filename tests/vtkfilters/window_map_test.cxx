@@ -109,6 +109,34 @@ TEST(WindowMap, OverlappingWindowsAlongX)
   }
 }
 
+TEST(WindowMap, GivenSizeSpreadsTheWindowsOverTheBounds)
+{
+  // Windows 0.8 long, three of them from 0 to 2: 0.6 apart, the same windows as an overlap of
+  // 0.25 gives (above); y keeps its overlap-derived size, the whole 2.5.
+  const TinyAssembly a = MakeTinyAssembly();
+  vtkNew<vtkQuicksandWindowMap> map;
+  map->SetInputData(a.grains);
+  map->SetContactsData(a.contacts);
+  map->SetWindowCount(3, 1, 1);
+  map->SetWindowSize(0.8, 0.0, 2.0);
+  map->SetBounds(0.0, 2.0, 0.0, 2.5, 0.0, 2.0);
+  map->Update();
+  vtkImageData* image = map->GetOutput();
+  EXPECT_NEAR(FieldValue(image, "window_size", 1), 2.5, tolerance);
+  EXPECT_NEAR(FieldValue(image, "window_overlap", 0), 0.25, tolerance);
+  const double windows[3][6] = { { 0.0, 0.8, 0.0, 2.5, 0.0, 2.0 },
+    { 0.6, 1.4, 0.0, 2.5, 0.0, 2.0 }, { 1.2, 2.0, 0.0, 2.5, 0.0, 2.0 } };
+  for (vtkIdType w = 0; w < 3; ++w)
+  {
+    ExpectSameAsBoxFilters(a, image, w, windows[w]);
+  }
+
+  map->SetWindowSize(0.8, 0.0, 2.5);  // longer than the region along z
+  vtkNew<ErrorLog> log;
+  EXPECT_FALSE(RunFilter(map, log));
+  EXPECT_NE(log->text.find("WindowSize 2.5 along axis 2"), std::string::npos) << log->text;
+}
+
 TEST(WindowMap, DefaultBoundsAreTheGrainCentres)
 {
   const TinyAssembly a = MakeTinyAssembly();

@@ -31,17 +31,21 @@ struct WindowGrid
   int count[3];
   double lo[3], size[3], stride[3];
 
-  WindowGrid(const int windows[3], double overlap, const double bounds[6])
+  // `given_size` 0 along an axis: the size that makes neighbours share `overlap` of a window.
+  WindowGrid(const int windows[3], double overlap, const double given_size[3], const double bounds[6])
   {
     for (int a = 0; a < 3; ++a)
     {
       count[a] = windows[a];
       lo[a] = bounds[2 * a];
       const double length = bounds[2 * a + 1] - bounds[2 * a];
-      size[a] = count[a] > 1 ? length / (count[a] - (count[a] - 1) * overlap) : length;
-      stride[a] = count[a] > 1 ? size[a] * (1.0 - overlap) : size[a];
+      size[a] = given_size[a] > 0.0 ? given_size[a]
+        : count[a] > 1              ? length / (count[a] - (count[a] - 1) * overlap)
+                                    : length;
+      stride[a] = count[a] > 1 ? (length - size[a]) / (count[a] - 1) : size[a];
     }
   }
+  double Overlap(int a) const { return 1.0 - stride[a] / size[a]; }
   vtkIdType Windows() const { return static_cast<vtkIdType>(count[0]) * count[1] * count[2]; }
   double Volume() const { return size[0] * size[1] * size[2]; }
 
@@ -199,7 +203,20 @@ int vtkQuicksandWindowMap::RequestData(
       << " " << bounds[5] << ".");
     return 0;
   }
-  const WindowGrid grid(this->WindowCount, this->Overlap, bounds);
+  for (int a = 0; a < 3; ++a)
+  {
+    // Several windows of the region's whole length would all be the same window.
+    const double length = bounds[2 * a + 1] - bounds[2 * a];
+    const bool several = this->WindowCount[a] > 1;
+    if (this->WindowSize[a] > length || (several && this->WindowSize[a] >= length))
+    {
+      vtkErrorMacro("WindowSize " << this->WindowSize[a] << " along axis " << a << " must be "
+                                  << (several ? "below" : "at most") << " the region's length "
+                                  << length << ".");
+      return 0;
+    }
+  }
+  const WindowGrid grid(this->WindowCount, this->Overlap, this->WindowSize, bounds);
   const vtkIdType windows = grid.Windows();
 
   // Bucketing is one serial pass of index appends; the sums over the buckets run in parallel,
@@ -283,7 +300,8 @@ int vtkQuicksandWindowMap::RequestData(
     }
   });
   quicksand::SetFieldValue(image->GetFieldData(), "window_size", grid.size, 3);
-  quicksand::SetFieldValue(image->GetFieldData(), "window_overlap", &this->Overlap, 1);
+  const double overlap[3] = { grid.Overlap(0), grid.Overlap(1), grid.Overlap(2) };
+  quicksand::SetFieldValue(image->GetFieldData(), "window_overlap", overlap, 3);
   return 1;
 }
 
@@ -293,6 +311,8 @@ void vtkQuicksandWindowMap::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "WindowCount: " << this->WindowCount[0] << " " << this->WindowCount[1] << " "
      << this->WindowCount[2] << "\n";
   os << indent << "Overlap: " << this->Overlap << "\n";
+  os << indent << "WindowSize: " << this->WindowSize[0] << " " << this->WindowSize[1] << " "
+     << this->WindowSize[2] << "\n";
   os << indent << "Bounds:";
   for (double b : this->Bounds)
   {

@@ -8,14 +8,16 @@
  * Output: vtkImageData with one cell per window, cell data `effective_stress` (9 components,
  * Pa), `principal_stress`, `p_eff`, `q_eff` (Pa), `cn`, `cn_mech`, `contacts` (grain-grain
  * contacts whose contact point lies in the window) and `grains` (grains whose centre lies in it);
- * field data `window_size` (m) and `window_overlap`.
+ * field data `window_size` (m) and `window_overlap` (per axis, the fraction of a window shared
+ * with its neighbour).
  *
  * Each window is a box measured exactly as vtkQuicksandStress and vtkQuicksandCoordination
  * measure a vtkBox: grain-grain contacts only, V the window's volume. WindowCount windows per
- * axis cover Bounds (default: the bounds of the grain centres); neighbours overlap by the
- * fraction Overlap of a window, so a window is L / (N - (N - 1) Overlap) long and the windows
- * start (1 - Overlap) of that apart. The image's cells are centred on the windows and spaced
- * by that stride: with overlap a window reaches half the overlap beyond its cell on each side.
+ * axis span Bounds (default: the bounds of the grain centres), the first starting at its low
+ * end and the last ending at its high end. Their size is either WindowSize, where set, or what
+ * makes neighbours share the fraction Overlap of a window: L / (N - (N - 1) Overlap). The image's
+ * cells are centred on the windows and spaced by their stride: with overlap a window reaches
+ * half the overlap beyond its cell on each side.
  */
 #ifndef vtkQuicksandWindowMap_h
 #define vtkQuicksandWindowMap_h
@@ -41,9 +43,18 @@ public:
   ///@}
 
   ///@{
-  /// Fraction of a window shared with its neighbour, in [0, 1) (default 0).
+  /// Fraction of a window shared with its neighbour, in [0, 0.95] (default 0), along the axes
+  /// whose WindowSize is not set.
   vtkSetClampMacro(Overlap, double, 0.0, 0.95);
   vtkGetMacro(Overlap, double);
+  ///@}
+
+  ///@{
+  /// Window size along x, y, z (m); 0 (the default) along an axis takes it from Overlap. Below
+  /// the length of Bounds along that axis (at most, for one window); smaller than L / N leaves
+  /// gaps between the windows.
+  vtkSetVector3Macro(WindowSize, double);
+  vtkGetVector3Macro(WindowSize, double);
   ///@}
 
   ///@{
@@ -91,6 +102,7 @@ protected:
 
   int WindowCount[3] = { 4, 4, 4 };
   double Overlap = 0.0;
+  double WindowSize[3] = { 0.0, 0.0, 0.0 };
   double Bounds[6] = { 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
   char* GrainIdArrayName = nullptr;
   char* FirstGrainArrayName = nullptr;

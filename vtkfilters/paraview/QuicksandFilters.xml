@@ -186,7 +186,8 @@
                      long_help="p', q, the effective stress and Cn on a regular grid of sub-volumes.">
         Measures every window of a regular grid as Quicksand Stress and Quicksand Coordination
         measure a box. Cell data of the output image: effective_stress, principal_stress, p_eff,
-        q_eff (Pa), cn, cn_mech, contacts, grains; field data window_size (m), window_overlap.
+        q_eff (Pa), cn, cn_mech, contacts, grains; field data window_size (m), window_overlap (per
+        axis).
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -219,7 +220,14 @@
       <DoubleVectorProperty name="Overlap" command="SetOverlap" number_of_elements="1"
                             default_values="0">
         <DoubleRangeDomain name="range" min="0" max="0.95" />
-        <Documentation>Fraction of a window shared with its neighbour.</Documentation>
+        <Documentation>Fraction of a window shared with its neighbour, along the axes whose
+        WindowSize is 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="WindowSize" command="SetWindowSize" number_of_elements="3"
+                            default_values="0 0 0">
+        <DoubleRangeDomain name="range" min="0 0 0" />
+        <Documentation>Window size along x, y, z (m); 0 takes it from Overlap. The windows
+        still span Bounds, first to last.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Bounds" command="SetBounds" number_of_elements="6"
                             default_values="0 1 0 1 0 1">
