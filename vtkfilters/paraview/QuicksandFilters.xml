@@ -93,6 +93,9 @@
         <Documentation>Field data array with the box's current lengths (m), for the whole
         sample's volume.</Documentation>
       </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="Quicksand" />
+      </Hints>
     </SourceProxy>
 
     <SourceProxy name="QuicksandCoordination" class="vtkQuicksandCoordination"
@@ -178,6 +181,9 @@
         </ArrayListDomain>
         <Documentation>Wall index of a contact, -1 between two grains.</Documentation>
       </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="Quicksand" />
+      </Hints>
     </SourceProxy>
 
     <SourceProxy name="QuicksandWindowMap" class="vtkQuicksandWindowMap"
@@ -310,6 +316,9 @@
         </ArrayListDomain>
         <Documentation>Friction force i exerts on j (N).</Documentation>
       </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="Quicksand" />
+      </Hints>
     </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>
