@@ -12,7 +12,6 @@
 #include "engine/measure.hpp"
 #include "engine_run.hpp"
 #include "filter_test_support.h"
-
 #include "vtkBox.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataSet.h"
@@ -109,7 +108,8 @@ TEST_F(EngineCrossCheck, WholeSampleStressWithWallContacts) {
   stress->SetInputData(snapshot_->contacts);
   stress->Update();
   vtkDataObject* out = stress->GetOutputDataObject(0);
-  EXPECT_NEAR(FieldValue(out, "region_volume"), state_->box.volume(), kRelative * state_->box.volume());
+  EXPECT_NEAR(FieldValue(out, "region_volume"), state_->box.volume(),
+              kRelative * state_->box.volume());
   expect_stress(out, contact_stress(*state_, /*with_walls=*/true), "whole sample");
 }
 
@@ -128,9 +128,11 @@ TEST_F(EngineCrossCheck, CoordinationOfTheWholeSample) {
   auto* grains = vtkDataSet::SafeDownCast(out)->GetPointData();
   for (vtkIdType g = 0; g < vtkDataSet::SafeDownCast(out)->GetNumberOfPoints(); ++g) {
     ASSERT_EQ(grains->GetArray("contact_count")->GetComponent(g, 0),
-              grains->GetArray("coordination")->GetComponent(g, 0)) << "grain " << g;
+              grains->GetArray("coordination")->GetComponent(g, 0))
+        << "grain " << g;
     ASSERT_EQ(grains->GetArray("wall_contact_count")->GetComponent(g, 0),
-              grains->GetArray("wall_contacts")->GetComponent(g, 0)) << "grain " << g;
+              grains->GetArray("wall_contacts")->GetComponent(g, 0))
+        << "grain " << g;
   }
 }
 

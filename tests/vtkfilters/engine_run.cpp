@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "../engine/engine_test_support.hpp"
 #include "engine/series.hpp"
 #include "export/snapshot_writer.hpp"
-#include "../engine/engine_test_support.hpp"
 
 namespace quicksand::test {
 

@@ -1,6 +1,10 @@
 // Reading a filter's results and its error messages in the tests.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <string>
+
 #include "vtkAlgorithm.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
@@ -8,28 +12,20 @@
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
 
-#include <gtest/gtest.h>
-
-#include <string>
-
-namespace quicksand::test
-{
+namespace quicksand::test {
 constexpr double tolerance = 1e-12;
 
-inline double FieldValue(vtkDataObject* data, const char* name, int component = 0)
-{
+inline double FieldValue(vtkDataObject* data, const char* name, int component = 0) {
   vtkDataArray* array = data->GetFieldData()->GetArray(name);
   EXPECT_NE(array, nullptr) << "no field data array " << name;
   return array ? array->GetComponent(0, component) : 0.0;
 }
 
 // Collects the error messages a filter reports instead of printing them.
-class ErrorLog : public vtkCommand
-{
-public:
+class ErrorLog : public vtkCommand {
+ public:
   static ErrorLog* New() { return new ErrorLog; }
-  void Execute(vtkObject*, unsigned long, void* message) override
-  {
+  void Execute(vtkObject*, unsigned long, void* message) override {
     text += static_cast<const char*>(message);
     text += '\n';
   }
@@ -37,10 +33,9 @@ public:
 };
 
 // Runs the filter and returns whether it succeeded, its errors in `log`.
-inline bool RunFilter(vtkAlgorithm* filter, ErrorLog* log)
-{
+inline bool RunFilter(vtkAlgorithm* filter, ErrorLog* log) {
   filter->AddObserver(vtkCommand::ErrorEvent, log);
   filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, log);
   return filter->GetExecutive()->Update() != 0;
 }
-}
+}  // namespace quicksand::test

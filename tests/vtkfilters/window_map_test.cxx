@@ -2,22 +2,17 @@
 // the box filters measure the same box.
 #include "filter_test_support.h"
 #include "tiny_assembly.h"
-
-#include "vtkQuicksandCoordination.h"
-#include "vtkQuicksandStress.h"
-#include "vtkQuicksandWindowMap.h"
-
 #include "vtkBox.h"
 #include "vtkCellData.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkQuicksandCoordination.h"
+#include "vtkQuicksandStress.h"
+#include "vtkQuicksandWindowMap.h"
 
-namespace quicksand::test
-{
-namespace
-{
-double CellValue(vtkImageData* image, const char* name, vtkIdType window, int component = 0)
-{
+namespace quicksand::test {
+namespace {
+double CellValue(vtkImageData* image, const char* name, vtkIdType window, int component = 0) {
   vtkDataArray* array = image->GetCellData()->GetArray(name);
   EXPECT_NE(array, nullptr) << name;
   return array ? array->GetComponent(window, component) : 0.0;
@@ -25,8 +20,7 @@ double CellValue(vtkImageData* image, const char* name, vtkIdType window, int co
 
 // The box filters on one window's box, to compare with the map's cell.
 void ExpectSameAsBoxFilters(const TinyAssembly& a, vtkImageData* map, vtkIdType window,
-  const double bounds[6])
-{
+                            const double bounds[6]) {
   vtkNew<vtkBox> box;
   box->SetBounds(bounds);
   vtkNew<vtkQuicksandStress> stress;
@@ -38,25 +32,26 @@ void ExpectSameAsBoxFilters(const TinyAssembly& a, vtkImageData* map, vtkIdType 
   coordination->SetContactsData(a.contacts);
   coordination->SetImplicitFunction(box);
   coordination->Update();
-  for (int k = 0; k < 9; ++k)
-  {
+  for (int k = 0; k < 9; ++k) {
     EXPECT_NEAR(CellValue(map, "effective_stress", window, k),
-      FieldValue(stress->GetOutputDataObject(0), "effective_stress", k), tolerance);
+                FieldValue(stress->GetOutputDataObject(0), "effective_stress", k), tolerance);
   }
-  EXPECT_NEAR(CellValue(map, "p_eff", window), FieldValue(stress->GetOutputDataObject(0), "p_eff"), tolerance);
-  EXPECT_NEAR(CellValue(map, "q_eff", window), FieldValue(stress->GetOutputDataObject(0), "q_eff"), tolerance);
+  EXPECT_NEAR(CellValue(map, "p_eff", window), FieldValue(stress->GetOutputDataObject(0), "p_eff"),
+              tolerance);
+  EXPECT_NEAR(CellValue(map, "q_eff", window), FieldValue(stress->GetOutputDataObject(0), "q_eff"),
+              tolerance);
   EXPECT_EQ(CellValue(map, "contacts", window),
-    FieldValue(stress->GetOutputDataObject(0), "contacts_in_region"));
-  EXPECT_NEAR(CellValue(map, "cn", window), FieldValue(coordination->GetOutputDataObject(0), "cn"), tolerance);
+            FieldValue(stress->GetOutputDataObject(0), "contacts_in_region"));
+  EXPECT_NEAR(CellValue(map, "cn", window), FieldValue(coordination->GetOutputDataObject(0), "cn"),
+              tolerance);
   EXPECT_NEAR(CellValue(map, "cn_mech", window),
-    FieldValue(coordination->GetOutputDataObject(0), "cn_mech"), tolerance);
+              FieldValue(coordination->GetOutputDataObject(0), "cn_mech"), tolerance);
   EXPECT_EQ(CellValue(map, "grains", window),
-    FieldValue(coordination->GetOutputDataObject(0), "grains_in_region"));
+            FieldValue(coordination->GetOutputDataObject(0), "grains_in_region"));
 }
-}
+}  // namespace
 
-TEST(WindowMap, OverlappingWindowsAlongX)
-{
+TEST(WindowMap, OverlappingWindowsAlongX) {
   // 3 windows over x in [0, 2] sharing a quarter: 2 / (3 - 2 x 0.25) = 0.8 long, 0.6 apart:
   // [0, 0.8], [0.6, 1.4], [1.2, 2]; y and z whole (one window each), V = 0.8 x 2.5 x 2 = 4.
   const TinyAssembly a = MakeTinyAssembly();
@@ -101,16 +96,15 @@ TEST(WindowMap, OverlappingWindowsAlongX)
   EXPECT_NEAR(CellValue(image, "cn", 2), 1.0 / 3.0, tolerance);
   EXPECT_NEAR(CellValue(image, "p_eff", 2), 0.0, tolerance);
 
-  const double windows[3][6] = { { 0.0, 0.8, 0.0, 2.5, 0.0, 2.0 },
-    { 0.6, 1.4, 0.0, 2.5, 0.0, 2.0 }, { 1.2, 2.0, 0.0, 2.5, 0.0, 2.0 } };
-  for (vtkIdType w = 0; w < 3; ++w)
-  {
+  const double windows[3][6] = {{0.0, 0.8, 0.0, 2.5, 0.0, 2.0},
+                                {0.6, 1.4, 0.0, 2.5, 0.0, 2.0},
+                                {1.2, 2.0, 0.0, 2.5, 0.0, 2.0}};
+  for (vtkIdType w = 0; w < 3; ++w) {
     ExpectSameAsBoxFilters(a, image, w, windows[w]);
   }
 }
 
-TEST(WindowMap, GivenSizeSpreadsTheWindowsOverTheBounds)
-{
+TEST(WindowMap, GivenSizeSpreadsTheWindowsOverTheBounds) {
   // Windows 0.8 long, three of them from 0 to 2: 0.6 apart, the same windows as an overlap of
   // 0.25 gives (above); y keeps its overlap-derived size, the whole 2.5.
   const TinyAssembly a = MakeTinyAssembly();
@@ -124,10 +118,10 @@ TEST(WindowMap, GivenSizeSpreadsTheWindowsOverTheBounds)
   vtkImageData* image = map->GetOutput();
   EXPECT_NEAR(FieldValue(image, "window_size", 1), 2.5, tolerance);
   EXPECT_NEAR(FieldValue(image, "window_overlap", 0), 0.25, tolerance);
-  const double windows[3][6] = { { 0.0, 0.8, 0.0, 2.5, 0.0, 2.0 },
-    { 0.6, 1.4, 0.0, 2.5, 0.0, 2.0 }, { 1.2, 2.0, 0.0, 2.5, 0.0, 2.0 } };
-  for (vtkIdType w = 0; w < 3; ++w)
-  {
+  const double windows[3][6] = {{0.0, 0.8, 0.0, 2.5, 0.0, 2.0},
+                                {0.6, 1.4, 0.0, 2.5, 0.0, 2.0},
+                                {1.2, 2.0, 0.0, 2.5, 0.0, 2.0}};
+  for (vtkIdType w = 0; w < 3; ++w) {
     ExpectSameAsBoxFilters(a, image, w, windows[w]);
   }
 
@@ -137,8 +131,7 @@ TEST(WindowMap, GivenSizeSpreadsTheWindowsOverTheBounds)
   EXPECT_NE(log->text.find("WindowSize 2.5 along axis 2"), std::string::npos) << log->text;
 }
 
-TEST(WindowMap, DefaultBoundsAreTheGrainCentres)
-{
+TEST(WindowMap, DefaultBoundsAreTheGrainCentres) {
   const TinyAssembly a = MakeTinyAssembly();
   vtkNew<vtkQuicksandWindowMap> map;
   map->SetInputData(a.grains);
@@ -151,8 +144,7 @@ TEST(WindowMap, DefaultBoundsAreTheGrainCentres)
   EXPECT_EQ(CellValue(map->GetOutput(), "contacts", 0), 2);
 }
 
-TEST(WindowMap, MissingArrayIsAnErrorNamingIt)
-{
+TEST(WindowMap, MissingArrayIsAnErrorNamingIt) {
   const TinyAssembly a = MakeTinyAssembly();
   a.contacts->GetCellData()->RemoveArray("tangential_force");
   vtkNew<vtkQuicksandWindowMap> map;
@@ -162,4 +154,4 @@ TEST(WindowMap, MissingArrayIsAnErrorNamingIt)
   EXPECT_FALSE(RunFilter(map, log));
   EXPECT_NE(log->text.find("no array 'tangential_force'"), std::string::npos) << log->text;
 }
-}
+}  // namespace quicksand::test

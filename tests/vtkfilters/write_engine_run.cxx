@@ -1,11 +1,10 @@
 // Writes an engine run directory (engine_run.hpp: the stirred packing, by the snapshot writer)
 // and expected.json with the engine's own measurements of that state, for the ParaView plugin
 // test (plugin_test.py) to compare the filters in ParaView against.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "engine/measure.hpp"
@@ -77,7 +76,8 @@ int main(int argc, char** argv) {
   out.precision(17);
   out << expected.dump(2) << "\n";
   if (!out) {
-    std::cerr << "cannot write " << run / "expected.json" << "\n";
+    std::cerr << "cannot write " << run / "expected.json"
+              << "\n";
     return 1;
   }
   return 0;

@@ -10,34 +10,27 @@
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
-namespace quicksand
-{
+namespace quicksand {
 vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char* where,
-  const char* name, int components, vtkIdType tuples)
-{
-  if (!name || !*name)
-  {
+                           const char* name, int components, vtkIdType tuples) {
+  if (!name || !*name) {
     vtkErrorWithObjectMacro(filter, "No array name set for an array of the " << where << ".");
     return nullptr;
   }
   vtkAbstractArray* found = data ? data->GetAbstractArray(name) : nullptr;
-  if (!found)
-  {
+  if (!found) {
     vtkErrorWithObjectMacro(filter, "The " << where << " has no array '" << name << "'.");
     return nullptr;
   }
   auto* numeric = vtkDataArray::SafeDownCast(found);
-  if (!numeric || numeric->GetNumberOfComponents() != components)
-  {
-    vtkErrorWithObjectMacro(filter, "Array '" << name << "' of the " << where << " is a "
-                                              << found->GetClassName() << " with "
-                                              << found->GetNumberOfComponents()
-                                              << " components; expected a numeric array with "
-                                              << components << ".");
+  if (!numeric || numeric->GetNumberOfComponents() != components) {
+    vtkErrorWithObjectMacro(
+        filter, "Array '" << name << "' of the " << where << " is a " << found->GetClassName()
+                          << " with " << found->GetNumberOfComponents()
+                          << " components; expected a numeric array with " << components << ".");
     return nullptr;
   }
-  if (numeric->GetNumberOfTuples() < tuples)
-  {
+  if (numeric->GetNumberOfTuples() < tuples) {
     vtkErrorWithObjectMacro(filter, "Array '" << name << "' of the " << where << " has "
                                               << numeric->GetNumberOfTuples()
                                               << " tuples; expected " << tuples << ".");
@@ -46,29 +39,23 @@ vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char*
   return numeric;
 }
 
-vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char* what)
-{
-  if (auto* dataset = vtkDataSet::SafeDownCast(data))
-  {
+vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char* what) {
+  if (auto* dataset = vtkDataSet::SafeDownCast(data)) {
     return dataset;
   }
   auto* composite = vtkCompositeDataSet::SafeDownCast(data);
   vtkDataSet* leaf = nullptr;
   int leaves = 0;
-  if (composite)
-  {
+  if (composite) {
     auto it = vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      if (auto* dataset = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
-      {
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem()) {
+      if (auto* dataset = vtkDataSet::SafeDownCast(it->GetCurrentDataObject())) {
         leaf = dataset;
         ++leaves;
       }
     }
   }
-  if (leaves != 1)
-  {
+  if (leaves != 1) {
     vtkErrorWithObjectMacro(filter, "The " << what << " input must be one dataset (Extract Block "
                                            << "of the snapshot's block); got "
                                            << (data ? data->GetClassName() : "nothing") << " with "
@@ -78,12 +65,11 @@ vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char*
   return leaf;
 }
 
-void SetFieldValue(vtkFieldData* data, const char* name, const double* values, int components)
-{
+void SetFieldValue(vtkFieldData* data, const char* name, const double* values, int components) {
   vtkNew<vtkDoubleArray> array;
   array->SetName(name);
   array->SetNumberOfComponents(components);
   array->InsertNextTuple(values);
   data->AddArray(array);
 }
-}
+}  // namespace quicksand

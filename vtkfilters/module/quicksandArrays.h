@@ -12,13 +12,12 @@ class vtkDataObject;
 class vtkDataSet;
 class vtkFieldData;
 
-namespace quicksand
-{
+namespace quicksand {
 // The numeric array `name` in `data` with `components` components and at least `tuples`
 // tuples, or nullptr after a vtkErrorMacro on `filter` naming the array and `where`
 // ("contacts cell data", ...).
 vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char* where,
-  const char* name, int components, vtkIdType tuples);
+                           const char* name, int components, vtkIdType tuples);
 
 // The one dataset in `data`: itself, or the single leaf of a composite dataset (what ParaView's
 // Extract Block makes of a snapshot's contacts block). nullptr after an error on `filter` naming
@@ -30,17 +29,11 @@ vtkDataSet* SingleDataSet(vtkAlgorithm* filter, vtkDataObject* data, const char*
 void SetFieldValue(vtkFieldData* data, const char* name, const double* values, int components);
 
 // For printing an array name that may be unset.
-inline const char* OrNone(const char* name)
-{
-  return name ? name : "(none)";
-}
+inline const char* OrNone(const char* name) { return name ? name : "(none)"; }
 
 // The grain-grain/wall flag of a contact: the run directory's `wall` is -1 between two grains
 // and the wall's index 0-5 otherwise.
-inline bool IsWallContact(double wall)
-{
-  return wall >= 0.0;
-}
-}
+inline bool IsWallContact(double wall) { return wall >= 0.0; }
+}  // namespace quicksand
 
 #endif

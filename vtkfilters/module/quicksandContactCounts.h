@@ -6,59 +6,54 @@
 #ifndef quicksandContactCounts_h
 #define quicksandContactCounts_h
 
-#include "vtkType.h"
-
 #include <array>
 #include <vector>
+
+#include "vtkType.h"
 
 class vtkAlgorithm;
 class vtkDataArray;
 class vtkDataSet;
 
-namespace quicksand
-{
+namespace quicksand {
 // The contact arrays naming the two grains of each contact and whether it is a wall contact.
-struct ContactIds
-{
+struct ContactIds {
   vtkDataArray* id_i = nullptr;
-  vtkDataArray* id_j = nullptr; // -1 for a wall contact
+  vtkDataArray* id_j = nullptr;  // -1 for a wall contact
   vtkDataArray* wall = nullptr;
 
   // False after an error on `filter` naming the missing or mistyped array.
   bool Find(vtkAlgorithm* filter, vtkDataSet* contacts, const char* id_i_name,
-    const char* id_j_name, const char* wall_name);
+            const char* id_j_name, const char* wall_name);
 };
 
 // Contacts per grain, indexed like the grains' points.
-struct GrainContacts
-{
-  std::vector<int> grains;     // grain-grain contacts
-  std::vector<int> walls;      // wall contacts
-  std::vector<int> mechanical; // grain-grain contacts between two non-rattlers
+struct GrainContacts {
+  std::vector<int> grains;      // grain-grain contacts
+  std::vector<int> walls;       // wall contacts
+  std::vector<int> mechanical;  // grain-grain contacts between two non-rattlers
   std::vector<unsigned char> rattler;
 };
 // False after an error on `filter`: a grain id appears twice, or a contact names a grain that
 // is not among the grains.
-bool CountContacts(
-  vtkAlgorithm* filter, vtkDataArray* grain_ids, const ContactIds& contacts, GrainContacts& out);
+bool CountContacts(vtkAlgorithm* filter, vtkDataArray* grain_ids, const ContactIds& contacts,
+                   GrainContacts& out);
 
 // Partial sums over grains, one flat array for a reduction across ranks: [0] grain-grain
 // contacts of the grains summed, [1] grains, [2] mechanical contacts of the non-rattlers,
 // [3] non-rattlers, [4] rattlers.
-struct CoordinationSum
-{
+struct CoordinationSum {
   static constexpr int size = 5;
   std::array<double, size> value{};
   CoordinationSum& operator+=(const CoordinationSum& other);
 };
 CoordinationSum GrainTerm(const GrainContacts& counts, vtkIdType grain);
 
-struct CoordinationMeasure
-{
-  double cn = 0.0;      // 0 when no grain is counted, as the engine
-  double cn_mech = 0.0; // 0 when every grain counted is a rattler
+struct CoordinationMeasure {
+  double cn = 0.0;       // 0 when no grain is counted, as the engine
+  double cn_mech = 0.0;  // 0 when every grain counted is a rattler
 };
 CoordinationMeasure MeasureCoordination(const CoordinationSum& sum);
-}
+}  // namespace quicksand
 
 #endif

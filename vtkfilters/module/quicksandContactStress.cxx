@@ -1,22 +1,19 @@
 #include "quicksandContactStress.h"
 
-#include "quicksandArrays.h"
+#include <algorithm>
+#include <cmath>
+#include <functional>
 
+#include "quicksandArrays.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
 #include "vtkMath.h"
 
-#include <algorithm>
-#include <cmath>
-#include <functional>
-
-namespace quicksand
-{
-bool ContactForces::Find(vtkAlgorithm* filter, vtkDataSet* contacts,
-  const char* contact_point_name, const char* branch_name, const char* normal_force_name,
-  const char* tangential_force_name, const char* wall_name)
-{
+namespace quicksand {
+bool ContactForces::Find(vtkAlgorithm* filter, vtkDataSet* contacts, const char* contact_point_name,
+                         const char* branch_name, const char* normal_force_name,
+                         const char* tangential_force_name, const char* wall_name) {
   vtkCellData* data = contacts->GetCellData();
   const vtkIdType n = contacts->GetNumberOfCells();
   const char* where = "contacts cell data";
@@ -28,33 +25,27 @@ bool ContactForces::Find(vtkAlgorithm* filter, vtkDataSet* contacts,
   return contact_point && branch && normal_force && tangential_force && wall;
 }
 
-bool ContactForces::IsWall(vtkIdType contact) const
-{
+bool ContactForces::IsWall(vtkIdType contact) const {
   return IsWallContact(wall->GetComponent(contact, 0));
 }
 
-void ContactForces::ContactPoint(vtkIdType contact, double x[3]) const
-{
+void ContactForces::ContactPoint(vtkIdType contact, double x[3]) const {
   contact_point->GetTuple(contact, x);
 }
 
-StressSum& StressSum::operator+=(const StressSum& other)
-{
+StressSum& StressSum::operator+=(const StressSum& other) {
   std::transform(value.begin(), value.end(), other.value.begin(), value.begin(), std::plus<>());
   return *this;
 }
 
-StressSum ContactTerm(const ContactForces& contacts, vtkIdType contact)
-{
+StressSum ContactTerm(const ContactForces& contacts, vtkIdType contact) {
   double f[3], tangential[3], b[3];
   contacts.normal_force->GetTuple(contact, f);
   contacts.tangential_force->GetTuple(contact, tangential);
   contacts.branch->GetTuple(contact, b);
   StressSum term;
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) {
       term.value[3 * a + c] = (f[a] + tangential[a]) * b[c];
     }
   }
@@ -62,14 +53,11 @@ StressSum ContactTerm(const ContactForces& contacts, vtkIdType contact)
   return term;
 }
 
-StressMeasure MeasureStress(const StressSum& sum, double volume)
-{
+StressMeasure MeasureStress(const StressSum& sum, double volume) {
   StressMeasure m;
   double sigma[3][3];
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
+  for (int a = 0; a < 3; ++a) {
+    for (int c = 0; c < 3; ++c) {
       sigma[a][c] = 0.5 * (sum.value[3 * a + c] + sum.value[3 * c + a]) / volume;
       m.sigma[3 * a + c] = sigma[a][c];
     }
@@ -78,9 +66,9 @@ StressMeasure MeasureStress(const StressSum& sum, double volume)
   vtkMath::Diagonalize3x3(sigma, eigenvalues, eigenvectors);
   std::sort(eigenvalues, eigenvalues + 3, std::greater<>());
   const double s1 = eigenvalues[0], s2 = eigenvalues[1], s3 = eigenvalues[2];
-  m.principal = { s1, s2, s3 };
+  m.principal = {s1, s2, s3};
   m.p = (s1 + s2 + s3) / 3.0;
   m.q = std::sqrt(0.5 * ((s1 - s2) * (s1 - s2) + (s2 - s3) * (s2 - s3) + (s3 - s1) * (s3 - s1)));
   return m;
 }
-}
+}  // namespace quicksand

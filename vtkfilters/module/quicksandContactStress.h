@@ -5,19 +5,17 @@
 #ifndef quicksandContactStress_h
 #define quicksandContactStress_h
 
-#include "vtkType.h"
-
 #include <array>
+
+#include "vtkType.h"
 
 class vtkAlgorithm;
 class vtkDataSet;
 class vtkDataArray;
 
-namespace quicksand
-{
+namespace quicksand {
 // The contact arrays the stress reads, looked up by name in the contacts' cell data.
-struct ContactForces
-{
+struct ContactForces {
   vtkDataArray* contact_point = nullptr;
   vtkDataArray* branch = nullptr;
   vtkDataArray* normal_force = nullptr;
@@ -26,16 +24,15 @@ struct ContactForces
 
   // False after an error on `filter` naming the missing or mistyped array.
   bool Find(vtkAlgorithm* filter, vtkDataSet* contacts, const char* contact_point_name,
-    const char* branch_name, const char* normal_force_name, const char* tangential_force_name,
-    const char* wall_name);
+            const char* branch_name, const char* normal_force_name,
+            const char* tangential_force_name, const char* wall_name);
   bool IsWall(vtkIdType contact) const;
   void ContactPoint(vtkIdType contact, double x[3]) const;
 };
 
 // Partial sums over contacts, one flat array so that a reduction across ranks (MPI) combines
 // them in one call: [0, 9) sum of f_a b_b (row a, column b), [9] the contacts counted.
-struct StressSum
-{
+struct StressSum {
   static constexpr int size = 10;
   std::array<double, size> value{};
   StressSum& operator+=(const StressSum& other);
@@ -44,14 +41,13 @@ struct StressSum
 StressSum ContactTerm(const ContactForces& contacts, vtkIdType contact);
 
 // What is reported from a sum over a volume V (m^3).
-struct StressMeasure
-{
-  std::array<double, 9> sigma{};     // symmetric part of the sum over V, row-major, Pa
-  std::array<double, 3> principal{}; // its eigenvalues s1 >= s2 >= s3, Pa
-  double p = 0.0;                    // (s1 + s2 + s3) / 3 (Eq. 1), Pa
-  double q = 0.0; // sqrt(((s1 - s2)^2 + (s2 - s3)^2 + (s3 - s1)^2) / 2) (Eq. 2), Pa
+struct StressMeasure {
+  std::array<double, 9> sigma{};      // symmetric part of the sum over V, row-major, Pa
+  std::array<double, 3> principal{};  // its eigenvalues s1 >= s2 >= s3, Pa
+  double p = 0.0;                     // (s1 + s2 + s3) / 3 (Eq. 1), Pa
+  double q = 0.0;  // sqrt(((s1 - s2)^2 + (s2 - s3)^2 + (s3 - s1)^2) / 2) (Eq. 2), Pa
 };
 StressMeasure MeasureStress(const StressSum& sum, double volume);
-}
+}  // namespace quicksand
 
 #endif

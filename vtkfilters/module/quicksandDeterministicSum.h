@@ -5,39 +5,34 @@
 #ifndef quicksandDeterministicSum_h
 #define quicksandDeterministicSum_h
 
-#include "vtkSMPTools.h"
-#include "vtkType.h"
-
 #include <algorithm>
 #include <vector>
 
-namespace quicksand
-{
+#include "vtkSMPTools.h"
+#include "vtkType.h"
+
+namespace quicksand {
 // Sum of term(i) for i in [0, n). Sum is default-constructible to zero and has +=.
 template <class Sum, class Term>
-Sum DeterministicSum(vtkIdType n, const Term& term)
-{
+Sum DeterministicSum(vtkIdType n, const Term& term) {
   constexpr vtkIdType block = 2048;
   const vtkIdType blocks = (n + block - 1) / block;
   std::vector<Sum> partial(static_cast<std::size_t>(blocks));
   vtkSMPTools::For(0, blocks, [&](vtkIdType first, vtkIdType last) {
-    for (vtkIdType b = first; b < last; ++b)
-    {
+    for (vtkIdType b = first; b < last; ++b) {
       Sum sum{};
-      for (vtkIdType i = b * block, end = std::min(n, (b + 1) * block); i < end; ++i)
-      {
+      for (vtkIdType i = b * block, end = std::min(n, (b + 1) * block); i < end; ++i) {
         sum += term(i);
       }
       partial[static_cast<std::size_t>(b)] = sum;
     }
   });
   Sum total{};
-  for (const Sum& sum : partial)
-  {
+  for (const Sum& sum : partial) {
     total += sum;
   }
   return total;
 }
-}
+}  // namespace quicksand
 
 #endif

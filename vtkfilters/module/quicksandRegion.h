@@ -5,11 +5,9 @@
 
 class vtkImplicitFunction;
 
-namespace quicksand
-{
-struct Region
-{
-  vtkImplicitFunction* function = nullptr; // nullptr: everything is inside
+namespace quicksand {
+struct Region {
+  vtkImplicitFunction* function = nullptr;  // nullptr: everything is inside
 
   bool Contains(const double x[3]) const;
   bool IsWholeSample() const { return function == nullptr; }
@@ -20,6 +18,6 @@ struct Region
 // scaled by its transform). 0 for anything else (a plane, a cylinder: unbounded, or a shape
 // whose volume only the user knows).
 double EnclosedVolume(vtkImplicitFunction* function);
-}
+}  // namespace quicksand
 
 #endif

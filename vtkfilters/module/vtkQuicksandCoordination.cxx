@@ -1,10 +1,12 @@
 #include "vtkQuicksandCoordination.h"
 
+#include <algorithm>
+#include <vector>
+
 #include "quicksandArrays.h"
 #include "quicksandContactCounts.h"
 #include "quicksandDeterministicSum.h"
 #include "quicksandRegion.h"
-
 #include "vtkDataSet.h"
 #include "vtkFieldData.h"
 #include "vtkImplicitFunction.h"
@@ -16,27 +18,21 @@
 #include "vtkSMPTools.h"
 #include "vtkUnsignedCharArray.h"
 
-#include <algorithm>
-#include <vector>
-
 vtkStandardNewMacro(vtkQuicksandCoordination);
 vtkCxxSetObjectMacro(vtkQuicksandCoordination, ImplicitFunction, vtkImplicitFunction);
 
-namespace
-{
+namespace {
 template <class Array, class Values>
-void AddPointArray(vtkDataSet* grains, const char* name, const Values& values)
-{
+void AddPointArray(vtkDataSet* grains, const char* name, const Values& values) {
   vtkNew<Array> array;
   array->SetName(name);
   array->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
   std::copy(values.begin(), values.end(), array->GetPointer(0));
   grains->GetPointData()->AddArray(array);
 }
-}
+}  // namespace
 
-vtkQuicksandCoordination::vtkQuicksandCoordination()
-{
+vtkQuicksandCoordination::vtkQuicksandCoordination() {
   this->SetNumberOfInputPorts(2);
   this->SetGrainIdArrayName("id");
   this->SetFirstGrainArrayName("id_i");
@@ -44,8 +40,7 @@ vtkQuicksandCoordination::vtkQuicksandCoordination()
   this->SetWallArrayName("wall");
 }
 
-vtkQuicksandCoordination::~vtkQuicksandCoordination()
-{
+vtkQuicksandCoordination::~vtkQuicksandCoordination() {
   this->SetImplicitFunction(nullptr);
   this->SetGrainIdArrayName(nullptr);
   this->SetFirstGrainArrayName(nullptr);
@@ -53,24 +48,20 @@ vtkQuicksandCoordination::~vtkQuicksandCoordination()
   this->SetWallArrayName(nullptr);
 }
 
-void vtkQuicksandCoordination::SetContactsConnection(vtkAlgorithmOutput* output)
-{
+void vtkQuicksandCoordination::SetContactsConnection(vtkAlgorithmOutput* output) {
   this->SetInputConnection(1, output);
 }
 
-void vtkQuicksandCoordination::SetContactsData(vtkDataObject* contacts)
-{
+void vtkQuicksandCoordination::SetContactsData(vtkDataObject* contacts) {
   this->SetInputData(1, contacts);
 }
 
-vtkMTimeType vtkQuicksandCoordination::GetMTime()
-{
+vtkMTimeType vtkQuicksandCoordination::GetMTime() {
   const vtkMTimeType own = this->Superclass::GetMTime();
   return this->ImplicitFunction ? std::max(own, this->ImplicitFunction->GetMTime()) : own;
 }
 
-int vtkQuicksandCoordination::FillInputPortInformation(int port, vtkInformation* info)
-{
+int vtkQuicksandCoordination::FillInputPortInformation(int port, vtkInformation* info) {
   // The contacts may come as a composite of one dataset (ParaView's Extract Block); the grains
   // are taken block by block by the executive, as for any dataset filter.
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 1 ? "vtkDataObject" : "vtkDataSet");
@@ -79,45 +70,41 @@ int vtkQuicksandCoordination::FillInputPortInformation(int port, vtkInformation*
 
 void vtkQuicksandCoordination::ReducePartialSums(double*, int) {}
 
-int vtkQuicksandCoordination::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
+int vtkQuicksandCoordination::RequestData(vtkInformation*, vtkInformationVector** inputVector,
+                                          vtkInformationVector* outputVector) {
   vtkDataSet* grains = vtkDataSet::GetData(inputVector[0]);
   vtkDataSet* contacts =
-    quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
+      quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
   vtkDataSet* output = vtkDataSet::GetData(outputVector);
-  if (!contacts)
-  {
+  if (!contacts) {
     return 0;
   }
   output->ShallowCopy(grains);
 
   const vtkIdType n = grains->GetNumberOfPoints();
-  vtkDataArray* ids = quicksand::RequireArray(
-    this, grains->GetPointData(), "grains point data", this->GrainIdArrayName, 1, n);
+  vtkDataArray* ids = quicksand::RequireArray(this, grains->GetPointData(), "grains point data",
+                                              this->GrainIdArrayName, 1, n);
   quicksand::ContactIds contact_ids;
-  const bool found_contact_ids = contact_ids.Find(
-    this, contacts, this->FirstGrainArrayName, this->SecondGrainArrayName, this->WallArrayName);
+  const bool found_contact_ids = contact_ids.Find(this, contacts, this->FirstGrainArrayName,
+                                                  this->SecondGrainArrayName, this->WallArrayName);
   quicksand::GrainContacts counts;
-  if (!ids || !found_contact_ids || !quicksand::CountContacts(this, ids, contact_ids, counts))
-  {
+  if (!ids || !found_contact_ids || !quicksand::CountContacts(this, ids, contact_ids, counts)) {
     return 0;
   }
 
-  const quicksand::Region region{ this->WholeSample ? nullptr : this->ImplicitFunction };
+  const quicksand::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
   std::vector<unsigned char> in_region(static_cast<std::size_t>(n));
   vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType g = begin; g < end; ++g)
-    {
+    for (vtkIdType g = begin; g < end; ++g) {
       double x[3];
       grains->GetPoint(g, x);
       in_region[g] = region.Contains(x);
     }
   });
   quicksand::CoordinationSum sum =
-    quicksand::DeterministicSum<quicksand::CoordinationSum>(n, [&](vtkIdType g) {
-      return in_region[g] ? quicksand::GrainTerm(counts, g) : quicksand::CoordinationSum{};
-    });
+      quicksand::DeterministicSum<quicksand::CoordinationSum>(n, [&](vtkIdType g) {
+        return in_region[g] ? quicksand::GrainTerm(counts, g) : quicksand::CoordinationSum{};
+      });
   this->ReducePartialSums(sum.value.data(), quicksand::CoordinationSum::size);
 
   AddPointArray<vtkIntArray>(output, "contact_count", counts.grains);
@@ -134,8 +121,7 @@ int vtkQuicksandCoordination::RequestData(
   return 1;
 }
 
-void vtkQuicksandCoordination::PrintSelf(ostream& os, vtkIndent indent)
-{
+void vtkQuicksandCoordination::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ImplicitFunction: " << this->ImplicitFunction << "\n";
   os << indent << "WholeSample: " << this->WholeSample << "\n";

@@ -25,9 +25,8 @@
 
 class vtkImplicitFunction;
 
-class QUICKSANDFILTERS_EXPORT vtkQuicksandCoordination : public vtkPassInputTypeAlgorithm
-{
-public:
+class QUICKSANDFILTERS_EXPORT vtkQuicksandCoordination : public vtkPassInputTypeAlgorithm {
+ public:
   static vtkQuicksandCoordination* New();
   vtkTypeMacro(vtkQuicksandCoordination, vtkPassInputTypeAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
@@ -64,7 +63,7 @@ public:
   /// Includes the implicit function's modification time.
   vtkMTimeType GetMTime() override;
 
-protected:
+ protected:
   vtkQuicksandCoordination();
   ~vtkQuicksandCoordination() override;
 
@@ -86,7 +85,7 @@ protected:
   char* SecondGrainArrayName = nullptr;
   char* WallArrayName = nullptr;
 
-private:
+ private:
   vtkQuicksandCoordination(const vtkQuicksandCoordination&) = delete;
   void operator=(const vtkQuicksandCoordination&) = delete;
 };

@@ -1,10 +1,11 @@
 #include "vtkQuicksandStress.h"
 
+#include <algorithm>
+
 #include "quicksandArrays.h"
 #include "quicksandContactStress.h"
 #include "quicksandDeterministicSum.h"
 #include "quicksandRegion.h"
-
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
 #include "vtkFieldData.h"
@@ -12,13 +13,10 @@
 #include "vtkInformation.h"
 #include "vtkObjectFactory.h"
 
-#include <algorithm>
-
 vtkStandardNewMacro(vtkQuicksandStress);
 vtkCxxSetObjectMacro(vtkQuicksandStress, ImplicitFunction, vtkImplicitFunction);
 
-vtkQuicksandStress::vtkQuicksandStress()
-{
+vtkQuicksandStress::vtkQuicksandStress() {
   this->SetContactPointArrayName("contact_point");
   this->SetBranchArrayName("branch");
   this->SetNormalForceArrayName("normal_force");
@@ -27,8 +25,7 @@ vtkQuicksandStress::vtkQuicksandStress()
   this->SetBoxSizeArrayName("box_size");
 }
 
-vtkQuicksandStress::~vtkQuicksandStress()
-{
+vtkQuicksandStress::~vtkQuicksandStress() {
   this->SetImplicitFunction(nullptr);
   this->SetContactPointArrayName(nullptr);
   this->SetBranchArrayName(nullptr);
@@ -38,78 +35,68 @@ vtkQuicksandStress::~vtkQuicksandStress()
   this->SetBoxSizeArrayName(nullptr);
 }
 
-vtkMTimeType vtkQuicksandStress::GetMTime()
-{
+vtkMTimeType vtkQuicksandStress::GetMTime() {
   const vtkMTimeType own = this->Superclass::GetMTime();
   return this->ImplicitFunction ? std::max(own, this->ImplicitFunction->GetMTime()) : own;
 }
 
-int vtkQuicksandStress::FillInputPortInformation(int, vtkInformation* info)
-{
+int vtkQuicksandStress::FillInputPortInformation(int, vtkInformation* info) {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
   return 1;
 }
 
 void vtkQuicksandStress::ReducePartialSums(double*, int) {}
 
-int vtkQuicksandStress::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
+int vtkQuicksandStress::RequestData(vtkInformation*, vtkInformationVector** inputVector,
+                                    vtkInformationVector* outputVector) {
   vtkDataSet* contacts = vtkDataSet::GetData(inputVector[0]);
   vtkDataSet* output = vtkDataSet::GetData(outputVector);
   output->ShallowCopy(contacts);
 
   quicksand::ContactForces forces;
   if (!forces.Find(this, contacts, this->ContactPointArrayName, this->BranchArrayName,
-        this->NormalForceArrayName, this->TangentialForceArrayName, this->WallArrayName))
-  {
+                   this->NormalForceArrayName, this->TangentialForceArrayName,
+                   this->WallArrayName)) {
     return 0;
   }
-  const quicksand::Region region{ this->WholeSample ? nullptr : this->ImplicitFunction };
+  const quicksand::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
 
   double volume = 0.0;
-  if (region.IsWholeSample())
-  {
-    vtkDataArray* box = quicksand::RequireArray(this, contacts->GetFieldData(),
-      "contacts field data", this->BoxSizeArrayName, 3, 1);
-    if (!box)
-    {
+  if (region.IsWholeSample()) {
+    vtkDataArray* box = quicksand::RequireArray(
+        this, contacts->GetFieldData(), "contacts field data", this->BoxSizeArrayName, 3, 1);
+    if (!box) {
       return 0;
     }
     volume = box->GetComponent(0, 0) * box->GetComponent(0, 1) * box->GetComponent(0, 2);
-  }
-  else
-  {
+  } else {
     volume = quicksand::EnclosedVolume(region.function);
-    if (volume <= 0.0)
-    {
+    if (volume <= 0.0) {
       volume = this->Volume;
     }
   }
-  if (!(volume > 0.0))
-  {
+  if (!(volume > 0.0)) {
     vtkErrorMacro("No volume to divide by: "
-      << (region.IsWholeSample() ? "the box size gives none"
-                                 : "the volume of this implicit function is not computed (only a "
-                                   "box's or a sphere's is); set Volume"));
+                  << (region.IsWholeSample()
+                          ? "the box size gives none"
+                          : "the volume of this implicit function is not computed (only a "
+                            "box's or a sphere's is); set Volume"));
     return 0;
   }
 
   // The whole sample counts every contact, wall contacts included; a sub-volume only the
   // grain-grain contacts whose contact point lies inside (engine/measure.cpp).
   quicksand::StressSum sum = quicksand::DeterministicSum<quicksand::StressSum>(
-    contacts->GetNumberOfCells(), [&](vtkIdType c) {
-      if (!region.IsWholeSample())
-      {
-        double x[3];
-        forces.ContactPoint(c, x);
-        if (forces.IsWall(c) || !region.Contains(x))
-        {
-          return quicksand::StressSum{};
+      contacts->GetNumberOfCells(), [&](vtkIdType c) {
+        if (!region.IsWholeSample()) {
+          double x[3];
+          forces.ContactPoint(c, x);
+          if (forces.IsWall(c) || !region.Contains(x)) {
+            return quicksand::StressSum{};
+          }
         }
-      }
-      return quicksand::ContactTerm(forces, c);
-    });
+        return quicksand::ContactTerm(forces, c);
+      });
   this->ReducePartialSums(sum.value.data(), quicksand::StressSum::size);
 
   const quicksand::StressMeasure m = quicksand::MeasureStress(sum, volume);
@@ -123,16 +110,17 @@ int vtkQuicksandStress::RequestData(
   return 1;
 }
 
-void vtkQuicksandStress::PrintSelf(ostream& os, vtkIndent indent)
-{
+void vtkQuicksandStress::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ImplicitFunction: " << this->ImplicitFunction << "\n";
   os << indent << "WholeSample: " << this->WholeSample << "\n";
   os << indent << "Volume: " << this->Volume << "\n";
-  os << indent << "ContactPointArrayName: " << quicksand::OrNone(this->ContactPointArrayName) << "\n";
+  os << indent << "ContactPointArrayName: " << quicksand::OrNone(this->ContactPointArrayName)
+     << "\n";
   os << indent << "BranchArrayName: " << quicksand::OrNone(this->BranchArrayName) << "\n";
   os << indent << "NormalForceArrayName: " << quicksand::OrNone(this->NormalForceArrayName) << "\n";
-  os << indent << "TangentialForceArrayName: " << quicksand::OrNone(this->TangentialForceArrayName) << "\n";
+  os << indent << "TangentialForceArrayName: " << quicksand::OrNone(this->TangentialForceArrayName)
+     << "\n";
   os << indent << "WallArrayName: " << quicksand::OrNone(this->WallArrayName) << "\n";
   os << indent << "BoxSizeArrayName: " << quicksand::OrNone(this->BoxSizeArrayName) << "\n";
 }

@@ -24,9 +24,8 @@
 
 class vtkImplicitFunction;
 
-class QUICKSANDFILTERS_EXPORT vtkQuicksandStress : public vtkPassInputTypeAlgorithm
-{
-public:
+class QUICKSANDFILTERS_EXPORT vtkQuicksandStress : public vtkPassInputTypeAlgorithm {
+ public:
   static vtkQuicksandStress* New();
   vtkTypeMacro(vtkQuicksandStress, vtkPassInputTypeAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
@@ -70,7 +69,7 @@ public:
   /// Includes the implicit function's modification time.
   vtkMTimeType GetMTime() override;
 
-protected:
+ protected:
   vtkQuicksandStress();
   ~vtkQuicksandStress() override;
 
@@ -94,7 +93,7 @@ protected:
   char* WallArrayName = nullptr;
   char* BoxSizeArrayName = nullptr;
 
-private:
+ private:
   vtkQuicksandStress(const vtkQuicksandStress&) = delete;
   void operator=(const vtkQuicksandStress&) = delete;
 };

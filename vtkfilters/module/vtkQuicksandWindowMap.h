@@ -25,9 +25,8 @@
 #include "QuicksandFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
-class QUICKSANDFILTERS_EXPORT vtkQuicksandWindowMap : public vtkImageAlgorithm
-{
-public:
+class QUICKSANDFILTERS_EXPORT vtkQuicksandWindowMap : public vtkImageAlgorithm {
+ public:
   static vtkQuicksandWindowMap* New();
   vtkTypeMacro(vtkQuicksandWindowMap, vtkImageAlgorithm)
   void PrintSelf(ostream& os, vtkIndent indent) override;
@@ -84,7 +83,7 @@ public:
   vtkGetStringMacro(TangentialForceArrayName);
   ///@}
 
-protected:
+ protected:
   vtkQuicksandWindowMap();
   ~vtkQuicksandWindowMap() override;
 
@@ -100,10 +99,10 @@ protected:
    */
   virtual void ReducePartialSums(double* sums, vtkIdType count);
 
-  int WindowCount[3] = { 4, 4, 4 };
+  int WindowCount[3] = {4, 4, 4};
   double Overlap = 0.0;
-  double WindowSize[3] = { 0.0, 0.0, 0.0 };
-  double Bounds[6] = { 0.0, -1.0, 0.0, -1.0, 0.0, -1.0 };
+  double WindowSize[3] = {0.0, 0.0, 0.0};
+  double Bounds[6] = {0.0, -1.0, 0.0, -1.0, 0.0, -1.0};
   char* GrainIdArrayName = nullptr;
   char* FirstGrainArrayName = nullptr;
   char* SecondGrainArrayName = nullptr;
@@ -113,7 +112,7 @@ protected:
   char* NormalForceArrayName = nullptr;
   char* TangentialForceArrayName = nullptr;
 
-private:
+ private:
   vtkQuicksandWindowMap(const vtkQuicksandWindowMap&) = delete;
   void operator=(const vtkQuicksandWindowMap&) = delete;
 };
