@@ -43,9 +43,12 @@ find_package(CLI11 REQUIRED)
 # links: two HDF5 libraries in one process would clash (BUILD-NOTES, route 1).
 set(HDF5_PREFER_PARALLEL ${QUICKSAND_WITH_PARAVIEW})
 find_package(HDF5 REQUIRED COMPONENTS C)
+# What links HDF5 links this: the parallel HDF5 headers include mpi.h, so MPI comes along.
+add_library(quicksand_hdf5 INTERFACE)
+target_link_libraries(quicksand_hdf5 INTERFACE HDF5::HDF5)
 if(HDF5_IS_PARALLEL)
-  # The parallel HDF5 headers include mpi.h: whatever links HDF5 links MPI too.
   find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(quicksand_hdf5 INTERFACE MPI::MPI_C)
 endif()
 
 if(QUICKSAND_WITH_PARAVIEW)

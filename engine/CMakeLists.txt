@@ -22,11 +22,8 @@ add_library(quicksand_engine STATIC
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus HDF5::HDF5 nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus quicksand_hdf5 nlohmann_json::nlohmann_json
   PRIVATE quicksand_warnings)
-if(HDF5_IS_PARALLEL)
-  target_link_libraries(quicksand_engine PRIVATE MPI::MPI_C)
-endif()
 
 # The pore-water constraint is a library of its own (it includes only engine/vec3.hpp, so the
 # dependency runs one way: engine -> pore); pore_stage.cpp wires it in as a force stage.

@@ -31,7 +31,7 @@ quicksand_test(test_run engine/run_test.cpp)
 quicksand_test(test_snapshot_hook engine/snapshot_hook_test.cpp)
 quicksand_test(test_measure engine/measure_test.cpp)
 quicksand_test(test_protocol engine/protocol_test.cpp)
-target_link_libraries(test_protocol PRIVATE HDF5::HDF5)  # reads series.h5
+target_link_libraries(test_protocol PRIVATE quicksand_hdf5)  # reads series.h5
 quicksand_test(test_contact_records engine/contact_records_test.cpp)
 
 # The pore-water stage in the engine (PHYSICS.md section 3): energy, squeeze, dt, scenes, restarts.
