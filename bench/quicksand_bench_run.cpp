@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   const bool pore = kw >= 0.0;
   quicksand::pore::MeshReport mesh;
   if (pore) {
-    sim.stages.push_back(quicksand::PoreStage::build({kw, cells_per_part, 1}, sim.grains, &mesh));
+    sim.stages.push_back(quicksand::PoreStage::build({kw, cells_per_part, 1}, sim.grains, sim.box, &mesh));
     sim.refresh_forces();
   }
   // The peers' fixed dt must be stable here too: the pore stiffness lowers the limit (at Nc = 3

@@ -100,6 +100,8 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
       w.attribute("pore_water/cells_per_part", pw.cells_per_part);
       w.attribute("pore_water/seed", std::int64_t{pw.seed});
       w.attribute("pore_water/stiffness_over_mass", pw.stiffness_over_mass);
+      w.attribute("pore_water/boundary_layer", std::int64_t{pw.layer_reference_volume.has_value()});
+      w.attribute("pore_water/layer_reference_volume", pw.layer_reference_volume.value_or(0.0));
     }
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
   }
@@ -183,6 +185,13 @@ Snapshot read_checkpoint(const std::string& path) {
                                      static_cast<std::int32_t>(n_parts), g.size());
     } catch (const std::invalid_argument& e) {
       r.fail("pore_water", std::string("a valid pore mesh (") + e.what() + ")");
+    }
+    const std::int64_t layer = r.integer("pore_water/boundary_layer");
+    if (layer != 0 && layer != 1) r.fail("pore_water/boundary_layer", "0 (hull-only mesh) or 1");
+    if (layer) {
+      pw.layer_reference_volume = r.number("pore_water/layer_reference_volume");
+      if (!(*pw.layer_reference_volume > 0.0) || !std::isfinite(*pw.layer_reference_volume))
+        r.fail("pore_water/layer_reference_volume", "a finite boundary-layer volume > 0 (m^3)");
     }
     pw.kw = r.number("pore_water/kw");
     pw.cells_per_part = r.number("pore_water/cells_per_part");

@@ -15,7 +15,7 @@ class CheckpointError : public std::runtime_error {
   static constexpr const char* kHint = " (not a complete Quicksand checkpoint?)";
 };
 
-inline constexpr int kCheckpointVersion = 2;  // 2: walls/reference_length
+inline constexpr int kCheckpointVersion = 3;  // 2: walls/reference_length; 3: the boundary layer
 
 void write_checkpoint(const std::string& path, const Snapshot& snap);
 Snapshot read_checkpoint(const std::string& path);

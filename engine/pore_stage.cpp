@@ -6,28 +6,44 @@
 
 namespace quicksand {
 
-PoreStage::PoreStage(PoreWaterRecord record, const Grains& g)
-    : constraint_(std::move(record.mesh), record.kw, g.size()),
+PoreStage::PoreStage(PoreWaterRecord record, const Grains& g, const Box& box)
+    : constraint_(std::move(record.mesh), record.kw, g.size(), record.layer_reference_volume),
       cells_per_part_(record.cells_per_part),
       seed_(record.seed),
       stiffness_over_mass_(record.stiffness_over_mass) {
   std::vector<Vec3> discarded(g.size());
-  constraint_.add_forces(g.position, discarded);
+  constraint_.add_forces(g.position, box.volume(), discarded);
+}
+
+void PoreStage::add_forces(const Grains& g, Box& box, std::span<Vec3> force) {
+  constraint_.add_forces(g.position, box.volume(), force);
+  if (!constraint_.has_boundary_layer()) return;
+  // E_L = Kw (V_L - V0_L)^2 / (2 V0_L) with dV_L = A_w per unit outward move of wall w.
+  for (int w = 0; w < Box::kWalls; ++w) {
+    const double push = constraint_.layer_pressure() * box.area(w);
+    box.walls[w].force += push;
+    box.walls[w].elastic_force += push;
+  }
 }
 
 PoreWaterRecord PoreStage::record() const {
-  return {constraint_.mesh(), constraint_.kw(), cells_per_part_, seed_, stiffness_over_mass_};
+  PoreWaterRecord r{constraint_.mesh(), std::nullopt, constraint_.kw(), cells_per_part_, seed_,
+                    stiffness_over_mass_};
+  if (constraint_.has_boundary_layer()) r.layer_reference_volume = constraint_.layer_reference_volume();
+  return r;
 }
 
 std::unique_ptr<PoreStage> PoreStage::build(const PoreWaterSpec& spec, const Grains& g,
-                                            pore::MeshReport* report) {
+                                            const Box& box, pore::MeshReport* report) {
   PoreWaterRecord r;
   r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report);
+  if (spec.boundary_layer)
+    r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
   r.kw = spec.kw;
   r.cells_per_part = spec.cells_per_part;
   r.seed = spec.seed;
   // The bound needs the constraint's boundary faces: evaluate it on the stage, then keep it.
-  auto stage = std::make_unique<PoreStage>(std::move(r), g);
+  auto stage = std::make_unique<PoreStage>(std::move(r), g, box);
   stage->stiffness_over_mass_ = stage->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
   return stage;
 }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "engine/pore/pore_constraint.hpp"
@@ -15,11 +16,13 @@
 namespace quicksand {
 
 // The stage as plain data: the mesh with its partition and reference volumes (a restart must reuse
-// them: rebuilding would act as a drainage event), the settings it was built with, and the pore
-// stiffness bound of the state it was built on.
+// them: rebuilding would act as a drainage event), the boundary layer's reference volume V0_L
+// (none: the paper's hull-only mesh), the settings it was built with, and the pore stiffness bound
+// of the state it was built on.
 struct PoreWaterRecord {
   pore::PoreMesh mesh;
-  double kw = 0.0;                   // Pa
+  std::optional<double> layer_reference_volume;  // m^3
+  double kw = 0.0;                               // Pa
   double cells_per_part = 0.0;       // Nc asked for (the mesh has its own achieved mean)
   int seed = 0;                      // METIS seed
   double stiffness_over_mass = 0.0;  // 1/s^2
@@ -27,20 +30,22 @@ struct PoreWaterRecord {
 
 class PoreStage final : public ForceStage {
  public:
-  // Validates the record against the grains (std::invalid_argument) and evaluates the cell volumes
-  // at the grains' positions, so that energy() and the measures describe this state from the start
-  // (a restored state keeps its stored forces, which already hold the pore forces).
-  PoreStage(PoreWaterRecord record, const Grains& g);
+  // Validates the record against the grains (std::invalid_argument) and evaluates the volumes at
+  // the grains' positions and the box's, so that energy() and the measures describe this state
+  // from the start (a restored state keeps its stored grain and wall forces, which already hold the
+  // pore forces).
+  PoreStage(PoreWaterRecord record, const Grains& g, const Box& box);
   // Triangulates the grains' current centres and partitions the cells (build_pore_mesh; `report`
-  // may be null), then bounds the pore stiffness on them. The mesh holds local grain indices: the
-  // grains must be in their final order (Simulation::prepare sorts them), never reordered after.
+  // may be null), takes the boundary layer's V0_L from the box if the spec asks for the layer, then
+  // bounds the pore stiffness on them. The mesh holds local grain indices: the grains must be in
+  // their final order (Simulation::prepare sorts them), never reordered after.
   static std::unique_ptr<PoreStage> build(const PoreWaterSpec& spec, const Grains& g,
-                                          pore::MeshReport* report);
+                                          const Box& box, pore::MeshReport* report);
 
   const char* name() const override { return "pore_water"; }
-  void add_forces(const Grains& g, std::span<Vec3> force) override {
-    constraint_.add_forces(g.position, force);
-  }
+  // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
+  // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
+  void add_forces(const Grains& g, Box& box, std::span<Vec3> force) override;
   // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
   // and a restart must choose the same one to continue bit-identically. The bound moves with the
   // strain only as much as the cell volumes do (small, PHYSICS.md section 3).
@@ -68,7 +73,9 @@ struct PoreMeasures {
   // Volumetric strain of the pore network, 1 - sum V / sum V0: compression positive like the
   // sample's eps_v (PoreConstraint::volumetric_strain is the opposite, the sign of Eq. 20).
   double eps_v_cells = 0.0;
-  double u_b = 0.0;  // Pa, bulk pore pressure: sum over cells of u V over the box volume
+  // Pa, bulk pore pressure: (sum over cells of u V + u_L V_L) / V_box, the whole water's mean (the
+  // layer's term is 0 without one: the paper's u_b)
+  double u_b = 0.0;
   std::size_t inverted_cells = 0;  // cells with V <= 0
   double energy = 0.0;             // J, stored in the water
 };

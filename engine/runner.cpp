@@ -114,6 +114,7 @@ void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   same("kw", spec.kw, stored.kw);
   same("cells_per_part", spec.cells_per_part, stored.cells_per_part);
   same("seed", spec.seed, stored.seed);
+  same("boundary_layer", spec.boundary_layer, stored.layer_reference_volume.has_value());
 }
 
 // The scene's pore water, on grains in their final order: the checkpoint's mesh when it has one
@@ -133,11 +134,11 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
   const bool continued = stored.has_value();
   if (continued) {
     check_continuation(scene, *stored);
-    sim.stages.push_back(std::make_unique<PoreStage>(std::move(*stored), sim.grains));
+    sim.stages.push_back(std::make_unique<PoreStage>(std::move(*stored), sim.grains, sim.box));
     out.info["source"] = "checkpoint";
   } else {
     pore::MeshReport r;
-    sim.stages.push_back(PoreStage::build(spec, sim.grains, &r));
+    sim.stages.push_back(PoreStage::build(spec, sim.grains, sim.box, &r));
     log << "quicksand: pore water mesh: " << summary(r) << "\n";
     out.info = {{"source", "built"}, {"slivers", r.n_slivers},
                 {"min_relative_volume", r.min_relative_volume},
@@ -151,7 +152,9 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
   }
   const PoreStage& stage = *find_pore_stage(sim);
   out.info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
-                   {"build", "start"}, {"cells", stage.constraint().n_cells()},
+                   {"build", "start"}, {"boundary_layer", spec.boundary_layer},
+                   {"layer_reference_volume", stage.constraint().layer_reference_volume()},
+                   {"cells", stage.constraint().n_cells()},
                    {"parts", stage.constraint().n_parts()},
                    {"stiffness_over_mass", stage.max_stiffness_over_mass(sim.grains)}});
   log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << stage.constraint().n_cells()

@@ -331,6 +331,7 @@ void read_pore_water(Section s, Scene& scene) {
   const std::int64_t seed = s.integer("seed", w.seed, 0, "a METIS seed in [0, 2147483647]");
   if (seed > std::numeric_limits<int>::max()) s.fail("seed", "a METIS seed in [0, 2147483647]");
   w.seed = static_cast<int>(seed);
+  w.boundary_layer = s.boolean("boundary_layer", w.boundary_layer);
   // The one policy: build at the start of the run (see PoreWaterSpec for why there is no rebuild).
   s.text("build", "start", {"start"});
   s.finish();

@@ -63,6 +63,9 @@ struct PoreWaterSpec {
   double kw = 10e6;              // Pa, bulk modulus of the water (Table I)
   double cells_per_part = 33.0;  // Nc, mean cells per part (the paper: 33; 3 in its conclusion)
   int seed = 1;                  // METIS seed
+  // The water between the mesh's hull and the walls as one more part (pore/pore_constraint.hpp);
+  // false: the paper's hull-only mesh, whose boundary layer drains freely.
+  bool boundary_layer = true;
 };
 
 // The triaxial protocol (PHYSICS.md section 5) as two stages of one run: isotropic compression of

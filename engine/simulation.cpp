@@ -90,7 +90,7 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
     return report_.contacts;
   }
   box.add_contact_forces(grains, material);
-  for (auto& s : stages) s->add_forces(grains, grains.force);
+  for (auto& s : stages) s->add_forces(grains, box, grains.force);
   if (kick_dt > 0.0) half_kick(grains, kick_dt);
   return report_.contacts;
 }

@@ -1,10 +1,13 @@
 // A force stage beyond contacts and walls (the pore-water constraint is one): it adds its forces to
-// the grains each step, and declares its stiffness so the stable time step can account for it.
+// the grains each step, and to the walls, whose contact forces are in by then (the servo reads the
+// walls' elastic force after the stages), and declares its stiffness so the stable time step can
+// account for it.
 #pragma once
 
 #include <span>
 
 #include "engine/grains.hpp"
+#include "engine/walls.hpp"
 
 namespace quicksand {
 
@@ -12,7 +15,9 @@ class ForceStage {
  public:
   virtual ~ForceStage() = default;
   virtual const char* name() const = 0;
-  virtual void add_forces(const Grains& g, std::span<Vec3> force) = 0;
+  // Adds to force[grain] and to the walls' force (and to their elastic_force, for a static push
+  // the servo must balance); reads the walls' positions.
+  virtual void add_forces(const Grains& g, Box& box, std::span<Vec3> force) = 0;
   // Largest stiffness seen by one grain over that grain's mass, 1/s^2.
   virtual double max_stiffness_over_mass(const Grains& g) const = 0;
   virtual double energy() const = 0;  // J, stored by the stage

@@ -22,13 +22,27 @@ void check_size(const char* what, std::size_t got, std::size_t want) {
   }
 }
 
+// V0_P per part, each summed over its cells in mesh order: the order add_forces sums V_P in (its
+// cells are sorted stably by part), so V_P == V0_P exactly at the reference positions.
+std::vector<double> part_reference_volumes(const PoreMesh& mesh) {
+  std::vector<double> v0(static_cast<std::size_t>(mesh.n_parts), 0.0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) v0[mesh.part[c]] += mesh.reference_volume[c];
+  return v0;
+}
+
 }  // namespace
 
-PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains)
-    : mesh_(std::move(mesh)), kw_(kw), n_grains_(n_grains) {
+PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains,
+                               std::optional<double> layer_v0)
+    : mesh_(std::move(mesh)), kw_(kw), n_grains_(n_grains), layer_v0_(layer_v0) {
   if (!(kw >= 0.0) || !std::isfinite(kw)) {
     throw std::invalid_argument("pore constraint: Kw must be finite and >= 0, got " +
                                 std::to_string(kw));
+  }
+  if (layer_v0_ && !(*layer_v0_ > 0.0 && std::isfinite(*layer_v0_))) {
+    throw std::invalid_argument(
+        "pore constraint: the boundary layer's reference volume must be finite and > 0, got " +
+        std::to_string(*layer_v0_) + " m^3 (is the box around the grain centres?)");
   }
   validate(mesh_, n_grains);
   const std::size_t n_cells = mesh_.cells.size();
@@ -42,7 +56,6 @@ PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains)
   slot_of_cell_.resize(n_cells);
   cell_volume_.resize(n_cells);
   part_begin_.assign(n_parts + 1, 0);
-  v0_part_.assign(n_parts, 0.0);
   for (std::size_t i = 0; i < n_cells; ++i) {
     const std::int32_t c = order[i];
     cells_[i] = mesh_.cells[c];
@@ -51,13 +64,10 @@ PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains)
     ++part_begin_[mesh_.part[c] + 1];
   }
   std::partial_sum(part_begin_.begin(), part_begin_.end(), part_begin_.begin());
-  // Same summation order as add_forces, so V_P == V0_P exactly at the reference positions.
-  for (std::size_t p = 0; p < n_parts; ++p) {
-    for (std::int32_t i = part_begin_[p]; i < part_begin_[p + 1]; ++i)
-      v0_part_[p] += cell_volume_[i];
-  }
+  v0_part_ = part_reference_volumes(mesh_);
   v_part_ = v0_part_;
   u_part_.assign(n_parts + 1, 0.0);
+  layer_v_ = layer_v0_.value_or(0.0);
 
   const std::vector<Cell> neighbours = face_neighbours(mesh_.cells);
   for (std::size_t i = 0; i < n_cells; ++i) {
@@ -90,7 +100,13 @@ PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains)
   }
 }
 
-void PoreConstraint::add_forces(std::span<const Vec3> positions, std::span<Vec3> forces) {
+double PoreConstraint::boundary_layer_volume(const PoreMesh& mesh, double box_volume) {
+  const std::vector<double> v0 = part_reference_volumes(mesh);
+  return box_volume - std::accumulate(v0.begin(), v0.end(), 0.0);
+}
+
+void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volume,
+                                std::span<Vec3> forces) {
   check_size("positions", positions.size(), n_grains_);
   check_size("forces", forces.size(), n_grains_);
   const Vec3* x = positions.data();
@@ -112,6 +128,14 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, std::span<Vec3>
       }
       v_part_[p] = volume;
       u_part_[p] = -kw_ * (volume - v0_part_[p]) / v0_part_[p];
+    }
+    // The layer's volume sums the parts' in part order, as boundary_layer_volume sums the V0_P.
+    if (layer_v0_) {
+#pragma omp single
+      {
+        layer_v_ = box_volume - std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
+        u_part_[n_parts] = -kw_ * (layer_v_ - *layer_v0_) / *layer_v0_;
+      }
     }
 #pragma omp for schedule(static)
     for (std::ptrdiff_t f = 0; f < n_faces; ++f) {
@@ -137,15 +161,19 @@ double PoreConstraint::max_stiffness_over_mass(std::span<const Vec3> positions,
   // With h_P = M^(-1/2) g_P and a_P = Kw / V0_P, the mass-scaled stiffness sum_P a_P h_P h_P^T has
   // the nonzero eigenvalues of the part Gram matrix G_PQ = sqrt(a_P a_Q) h_P . h_Q, which
   // Gershgorin bounds by its largest absolute row sum. Parts couple only through shared grains. The
-  // geometric term u_P d2V_P/dx2 is left out: |u_P| << Kw.
-  const auto n_parts = static_cast<std::size_t>(mesh_.n_parts);
+  // geometric term u_P d2V_P/dx2 is left out: |u_P| << Kw. The boundary layer is row n_parts, its
+  // gradient at a hull grain minus the hull faces' (V_L = V_box - sum V_P).
+  const auto n_parts = static_cast<std::size_t>(mesh_.n_parts) + (layer_v0_ ? 1 : 0);
+  auto reference_volume = [&](std::size_t p) {
+    return p < v0_part_.size() ? v0_part_[p] : *layer_v0_;
+  };
   // h_P,k for every part P whose boundary passes through grain k, from k's faces.
   std::vector<std::int32_t> grain_begin(n_grains_ + 1, 0), entry_grain;
   std::vector<std::pair<std::int32_t, Vec3>> entries;  // (P, h_P,k), grouped by grain k
   for (std::size_t g = 0; g < n_grains_; ++g) {
     const std::size_t first = entries.size();
     auto add = [&](std::int32_t part, const Vec3& gradient) {
-      if (part == static_cast<std::int32_t>(n_parts)) return;  // the hull holds no water
+      if (static_cast<std::size_t>(part) == n_parts) return;  // the hull, without a layer
       const auto it = std::find_if(entries.begin() + first, entries.end(),
                                    [&](const auto& e) { return e.first == part; });
       if (it == entries.end()) {
@@ -195,7 +223,7 @@ double PoreConstraint::max_stiffness_over_mass(std::span<const Vec3> positions,
     }
     double row = 0.0;
     for (const std::int32_t q : row_parts) {
-      row += kw_ / std::sqrt(v0_part_[p] * v0_part_[q]) * std::abs(gram[q]);
+      row += kw_ / std::sqrt(reference_volume(p) * reference_volume(q)) * std::abs(gram[q]);
       gram[q] = 0.0;
       touched[q] = 0;
     }
@@ -210,12 +238,10 @@ std::size_t PoreConstraint::inverted_cells() const {
 }
 
 double PoreConstraint::energy() const {
+  auto stored = [&](double v, double v0) { return kw_ * (v - v0) * (v - v0) / (2.0 * v0); };
   double e = 0.0;
-  for (std::size_t p = 0; p < v0_part_.size(); ++p) {
-    const double dv = v_part_[p] - v0_part_[p];
-    e += kw_ * dv * dv / (2.0 * v0_part_[p]);
-  }
-  return e;
+  for (std::size_t p = 0; p < v0_part_.size(); ++p) e += stored(v_part_[p], v0_part_[p]);
+  return layer_v0_ ? e + stored(layer_v_, *layer_v0_) : e;
 }
 
 double PoreConstraint::volumetric_strain() const {
@@ -225,13 +251,17 @@ double PoreConstraint::volumetric_strain() const {
 }
 
 double PoreConstraint::pressure_volume_sum() const {
-  double uv = 0.0;
-  for (std::size_t p = 0; p < v_part_.size(); ++p) uv += u_part_[p] * v_part_[p];
-  return uv;
+  return cells_pressure_volume_sum() + layer_pressure() * layer_v_;
 }
 
 double PoreConstraint::mean_pressure() const {
-  return pressure_volume_sum() / std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
+  return cells_pressure_volume_sum() / std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
+}
+
+double PoreConstraint::cells_pressure_volume_sum() const {
+  double uv = 0.0;
+  for (std::size_t p = 0; p < v_part_.size(); ++p) uv += u_part_[p] * v_part_[p];
+  return uv;
 }
 
 }  // namespace quicksand::pore

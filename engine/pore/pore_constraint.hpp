@@ -1,10 +1,17 @@
 // The pore-water constraint of PHYSICS.md section 3: every part P of the pore mesh holds water of
 // bulk modulus Kw, at pressure u_P = -Kw (V_P - V0_P) / V0_P, which pushes on the grains at its
 // cells' corners with F_k = u_P dV_P/dx_k.
+//
+// The mesh covers only the convex hull of the grain centres. The water between the hull and the
+// walls (a fifth to a quarter of the box at a few thousand grains) is the optional boundary layer:
+// one more part, index n_parts, of volume V_L = V_box - sum of the cell volumes. Without it that
+// water drains freely and takes all of an undrained compaction (Skempton's B near 0.1 instead of
+// 0.8 on the 2000-grain loose sample).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -15,18 +22,26 @@ namespace quicksand::pore {
 
 class PoreConstraint {
  public:
-  // Validates the mesh against n_grains (the length of the position arrays) and Kw >= 0 (Pa);
-  // throws std::invalid_argument otherwise. Until the first add_forces, every cell is at V0.
-  PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains);
+  // Validates the mesh against n_grains (the length of the position arrays), Kw >= 0 (Pa) and a
+  // boundary layer's reference volume V0_L > 0 (m^3; none: the hull faces see u = 0); throws
+  // std::invalid_argument otherwise. Until the first add_forces, every part is at its V0.
+  PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains,
+                 std::optional<double> layer_v0 = std::nullopt);
+  // V0_L of a layer in a box of volume box_volume around the mesh at its reference positions,
+  // summed as add_forces sums V_L, so that u_L is exactly 0 there.
+  static double boundary_layer_volume(const PoreMesh& mesh, double box_volume);
 
-  // Adds the pore forces (N) to forces[grain] from the current positions (m). Threaded with
-  // OpenMP; the result is bitwise the same for any number of threads.
-  void add_forces(std::span<const Vec3> positions, std::span<Vec3> forces);
+  // Adds the pore forces (N) to forces[grain] from the current positions (m) and box volume (m^3;
+  // only the boundary layer reads it). Threaded with OpenMP; the result is bitwise the same for
+  // any number of threads.
+  void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces);
 
   // An upper bound on the largest omega^2 (1/s^2) of the pore stiffness K = sum_P Kw/V0_P g_P g_P^T
   // (g_P = dV_P/dx) on the grains' masses, for the stable time step; inv_mass = 0 for fixed grains.
   // With one grain free it is Kw |n|^2 / (36 V_P m) (PHYSICS.md); a part's grains move together,
   // which is stiffer. On the 14000-grain packing it is 1.5-1.9x the true value (power iteration).
+  // The boundary layer is one more part (the walls are not grains: they move as their control
+  // says).
   double max_stiffness_over_mass(std::span<const Vec3> positions,
                                  std::span<const double> inv_mass) const;
 
@@ -36,24 +51,33 @@ class PoreConstraint {
   std::size_t n_cells() const { return mesh_.cells.size(); }
   std::int32_t n_parts() const { return mesh_.n_parts; }
   std::int32_t part_of_cell(std::size_t cell) const { return mesh_.part[cell]; }
+  bool has_boundary_layer() const { return layer_v0_.has_value(); }
 
   // State of the last add_forces.
   double part_pressure(std::int32_t part) const { return u_part_[part]; }  // u_P, Pa
   double part_volume(std::int32_t part) const { return v_part_[part]; }    // V_P, m^3
   double part_reference_volume(std::int32_t part) const { return v0_part_[part]; }
   double cell_volume(std::size_t cell) const { return cell_volume_[slot_of_cell_[cell]]; }
+  // The boundary layer's u_L (Pa), V_L and V0_L (m^3); u_L = 0 without a layer.
+  double layer_pressure() const { return u_part_.back(); }
+  double layer_volume() const { return layer_v_; }
+  double layer_reference_volume() const { return layer_v0_.value_or(0.0); }
   std::size_t inverted_cells() const;  // cells with V <= 0
-  double energy() const;               // sum_P Kw (V_P - V0_P)^2 / (2 V0_P), J
-  double volumetric_strain() const;    // sum V / sum V0 - 1
-  double mean_pressure() const;        // sum_P u_P V_P / sum_P V_P, Pa
-  double pressure_volume_sum() const;  // sum over cells of u V, Pa m^3
+  // sum_P Kw (V_P - V0_P)^2 / (2 V0_P), J, the boundary layer included.
+  double energy() const;
+  double volumetric_strain() const;  // of the cells: sum V / sum V0 - 1
+  double mean_pressure() const;      // of the cells: sum_P u_P V_P / sum_P V_P, Pa
+  // sum over cells of u V, plus u_L V_L: the whole water's, Pa m^3.
+  double pressure_volume_sum() const;
 
  private:
+  double cells_pressure_volume_sum() const;  // sum over cells of u V
+
   // A face between two parts, or on the hull: the only faces that carry force, since a part's
   // dV_P/dx_k is a sixth of the summed area normals (twice the area) of its boundary faces at k.
   struct Face {
     std::int32_t a, b, c;  // grains, ordered so (x_b - x_a) x (x_c - x_a) points out of `inside`
-    std::int32_t inside, outside;  // parts; outside = n_parts on the hull (u = 0 there)
+    std::int32_t inside, outside;  // parts; outside = n_parts on the hull (the layer, or u = 0)
   };
 
   PoreMesh mesh_;
@@ -64,7 +88,9 @@ class PoreConstraint {
   std::vector<std::int32_t> slot_of_cell_;  // mesh cell -> position in cells_
   std::vector<std::int32_t> part_begin_;
   std::vector<double> cell_volume_;
-  std::vector<double> v0_part_, v_part_, u_part_;  // u_part_ has a trailing 0 for the hull
+  std::vector<double> v0_part_, v_part_, u_part_;  // u_part_ has a trailing u_L (0: no layer)
+  std::optional<double> layer_v0_;
+  double layer_v_ = 0.0;
   std::vector<Face> faces_;
   std::vector<Vec3> face_force_;  // (u_inside - u_outside) / 6 times the face's outward normal
   std::vector<std::int32_t> grain_begin_, grain_faces_;  // CSR: grain -> its faces, ascending

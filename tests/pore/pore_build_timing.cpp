@@ -29,7 +29,7 @@ double median_add_forces_ms(pore::PoreConstraint& pc, const std::vector<Vec3>& x
   std::vector<double> ms;
   for (int i = 0; i < calls; ++i) {
     const auto t = std::chrono::steady_clock::now();
-    pc.add_forces(x, f);
+    pc.add_forces(x, /*box_volume=*/0.0, f);  // hull-only: no layer reads it
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
   }

@@ -45,6 +45,15 @@ inline double pore_energy(const PoreMesh& mesh, const std::vector<Vec3>& x, doub
   return e;
 }
 
+// The boundary layer's E_L = Kw (V_L - V0_L)^2 / (2 V0_L), V_L = box_volume - sum of the cells'.
+inline double layer_energy(const PoreMesh& mesh, const std::vector<Vec3>& x, double kw,
+                           double box_volume, double v0_layer) {
+  double cells = 0.0;
+  for (const double v : part_volumes(mesh, x)) cells += v;
+  const double dv = box_volume - cells - v0_layer;
+  return kw * dv * dv / (2.0 * v0_layer);
+}
+
 // n points in the unit cube, no two closer than min_distance (rejection sampling, fixed seed).
 inline std::vector<Vec3> random_points(std::size_t n, double min_distance, unsigned seed) {
   std::mt19937_64 rng(seed);

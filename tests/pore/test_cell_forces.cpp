@@ -27,7 +27,7 @@ PoreConstraint one_cell(const std::vector<Vec3>& x) {
 
 std::vector<Vec3> pore_forces(PoreConstraint& pc, const std::vector<Vec3>& x) {
   std::vector<Vec3> f(x.size());
-  pc.add_forces(x, f);
+  pc.add_forces(x, /*box_volume=*/0.0, f);  // hull-only: no layer reads it
   return f;
 }
 

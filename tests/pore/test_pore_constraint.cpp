@@ -6,9 +6,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "engine/pore/pore_constraint.hpp"
+#include "engine/reduce.hpp"
 #include "pore_test_support.hpp"
 
 namespace quicksand::pore {
@@ -16,9 +18,11 @@ namespace {
 
 using test::det_volume;
 
-std::vector<Vec3> pore_forces(PoreConstraint& pc, const std::vector<Vec3>& x) {
+// box_volume matters only to a constraint with a boundary layer.
+std::vector<Vec3> pore_forces(PoreConstraint& pc, const std::vector<Vec3>& x,
+                              double box_volume = 0.0) {
   std::vector<Vec3> f(x.size());
-  pc.add_forces(x, f);
+  pc.add_forces(x, box_volume, f);
   return f;
 }
 
@@ -48,6 +52,92 @@ TEST(PoreConstraint, ForcesAreMinusTheEnergyGradient) {
       }
     }
   }
+}
+
+// The unit cube's points in a box 0.05 wider on every side, its volume 1.1^3 at the reference.
+constexpr double kBoxVolume = 1.1 * 1.1 * 1.1;
+
+// With the boundary layer, E = sum_P E_P + E_L, V_L = V_box - sum V_P: the grains' forces are minus
+// its gradient (hull grains feel u_P - u_L on their hull faces) and u_L = -dE/dV_box, the push per
+// unit area on the walls. E is quadratic in any one coordinate and in V_box (V_L is affine in
+// each), so the central differences are exact up to rounding: asked 1e-6 relative, as above.
+TEST(PoreConstraint, BoundaryLayerForcesAreMinusTheEnergyGradient) {
+  const std::vector<Vec3> x0 = test::random_points(300, 0.05, 7);
+  const double kw = 1.0e7;
+  const PoreMesh mesh = build_pore_mesh(x0, 8, 1, nullptr);
+  const double v0_layer = PoreConstraint::boundary_layer_volume(mesh, kBoxVolume);
+  PoreConstraint pc(mesh, kw, x0.size(), v0_layer);
+  ASSERT_TRUE(pc.has_boundary_layer());
+  EXPECT_EQ(pc.layer_reference_volume(), v0_layer);
+  // At the reference the layer is summed as its V0_L was: exactly no pressure, no force.
+  const std::vector<Vec3> at_rest = pore_forces(pc, x0, kBoxVolume);
+  EXPECT_TRUE(
+      std::all_of(at_rest.begin(), at_rest.end(), [](const Vec3& f) { return f == Vec3{}; }));
+  EXPECT_EQ(pc.layer_pressure(), 0.0);
+  EXPECT_EQ(pc.energy(), 0.0);
+
+  const std::vector<Vec3> x = test::jiggled(x0, 0.01, 11);
+  const double box = 0.997 * kBoxVolume;
+  const std::vector<Vec3> f = pore_forces(pc, x, box);
+  auto energy = [&](const std::vector<Vec3>& y, double v) {
+    return test::pore_energy(mesh, y, kw) + test::layer_energy(mesh, y, kw, v, v0_layer);
+  };
+  const double h = 1e-6;
+  int hull_grains = 0;
+  for (std::size_t g = 0; g < x.size(); g += 7) {
+    const double largest = std::max({std::abs(f[g].x), std::abs(f[g].y), std::abs(f[g].z)});
+    ASSERT_GT(largest, 0.0) << "grain " << g;
+    bool on_hull = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<Vec3> plus = x, minus = x;
+      plus[g][axis] += h;
+      minus[g][axis] -= h;
+      EXPECT_NEAR(f[g][axis], -(energy(plus, box) - energy(minus, box)) / (2 * h), 1e-6 * largest)
+          << "grain " << g << " axis " << axis;
+      on_hull = on_hull || test::layer_energy(mesh, plus, kw, box, v0_layer) !=
+                               test::layer_energy(mesh, minus, kw, box, v0_layer);
+    }
+    hull_grains += on_hull;
+  }
+  EXPECT_GT(hull_grains, 2);  // the layer's forces were among those checked
+  const double hv = 1e-6 * box;
+  const double u_layer = -(energy(x, box + hv) - energy(x, box - hv)) / (2 * hv);
+  EXPECT_NEAR(pc.layer_pressure(), u_layer, 1e-6 * std::abs(u_layer));
+  double cells = 0.0, uv = 0.0;
+  const std::vector<double> v = test::part_volumes(mesh, x);
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
+    cells += v[p];
+    uv += pc.part_pressure(p) * pc.part_volume(p);
+  }
+  // u_L = -Kw (V_L - V0_L) / V0_L; the volume sums differ by rounding only (1e-12 relative).
+  EXPECT_NEAR(pc.layer_volume(), box - cells, 1e-12 * box);
+  EXPECT_NEAR(pc.layer_pressure(), -kw * (box - cells - v0_layer) / v0_layer,
+              1e-9 * std::abs(pc.layer_pressure()));
+  EXPECT_NEAR(pc.energy(), energy(x, box), 1e-9 * pc.energy());
+  EXPECT_NEAR(pc.pressure_volume_sum(), uv + pc.layer_pressure() * pc.layer_volume(),
+              1e-12 * std::abs(pc.layer_pressure()) * box);
+}
+
+// Points and box squeezed together by 1% in volume: every part and the layer take the same strain,
+// so the same u, and no grain feels a net force, where the hull-only mesh pushes its hull grains
+// in with u times their faces' area (the layer drained). Asked: below 1e-9 of those forces.
+TEST(PoreConstraint, UniformSqueezeWithTheLayerMovesNoGrain) {
+  const std::vector<Vec3> x0 = test::random_points(300, 0.05, 7);
+  const double kw = 1.0e7, scale = std::cbrt(0.99);
+  const PoreMesh mesh = build_pore_mesh(x0, 8, 1, nullptr);
+  PoreConstraint layer(mesh, kw, x0.size(),
+                       PoreConstraint::boundary_layer_volume(mesh, kBoxVolume));
+  PoreConstraint hull_only(mesh, kw, x0.size());
+  std::vector<Vec3> x = x0;
+  for (Vec3& p : x) p = Vec3{0.5, 0.5, 0.5} + scale * (p - Vec3{0.5, 0.5, 0.5});
+  const double box = 0.99 * kBoxVolume;
+  double largest_hull = 0.0, largest_layer = 0.0;
+  for (const Vec3& f : pore_forces(hull_only, x, box)) largest_hull = std::max(largest_hull, norm(f));
+  for (const Vec3& f : pore_forces(layer, x, box)) largest_layer = std::max(largest_layer, norm(f));
+  EXPECT_NEAR(layer.layer_pressure(), 0.01 * kw, 1e-9 * kw);
+  EXPECT_NEAR(layer.part_pressure(0), 0.01 * kw, 1e-9 * kw);
+  EXPECT_GT(largest_hull, 0.0);
+  EXPECT_LT(largest_layer, 1e-9 * largest_hull);
 }
 
 TEST(PoreConstraint, EachPartsPressureIsMinusKwTimesItsStrain) {
@@ -114,29 +204,40 @@ TEST(PoreConstraint, CountsInvertedCells) {
   EXPECT_EQ(pc.inverted_cells(), inverted);
 }
 
+// With and without the boundary layer (the packing is 1.678 cm wide). 2000 grains are
+// below the size where a team starts: the threshold is lowered so the loops really are threaded.
 TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   const std::vector<Vec3> x0 = test::packing2000();
   const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
-  PoreConstraint pc(mesh, 1e7, x0.size());
-  const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const std::vector<Vec3> one = pore_forces(pc, x);
-  const double energy_one = pc.energy();
-  omp_set_num_threads(4);
-  const std::vector<Vec3> four = pore_forces(pc, x);
-  omp_set_num_threads(threads);
-  EXPECT_EQ(one, four);  // bitwise
-  EXPECT_EQ(energy_one, pc.energy());
+  const double box = std::pow(0.0168, 3);
+  const std::size_t saved_threshold = quicksand::parallel_threshold;
+  quicksand::parallel_threshold = 0;
+  for (const bool layer : {false, true}) {
+    PoreConstraint pc(mesh, 1e7, x0.size(),
+                      layer ? std::optional(PoreConstraint::boundary_layer_volume(mesh, box))
+                            : std::nullopt);
+    const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const std::vector<Vec3> one = pore_forces(pc, x, 0.999 * box);
+    const double energy_one = pc.energy();
+    omp_set_num_threads(4);
+    const std::vector<Vec3> four = pore_forces(pc, x, 0.999 * box);
+    omp_set_num_threads(threads);
+    EXPECT_EQ(one, four) << "layer " << layer;  // bitwise
+    EXPECT_EQ(energy_one, pc.energy()) << "layer " << layer;
+  }
+  quicksand::parallel_threshold = saved_threshold;
 }
 
 // The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely, its largest
-// eigenvalue under the bound.
-TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
+// eigenvalue under the bound; with the boundary layer one more term, g_L = -sum_P g_P.
+void expect_bound_covers_largest_eigenvalue(bool layer) {
   const std::vector<Vec3> x = test::random_points(40, 0.1, 21);
   const double kw = 1e6;
   const PoreMesh mesh = build_pore_mesh(x, 3, 1, nullptr);
-  PoreConstraint pc(mesh, kw, x.size());
+  const double v0_layer = PoreConstraint::boundary_layer_volume(mesh, kBoxVolume);
+  PoreConstraint pc(mesh, kw, x.size(), layer ? std::optional(v0_layer) : std::nullopt);
   std::vector<double> inv_mass(x.size());
   for (std::size_t g = 0; g < x.size(); ++g)
     inv_mass[g] = g % 5 == 0 ? 0.0 : 1.0 + 0.1 * double(g % 7);
@@ -160,6 +261,10 @@ TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
   for (std::int32_t p = 0; p < mesh.n_parts; ++p)
     k += kw / v0[p] * gradient.col(p) * gradient.col(p).transpose();
+  if (layer) {
+    const Eigen::VectorXd g_layer = -gradient.rowwise().sum();
+    k += kw / v0_layer * g_layer * g_layer.transpose();
+  }
   Eigen::VectorXd root_inv_mass(n);
   for (Eigen::Index i = 0; i < n; ++i) root_inv_mass[i] = std::sqrt(inv_mass[i / 3]);
   const Eigen::MatrixXd scaled = root_inv_mass.asDiagonal() * k * root_inv_mass.asDiagonal();
@@ -169,6 +274,13 @@ TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
   // A bound (1e-9 for the rounding of the finite differences), and not a loose one: within 10x.
   EXPECT_GE(bound, largest * (1 - 1e-9));
   EXPECT_LE(bound, 10 * largest);
+}
+
+TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
+  for (const bool layer : {false, true}) {
+    SCOPED_TRACE(layer ? "with the boundary layer" : "hull-only");
+    expect_bound_covers_largest_eigenvalue(layer);
+  }
 }
 
 TEST(PoreConstraint, RejectsBadArguments) {
@@ -182,10 +294,14 @@ TEST(PoreConstraint, RejectsBadArguments) {
               PoreConstraint(mesh, 1e6, 10);
             }).find("outside [0, 10)"),
             std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] {
+              PoreConstraint(mesh, 1e6, x.size(), -1e-3);
+            }).find("boundary layer's reference volume"),
+            std::string::npos);
   PoreConstraint pc(mesh, 1e6, x.size());
   std::vector<Vec3> too_few(x.size() - 1), forces(x.size());
   EXPECT_NE(test::message_of<std::invalid_argument>([&] {
-              pc.add_forces(too_few, forces);
+              pc.add_forces(too_few, 0.0, forces);
             }).find("positions has 49 entries for 50 grains"),
             std::string::npos);
 }

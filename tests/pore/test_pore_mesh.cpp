@@ -129,7 +129,7 @@ void expect_finite_forces(const PoreMesh& mesh, const std::vector<Vec3>& x0, dou
   PoreConstraint pc(mesh, 1e7, x0.size());
   const std::vector<Vec3> x = test::jiggled(x0, amplitude, 4);
   std::vector<Vec3> f(x.size());
-  pc.add_forces(x, f);
+  pc.add_forces(x, /*box_volume=*/0.0, f);  // hull-only: no layer reads it
   for (const Vec3& fk : f)
     ASSERT_TRUE(std::isfinite(fk.x) && std::isfinite(fk.y) && std::isfinite(fk.z));
   EXPECT_TRUE(std::isfinite(pc.energy()));
