@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 #include "engine/reduce.hpp"
@@ -97,9 +98,17 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
 
 StepReport Simulation::advance() {
   report_.relisted = kick_and_drift(grains, dt, contacts_.list());
-  wall_work += box.advance(dt);
+  std::array<double, Box::kWalls> force_before{};
+  for (int w = 0; w < Box::kWalls; ++w) force_before[w] = box.walls[w].force;
+  const std::array<double, Box::kWalls> moves = box.advance(dt);
   if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
   evaluate_forces(dt, dt);
+  // The walls' work on the grains and the water (they push out, a wall moves in) by the trapezoid
+  // rule: the force before the move alone undercounts a stiff push by k dx^2 / 2 every step, and
+  // the servo's step-to-step moves on the boundary layer (k = Kw A^2 / V_L) made that several times
+  // the energy stored in a liquefying shear, tripping the blow-up guard.
+  for (int w = 0; w < Box::kWalls; ++w)
+    wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
   box.update_speeds(material.kn, dt);
   ++step;
   time += dt;

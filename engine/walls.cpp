@@ -73,15 +73,15 @@ void Box::update_speeds(double kn, double dt) {
   }
 }
 
-double Box::advance(double dt) {
-  double work = 0.0;
+std::array<double, Box::kWalls> Box::advance(double dt) {
+  std::array<double, kWalls> moves{};
   for (int w = 0; w < kWalls; ++w) {
     Wall& wall = walls[w];
     if (wall.control == WallControl::fixed) continue;
-    wall.position -= outward(w) * wall.inward_speed * dt;
-    work += wall.force * wall.inward_speed * dt;  // the grains push out, the wall moves in
+    moves[w] = wall.inward_speed * dt;
+    wall.position -= outward(w) * moves[w];
   }
-  return work;
+  return moves;
 }
 
 double Box::elastic_energy(const Grains& g, const Material& m) const {

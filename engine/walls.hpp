@@ -87,8 +87,9 @@ class Box {
   // follows the wall's own speed and, fed back, would make the servo ring) and moves the velocity
   // walls' speed along their ramp.
   void update_speeds(double kn, double dt);
-  // Moves the walls over dt; returns the work they did on the grains (J), for the energy budget.
-  double advance(double dt);
+  // Moves the walls over dt; returns each wall's inward move (m, 0 for a fixed wall), from which
+  // the simulation takes the walls' work for the energy budget.
+  std::array<double, kWalls> advance(double dt);
   // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.
   double elastic_energy(const Grains& g, const Material& m) const;
 
