@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/series.hpp"
+#include "engine/snapshot.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stability.hpp"
 #include "engine_test_support.hpp"
@@ -33,8 +36,9 @@ namespace fs = std::filesystem;
 constexpr double kKw = 10e6;  // Pa, Table I
 
 // Builds the pore stage on the prepared grains and evaluates the forces with it.
-const PoreStage& add_pore_water(Simulation& s, double kw, double cells_per_part) {
-  s.stages.push_back(PoreStage::build({kw, cells_per_part, 1}, s.grains, nullptr));
+const PoreStage& add_pore_water(Simulation& s, double kw, double cells_per_part,
+                                bool layer = true) {
+  s.stages.push_back(PoreStage::build({kw, cells_per_part, 1, layer}, s.grains, s.box, nullptr));
   s.refresh_forces();
   return *find_pore_stage(s);
 }
@@ -49,38 +53,85 @@ double total_mass(const Grains& g) {
   return m;
 }
 
-// (a) The undamped (e = 1), frictionless dense packing in its fixed walls with random velocities
-// (kinetic energy about the stored elastic energy) and the constraint at Kw = 10 MPa, Nc = 33: the
-// pore forces are minus the gradient of E_w, so velocity Verlet keeps kinetic + contact + wall +
-// pore energy within its bounded O(dt^2) error. dt = 0.08 dt_crit, dt_crit including the pore
-// stiffness (0.81 of the dry one here), as for the dry packing in conservation_test. Measured: max
-// error 3.4e-5 over 1e4 steps, with E_w reaching 1.7% of E(0).
-TEST(PoreWater, UndampedPackingConservesEnergy) {
+// (a) The undamped (e = 1), frictionless dense packing with random velocities (kinetic energy about
+// the stored elastic energy) and the constraint at Kw = 10 MPa, Nc = 33, with the boundary layer,
+// z_max moving in at 2 mm/s (4e-5 of the volume over the run, so the layer's pressure works on it):
+// the pore forces on the grains and the layer's push on the walls are minus the gradient of E_w,
+// so velocity Verlet keeps kinetic + contact + wall + pore energy minus the walls' work within its
+// bounded O(dt^2) error. dt = 0.08 dt_crit, dt_crit including the pore stiffness, as for the dry
+// packing in conservation_test. Measured: max error 3.3e-5 over 1e4 steps (8.2e-5 with the walls'
+// work from the force before each move alone), E_w reaching 5.6% of E(0), the walls' work 1.5 E(0),
+// u_L up to 380 Pa.
+TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
   const test::SingleThread serial;
   Simulation s;
   test::load_packing(s, test::paper_material(/*mu=*/0.0, /*e=*/1.0), 1.0);
   s.prepare();
   const Energies at_rest = energies(s);
-  add_pore_water(s, kKw, 33);
+  const PoreStage& water = add_pore_water(s, kKw, 33);
   s.dt = 0.08 * dt_crit(s);
   const double elastic = at_rest.contact + at_rest.wall;
   test::randomise_velocities(s.grains, std::sqrt(2.0 * elastic / (3.0 * total_mass(s.grains))), 0.0,
                              20240611);
+  Wall& top = s.box.walls[5];
+  top.control = WallControl::velocity;
+  top.velocity = top.inward_speed = 2e-3;
   s.refresh_forces();
   const double e0 = energies(s).total();
-  double max_error = 0.0, max_pore = 0.0;
+  double max_error = 0.0, max_pore = 0.0, max_layer = 0.0;
   for (int k = 0; k < 10000; ++k) {
     s.advance();
     const Energies e = energies(s);
-    max_error = std::max(max_error, std::abs(e.total() - e0) / e0);
+    max_error = std::max(max_error, std::abs(e.total() - s.wall_work - e0) / e0);
     max_pore = std::max(max_pore, e.stages);
+    max_layer = std::max(max_layer, std::abs(water.constraint().layer_pressure()));
   }
   EXPECT_LT(max_error, 1e-4);
   EXPECT_GT(max_pore, 1e-3 * e0);  // the water does take part in the exchange
+  EXPECT_GT(max_layer, 100.0);     // Pa: the layer too
   std::printf(
-      "energy error over 1e4 steps at 0.08 dt_crit (with pore water): max %.3e; max E_w "
-      "%.3e of E(0)\n",
-      max_error, max_pore / e0);
+      "energy error (walls' work included) over 1e4 steps at 0.08 dt_crit (with pore water): max "
+      "%.3e; max E_w %.3e of E(0); walls' work %.3e of E(0); max |u_L| %.3e Pa\n",
+      max_error, max_pore / e0, s.wall_work / e0, max_layer);
+}
+
+// (a') The layer's push on each wall, u_L A_w, is minus the derivative of E_w along the wall's
+// outward move (V_box grows by A_w per unit): the box squeezed by 1e-4 of z and the grains
+// jiggled, E_w is quadratic in one wall's position (V_box is affine in it), so the central
+// difference is exact up to rounding; asked: 1e-6 relative. The push goes into the elastic force
+// too: it is static, the servo must balance it.
+TEST(PoreWater, LayerPushOnAWallIsMinusTheEnergyGradient) {
+  const test::SingleThread serial;
+  Simulation s;
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+  s.prepare();
+  const std::unique_ptr<PoreStage> water = PoreStage::build({kKw, 33, 1}, s.grains, s.box, nullptr);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jiggle(-1e-7, 1e-7);  // m, about 2e-4 R
+  for (Vec3& x : s.grains.position) x += Vec3{jiggle(rng), jiggle(rng), jiggle(rng)};
+  Box squeezed = s.box;
+  squeezed.walls[5].position -= 1e-4 * squeezed.length(2);
+  std::vector<Vec3> discarded(s.grains.size());
+  auto water_on = [&](Box b) {  // the walls with the water's push alone
+    for (Wall& w : b.walls) w.force = w.elastic_force = 0.0;
+    water->add_forces(s.grains, b, discarded);
+    return b;
+  };
+  const Box pushed = water_on(squeezed);
+  EXPECT_GT(water->constraint().layer_pressure(), 100.0);  // Pa, the squeezed layer
+  for (int w = 0; w < Box::kWalls; ++w) {
+    const double h = 1e-6 * squeezed.length(Box::axis(w));
+    Box out = squeezed, in = squeezed;
+    out.walls[w].position += Box::outward(w) * h;
+    in.walls[w].position -= Box::outward(w) * h;
+    water_on(out);
+    const double e_out = water->energy();
+    water_on(in);
+    const double e_in = water->energy();
+    const double force = pushed.walls[w].force;
+    EXPECT_NEAR(force, -(e_out - e_in) / (2 * h), 1e-6 * std::abs(force)) << Box::name(w);
+    EXPECT_EQ(pushed.walls[w].elastic_force, force) << Box::name(w);
+  }
 }
 
 // z_max moves inward at `speed` (m/s), z_min stays, the four lateral walls are servo-controlled to
@@ -184,7 +235,7 @@ TEST(PoreWater, WaterKeepsTheVolumeOfASqueezedPacking) {
 }
 
 // (c) The pore stiffness enters the stable step: dt_crit falls below the dry one (hull parts with
-// large faces are the stiffest: measured 0.81 of it at Nc = 33, 0.29 at Nc = 3), and the default dt
+// large faces are the stiffest: measured 0.80 of it at Nc = 33, 0.29 at Nc = 3), and the default dt
 // (0.3 of it) keeps the dense packing stable under the paper's undrained squeeze (z_max at 0.03
 // m/s, lateral walls servo-controlled at the packing's 5 kPa) with both Nc. Measured: at Nc = 3
 // that squeeze runs stable at 1.0 of this dt_crit and blows up at 1.3 of it, so the bound is close.
@@ -241,13 +292,16 @@ TEST(PoreWater, SceneKeys) {
   EXPECT_EQ(defaults.pore_water->kw, 10e6);
   EXPECT_EQ(defaults.pore_water->cells_per_part, 33.0);
   EXPECT_EQ(defaults.pore_water->seed, 1);
-  const Scene set = parse_scene(
-      kTwoGrains + "[pore_water]\nkw = 2e7\ncells_per_part = 3\nseed = 5\nbuild = \"start\"\n",
-      "wet.toml");
+  EXPECT_TRUE(defaults.pore_water->boundary_layer);
+  const Scene set = parse_scene(kTwoGrains +
+                                    "[pore_water]\nkw = 2e7\ncells_per_part = 3\nseed = 5\nbuild = "
+                                    "\"start\"\nboundary_layer = false\n",
+                                "wet.toml");
   ASSERT_TRUE(set.pore_water);
   EXPECT_EQ(set.pore_water->kw, 2e7);
   EXPECT_EQ(set.pore_water->cells_per_part, 3.0);
   EXPECT_EQ(set.pore_water->seed, 5);
+  EXPECT_FALSE(set.pore_water->boundary_layer);
 
   expect_error("[pore_water]\nkw = -1\n", {"bad.toml:8:", "key 'pore_water.kw'", ">= 0", "-1"});
   expect_error("[pore_water]\nkw = \"stiff\"\n", {"key 'pore_water.kw'", "bulk modulus"});
@@ -257,6 +311,8 @@ TEST(PoreWater, SceneKeys) {
   expect_error("[pore_water]\nseed = 1.5\n", {"key 'pore_water.seed'"});
   expect_error("[pore_water]\nseed = 3000000000\n", {"key 'pore_water.seed'", "2147483647"});
   expect_error("[pore_water]\nbuild = \"always\"\n", {"key 'pore_water.build'", "'start'"});
+  expect_error("[pore_water]\nboundary_layer = 1\n",
+               {"bad.toml:8:", "key 'pore_water.boundary_layer'", "true or false"});
   expect_error("[pore_water]\nkww = 1e7\n", {"bad.toml:8:", "unknown key 'pore_water.kww'", "kw"});
   const std::string not_a_table = error_of("pore_water = 1e7\n" + kTwoGrains);
   EXPECT_NE(not_a_table.find("bad.toml:1:"), std::string::npos) << not_a_table;
@@ -339,11 +395,15 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
   EXPECT_EQ(a.pore_water->mesh.part, b.pore_water->mesh.part);
   EXPECT_EQ(a.pore_water->mesh.reference_volume, b.pore_water->mesh.reference_volume);
   EXPECT_EQ(a.pore_water->stiffness_over_mass, b.pore_water->stiffness_over_mass);
+  ASSERT_TRUE(a.pore_water->layer_reference_volume);  // the default: with the boundary layer
+  EXPECT_EQ(a.pore_water->layer_reference_volume, b.pore_water->layer_reference_volume);
   EXPECT_EQ(a.pore_water->kw, 10e6);
   EXPECT_EQ(a.pore_water->cells_per_part, 33.0);
 
   EXPECT_EQ(run_json(first)["pore_water"]["source"], "built");
   EXPECT_EQ(run_json(second)["pore_water"]["source"], "checkpoint");
+  EXPECT_EQ(run_json(second)["pore_water"]["boundary_layer"], true);
+  EXPECT_GT(run_json(second)["pore_water"]["layer_reference_volume"].get<double>(), 0.0);
   EXPECT_GT(run_json(first)["pore_water"]["cells"].get<int>(), 10000);
   // The series: the water is pressed by the walls, every pore column filled.
   const auto ends = series_ends(second);
@@ -379,9 +439,97 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
     EXPECT_NE(std::string(e.what()).find("drainage"), std::string::npos) << e.what();
   }
 
+  try {
+    run(pore_scene("50", "boundary_layer = false"), changed, wet / "checkpoint.h5");
+    ADD_FAILURE() << "dropping the boundary layer was accepted on restart";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'pore_water.boundary_layer'"), std::string::npos)
+        << e.what();
+  }
+
   ASSERT_EQ(run(pore_scene("50", ""), drained, wet / "checkpoint.h5").outcome,
             RunOutcome::completed);
   EXPECT_FALSE(read_checkpoint((drained / "checkpoint.h5").string()).pore_water);
+}
+
+// --- Skempton's B and the static identity ------------------------------------------------------
+
+// The dense packing in six servo walls at `stress` (Pa), run until at rest: walls within 1e-4 of
+// their target, kinetic energy below 1e-4 of the elastic, unbalanced force ratio below 1e-3. (The
+// skeleton is stiff, so the step's u_b is about 25 Pa: the walls' 0.1% of 5.5 kPa would be a
+// fifth of it.)
+std::string servo_scene(double stress, const std::string& pore) {
+  std::string text = std::string("[grains]\nfile = \"") + QUICKSAND_TEST_DATA +
+                     "/packing5k_2000.txt\"\n[walls]\nall = { control = \"servo\", stress = " +
+                     std::to_string(stress) +
+                     " }\n[run]\nsteps = 400000\nuntil = \"equilibrium\"\n"
+                     "equilibrium = { stress_tolerance = 1e-4, kinetic_ratio = 1e-4, unbalanced = "
+                     "1e-3 }\n"
+                     "[output]\ninterval = 1000\n";
+  if (!pore.empty()) text += "[pore_water]\n" + pore + "\n";
+  return text;
+}
+
+double box_volume(const fs::path& dir) {
+  const auto l = run_json(dir)["final"]["box"];
+  return l[0].get<double>() * l[1].get<double>() * l[2].get<double>();
+}
+
+// The state of a run's checkpoint with its pore water, forces as stored.
+Simulation restored(const fs::path& dir) {
+  const Snapshot snap = read_checkpoint((dir / "checkpoint.h5").string());
+  Simulation s;
+  restore(s, snap);
+  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
+  return s;
+}
+
+// At rest, V_box sigma_walls = sum f b + (sum over cells of u V + u_L V_L) I (PHYSICS.md section
+// 4: the walls' stress is the contacts' plus the whole water's); returns the largest difference of
+// the diagonal over p.
+double static_identity_error(const Simulation& s) {
+  const PoreStage* water = find_pore_stage(s);
+  const double v = s.box.volume();
+  const Eigen::Matrix3d walls = v * wall_stress(s.box);
+  const Eigen::Matrix3d rhs = v * contact_stress(s, true) +
+                              water->constraint().pressure_volume_sum() * Eigen::Matrix3d::Identity();
+  return (walls - rhs).diagonal().cwiseAbs().maxCoeff() / (v * invariants(wall_stress(s.box)).p);
+}
+
+// (f) Skempton's B (PHYSICS.md section 5): the dense packing brought to rest at 5 kPa (dry), then a
+// 0.5 kPa isotropic step of the servo walls. Dry, it gives the skeleton's bulk modulus
+// K = 500 Pa / eps_v; with Kw = 10 MPa the whole water (cells and boundary layer) must take
+// Kw / (Kw + K) of the step as u_b, asked within 20%. The hull-only mesh (the paper's) lets the
+// water between the hull and the walls drain: its u_b must fall short by more than 20%. Measured:
+// K = 1.85e8 Pa (this dense skeleton is stiffer than the water), B expected 0.051; with the layer
+// 0.051, hull-only 0.025. The final wet states at rest also check the static identity of
+// PHYSICS.md section 4, asked within 1.5e-3 of p (measured 5.4e-4 with the layer, 8.7e-4 hull-only,
+// the water's term being 4.6e-3 of p).
+TEST(PoreWater, SkemptonsBWithTheBoundaryLayer) {
+  const test::SingleThread serial;
+  const fs::path rest = scratch("rest"), drained = scratch("drained-step"),
+                 layer = scratch("layer-step"), hull = scratch("hull-step");
+  ASSERT_EQ(run(servo_scene(5e3, ""), rest).outcome, RunOutcome::equilibrium);
+  const fs::path sample = rest / "checkpoint.h5";
+  ASSERT_EQ(run(servo_scene(5.5e3, ""), drained, sample).outcome, RunOutcome::equilibrium);
+  ASSERT_EQ(run(servo_scene(5.5e3, "kw = 10e6"), layer, sample).outcome, RunOutcome::equilibrium);
+  ASSERT_EQ(run(servo_scene(5.5e3, "kw = 10e6\nboundary_layer = false"), hull, sample).outcome,
+            RunOutcome::equilibrium);
+  const double v0 = box_volume(rest);
+  const double k_skeleton = 500.0 / (1.0 - box_volume(drained) / v0);
+  const double expected = kKw / (kKw + k_skeleton);
+  const double b_layer = run_json(layer)["final"]["pore_water"]["u_b"].get<double>() / 500.0;
+  const double b_hull = run_json(hull)["final"]["pore_water"]["u_b"].get<double>() / 500.0;
+  EXPECT_NEAR(b_layer, expected, 0.2 * expected);
+  EXPECT_LT(b_hull, 0.8 * expected);  // the hull-only mesh fails it
+  const double identity_layer = static_identity_error(restored(layer));
+  const double identity_hull = static_identity_error(restored(hull));
+  EXPECT_LT(identity_layer, 1.5e-3);
+  EXPECT_LT(identity_hull, 1.5e-3);
+  std::printf(
+      "Skempton: K_skeleton %.3e Pa, B expected %.3f; with the layer %.3f, hull-only %.3f; static "
+      "identity error %.2e (layer), %.2e (hull-only) of p\n",
+      k_skeleton, expected, b_layer, b_hull, identity_layer, identity_hull);
 }
 
 }  // namespace
