@@ -5,8 +5,8 @@
 // The mesh covers only the convex hull of the grain centres. The water between the hull and the
 // walls (a fifth to a quarter of the box at a few thousand grains) is the optional boundary layer:
 // one more part, index n_parts, of volume V_L = V_box - sum of the cell volumes. Without it that
-// water drains freely and takes all of an undrained compaction (Skempton's B near 0.1 instead of
-// 0.8 on the 2000-grain loose sample).
+// water drains freely and takes all of an undrained compaction (measured on the 2000-grain loose
+// sample: Skempton's B 0.09 instead of about 0.76; on the dense packing 0.025 instead of 0.051).
 #pragma once
 
 #include <cstddef>

@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+// GCC 12's AVX-512 intrinsics (-march=native) trip -Wmaybe-uninitialized on their own '__Y = __Y'
+// once Eigen's eigensolver is inlined here (GCC bug 105593): silenced for the headers alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Dense>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -132,7 +137,8 @@ TEST(PoreConstraint, UniformSqueezeWithTheLayerMovesNoGrain) {
   for (Vec3& p : x) p = Vec3{0.5, 0.5, 0.5} + scale * (p - Vec3{0.5, 0.5, 0.5});
   const double box = 0.99 * kBoxVolume;
   double largest_hull = 0.0, largest_layer = 0.0;
-  for (const Vec3& f : pore_forces(hull_only, x, box)) largest_hull = std::max(largest_hull, norm(f));
+  for (const Vec3& f : pore_forces(hull_only, x, box))
+    largest_hull = std::max(largest_hull, norm(f));
   for (const Vec3& f : pore_forces(layer, x, box)) largest_layer = std::max(largest_layer, norm(f));
   EXPECT_NEAR(layer.layer_pressure(), 0.01 * kw, 1e-9 * kw);
   EXPECT_NEAR(layer.part_pressure(0), 0.01 * kw, 1e-9 * kw);
@@ -213,9 +219,9 @@ TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   const std::size_t saved_threshold = quicksand::parallel_threshold;
   quicksand::parallel_threshold = 0;
   for (const bool layer : {false, true}) {
-    PoreConstraint pc(mesh, 1e7, x0.size(),
-                      layer ? std::optional(PoreConstraint::boundary_layer_volume(mesh, box))
-                            : std::nullopt);
+    PoreConstraint pc(
+        mesh, 1e7, x0.size(),
+        layer ? std::optional(PoreConstraint::boundary_layer_volume(mesh, box)) : std::nullopt);
     const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
@@ -230,18 +236,11 @@ TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   quicksand::parallel_threshold = saved_threshold;
 }
 
-// The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely, its largest
-// eigenvalue under the bound; with the boundary layer one more term, g_L = -sum_P g_P.
-void expect_bound_covers_largest_eigenvalue(bool layer) {
-  const std::vector<Vec3> x = test::random_points(40, 0.1, 21);
-  const double kw = 1e6;
-  const PoreMesh mesh = build_pore_mesh(x, 3, 1, nullptr);
-  const double v0_layer = PoreConstraint::boundary_layer_volume(mesh, kBoxVolume);
-  PoreConstraint pc(mesh, kw, x.size(), layer ? std::optional(v0_layer) : std::nullopt);
-  std::vector<double> inv_mass(x.size());
-  for (std::size_t g = 0; g < x.size(); ++g)
-    inv_mass[g] = g % 5 == 0 ? 0.0 : 1.0 + 0.1 * double(g % 7);
-
+// The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely; with the
+// boundary layer one more term, g_L = -sum_P g_P.
+Eigen::MatrixXd dense_scaled_stiffness(const PoreMesh& mesh, const std::vector<Vec3>& x,
+                                       const std::vector<double>& inv_mass, double kw,
+                                       std::optional<double> v0_layer) {
   const auto n = static_cast<Eigen::Index>(3 * x.size());
   Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(n, mesh.n_parts);  // column P: dV_P/dx
   Eigen::VectorXd v0 = Eigen::VectorXd::Zero(mesh.n_parts);
@@ -259,28 +258,43 @@ void expect_bound_covers_largest_eigenvalue(bool layer) {
     }
   }
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n);
-  for (std::int32_t p = 0; p < mesh.n_parts; ++p)
+  Eigen::VectorXd g_layer = Eigen::VectorXd::Zero(n);  // V_L = V_box - sum_P V_P
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
     k += kw / v0[p] * gradient.col(p) * gradient.col(p).transpose();
-  if (layer) {
-    const Eigen::VectorXd g_layer = -gradient.rowwise().sum();
-    k += kw / v0_layer * g_layer * g_layer.transpose();
+    g_layer -= gradient.col(p);
   }
+  if (v0_layer) k += kw / *v0_layer * g_layer * g_layer.transpose();
   Eigen::VectorXd root_inv_mass(n);
   for (Eigen::Index i = 0; i < n; ++i) root_inv_mass[i] = std::sqrt(inv_mass[i / 3]);
-  const Eigen::MatrixXd scaled = root_inv_mass.asDiagonal() * k * root_inv_mass.asDiagonal();
+  return root_inv_mass.asDiagonal() * k * root_inv_mass.asDiagonal();
+}
+
+// The bound covers the largest eigenvalue of the dense stiffness (1e-9 for the rounding of the
+// finite differences), and is not a loose one: within 10x.
+void expect_bound_covers_largest_eigenvalue(bool layer) {
+  const std::vector<Vec3> x = test::random_points(40, 0.1, 21);
+  const double kw = 1e6;
+  const PoreMesh mesh = build_pore_mesh(x, 3, 1, nullptr);
+  std::vector<double> inv_mass(x.size());
+  for (std::size_t g = 0; g < x.size(); ++g)
+    inv_mass[g] = g % 5 == 0 ? 0.0 : 1.0 + 0.1 * double(g % 7);
+  std::optional<double> v0_layer;
+  if (layer) v0_layer = PoreConstraint::boundary_layer_volume(mesh, kBoxVolume);
+  const PoreConstraint pc(mesh, kw, x.size(), v0_layer);
+  const Eigen::MatrixXd scaled = dense_scaled_stiffness(mesh, x, inv_mass, kw, v0_layer);
   const double largest =
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(scaled).eigenvalues().maxCoeff();
   const double bound = pc.max_stiffness_over_mass(x, inv_mass);
-  // A bound (1e-9 for the rounding of the finite differences), and not a loose one: within 10x.
   EXPECT_GE(bound, largest * (1 - 1e-9));
   EXPECT_LE(bound, 10 * largest);
 }
 
 TEST(PoreConstraint, StiffnessBoundCoversLargestEigenvalue) {
-  for (const bool layer : {false, true}) {
-    SCOPED_TRACE(layer ? "with the boundary layer" : "hull-only");
-    expect_bound_covers_largest_eigenvalue(layer);
-  }
+  expect_bound_covers_largest_eigenvalue(false);
+}
+
+TEST(PoreConstraint, StiffnessBoundCoversTheBoundaryLayer) {
+  expect_bound_covers_largest_eigenvalue(true);
 }
 
 TEST(PoreConstraint, RejectsBadArguments) {
