@@ -25,8 +25,11 @@ struct Wall {
   double inward_speed = 0.0;    // m/s, its speed now; set by the servo for `servo`
   double target_stress = 0.0;   // Pa, compression positive (servo)
   // Results of the last force evaluation:
-  double force = 0.0;           // N, normal force the grains exert on the wall, outward positive
-  double elastic_force = 0.0;   // N, its elastic part (kn overlap), which the servo controls
+  // N, normal force the grains (and the stages: the pore water's boundary layer) exert on the
+  // wall, outward positive, and its static part (kn overlap, the water's push), which the servo
+  // controls.
+  double force = 0.0;
+  double elastic_force = 0.0;
   std::int64_t contacts = 0;
   // Velocity control: the speed the wall runs at once its ramp is over, and the ramp's
   // acceleration (m/s^2; 0: no ramp). Settings of the scene, applied on every start.
