@@ -60,7 +60,7 @@ void prepare(const Scene& scene, Simulation& sim) {
   apply_settings(scene, sim);
   sim.prepare();
   if (scene.pore_water) {
-    sim.stages.push_back(PoreStage::build(*scene.pore_water, sim.grains, nullptr));
+    sim.stages.push_back(PoreStage::build(*scene.pore_water, sim.grains, sim.box, nullptr));
     sim.refresh_forces();
   }
   apply_time_step(scene, sim);

@@ -36,7 +36,7 @@ void restore(Simulation& s, const Snapshot& snap) {
 void restore_with_pore_water(Simulation& s, const Snapshot& snap) {
   restore(s, snap);
   s.stages.clear();
-  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains));
+  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
 }
 
 }  // namespace quicksand

@@ -152,7 +152,7 @@ TEST(ContactRecords, PoreCells) {
   test::load_packing(s, test::paper_material(0.2, 0.2), 0.3);
   s.prepare();
   EXPECT_TRUE(pore_records(s).empty());  // dry
-  s.stages.push_back(PoreStage::build({10e6, 33, 1}, s.grains, nullptr));
+  s.stages.push_back(PoreStage::build({10e6, 33, 1}, s.grains, s.box, nullptr));
   s.refresh_forces();
   s.box.walls[1].control = WallControl::velocity;
   s.box.walls[1].inward_speed = 0.01;

@@ -93,7 +93,7 @@ TEST(DegenerateMesh, LatticesBuildAndRunFinite) {
       Simulation s;
       load(s, lattice);
       pore::MeshReport report;
-      s.stages.push_back(PoreStage::build({10e6, nc, 1}, s.grains, &report));
+      s.stages.push_back(PoreStage::build({10e6, nc, 1}, s.grains, s.box, &report));
       s.refresh_forces();
       const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
       const double bound = s.stages_omega2();

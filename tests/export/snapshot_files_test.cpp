@@ -61,7 +61,7 @@ RunResult run(const std::string& text, const fs::path& out, bool append, Expecte
   o.out_dir = out;
   o.restart = restart;
   o.snapshot_hook = [&](const Simulation& s) {
-    writer.write(s, r);
+    writer.write(s);
     if (!last) return;
     last->position = s.grains.position;
     last->stress = contact_stress(s);

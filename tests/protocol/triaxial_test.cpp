@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum Column { kEpsZ = 2, kEpsVCells = 4, kP = 5, kPEff = 7, kUB = 9, kCn = 10 };
+enum Column { kEpsZ = 2, kEpsV = 3, kEpsVCells = 4, kP = 5, kPEff = 7, kUB = 9, kCn = 10 };
 
 struct Series {
   std::vector<SeriesRow> rows;
@@ -73,7 +73,7 @@ void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
   ASSERT_TRUE(snap.pore_water.has_value());
   Simulation s;
   restore(s, snap);
-  s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains));
+  s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
   const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
   double weighted = 0.0, v0 = 0.0;
   for (std::int32_t p = 0; p < water.n_parts(); ++p) {
@@ -88,8 +88,9 @@ class Seeded : public testing::TestWithParam<int> {};
 
 // Loose (mu0 = 0.2), Kw = 10 MPa, Nc = 33: by eps_z = 1% p' falls below 10% of its peak (measured
 // 6.0-6.6%), u_b reaches 90% of the total mean stress (0.93), Cn falls below half its start
-// (0.28-0.35 of it); the cells' volumetric strain stays below 1e-3 (6e-4: u of about 5 kPa over
-// 10 MPa). The same sample with Kw = 0 does not liquefy: p' stays above half its start and u_b
+// (0.28-0.35 of it); the sample's volumetric strain stays below 1e-3, from the cells (6e-4: u of
+// about 5 kPa over 10 MPa) and from the walls (5.2e-4 on seed 1: the boundary layer's water holds
+// the band between the mesh's hull and the walls; without it 1.9-2.9e-3). The same sample with Kw = 0 does not liquefy: p' stays above half its start and u_b
 // below 5% of p (it is zero: no water stiffness, no pressure).
 TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
   const int seed = GetParam();
@@ -101,14 +102,17 @@ TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
              cn = loose.column(kCn), eps_cells = loose.column(kEpsVCells);
   const double peak = *std::max_element(p_eff.begin(), p_eff.end());
   EXPECT_LT(*std::min_element(p_eff.begin(), p_eff.end()), 0.1 * peak);
-  double u_ratio = 0.0, eps_cells_max = 0.0;
+  const auto eps_box = loose.column(kEpsV);
+  double u_ratio = 0.0, eps_cells_max = 0.0, eps_box_max = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     u_ratio = std::max(u_ratio, u_b[k] / p[k]);
     eps_cells_max = std::max(eps_cells_max, std::abs(eps_cells[k]));
+    eps_box_max = std::max(eps_box_max, std::abs(eps_box[k]));
   }
   EXPECT_GT(u_ratio, 0.9);
   EXPECT_LT(*std::min_element(cn.begin(), cn.end()), 0.5 * cn.front());
   EXPECT_LT(eps_cells_max, 1e-3);
+  EXPECT_LT(eps_box_max, 1e-3);
   expect_stress_matches_walls(loose_dir / "compression" / "checkpoint.h5");
   expect_cells_follow_the_water(loose_dir / "checkpoint.h5", 10e6);
 

@@ -36,7 +36,7 @@ std::filesystem::path write_run(const Simulation& s, const std::filesystem::path
   std::filesystem::remove_all(run_dir);
   std::filesystem::create_directories(run_dir);
   vtk_export::SnapshotWriter writer(run_dir, /*append=*/false);
-  writer.write(s, reference_of(s.box));
+  writer.write(s);
   for (const auto& entry : std::filesystem::directory_iterator(run_dir / "snapshots"))
     if (entry.path().extension() == ".vtm") return entry.path();
   throw std::runtime_error(run_dir.string() + ": the snapshot writer wrote no .vtm");
