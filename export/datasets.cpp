@@ -176,6 +176,14 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
   }
   add_arrays(data->GetCellData(), partition, pressure, strain, volume, reference_volume, inverted);
   add_field_data(data, s);
+  // The water between the mesh's hull and the walls is no cell: its pressure and volumes go with
+  // the pores as field data (zeros without the layer), so u_b can be recomputed from the files.
+  const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
+  auto layer = doubles("boundary_layer", 3, 1);
+  layer->SetValue(0, water.layer_pressure());
+  layer->SetValue(1, water.layer_volume());
+  layer->SetValue(2, water.layer_reference_volume());
+  add_arrays(data->GetFieldData(), layer);
   return data;
 }
 

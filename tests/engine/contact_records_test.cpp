@@ -174,7 +174,9 @@ TEST(ContactRecords, PoreCells) {
     uv += r.pore_pressure * r.volume;
     inverted += r.inverted;
   }
-  EXPECT_NEAR(uv, c.pressure_volume_sum(), 1e-12 * std::abs(c.pressure_volume_sum()));
+  // The boundary layer's water is no cell: the cells and the layer make the whole.
+  EXPECT_NEAR(uv + c.layer_pressure() * c.layer_volume(), c.pressure_volume_sum(),
+              1e-12 * std::abs(c.pressure_volume_sum()));
   EXPECT_GT(c.pressure_volume_sum(), 0.0);  // compressed: the water pushes back
   EXPECT_EQ(inverted, c.inverted_cells());
 }
