@@ -3,6 +3,7 @@
 // (wall contacts included), p' and q, Cn and mechanical Cn. Relative 1e-9: the files hold every
 // physical array in Float64, so what differs is the order of the sums.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -78,15 +79,26 @@ class EngineCrossCheck : public ::testing::Test {
   // One state and its files for the suite: stepping the packing is the costly part.
   static void SetUpTestSuite() {
     state_ = std::make_unique<Simulation>(stirred_packing());
-    const auto dir = std::filesystem::path(::testing::TempDir()) / "quicksand_engine_crosscheck";
-    snapshot_ = std::make_unique<Snapshot>(read_snapshot(write_run(*state_, dir)));
+    // One directory per process: CTest runs each test of this suite as a process of its own, in
+    // parallel, and each writes the run anew.
+    const auto dir = std::filesystem::path(::testing::TempDir()) /
+                     ("quicksand_engine_crosscheck-" + std::to_string(getpid()));
+    // A set-up that throws would make GoogleTest skip the tests, which CTest counts as passing:
+    // keep the message and fail every test with it instead.
+    try {
+      snapshot_ = std::make_unique<Snapshot>(read_snapshot(write_run(*state_, dir)));
+    } catch (const std::exception& e) {
+      setup_error_ = e.what();
+    }
   }
+  void SetUp() override { ASSERT_TRUE(snapshot_) << "writing or reading the engine's run: " << setup_error_; }
   static void TearDownTestSuite() {
     snapshot_.reset();
     state_.reset();
   }
   static inline std::unique_ptr<Simulation> state_;
   static inline std::unique_ptr<Snapshot> snapshot_;
+  static inline std::string setup_error_;
 };
 
 TEST_F(EngineCrossCheck, StressOverABoxAndASphere) {
