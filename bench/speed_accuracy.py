@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Speed against accuracy of the undrained triaxial shear, one knob at a time (issue 6).
 
 Shears one compressed sample (a run directory of scenes/quick/loose.toml) with variants of the
@@ -227,7 +227,8 @@ def main():
     args = ap.parse_args()
 
     here = os.path.dirname(os.path.abspath(__file__))
-    scene_path = args.scene or os.path.join(here, "..", "scenes", "quick", "loose.toml")
+    scene_path = os.path.normpath(args.scene or
+                                  os.path.join(here, "..", "scenes", "quick", "loose.toml"))
     try:
         with open(scene_path) as f:
             scene_text = f.read()
@@ -282,6 +283,7 @@ def main():
     for v in values:
         name = f"{args.knob}_{fmt_value(args.knob, v)}"
         row = {"knob": args.knob, "value": v, "reference": int(v == reference), "message": ""}
+        elapsed = None
         sample_shear = read_run_json(sample) if v == scene_value else None
         if sample_shear is not None and os.path.isfile(os.path.join(sample, "series.csv")):
             run_dir, code = sample, 0   # the sample's own shear is this variant
@@ -303,6 +305,7 @@ def main():
                 cmd = [binary, "run", variant, "-o", run_dir, "--from", sample, "--overwrite"]
                 print("speed_accuracy: " + " ".join(cmd), flush=True)
                 t0 = time.monotonic()
+                elapsed = None
                 try:
                     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                           text=True, timeout=args.timeout)
@@ -314,8 +317,8 @@ def main():
                     row["message"] = f"timed out after {args.timeout:g} s"
                 with open(os.path.join(out, args.knob, name + ".log"), "w") as f:
                     f.write(log)
-                print(f"speed_accuracy: {name}: exit {code} after "
-                      f"{time.monotonic() - t0:.1f} s", flush=True)
+                elapsed = time.monotonic() - t0
+                print(f"speed_accuracy: {name}: exit {code} after {elapsed:.1f} s", flush=True)
                 if code not in (0, 3, -1):
                     last = [ln for ln in log.splitlines() if ln.strip()][-1:] or [""]
                     row["message"] = last[0][:200]
@@ -327,6 +330,9 @@ def main():
         except ValueError as e:
             info, row["message"] = None, str(e)
         wall, steps, grains, dt = run_facts(info or {})
+        if wall is None and run_dir != sample and elapsed is not None:
+            wall = elapsed   # no run.json (refused, timed out): the process's own wall time
+            row["message"] = (row["message"] + " (wall_s: the process, no run.json)").strip()
         row.update(wall_s=wall, steps=steps, grains=grains, dt_s=dt)
         if steps is not None and grains is not None:
             row["grain_steps"] = int(steps) * int(grains)
@@ -381,7 +387,12 @@ def main():
 
 
 def chart(knob, rows, reference, path):
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        print(f"speed_accuracy: {path}: not drawn: {sys.executable} has no matplotlib "
+              "(run it with /usr/bin/python3, which has python3-matplotlib)", file=sys.stderr)
+        return
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -389,6 +400,9 @@ def chart(knob, rows, reference, path):
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
     ok = [r for r in rows if r.get("path_error") is not None and r.get("wall_s") is not None]
     bad = [r for r in rows if r["status"] != "ok" and r.get("wall_s") is not None]
+    if not ok and not bad:
+        print(f"speed_accuracy: {path}: not drawn: no variant has a cost", file=sys.stderr)
+        return
     ax.plot([r["wall_s"] for r in ok], [r["path_error"] for r in ok], "o-", color="C0",
             label="finished")
     for r in ok:
@@ -402,7 +416,9 @@ def chart(knob, rows, reference, path):
                     textcoords="offset points", xytext=(5, -12), fontsize="small", color="C3")
     if bad:
         ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
-    ax.set_xscale("log")
+    ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
+    if any(r["wall_s"] > 0 for r in ok + bad):
+        ax.set_xscale("log")
     ax.set_ylim(bottom=0, top=top * 1.1)
     ax.set_xlabel("cost: wall seconds of the shear")
     what = "the finest dt_safety" if knob == "dt" else "the scene's value (sensitivity)"
