@@ -405,10 +405,10 @@ def chart(knob, rows, reference, path):
         return
     ax.plot([r["wall_s"] for r in ok], [r["path_error"] for r in ok], "o-", color="C0",
             label="finished")
-    for r in ok:
+    for k, r in enumerate(ok):
         ax.annotate(fmt_value(knob, r["value"]) + (" (ref)" if r["value"] == reference else ""),
-                    (r["wall_s"], r["path_error"]), textcoords="offset points", xytext=(5, 5),
-                    fontsize="small")
+                    (r["wall_s"], r["path_error"]), textcoords="offset points",
+                    xytext=(5, 5 if k % 2 == 0 else -12), fontsize="small")
     top = max([r["path_error"] for r in ok] + [0.01]) * 1.15
     for r in bad:
         ax.plot([r["wall_s"]], [top], "x", color="C3", markersize=10)
@@ -419,7 +419,11 @@ def chart(knob, rows, reference, path):
     ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
     if any(r["wall_s"] > 0 for r in ok + bad):
         ax.set_xscale("log")
-    ax.set_ylim(bottom=0, top=top * 1.1)
+    if top > 0.2:   # errors over orders of magnitude: linear below 0.1%, logarithmic above
+        ax.set_yscale("symlog", linthresh=1e-3)
+        ax.set_ylim(bottom=0, top=top * 3)
+    else:
+        ax.set_ylim(bottom=0, top=top * 1.1)
     ax.set_xlabel("cost: wall seconds of the shear")
     what = "the finest dt_safety" if knob == "dt" else "the scene's value (sensitivity)"
     ax.set_ylabel("q-p' path distance / confining stress")
