@@ -32,7 +32,10 @@ void write_xml(const fs::path& path, Data* data) {
   writer->SetInputData(data);
   writer->SetFileName(temporary.c_str());
   writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
+  // Base64, not raw: Debian 12's expat security updates (libexpat1 2.5.0-1+deb12u5) defer
+  // reparsing, which breaks VTK 9.2's reading of raw appended data (ParaView 5.11's included):
+  // raw files written here could not be read back on an up-to-date machine.
+  writer->EncodeAppendedDataOn();
   writer->SetCompressorTypeToZLib();
   writer->SetCompressionLevel(kCompressionLevel);
   writer->SetHeaderTypeToUInt64();

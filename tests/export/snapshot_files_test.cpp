@@ -183,7 +183,8 @@ TEST(SnapshotFiles, HoldTheStateAndItsStress) {
   for (int w = 0; w < 6; ++w)
     EXPECT_EQ(walls->GetCellData()->GetArray("stress")->GetTuple1(w), last.wall_stress[w]);
 
-  // Appended raw binary, zlib, 64-bit headers; no temporary file left behind.
+  // Appended (base64: raw appended data cannot be read with Debian's current expat), zlib,
+  // 64-bit headers; no temporary file left behind.
   const std::string head = text_of(pieces / "grains.vtp").substr(0, 4000);
   EXPECT_NE(head.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
   EXPECT_NE(head.find("header_type=\"UInt64\""), std::string::npos);
