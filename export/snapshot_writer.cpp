@@ -31,11 +31,11 @@ void write_xml(const fs::path& path, Data* data) {
   vtkNew<Writer> writer;
   writer->SetInputData(data);
   writer->SetFileName(temporary.c_str());
-  writer->SetDataModeToAppended();
-  // Base64, not raw: Debian 12's expat security updates (libexpat1 2.5.0-1+deb12u5) defer
-  // reparsing, which breaks VTK 9.2's reading of raw appended data (ParaView 5.11's included):
-  // raw files written here could not be read back on an up-to-date machine.
-  writer->EncodeAppendedDataOn();
+  // Inline binary (base64 in each DataArray), not appended: Debian 12's expat security updates
+  // (libexpat1 2.5.0-1+deb12u5) defer reparsing, which breaks VTK 9.2's reading of an
+  // AppendedData section (raw or base64; ParaView 5.11's reader included) once a file is larger
+  // than a few kilobytes: such files written here could not be read back on an up-to-date machine.
+  writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
   writer->SetCompressionLevel(kCompressionLevel);
   writer->SetHeaderTypeToUInt64();

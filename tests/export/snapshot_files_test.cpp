@@ -183,12 +183,13 @@ TEST(SnapshotFiles, HoldTheStateAndItsStress) {
   for (int w = 0; w < 6; ++w)
     EXPECT_EQ(walls->GetCellData()->GetArray("stress")->GetTuple1(w), last.wall_stress[w]);
 
-  // Appended (base64: raw appended data cannot be read with Debian's current expat), zlib,
+  // Inline binary (appended data cannot be read back with Debian's current expat), zlib,
   // 64-bit headers; no temporary file left behind.
   const std::string head = text_of(pieces / "grains.vtp").substr(0, 4000);
   EXPECT_NE(head.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
   EXPECT_NE(head.find("header_type=\"UInt64\""), std::string::npos);
-  EXPECT_NE(head.find("format=\"appended\""), std::string::npos);
+  EXPECT_NE(head.find("format=\"binary\""), std::string::npos);
+  EXPECT_EQ(head.find("AppendedData"), std::string::npos);
   for (const auto& f : fs::recursive_directory_iterator(out))
     EXPECT_EQ(f.path().string().find(".partial"), std::string::npos) << f.path();
 }

@@ -112,6 +112,7 @@ TEST_F(Render, MissingArrayIsNamed) {
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(reader->GetOutput());
   writer->SetFileName(grains.c_str());
+  writer->SetDataModeToBinary();  // as the export writes: appended data breaks with current expat
   writer->Write();
   const Result r = quicksand("render " + run.string() + " -o " + (run / "frames").string());
   EXPECT_EQ(r.status, 2);

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   vtkNew<vtkXMLMultiBlockDataWriter> writer;
   writer->SetInputData(snapshot);
   writer->SetFileName((run / "snapshots" / "step_0000000000.vtm").c_str());
-  writer->SetDataModeToAppended();
+  writer->SetDataModeToBinary();  // as the export writes (export/snapshot_writer.cpp says why)
   writer->SetCompressorTypeToZLib();
   std::ofstream pvd(run / "run.pvd");
   pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n"
