@@ -43,9 +43,7 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   options.overwrite = overwrite;
 #ifdef QUICKSAND_HAS_VTK
   // A run continued in its own directory adds its snapshots to that directory's run.pvd.
-  namespace fs = std::filesystem;
-  const bool continues_here = !restart.empty() && fs::exists(restart) && fs::exists(out) &&
-                              fs::equivalent(fs::absolute(restart).parent_path(), out);
+  const bool continues_here = !restart.empty() && quicksand::continues_run(restart, out);
   quicksand::vtk_export::SnapshotWriter snapshots(out, continues_here);
   options.snapshot_hook = [&](const quicksand::Simulation& s) {
     snapshots.write(s);

@@ -178,13 +178,17 @@ std::string to_string(RunOutcome o) {
   return "?";
 }
 
+bool continues_run(const std::filesystem::path& checkpoint, const std::filesystem::path& run_dir) {
+  namespace fs = std::filesystem;
+  return fs::exists(checkpoint) && fs::exists(run_dir) &&
+         fs::equivalent(fs::absolute(checkpoint).parent_path(), fs::absolute(run_dir));
+}
+
 RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
   namespace fs = std::filesystem;
   // A run that continues its own directory's checkpoint is the same stage going on: it keeps the
   // stage's reference box and appends to its series. From any other checkpoint a new stage starts.
-  const bool continuation =
-      options.restart && fs::exists(*options.restart) && fs::exists(options.out_dir) &&
-      fs::equivalent(fs::absolute(*options.restart).parent_path(), fs::absolute(options.out_dir));
+  const bool continuation = options.restart && continues_run(*options.restart, options.out_dir);
   if (!options.overwrite && fs::exists(options.out_dir / "run.json")) {
     if (!continuation)
       throw RunDirectoryError(options.out_dir.string() + " holds a run already (run.json): expected "

@@ -51,6 +51,10 @@ class RunDirectoryError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Whether `checkpoint` lies in `run_dir` (both existing): a restart from there continues that run
+// (same stage: its reference box, its series and run.pvd appended to) rather than starting one.
+bool continues_run(const std::filesystem::path& checkpoint, const std::filesystem::path& run_dir);
+
 // Throws SceneError / CheckpointError / RunDirectoryError on bad input before anything is
 // computed; a run that blows
 // up returns blew_up with the last good state written to out_dir/checkpoint.h5.

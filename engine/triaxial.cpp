@@ -25,10 +25,6 @@ nlohmann::json read_json(const fs::path& path) {
   }
 }
 
-bool inside(const fs::path& file, const fs::path& dir) {
-  return fs::exists(dir) && fs::equivalent(fs::absolute(file).parent_path(), fs::absolute(dir));
-}
-
 std::string number(double v) {
   std::ostringstream s;
   s.precision(6);
@@ -93,8 +89,8 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
 RunResult run_triaxial(const Scene& scene, const RunOptions& options,
                        const std::optional<fs::path>& from, std::ostream& log) {
   const fs::path dir = options.out_dir, compression_dir = dir / "compression";
-  const bool continues_shear = options.restart && inside(*options.restart, dir);
-  const bool continues_compression = options.restart && inside(*options.restart, compression_dir);
+  const bool continues_shear = options.restart && continues_run(*options.restart, dir);
+  const bool continues_compression = options.restart && continues_run(*options.restart, compression_dir);
   if (options.restart && !continues_shear && !continues_compression)
     throw RunDirectoryError(options.restart->string() + ": a triaxial run continues its own " +
                             "checkpoints (" + (dir / "checkpoint.h5").string() + " or " +

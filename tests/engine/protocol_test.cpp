@@ -16,6 +16,7 @@
 #include "engine/scene_setup.hpp"
 #include "engine/series.hpp"
 #include "engine/triaxial.hpp"
+#include "scene_error.hpp"
 
 namespace quicksand {
 namespace {
@@ -102,14 +103,7 @@ TEST(Protocol, RunStopsAtTheAxialStrain) {
   EXPECT_EQ(reader.text("series/p_eff/unit"), "Pa");
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "s.toml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return test::scene_error(text); }
 
 const std::string kTriaxial = R"(
 [grains]

@@ -8,6 +8,7 @@
 #include "engine/scene.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine_test_support.hpp"
+#include "scene_error.hpp"
 
 using namespace quicksand;
 
@@ -28,20 +29,7 @@ z = { control = "velocity", velocity = 0.01 }
 steps = 10
 )";
 
-// The message of the SceneError that parsing (and setting up) `text` throws.
-std::string error_of(const std::string& text) {
-  try {
-    const Scene s = parse_scene(text, "bad.toml");
-    Simulation sim;
-    Rng rng(s.seed);
-    build_state(s, rng, sim);
-    apply_settings(s, sim);
-    apply_time_step(s, sim);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return test::scene_error(text); }
 
 void expect_error(const std::string& text, std::initializer_list<std::string> parts) {
   const std::string msg = error_of(text);
