@@ -1,10 +1,12 @@
 # The `quicksand` command wires the parts together.
-# The plotting script is embedded in the binary, so that the binary alone makes the plots.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py)
+# The plotting and study scripts are embedded in the binary, so that the binary alone runs them.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py PLOT_SCRIPT)
-configure_file(plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.hpp @ONLY)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py STUDY_SCRIPT)
+configure_file(embedded_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_scripts.hpp @ONLY)
 
-add_executable(quicksand quicksand.cpp plot_command.cpp)
+add_executable(quicksand quicksand.cpp embedded_python.cpp plot_command.cpp study_command.cpp)
 target_include_directories(quicksand PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(quicksand PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
 if(QUICKSAND_USES_VTK)

@@ -17,6 +17,7 @@
 #include "engine/snapshot.hpp"
 #include "engine/triaxial.hpp"
 #include "plot_command.hpp"
+#include "study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK
 #include "apps/render_command.hpp"
 #include "export/snapshot_writer.hpp"
@@ -159,6 +160,11 @@ int main(int argc, char** argv) {
   plot->add_option("runs", plotted, "run directories (DIR or DIR=LABEL for the legend)")->required();
   plot->add_option("-o,--output", plot_dir, "folder for the PNG files");
 
+  auto* study = app.add_subcommand(
+      "study", "Run a study of a triaxial scene: `study speed-accuracy --help` (cost against error, "
+               "one knob at a time: dt, N, Nc, Kw, skin)");
+  study->prefix_command();  // the study's own options (and --help) go to its script
+
 #ifdef QUICKSAND_HAS_VTK
   quicksand::apps::RenderArgs render_args;
   auto* render = quicksand::apps::add_render_command(app, render_args);
@@ -171,6 +177,14 @@ int main(int argc, char** argv) {
     if (check->parsed()) return check_command(scene_path);
     if (measure->parsed()) return measure_command(checkpoint);
     if (plot->parsed()) return plot_command(plot_dir, plotted);
+    if (study->parsed()) {
+      std::vector<std::string> rest = study->remaining();
+      if (rest.empty()) {
+        std::cerr << "quicksand study: name the study: quicksand study speed-accuracy --help\n";
+        return 2;
+      }
+      return study_command(rest.front(), {rest.begin() + 1, rest.end()});
+    }
 #ifdef QUICKSAND_HAS_VTK
     if (render->parsed()) return quicksand::apps::render_command(render_args, argc, argv);
   } catch (const quicksand::render::RunReadError& e) {

@@ -68,3 +68,14 @@ set_tests_properties(cli.bad_scene_message PROPERTIES
 add_test(NAME cli.run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_compress.toml
   -o ${CMAKE_CURRENT_BINARY_DIR}/cli-run --overwrite)
 set_tests_properties(cli.run PROPERTIES PASS_REGULAR_EXPRESSION "completed 2000 steps.*checkpoint.h5")
+
+# `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
+# a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, bad input.
+find_program(QUICKSAND_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(QUICKSAND_PYTHON3 python3)
+foreach(study_case dt skin n bad_input)
+  add_test(NAME study.${study_case}
+    COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
+            $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${study_case})
+  set_tests_properties(study.${study_case} PROPERTIES PASS_REGULAR_EXPRESSION "study ${study_case}: passed")
+endforeach()

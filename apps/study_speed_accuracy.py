@@ -1,0 +1,556 @@
+"""Speed against accuracy of the undrained triaxial shear, one knob at a time (issue 6).
+
+Runs variants of a triaxial scene that change only one knob, and charts the cost of each (wall
+seconds, grain-steps) against its error. Run by `quicksand study speed-accuracy` (which embeds this
+file and passes --quicksand itself). docs/speed-accuracy.md states the metrics and the findings.
+
+usage:
+  quicksand study speed-accuracy --knob dt|kw|nc|skin --sample RUN_DIR -o OUT_DIR
+                                 [--scene SCENE] [--values V ...] [--rerun] [--timeout S]
+  quicksand study speed-accuracy --knob n -o OUT_DIR [--reference RUN_DIR] [--seeds S ...]
+                                 [--scene SCENE] [--values N ...] [--rerun] [--timeout S]
+
+  --scene SCENE     the triaxial scene the variants derive from (default scenes/quick/loose.toml)
+  --sample RUN_DIR  a run of SCENE (`quicksand run SCENE -o RUN_DIR`): every variant shears its
+                    compressed sample (`quicksand run VARIANT.toml -o ... --from RUN_DIR`), and its
+                    own shear is the variant equal to the scene instead of running that one again
+  --knob dt         [run] dt_safety = 0.05 0.1 0.3 0.6 1.0 2.0; reference: the smallest. Above 1
+                    the variant sets [run] stability_study = true, so that it runs (and may blow up)
+  --knob kw         [pore_water] kw = 0 1e6 1e7 1e8 Pa; reference: the scene's (sensitivity)
+  --knob nc         [pore_water] cells_per_part = 3 10 33 100; reference: the scene's (sensitivity)
+  --knob skin       [run] skin = 0.02 0.05 0.1 0.3 1 x R_min (the smaller radius of [grains]
+                    radius); reference: the scene's (default 0.1 R_min). Cost only: the result
+                    should not move
+  --knob n          [grains] count = 500 1000 2000 4000 8000, each seed of --seeds (default 1;
+                    the top-level `seed`), each compressed and sheared afresh (no --sample); cost:
+                    compression + shear. Reference: --reference RUN_DIR, a finished run of the
+                    same scene at the largest N (e.g. scenes/paper/loose.toml at 14000), or else
+                    the largest N of --values with the first seed
+  --values V ...    other values of the knob (the scene's own value is added for kw, nc, skin)
+  --rerun           run variants again whose run directory already holds a finished run.json
+  --timeout S       seconds per variant (default 3600)
+
+Writes OUT_DIR/<knob>.csv (a row per variant), OUT_DIR/<knob>.png (wall seconds, log scale,
+against the q-p' path distance; failed variants drawn as crosses at the top), the variant scenes
+OUT_DIR/<knob>/scenes/*.toml, their runs OUT_DIR/<knob>/runs/*, and `quicksand plot` of all the
+variants that finished in OUT_DIR/<knob>/plots/.
+
+Metrics, each against the reference variant R, on p' = p_eff and q = q_eff of series.csv
+(Christoffersen stress of the contacts), eps_z from the walls:
+  path_error   mean over 200 eps_z points evenly in [0, E] of sqrt(dp'^2 + dq^2) / sigma_c, with
+               sigma_c the confining stress (compression.stress, 5 kPa), E = 1% or the smaller of
+               the two runs' last eps_z, p' and q linearly interpolated in eps_z
+  peak_q       max q over the run (kPa), and its difference from R's
+  p_end        p' at eps_z = 1% (interpolated; the last row where the run ended earlier), and its
+               difference from R's
+  eps_liq      the first eps_z at which p' < 10% of its maximum (the quick tests' liquefaction
+               threshold; empty if never), and its difference from R's
+  max_eps_v    max |eps_v_cells| over the rows (the pore cells' volumetric strain), and R's minus it
+
+Exit codes: 0 done (failed variants are rows with status "blew up" / "failed" / "timed out", not
+an error), 2 bad input (the message names the file).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+DEFAULT_VALUES = {
+    "dt": [0.05, 0.1, 0.3, 0.6, 1.0, 2.0],
+    "kw": [0.0, 1e6, 1e7, 1e8],
+    "nc": [3, 10, 33, 100],
+    "skin": [0.02, 0.05, 0.1, 0.3, 1.0],
+    "n": [500, 1000, 2000, 4000, 8000],
+}
+# Where each knob lives in the scene ([section], key; section None: top level), and the default a
+# scene without the key gets. skin is in units of R_min here, in metres in the scene.
+KNOB_KEY = {"dt": ("run", "dt_safety", 0.3), "kw": ("pore_water", "kw", 10e6),
+            "nc": ("pore_water", "cells_per_part", 33), "skin": ("run", "skin", 0.1),
+            "n": ("grains", "count", None)}
+LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min", "n": "N"}
+GRID_POINTS = 200
+EPS_END = 0.01
+LIQUEFIED = 0.1   # p' below this fraction of its maximum
+
+FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "steps", "grains",
+          "grain_steps", "dt_s", "eps_z_end", "path_error", "peak_q_kPa", "peak_q_diff_kPa",
+          "p_end_kPa", "p_end_diff_kPa", "eps_liq", "eps_liq_diff", "max_eps_v_cells",
+          "max_eps_v_cells_diff", "run_dir", "message"]
+
+
+def fail(message):
+    print(f"quicksand study: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def fmt_value(knob, v):
+    if knob in ("nc", "n"):
+        return str(int(v))
+    if knob == "kw":
+        return f"{v:.0e}".replace("+0", "").replace("+", "") if v else "0"
+    return f"{v:g}"
+
+
+def set_key(text, section, key, value):
+    """The scene text with `key = value` in [section] (None: the top level, before any table):
+    the line replaced, or added, or the section appended. Only this key changes."""
+    lines = text.splitlines()
+    if section is None:
+        start, end = -1, next((j for j, ln in enumerate(lines) if re.match(r"^\s*\[", ln)),
+                              len(lines))
+    else:
+        start = next((i for i, ln in enumerate(lines)
+                      if re.match(rf"^\s*\[{re.escape(section)}\]", ln)), None)
+        if start is None:
+            return text.rstrip("\n") + f"\n\n[{section}]\n{key} = {value}\n"
+        end = next((j for j in range(start + 1, len(lines)) if re.match(r"^\s*\[", lines[j])),
+                   len(lines))
+    for j in range(start + 1, end):
+        m = re.match(rf"^(\s*){re.escape(key)}\s*=\s*[^#]*?(\s*#.*)?$", lines[j])
+        if m:
+            lines[j] = f"{m.group(1)}{key} = {value}{m.group(2) or ''}"
+            return "\n".join(lines) + "\n"
+    lines.insert(start + 1, f"{key} = {value}")
+    return "\n".join(lines) + "\n"
+
+
+def read_series(path):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise ValueError(f"{path}: cannot read it ({e.strerror})")
+    if not rows:
+        raise ValueError(f"{path}: no rows")
+    need = ("eps_z", "p_eff", "q_eff", "eps_v_cells")
+    missing = [c for c in need if c not in rows[0]]
+    if missing:
+        raise ValueError(f"{path}: missing columns {', '.join(missing)}")
+    try:
+        return {c: [float(r[c]) for r in rows] for c in need}
+    except (TypeError, ValueError):
+        raise ValueError(f"{path}: a row that is not numbers")
+
+
+def interp(x, xs, ys):
+    """Linear interpolation in a non-decreasing xs (held at the ends)."""
+    if x <= xs[0]:
+        return ys[0]
+    if x >= xs[-1]:
+        return ys[-1]
+    lo, hi = 0, len(xs) - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xs[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    if xs[hi] == xs[lo]:
+        return ys[hi]
+    t = (x - xs[lo]) / (xs[hi] - xs[lo])
+    return ys[lo] + t * (ys[hi] - ys[lo])
+
+
+def monotone(series):
+    """eps_z made non-decreasing (a running maximum), so that interpolation is defined."""
+    out, m = [], -math.inf
+    for v in series["eps_z"]:
+        m = max(m, v)
+        out.append(m)
+    return out
+
+
+def liquefaction_strain(series):
+    peak = max(series["p_eff"])
+    for e, p in zip(monotone(series), series["p_eff"]):
+        if p < LIQUEFIED * peak:
+            return e
+    return None
+
+
+def measures(series):
+    ez = monotone(series)
+    end = min(EPS_END, ez[-1])
+    return {
+        "eps_z_end": ez[-1],
+        "peak_q": max(series["q_eff"]),
+        "p_end": interp(end, ez, series["p_eff"]),
+        "eps_liq": liquefaction_strain(series),
+        "max_eps_v": max(abs(v) for v in series["eps_v_cells"]),
+    }
+
+
+def path_error(a, b, sigma_c):
+    ea, eb = monotone(a), monotone(b)
+    end = min(EPS_END, ea[-1], eb[-1])
+    if end <= 0:
+        return math.nan
+    total = 0.0
+    for k in range(GRID_POINTS):
+        e = end * k / (GRID_POINTS - 1)
+        dp = interp(e, ea, a["p_eff"]) - interp(e, eb, b["p_eff"])
+        dq = interp(e, ea, a["q_eff"]) - interp(e, eb, b["q_eff"])
+        total += math.hypot(dp, dq)
+    return total / GRID_POINTS / sigma_c
+
+
+def read_run_json(run_dir):
+    path = os.path.join(run_dir, "run.json")
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError:
+        return None
+    except ValueError as e:
+        raise ValueError(f"{path}: not JSON ({e})")
+
+
+def dig(d, *keys):
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return None
+        d = d[k]
+    return d
+
+
+def run_cost(run_dir, with_compression):
+    """wall seconds, steps, grains and dt of a run directory (None where absent); with
+    `with_compression` the compression stage's seconds and steps (run_dir/compression) are added."""
+    info = read_run_json(run_dir) or {}
+    wall, steps = dig(info, "timing", "seconds"), dig(info, "outcome", "steps")
+    grains, dt = dig(info, "grains", "count"), dig(info, "run", "dt")
+    if with_compression and wall is not None and steps is not None:
+        first = read_run_json(os.path.join(run_dir, "compression")) or {}
+        c_wall, c_steps = dig(first, "timing", "seconds"), dig(first, "outcome", "steps")
+        if c_wall is None or c_steps is None:
+            return None, None, grains, dt
+        wall, steps = wall + c_wall, steps + c_steps
+    return wall, steps, grains, dt
+
+
+class Study:
+    """The variants of one knob: their scenes, runs, costs and errors."""
+
+    def __init__(self, args, scene_path, scene_text, scene):
+        self.args, self.knob = args, args.knob
+        self.scene_path, self.scene_text = scene_path, scene_text
+        self.sigma_c = float(dig(scene, "compression", "stress") or 5e3)
+        self.r_min = float((dig(scene, "grains", "radius") or [0.45e-3])[0])
+        section, key, default = KNOB_KEY[self.knob]
+        v = dig(scene, section, key)
+        if self.knob == "skin":
+            self.scene_value = float(v) / self.r_min if v else default
+        elif self.knob == "n":
+            self.scene_value = float(v) if v is not None else None
+        else:
+            self.scene_value = float(v) if v is not None else default
+        self.out = os.path.abspath(args.out)
+        self.scenes_dir = os.path.join(self.out, self.knob, "scenes")
+        self.runs_dir = os.path.join(self.out, self.knob, "runs")
+        os.makedirs(self.scenes_dir, exist_ok=True)
+        os.makedirs(self.runs_dir, exist_ok=True)
+
+    def variant_text(self, value, seed):
+        section, key, _ = KNOB_KEY[self.knob]
+        text = self.scene_text
+        if self.knob == "skin":
+            text = set_key(text, section, key, repr(value * self.r_min))
+        elif self.knob in ("nc", "n"):
+            text = set_key(text, section, key, str(int(value)))
+        else:
+            text = set_key(text, section, key, repr(float(value)))
+        if self.knob == "dt" and value > 1.0:
+            text = set_key(text, "run", "stability_study", "true")
+        if seed is not None:
+            text = set_key(text, None, "seed", str(seed))
+        return text
+
+    def run_variant(self, row, name, text, sample):
+        """Writes the variant scene and runs it (or reuses a finished earlier run); returns the
+        exit code and the wall seconds of the process (None if not run now)."""
+        run_dir = row["run_dir"]
+        variant = os.path.join(self.scenes_dir, name + ".toml")
+        with open(variant, "w") as f:
+            f.write(f"# {name}: {self.scene_path} with only {LABEL[self.knob]} changed "
+                    f"(quicksand study speed-accuracy)\n" + text)
+        old = read_run_json(run_dir)
+        if old is not None and not self.args.rerun and dig(old, "outcome") is not None:
+            row["message"] = "earlier run reused"
+            if "blew" in json.dumps(dig(old, "outcome")).lower():
+                return 3, None
+            return (0 if os.path.isfile(os.path.join(run_dir, "series.csv")) else 1), None
+        cmd = [self.args.quicksand, "run", variant, "-o", run_dir, "--overwrite"]
+        if sample is not None:
+            cmd += ["--from", sample]
+        print("quicksand study: " + " ".join(cmd), flush=True)
+        t0 = time.monotonic()
+        try:
+            proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True, timeout=self.args.timeout)
+            code, log = proc.returncode, proc.stdout
+        except subprocess.TimeoutExpired as e:
+            out = e.stdout or ""
+            code, log = -1, out.decode() if isinstance(out, bytes) else out
+            row["message"] = f"timed out after {self.args.timeout:g} s"
+        elapsed = time.monotonic() - t0
+        with open(os.path.join(self.out, self.knob, name + ".log"), "w") as f:
+            f.write(log)
+        print(f"quicksand study: {name}: exit {code} after {elapsed:.1f} s", flush=True)
+        if code not in (0, 3, -1):
+            last = [ln for ln in log.splitlines() if ln.strip()][-1:] or [""]
+            row["message"] = last[0][:200]
+        return code, elapsed
+
+    def variant(self, value, seed, sample, reference):
+        name = f"{self.knob}_{fmt_value(self.knob, value)}"
+        if seed is not None:
+            name += f"_seed{seed}"
+        row = {"knob": self.knob, "value": value, "seed": seed, "reference": int(reference),
+               "message": "", "run_dir": os.path.join(self.runs_dir, name)}
+        elapsed = None
+        own = (sample is not None and value == self.scene_value and
+               read_run_json(sample) is not None and
+               os.path.isfile(os.path.join(sample, "series.csv")))
+        if own:
+            row["run_dir"], code = sample, 0   # the sample's own shear is this variant
+            row["message"] = "the sample's own shear"
+        else:
+            code, elapsed = self.run_variant(row, name, self.variant_text(value, seed), sample)
+        return self.finish(row, code, elapsed, with_compression=sample is None)
+
+    def external(self, run_dir, value, seed):
+        """A finished run given on the command line (--reference) as the reference variant."""
+        row = {"knob": self.knob, "value": value, "seed": seed, "reference": 1, "run_dir": run_dir,
+               "message": "--reference"}
+        return self.finish(row, 0, None, with_compression=True)
+
+    def finish(self, row, code, elapsed, with_compression):
+        row["exit_code"] = code
+        row["status"] = {0: "ok", 3: "blew up", -1: "timed out"}.get(code, "failed")
+        try:
+            wall, steps, grains, dt = run_cost(row["run_dir"], with_compression)
+        except ValueError as e:
+            wall, steps, grains, dt = None, None, None, None
+            row["message"] = str(e)
+        if wall is None and elapsed is not None:
+            wall = elapsed   # no run.json (refused, timed out): the process's own wall time
+            row["message"] = (row["message"] + " (wall_s: the process, no run.json)").strip()
+        row.update(wall_s=wall, steps=steps, grains=grains, dt_s=dt)
+        if steps is not None and grains is not None:
+            row["grain_steps"] = int(steps) * int(grains)
+        row["series"] = None
+        if row["status"] == "ok":
+            try:
+                row["series"] = read_series(os.path.join(row["run_dir"], "series.csv"))
+            except ValueError as e:
+                row["status"], row["message"] = "failed", str(e)
+        return row
+
+
+def compare(rows, sigma_c):
+    """Fills every finished row's measures and its differences from the reference row's."""
+    ref = next((r for r in rows if r["reference"] and r["series"] is not None), None)
+    ref_m = measures(ref["series"]) if ref is not None else None
+    for row in rows:
+        if row["series"] is None:
+            continue
+        m = measures(row["series"])
+        row.update(eps_z_end=m["eps_z_end"], peak_q_kPa=m["peak_q"] / 1e3,
+                   p_end_kPa=m["p_end"] / 1e3, eps_liq=m["eps_liq"],
+                   max_eps_v_cells=m["max_eps_v"])
+        if ref_m is None:
+            continue
+        row.update(path_error=path_error(row["series"], ref["series"], sigma_c),
+                   peak_q_diff_kPa=(m["peak_q"] - ref_m["peak_q"]) / 1e3,
+                   p_end_diff_kPa=(m["p_end"] - ref_m["p_end"]) / 1e3,
+                   max_eps_v_cells_diff=m["max_eps_v"] - ref_m["max_eps_v"])
+        if m["eps_liq"] is not None and ref_m["eps_liq"] is not None:
+            row["eps_liq_diff"] = m["eps_liq"] - ref_m["eps_liq"]
+    return ref is not None
+
+
+def write_csv(path, rows):
+    with open(path + ".partial", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow({k: ("" if row.get(k) is None else
+                            (f"{row[k]:.6g}" if isinstance(row[k], float) else row[k]))
+                        for k in FIELDS})
+    os.replace(path + ".partial", path)
+    print(path)
+
+
+def read_scene(path):
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError as e:
+        fail(f"{path}: cannot read the scene ({e.strerror})")
+    try:
+        import tomllib
+    except ImportError:   # Python < 3.11: only the defaults are known
+        return text, {}
+    try:
+        return text, tomllib.loads(text)
+    except ValueError as e:
+        fail(f"{path}: not TOML ({e})")
+
+
+def sample_run(path):
+    sample = os.path.abspath(path)
+    if not os.path.isdir(sample):
+        fail(f"{path}: no such sample run directory (make one with `quicksand run SCENE -o {path}`)")
+    if not any(os.path.isfile(os.path.join(sample, *p, "checkpoint.h5"))
+               for p in (("compression",), ())):
+        fail(f"{os.path.join(path, 'compression', 'checkpoint.h5')}: missing: {path} holds no "
+             "compressed sample")
+    return sample
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="quicksand study speed-accuracy",
+                                 description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog="see docs/speed-accuracy.md for the metrics")
+    ap.add_argument("--knob", required=True, choices=sorted(DEFAULT_VALUES))
+    ap.add_argument("--sample", help="run directory of SCENE (every knob but n)")
+    ap.add_argument("--reference", help="knob n: a finished run of SCENE at the largest N")
+    ap.add_argument("--seeds", type=int, nargs="+", default=None, help="knob n: the seeds")
+    ap.add_argument("-o", "--out", required=True, help="output directory")
+    ap.add_argument("--quicksand", default="quicksand", help="the quicksand binary")
+    ap.add_argument("--scene", default=os.path.join("scenes", "quick", "loose.toml"))
+    ap.add_argument("--values", type=float, nargs="+", default=None)
+    ap.add_argument("--rerun", action="store_true")
+    ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per variant")
+    args = ap.parse_args()
+
+    if os.sep not in args.quicksand:
+        args.quicksand = shutil.which(args.quicksand) or args.quicksand
+    if not (os.path.isfile(args.quicksand) and os.access(args.quicksand, os.X_OK)):
+        fail(f"{args.quicksand}: no quicksand binary there (--quicksand BIN)")
+    if args.knob == "n":
+        if args.sample:
+            fail("--sample: knob n compresses a sample per N and seed; give --reference instead")
+        sample = None
+    elif not args.sample:
+        fail(f"--sample: knob {args.knob} shears one compressed sample: give its run directory")
+    else:
+        sample = sample_run(args.sample)
+    if args.seeds and args.knob != "n":
+        fail("--seeds: only knob n compresses new samples")
+    scene_path = os.path.normpath(args.scene)
+    scene_text, scene = read_scene(scene_path)
+    study = Study(args, scene_path, scene_text, scene)
+
+    values = sorted(set(args.values or DEFAULT_VALUES[args.knob]))
+    rows = []
+    if args.knob == "n":
+        seeds = args.seeds or [1]
+        ref_value = None
+        if args.reference:
+            ref_dir = os.path.abspath(args.reference)
+            info = read_run_json(ref_dir)
+            ref_value = dig(info, "grains", "count")
+            if ref_value is None or not os.path.isfile(os.path.join(ref_dir, "series.csv")):
+                fail(f"{os.path.join(args.reference, 'run.json')}: expected a finished run of "
+                     f"{scene_path} (grains.count and series.csv)")
+            rows.append(study.external(ref_dir, float(ref_value), dig(info, "seed")))
+        for v in values:
+            for k, seed in enumerate(seeds):
+                ref = ref_value is None and v == values[-1] and k == 0
+                rows.append(study.variant(v, seed, None, ref))
+    else:
+        reference = values[0] if args.knob == "dt" else study.scene_value
+        if reference not in values:
+            values = sorted(values + [reference])
+        rows = [study.variant(v, None, sample, v == reference) for v in values]
+
+    if not compare(rows, study.sigma_c):
+        print("quicksand study: the reference variant did not finish: no errors", file=sys.stderr)
+    write_csv(os.path.join(study.out, f"{args.knob}.csv"), rows)
+    chart(args.knob, rows, os.path.join(study.out, f"{args.knob}.png"))
+
+    finished = [r for r in rows if r["status"] == "ok"]
+    if finished:
+        plots = os.path.join(study.out, args.knob, "plots")
+        cmd = [args.quicksand, "plot"] + [f"{r['run_dir']}={point_label(args.knob, r)}"
+                                          for r in finished] + ["-o", plots]
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if proc.returncode != 0:
+            print(f"quicksand study: quicksand plot failed (exit {proc.returncode}): "
+                  f"{proc.stdout.strip()[-300:]}", file=sys.stderr)
+        else:
+            print(plots)
+    return 0
+
+
+def point_label(knob, row):
+    label = f"{LABEL[knob].split(' ')[0]} {fmt_value(knob, row['value'])}"
+    if row.get("seed") is not None and knob == "n":
+        label += f" s{row['seed']}"
+    return label + (" (ref)" if row["reference"] else "")
+
+
+def chart(knob, rows, path):
+    try:
+        import matplotlib
+    except ImportError:
+        print(f"quicksand study: {path}: not drawn: {sys.executable} has no matplotlib "
+              "(Debian: python3-matplotlib)", file=sys.stderr)
+        return
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
+    ok = [r for r in rows if r.get("path_error") is not None and r.get("wall_s") is not None]
+    bad = [r for r in rows if r["status"] != "ok" and r.get("wall_s") is not None]
+    if not ok and not bad:
+        print(f"quicksand study: {path}: not drawn: no variant has a cost", file=sys.stderr)
+        plt.close(fig)
+        return
+    ok.sort(key=lambda r: r["wall_s"])
+    ax.plot([r["wall_s"] for r in ok], [r["path_error"] for r in ok],
+            "o" if knob == "n" else "o-", color="C0", label="finished")
+    for k, r in enumerate(ok):
+        ax.annotate(point_label(knob, r).split(" ", 1)[1], (r["wall_s"], r["path_error"]),
+                    textcoords="offset points", xytext=(5, 5 if k % 2 == 0 else -12),
+                    fontsize="small")
+    top = max([r["path_error"] for r in ok] + [0.01]) * 1.15
+    for r in bad:
+        ax.plot([r["wall_s"]], [top], "x", color="C3", markersize=10)
+        ax.annotate(f"{fmt_value(knob, r['value'])}: {r['status']}", (r["wall_s"], top),
+                    textcoords="offset points", xytext=(5, -12), fontsize="small", color="C3")
+    if bad:
+        ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
+    ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
+    if any(r["wall_s"] > 0 for r in ok + bad):
+        ax.set_xscale("log")
+    if top > 0.2:   # errors over orders of magnitude: linear below 0.1%, logarithmic above
+        ax.set_yscale("symlog", linthresh=1e-3)
+        ax.set_ylim(bottom=0, top=top * 3)
+    else:
+        ax.set_ylim(bottom=0, top=top * 1.1)
+    stage = "compression + shear" if knob == "n" else "the shear"
+    ax.set_xlabel(f"cost: wall seconds of {stage}")
+    what = {"dt": "the finest dt_safety", "n": "the largest N"}.get(
+        knob, "the scene's value (sensitivity)")
+    ax.set_ylabel("q-p' path distance / confining stress")
+    ax.set_title(f"{LABEL[knob]}: error against {what}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    fig.savefig(path + ".partial.png")
+    os.replace(path + ".partial.png", path)
+    plt.close(fig)
+    print(path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""`quicksand study speed-accuracy` end to end on a 300-grain sample (tests/data/tiny_triaxial.toml).
+
+usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | bad_input)
+
+- dt: dt_safety 0.3 (the reference) runs, 3.0 (above the real limit, stability_study set by the
+  study) blows up: its row says "blew up" with exit code 3 and the study still exits 0.
+- skin: the neighbour-list skin changes the cost only: every skin from 0.02 to 1 R_min gives a
+  series.csv identical byte for byte to the default's (path distance exactly 0).
+- n: knob n compresses a sample per N and seed (150 and 300 grains here); the largest N is the
+  reference (distance 0), the other has a distance > 0 and the cost adds the compression's.
+The dt case also checks that the chart and `quicksand plot`'s q_p.png of the variants are drawn.
+- bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
+Each case works in its own temporary directory, so CTest may run them in parallel.
+"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+
+def run(cmd, expect):
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if proc.returncode != expect:
+        sys.exit(f"FAIL: {' '.join(cmd)}: exit {proc.returncode}, expected {expect}\n{proc.stdout}")
+    return proc.stdout
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def check(condition, message):
+    if not condition:
+        sys.exit(f"FAIL: {message}")
+
+
+def main():
+    quicksand, data, case = sys.argv[1:4]
+    scene = os.path.join(data, "tiny_triaxial.toml")
+    work = tempfile.mkdtemp(prefix=f"quicksand-study-{case}-")
+    sample = os.path.join(work, "sample")
+    study = [quicksand, "-j", "1", "study", "speed-accuracy", "--scene", scene, "-o",
+             os.path.join(work, "out")]
+    if case in ("dt", "skin"):
+        run([quicksand, "-j", "1", "run", scene, "-o", sample], 0)
+    if case == "dt":
+        run(study + ["--knob", "dt", "--sample", sample, "--values", "0.3", "3"], 0)
+        r = {row["value"]: row for row in rows(os.path.join(work, "out", "dt.csv"))}
+        check(r["0.3"]["status"] == "ok" and r["0.3"]["reference"] == "1", f"dt 0.3: {r['0.3']}")
+        check(r["3"]["status"] == "blew up" and r["3"]["exit_code"] == "3", f"dt 3: {r['3']}")
+        for png in ("dt.png", os.path.join("dt", "plots", "q_p.png")):   # chart, quicksand plot
+            check(os.path.isfile(os.path.join(work, "out", png)), f"{png} missing")
+    elif case == "skin":
+        run(study + ["--knob", "skin", "--sample", sample, "--values", "0.02", "0.3", "1"], 0)
+        r = rows(os.path.join(work, "out", "skin.csv"))
+        check(len(r) == 4, f"4 rows expected (3 skins + the default 0.1), got {len(r)}")
+        with open(os.path.join(sample, "series.csv"), "rb") as f:
+            reference = f.read()
+        for row in r:
+            check(row["status"] == "ok" and float(row["path_error"]) == 0.0, f"skin row {row}")
+            with open(os.path.join(row["run_dir"], "series.csv"), "rb") as f:
+                check(f.read() == reference, f"skin {row['value']}: series.csv differs")
+    elif case == "n":
+        run(study + ["--knob", "n", "--values", "150", "300"], 0)
+        r = {row["value"]: row for row in rows(os.path.join(work, "out", "n.csv"))}
+        check(r["300"]["reference"] == "1" and float(r["300"]["path_error"]) == 0.0, f"{r['300']}")
+        check(r["150"]["status"] == "ok" and float(r["150"]["path_error"]) > 0.0, f"{r['150']}")
+        check(int(r["150"]["grains"]) == 150, f"grains of N = 150: {r['150']['grains']}")
+        shear = float(dig_seconds(os.path.join(r["300"]["run_dir"], "run.json")))
+        check(float(r["300"]["wall_s"]) > shear, "knob n's cost must add the compression's")
+    elif case == "bad_input":
+        missing = os.path.join(work, "no-such-run")
+        out = run(study + ["--knob", "dt", "--sample", missing], 2)
+        check(missing in out and "no such sample run directory" in out, out)
+        out = run(study + ["--knob", "n", "--sample", missing], 2)
+        check("--sample" in out and "--reference" in out, out)
+        out = run([quicksand, "study", "speed-accuracy", "--knob", "dt", "--sample", work,
+                   "--scene", os.path.join(work, "none.toml"), "-o", work], 2)
+        check("compression" in out and "checkpoint.h5" in out, out)
+        out = run([quicksand, "study", "no-such-study"], 2)
+        check("unknown study 'no-such-study'" in out, out)
+    else:
+        sys.exit(f"unknown case {case}")
+    shutil.rmtree(work)   # kept on failure, for a look
+    print(f"study {case}: passed")
+
+
+def dig_seconds(path):
+    import json
+    with open(path) as f:
+        return json.load(f)["timing"]["seconds"]
+
+
+if __name__ == "__main__":
+    main()
