@@ -7,8 +7,10 @@ file and passes --quicksand itself). docs/speed-accuracy.md states the metrics a
 usage:
   quicksand study speed-accuracy --knob dt|kw|nc|skin --sample RUN_DIR -o OUT_DIR
                                  [--scene SCENE] [--values V ...] [--rerun] [--timeout S]
+                                 [--repeats K]
   quicksand study speed-accuracy --knob n -o OUT_DIR [--reference RUN_DIR] [--seeds S ...]
                                  [--scene SCENE] [--values N ...] [--rerun] [--timeout S]
+                                 [--repeats K]
 
   --scene SCENE     the triaxial scene the variants derive from (default scenes/quick/loose.toml)
   --sample RUN_DIR  a run of SCENE (`quicksand run SCENE -o RUN_DIR`): every variant shears its
@@ -29,6 +31,9 @@ usage:
   --values V ...    other values of the knob (the scene's own value is added for kw, nc, skin)
   --rerun           run variants again whose run directory already holds a finished run.json
   --timeout S       seconds per variant (default 3600)
+  --repeats K       run every variant K times, in turns, and take the median wall time as its
+                    cost (the runs are deterministic: only the time differs); with K > 1 the
+                    scene's own value is run too rather than taken from the sample's shear
 
 Writes OUT_DIR/<knob>.csv (a row per variant), OUT_DIR/<knob>.png (wall seconds, log scale,
 against the q-p' path distance; failed variants drawn as crosses at the top), the variant scenes
@@ -57,6 +62,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -78,7 +84,8 @@ GRID_POINTS = 200
 EPS_END = 0.01
 LIQUEFIED = 0.1   # p' below this fraction of its maximum
 
-FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "steps", "grains",
+FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",
+          "steps", "grains",
           "grain_steps", "dt_s", "eps_z_end", "path_error", "peak_q_kPa", "peak_q_diff_kPa",
           "p_end_kPa", "p_end_diff_kPa", "eps_liq", "eps_liq_diff", "max_eps_v_cells",
           "max_eps_v_cells_diff", "run_dir", "message"]
@@ -271,16 +278,17 @@ class Study:
             text = set_key(text, None, "seed", str(seed))
         return text
 
-    def run_variant(self, row, name, text, sample):
-        """Writes the variant scene and runs it (or reuses a finished earlier run); returns the
-        exit code and the wall seconds of the process (None if not run now)."""
+    def run_variant(self, row, name, text, sample, again=False):
+        """Writes the variant scene and runs it (or, unless `again` or --rerun, reuses a finished
+        earlier run); returns the exit code and the wall seconds of the process (None if not run
+        now)."""
         run_dir = row["run_dir"]
         variant = os.path.join(self.scenes_dir, name + ".toml")
         with open(variant, "w") as f:
             f.write(f"# {name}: {self.scene_path} with only {LABEL[self.knob]} changed "
                     f"(quicksand study speed-accuracy)\n" + text)
         old = read_run_json(run_dir)
-        if old is not None and not self.args.rerun and dig(old, "outcome") is not None:
+        if old is not None and not (again or self.args.rerun) and dig(old, "outcome") is not None:
             row["message"] = "earlier run reused"
             if "blew" in json.dumps(dig(old, "outcome")).lower():
                 return 3, None
@@ -314,7 +322,7 @@ class Study:
         row = {"knob": self.knob, "value": value, "seed": seed, "reference": int(reference),
                "message": "", "run_dir": os.path.join(self.runs_dir, name)}
         elapsed = None
-        own = (sample is not None and value == self.scene_value and
+        own = (sample is not None and value == self.scene_value and self.args.repeats == 1 and
                read_run_json(sample) is not None and
                os.path.isfile(os.path.join(sample, "series.csv")))
         if own:
@@ -322,7 +330,21 @@ class Study:
             row["message"] = "the sample's own shear"
         else:
             code, elapsed = self.run_variant(row, name, self.variant_text(value, seed), sample)
+        row.update(name=name, value_seed=(value, seed), sample=sample)
         return self.finish(row, code, elapsed, with_compression=sample is None)
+
+    def repeat(self, row):
+        """Runs a variant once more (the same result: runs are deterministic) for its cost; the
+        row's wall_s becomes the median of its runs."""
+        if "name" not in row or row["status"] != "ok":
+            return
+        value, seed = row["value_seed"]
+        self.run_variant(row, row["name"], self.variant_text(value, seed), row["sample"], True)
+        wall, _, _, _ = run_cost(row["run_dir"], row["sample"] is None)
+        if wall is not None:
+            row["walls"].append(wall)
+            row["wall_s"] = statistics.median(row["walls"])
+            row["wall_s_runs"] = " ".join(f"{w:.3f}" for w in row["walls"])
 
     def external(self, run_dir, value, seed):
         """A finished run given on the command line (--reference) as the reference variant."""
@@ -341,7 +363,7 @@ class Study:
         if wall is None and elapsed is not None:
             wall = elapsed   # no run.json (refused, timed out): the process's own wall time
             row["message"] = (row["message"] + " (wall_s: the process, no run.json)").strip()
-        row.update(wall_s=wall, steps=steps, grains=grains, dt_s=dt)
+        row.update(wall_s=wall, steps=steps, grains=grains, dt_s=dt, walls=[] if wall is None else [wall])
         if steps is not None and grains is not None:
             row["grain_steps"] = int(steps) * int(grains)
         row["series"] = None
@@ -429,6 +451,8 @@ def main():
     ap.add_argument("--values", type=float, nargs="+", default=None)
     ap.add_argument("--rerun", action="store_true")
     ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per variant")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="run every variant this many times in turns; the cost is the median")
     args = ap.parse_args()
 
     if os.sep not in args.quicksand:
@@ -443,6 +467,8 @@ def main():
         fail(f"--sample: knob {args.knob} shears one compressed sample: give its run directory")
     else:
         sample = sample_run(args.sample)
+    if args.repeats < 1:
+        fail(f"--repeats {args.repeats}: expected at least 1")
     if args.seeds and args.knob != "n":
         fail("--seeds: only knob n compresses new samples")
     scene_path = os.path.normpath(args.scene)
@@ -471,6 +497,9 @@ def main():
         if reference not in values:
             values = sorted(values + [reference])
         rows = [study.variant(v, None, sample, v == reference) for v in values]
+    for _ in range(args.repeats - 1):   # in turns, so that a change of load hits every variant
+        for row in rows:
+            study.repeat(row)
 
     if not compare(rows, study.sigma_c):
         print("quicksand study: the reference variant did not finish: no errors", file=sys.stderr)
@@ -515,7 +544,7 @@ def chart(knob, rows, path):
         print(f"quicksand study: {path}: not drawn: no variant has a cost", file=sys.stderr)
         plt.close(fig)
         return
-    ok.sort(key=lambda r: r["wall_s"])
+    ok.sort(key=lambda r: r["value"])   # the line joins the knob's values in order
     ax.plot([r["wall_s"] for r in ok], [r["path_error"] for r in ok],
             "o" if knob == "n" else "o-", color="C0", label="finished")
     for k, r in enumerate(ok):
@@ -523,10 +552,11 @@ def chart(knob, rows, path):
                     textcoords="offset points", xytext=(5, 5 if k % 2 == 0 else -12),
                     fontsize="small")
     top = max([r["path_error"] for r in ok] + [0.01]) * 1.15
-    for r in bad:
+    for k, r in enumerate(bad):   # labels stacked: failures often cost the same
         ax.plot([r["wall_s"]], [top], "x", color="C3", markersize=10)
         ax.annotate(f"{fmt_value(knob, r['value'])}: {r['status']}", (r["wall_s"], top),
-                    textcoords="offset points", xytext=(5, -12), fontsize="small", color="C3")
+                    textcoords="offset points", xytext=(8, -14 - 11 * k), fontsize="small",
+                    color="C3")
     if bad:
         ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
     ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
