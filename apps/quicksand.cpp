@@ -70,6 +70,7 @@ int run_command(const std::string& scene_path, const std::string& out, const std
     case quicksand::RunOutcome::blew_up: return 3;
     case quicksand::RunOutcome::not_at_rest: return 4;
     case quicksand::RunOutcome::interrupted: return 130;
+    case quicksand::RunOutcome::output_failed: return 5;
     default: return 0;
   }
 }

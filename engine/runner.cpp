@@ -104,18 +104,22 @@ struct PoreWaterSetup {
 // A restart continues the checkpoint's pore water exactly as it was built.
 void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   const PoreWaterSpec& spec = *scene.pore_water;
-  auto same = [&](const std::string& key, double asked, double kept) {
-    if (asked == kept) return;
+  auto refuse = [&](const std::string& key, const std::string& kept, const std::string& asked) {
     throw SceneError(scene.path + ": key 'pore_water." + key + "': expected the checkpoint's " +
-                     digits(kept, 6) + ", got " + digits(asked, 6) + ": a restart continues the " +
-                     "checkpoint's pore water as it was built (a new mesh or partition would act "
-                     "as a drainage event, PHYSICS.md section 3); start from a dry run's "
-                     "checkpoint to build another");
+                     kept + ", got " + asked + ": a restart continues the checkpoint's pore " +
+                     "water as it was built (a new mesh or partition would act as a drainage " +
+                     "event, PHYSICS.md section 3); start from a dry run's checkpoint to build "
+                     "another");
+  };
+  auto same = [&](const std::string& key, double asked, double kept) {
+    if (asked != kept) refuse(key, digits(kept, 6), digits(asked, 6));
   };
   same("kw", spec.kw, stored.kw);
   same("cells_per_part", spec.cells_per_part, stored.cells_per_part);
   same("seed", spec.seed, stored.seed);
-  same("boundary_layer", spec.boundary_layer, stored.layer_reference_volume.has_value());
+  const bool layer = stored.layer_reference_volume.has_value();
+  auto word = [](bool b) { return std::string(b ? "true" : "false"); };
+  if (spec.boundary_layer != layer) refuse("boundary_layer", word(layer), word(spec.boundary_layer));
 }
 
 // The scene's pore water, on grains in their final order: the checkpoint's mesh when it has one
@@ -174,6 +178,7 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::interrupted: return "interrupted";
     case RunOutcome::axial_strain: return "axial_strain";
     case RunOutcome::not_at_rest: return "not_at_rest";
+    case RunOutcome::output_failed: return "output_failed";
   }
   return "?";
 }
@@ -261,16 +266,31 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
                      "; lower run.dt or run.dt_safety";
   };
 
-  // Snapshot hook (RunOptions::snapshot_hook).
+  // Snapshot hook (RunOptions::snapshot_hook). A hook that throws stops the run, but not before
+  // the checkpoint, series and run.json below are written: nothing computed is lost.
   std::int64_t snapped = -1;
+  std::string output_error;
   auto snapshot = [&](const Simulation& state) {
-    if (!options.snapshot_hook || state.step == snapped) return;
+    if (!options.snapshot_hook || state.step == snapped || !output_error.empty()) return;
     snapped = state.step;
-    options.snapshot_hook(state);
+    try {
+      options.snapshot_hook(state);
+    } catch (const std::exception& e) {
+      output_error = e.what();
+      const std::string what = "the snapshot of step " + std::to_string(state.step) +
+                               " could not be written (" + output_error + ")";
+      if (result.outcome == RunOutcome::blew_up) {  // the blow-up stays the outcome
+        result.message += "; " + what;
+        return;
+      }
+      result.outcome = RunOutcome::output_failed;
+      result.message = what + "; the run stopped at step " + std::to_string(sim.step) +
+                       ": resume with --restart " + (dir / "checkpoint.h5").string();
+    }
   };
   if (!continuation && scene.snapshot_interval) snapshot(sim);
 
-  for (std::int64_t k = 1; k <= scene.steps; ++k) {
+  for (std::int64_t k = 1; k <= scene.steps && output_error.empty(); ++k) {
     const StepReport& rep = sim.advance();
     const double overlap = rep.contacts.max_overlap_ratio;
     if (!(overlap <= scene.overlap_stop)) {
@@ -320,7 +340,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       write_checkpoint((dir / "checkpoint.h5").string(), capture(sim, rng.state()));
       series.save_h5();
     }
-    if (scene.snapshot_interval && sim.step % scene.snapshot_interval == 0) snapshot(sim);
+    if (scene.snapshot_interval && sim.step % scene.snapshot_interval == 0) {
+      snapshot(sim);
+      if (!output_error.empty()) {
+        if (k % interval != 0) series.write(sim);
+        break;
+      }
+    }
     if (options.stop && options.stop->load()) {
       result.outcome = RunOutcome::interrupted;
       result.message = "interrupted at step " + std::to_string(sim.step) + "; resume with --restart " +

@@ -35,7 +35,9 @@ struct RunOptions {
   SnapshotHook snapshot_hook;
 };
 
-enum class RunOutcome { completed, equilibrium, axial_strain, not_at_rest, blew_up, interrupted };
+// output_failed: the snapshot hook threw (a full disk, an unwritable folder); the run stops there
+// with its checkpoint, series and run.json written, resumable.
+enum class RunOutcome { completed, equilibrium, axial_strain, not_at_rest, blew_up, interrupted, output_failed };
 
 std::string to_string(RunOutcome o);
 

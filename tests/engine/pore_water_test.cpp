@@ -485,7 +485,9 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
     run(pore_scene("50", "boundary_layer = false"), changed, wet / "checkpoint.h5");
     ADD_FAILURE() << "dropping the boundary layer was accepted on restart";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'pore_water.boundary_layer'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("key 'pore_water.boundary_layer': expected the "
+                                         "checkpoint's true, got false"),
+              std::string::npos)
         << e.what();
   }
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "engine/checkpoint.hpp"
@@ -90,6 +92,35 @@ TEST(SnapshotHook, InterruptGivesTheStoppingState) {
   const RunResult r = run(scene_text("steps = 1000", ""), scratch("interrupt"), seen, {}, &stop);
   EXPECT_EQ(r.outcome, RunOutcome::interrupted);
   EXPECT_EQ(seen.steps, (std::vector<std::int64_t>{1}));
+}
+
+TEST(SnapshotHook, AFailingSnapshotStopsTheRunAndLosesNothing) {
+  // The hook throws at step 200 (as the VTK writer does on a full disk): the run stops there with
+  // its checkpoint, series row and run.json, and says which snapshot failed and why.
+  const test::SingleThread serial;
+  const fs::path out = scratch("fails");
+  RunOptions o;
+  o.out_dir = out;
+  std::vector<std::int64_t> seen;
+  o.snapshot_hook = [&](const Simulation& s) {
+    seen.push_back(s.step);
+    if (s.step == 200) throw std::runtime_error("disk full (test)");
+  };
+  std::ostringstream log;
+  const RunResult r = run_scene(
+      parse_scene(scene_text("steps = 500", "snapshot_interval = 100\ninterval = 50"), "f.toml"), o, log);
+  EXPECT_EQ(r.outcome, RunOutcome::output_failed);
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{0, 100, 200}));  // none after the failure
+  EXPECT_NE(r.message.find("snapshot of step 200 could not be written (disk full (test))"),
+            std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("--restart"), std::string::npos) << r.message;
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 200);
+  std::ifstream info(out / "run.json");
+  EXPECT_EQ(nlohmann::json::parse(info)["outcome"]["status"], "output_failed");
+  std::ifstream series(out / "series.csv");
+  std::string line, last;
+  while (std::getline(series, line)) last = line;
+  EXPECT_EQ(last.substr(0, last.find(',')), "200");  // the column `step`
 }
 
 TEST(SnapshotHook, IntervalKeyIsValidated) {
