@@ -46,8 +46,14 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   // A run continued in its own directory adds its snapshots to that directory's run.pvd.
   const bool continues_here = !restart.empty() && quicksand::continues_run(restart, out);
   quicksand::vtk_export::SnapshotWriter snapshots(out, continues_here);
-  options.snapshot_hook = [&](const quicksand::Simulation& s) {
-    snapshots.write(s);
+  options.snapshot_hook = [&](const quicksand::Simulation& s) { snapshots.write(s); };
+  // A triaxial run's compression stage writes its own in compression/ (a continued compression
+  // appends to them).
+  const std::filesystem::path compression_dir = std::filesystem::path(out) / "compression";
+  quicksand::vtk_export::SnapshotWriter compression_snapshots(
+      compression_dir, !restart.empty() && quicksand::continues_run(restart, compression_dir));
+  options.compression_snapshot_hook = [&](const quicksand::Simulation& s) {
+    compression_snapshots.write(s);
   };
 #endif
   std::signal(SIGINT, request_stop);
@@ -65,6 +71,11 @@ int run_command(const std::string& scene_path, const std::string& out, const std
             << ", run.pvd (" << snapshots.snapshots() << " VTK snapshots in snapshots/)"
 #endif
             << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
+#ifdef QUICKSAND_HAS_VTK
+            << (compression_snapshots.snapshots() > 0
+                    ? " (" + std::to_string(compression_snapshots.snapshots()) + " VTK snapshots)"
+                    : std::string())
+#endif
             << "\n";
   switch (r.outcome) {
     case quicksand::RunOutcome::blew_up: return 3;

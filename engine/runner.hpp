@@ -33,6 +33,8 @@ struct RunOptions {
   // and at the end: with the final state, the state it stopped at on interrupt, or the last good
   // state after a blow-up. Never twice for one step. Empty: no snapshots.
   SnapshotHook snapshot_hook;
+  // The same for the compression stage of a triaxial run (its own directory DIR/compression).
+  SnapshotHook compression_snapshot_hook;
 };
 
 // output_failed: the snapshot hook threw (a full disk, an unwritable folder); the run stops there

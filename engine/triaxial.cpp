@@ -114,9 +114,8 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
         << " Pa with mu0 = " << scene.triaxial->compression_mu << " -> " << compression_dir.string() << "\n";
     stage.out_dir = compression_dir;
     stage.restart = continues_compression ? options.restart : std::nullopt;
-    // The hook writes the run directory's snapshots (run.pvd): the shear's. The compression
-    // keeps its checkpoint and series in compression/.
-    stage.snapshot_hook = nullptr;
+    // The compression's snapshots, checkpoint and series are in compression/, the shear's in DIR.
+    stage.snapshot_hook = options.compression_snapshot_hook;
     const RunResult compressed = run_scene(stages.compression, stage, log);
     if (compressed.outcome != RunOutcome::equilibrium) {
       RunResult r = compressed;

@@ -12,6 +12,7 @@
 #include "engine/pore_stage.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
+#include "engine/triaxial.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {
@@ -121,6 +122,26 @@ TEST(SnapshotHook, AFailingSnapshotStopsTheRunAndLosesNothing) {
   std::string line, last;
   while (std::getline(series, line)) last = line;
   EXPECT_EQ(last.substr(0, last.find(',')), "200");  // the column `step`
+}
+
+TEST(SnapshotHook, TriaxialStagesHaveTheirOwnHooks) {
+  // The compression stage's states go to compression_snapshot_hook (DIR/compression), the
+  // shear's to snapshot_hook (DIR): the compressed sample's end and the shear's end.
+  const test::SingleThread serial;
+  const fs::path out = scratch("triaxial");
+  RunOptions o;
+  o.out_dir = out;
+  std::vector<std::int64_t> compression, shear;
+  o.compression_snapshot_hook = [&](const Simulation& s) { compression.push_back(s.step); };
+  o.snapshot_hook = [&](const Simulation& s) { shear.push_back(s.step); };
+  std::ostringstream log;
+  const RunResult r =
+      run_triaxial(load_scene(std::string(QUICKSAND_TEST_DATA) + "/tiny_triaxial.toml"), o, {}, log);
+  ASSERT_EQ(r.outcome, RunOutcome::axial_strain) << r.message;
+  const std::int64_t compressed = read_checkpoint((out / "compression" / "checkpoint.h5").string()).step;
+  EXPECT_EQ(compression, (std::vector<std::int64_t>{compressed}));
+  EXPECT_EQ(shear, (std::vector<std::int64_t>{read_checkpoint((out / "checkpoint.h5").string()).step}));
+  EXPECT_GT(shear.front(), compressed);
 }
 
 TEST(SnapshotHook, IntervalKeyIsValidated) {
