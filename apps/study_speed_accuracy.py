@@ -32,8 +32,10 @@ usage:
   --rerun           run variants again whose run directory already holds a finished run.json
   --timeout S       seconds per variant (default 3600)
   --repeats K       run every variant K times, in turns, and take the median wall time as its
-                    cost (the runs are deterministic: only the time differs); with K > 1 the
-                    scene's own value is run too rather than taken from the sample's shear
+                    cost (the runs are deterministic: only the time differs), and cost_ratio: the
+                    median over the turns of its wall time over the reference's in that turn;
+                    with K > 1 the scene's own value is run too rather than taken from the
+                    sample's shear
 
 Writes OUT_DIR/<knob>.csv (a row per variant), OUT_DIR/<knob>.png (wall seconds, log scale,
 against the q-p' path distance; failed variants drawn as crosses at the top), the variant scenes
@@ -85,7 +87,7 @@ EPS_END = 0.01
 LIQUEFIED = 0.1   # p' below this fraction of its maximum
 
 FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",
-          "steps", "grains",
+          "cost_ratio", "steps", "grains",
           "grain_steps", "dt_s", "eps_z_end", "path_error", "peak_q_kPa", "peak_q_diff_kPa",
           "p_end_kPa", "p_end_diff_kPa", "eps_liq", "eps_liq_diff", "max_eps_v_cells",
           "max_eps_v_cells_diff", "run_dir", "message"]
@@ -375,6 +377,17 @@ class Study:
         return row
 
 
+def cost_ratios(rows):
+    """Each row's wall time over the reference's in the same turn, median over the turns: a
+    change of load between turns cancels out (only with --repeats > 1)."""
+    ref = next((r for r in rows if r["reference"]), None)
+    if ref is None or len(ref.get("walls", [])) < 2:
+        return
+    for row in rows:
+        if len(row.get("walls", [])) == len(ref["walls"]):
+            row["cost_ratio"] = statistics.median(w / r for w, r in zip(row["walls"], ref["walls"]))
+
+
 def compare(rows, sigma_c):
     """Fills every finished row's measures and its differences from the reference row's."""
     ref = next((r for r in rows if r["reference"] and r["series"] is not None), None)
@@ -500,6 +513,7 @@ def main():
     for _ in range(args.repeats - 1):   # in turns, so that a change of load hits every variant
         for row in rows:
             study.repeat(row)
+    cost_ratios(rows)
 
     if not compare(rows, study.sigma_c):
         print("quicksand study: the reference variant did not finish: no errors", file=sys.stderr)
