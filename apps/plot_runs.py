@@ -1,6 +1,7 @@
 """Plots of triaxial runs (PHYSICS.md sections 4-5) from their series.csv, one legend entry per run:
 q against p' with the total stress path, p' and q against eps_z, Cn against eps_z, eps_v against
-eps_z. Run by `quicksand plot` (which embeds this file); matplotlib's Agg backend needs no display.
+eps_z; and summary.md / summary.csv, a row per run with the numbers that matter (docs/results.md's
+tables). Run by `quicksand plot` (which embeds this file); matplotlib's Agg backend needs no display.
 
 usage: plot_runs.py OUT_DIR RUN_DIR[=LABEL] ...
 """
@@ -62,6 +63,59 @@ def figure(out_dir, name, runs, draw, xlabel, ylabel, title, styles):
     print(path)
 
 
+LIQUEFIED = 0.1  # p' below this fraction of its peak: liquefied (the acceptance tests' threshold)
+SUMMARY = [
+    ("run", "run"), ("cn0", "initial Cn"), ("cn_mech0", "initial mechanical Cn"),
+    ("peak_q", "peak q (kPa)"), ("peak_q_eps_z", "eps_z at peak q (%)"),
+    ("p0", "p' start (kPa)"), ("p_peak", "p' peak (kPa)"), ("p_low", "p' lowest (kPa)"),
+    ("p_end", "p' end (kPa)"), ("q_end", "q end (kPa)"),
+    ("eps_liq", "eps_z where p' < 10% of peak (%)"), ("ub_max", "max u_b / p"),
+    ("cn_end", "final Cn"), ("eps_v_cells", "max eps_v cells (%)"), ("eps_v", "max eps_v walls (%)"),
+    ("eps_z_end", "last eps_z (%)"),
+]
+
+
+def summarise(label, d):
+    """The numbers docs/results.md quotes for one run (strains in %, stresses in kPa)."""
+    k = max(range(len(d["q_eff"])), key=lambda i: d["q_eff"][i])
+    peak = max(d["p_eff"])
+    liq = next((e for e, p in zip(d["eps_z"], d["p_eff"]) if p < LIQUEFIED * peak), None)
+    return {
+        "run": label, "cn0": d["cn"][0], "cn_mech0": d["cn_mech"][0],
+        "peak_q": d["q_eff"][k], "peak_q_eps_z": d["eps_z"][k],
+        "p0": d["p_eff"][0], "p_peak": peak, "p_low": min(d["p_eff"]), "p_end": d["p_eff"][-1],
+        "q_end": d["q_eff"][-1], "eps_liq": liq,
+        "ub_max": max((u / p for u, p in zip(d["u_b"], d["p"]) if p > 0), default=0.0),
+        "cn_end": d["cn"][-1], "eps_v_cells": max(abs(v) for v in d["eps_v_cells"]),
+        "eps_v": max(abs(v) for v in d["eps_v"]), "eps_z_end": d["eps_z"][-1],
+    }
+
+
+def write_summary(out_dir, runs):
+    rows = [summarise(label, data) for label, data in runs]
+    fmt = lambda v: "none" if v is None else (v if isinstance(v, str) else f"{v:.4g}")
+    for name, write in (("summary.csv", write_csv), ("summary.md", write_markdown)):
+        path = os.path.join(out_dir, name)
+        with open(path + ".partial", "w", newline="") as f:
+            write(f, rows, fmt)
+        os.replace(path + ".partial", path)
+        print(path)
+
+
+def write_csv(f, rows, fmt):
+    w = csv.writer(f)
+    w.writerow([key for key, _ in SUMMARY])
+    for r in rows:
+        w.writerow([fmt(r[key]) for key, _ in SUMMARY])
+
+
+def write_markdown(f, rows, fmt):
+    f.write("| " + " | ".join(title for _, title in SUMMARY) + " |\n")
+    f.write("|" + "---|" * len(SUMMARY) + "\n")
+    for r in rows:
+        f.write("| " + " | ".join(fmt(r[key]) for key, _ in SUMMARY) + " |\n")
+
+
 def main(argv):
     if len(argv) < 3:
         sys.exit(__doc__)
@@ -95,6 +149,7 @@ def main(argv):
     figure(out_dir, "volumetric.png", runs, volumetric, "axial strain eps_z (%)",
            "volumetric strain eps_v (%, compression positive)", "Volumetric strain",
            [("-", "Delaunay cells"), ("--", "walls")])
+    write_summary(out_dir, runs)
 
 
 if __name__ == "__main__":

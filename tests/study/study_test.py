@@ -8,7 +8,7 @@ usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | bad_input
   series.csv identical byte for byte to the default's (path distance exactly 0).
 - n: knob n compresses a sample per N and seed (150 and 300 grains here); the largest N is the
   reference (distance 0), the other has a distance > 0 and the cost adds the compression's.
-The dt case also checks that the chart and `quicksand plot`'s q_p.png of the variants are drawn.
+The dt case also checks the chart and `quicksand plot`'s q_p.png and summary.csv of the variants.
 - bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
 Each case works in its own temporary directory, so CTest may run them in parallel.
 """
@@ -53,6 +53,10 @@ def main():
         check(r["3"]["status"] == "blew up" and r["3"]["exit_code"] == "3", f"dt 3: {r['3']}")
         for png in ("dt.png", os.path.join("dt", "plots", "q_p.png")):   # chart, quicksand plot
             check(os.path.isfile(os.path.join(work, "out", png)), f"{png} missing")
+        summary = rows(os.path.join(work, "out", "dt", "plots", "summary.csv"))
+        check([r["run"] for r in summary] == ["dt_safety 0.3 (ref)"], f"summary rows {summary}")
+        check(float(summary[0]["eps_z_end"]) >= 0.2 and float(summary[0]["cn0"]) > 0,
+              f"summary of the 0.3 run: {summary[0]}")
     elif case == "skin":
         run(study + ["--knob", "skin", "--sample", sample, "--values", "0.02", "0.3", "1"], 0)
         r = rows(os.path.join(work, "out", "skin.csv"))
