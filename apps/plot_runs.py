@@ -63,7 +63,7 @@ def figure(out_dir, name, runs, draw, xlabel, ylabel, title, styles):
     print(path)
 
 
-LIQUEFIED = 0.1  # p' below this fraction of its peak: liquefied (the acceptance tests' threshold)
+LIQUEFIED = 0.1  # p' below this fraction of its peak so far: liquefied (the tests' threshold)
 SUMMARY = [
     ("run", "run"), ("cn0", "initial Cn"), ("cn_mech0", "initial mechanical Cn"),
     ("peak_q", "peak q (kPa)"), ("peak_q_eps_z", "eps_z at peak q (%)"),
@@ -79,7 +79,12 @@ def summarise(label, d):
     """The numbers docs/results.md quotes for one run (strains in %, stresses in kPa)."""
     k = max(range(len(d["q_eff"])), key=lambda i: d["q_eff"][i])
     peak = max(d["p_eff"])
-    liq = next((e for e, p in zip(d["eps_z"], d["p_eff"]) if p < LIQUEFIED * peak), None)
+    liq, so_far = None, -float("inf")   # below 10% of the peak so far: hardening never is
+    for e, p in zip(d["eps_z"], d["p_eff"]):
+        so_far = max(so_far, p)
+        if p < LIQUEFIED * so_far:
+            liq = e
+            break
     return {
         "run": label, "cn0": d["cn"][0], "cn_mech0": d["cn_mech"][0],
         "peak_q": d["q_eff"][k], "peak_q_eps_z": d["eps_z"][k],

@@ -50,8 +50,8 @@ Metrics, each against the reference variant R, on p' = p_eff and q = q_eff of se
   peak_q       max q over the run (kPa), and its difference from R's
   p_end        p' at eps_z = 1% (interpolated; the last row where the run ended earlier), and its
                difference from R's
-  eps_liq      the first eps_z at which p' < 10% of its maximum (the quick tests' liquefaction
-               threshold; empty if never), and its difference from R's
+  eps_liq      the first eps_z at which p' < 10% of its maximum so far (the quick tests'
+               liquefaction threshold; empty if never), and its difference from R's
   max_eps_v    max |eps_v_cells| over the rows (the pore cells' volumetric strain), and R's minus it
 
 Exit codes: 0 done (failed variants are rows with status "blew up" / "failed" / "timed out", not
@@ -176,8 +176,11 @@ def monotone(series):
 
 
 def liquefaction_strain(series):
-    peak = max(series["p_eff"])
+    """The first eps_z where p' is below LIQUEFIED of its peak so far (a sample that only
+    hardens never is, whatever its start)."""
+    peak = -math.inf
     for e, p in zip(monotone(series), series["p_eff"]):
+        peak = max(peak, p)
         if p < LIQUEFIED * peak:
             return e
     return None
