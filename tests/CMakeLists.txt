@@ -79,3 +79,10 @@ foreach(study_case dt skin n bad_input)
             $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${study_case})
   set_tests_properties(study.${study_case} PROPERTIES PASS_REGULAR_EXPRESSION "study ${study_case}: passed")
 endforeach()
+
+# Every scene shipped in scenes/ is valid (`quicksand check`: keys, values, grains, box, dt).
+file(GLOB_RECURSE shipped_scenes RELATIVE ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/scenes/*.toml)
+foreach(scene ${shipped_scenes})
+  add_test(NAME scenes.${scene} COMMAND quicksand check ${PROJECT_SOURCE_DIR}/scenes/${scene})
+  set_tests_properties(scenes.${scene} PROPERTIES PASS_REGULAR_EXPRESSION "valid; [0-9]+ grains")
+endforeach()
