@@ -37,8 +37,9 @@ usage:
                     with K > 1 the scene's own value is run too rather than taken from the
                     sample's shear
 
-Writes OUT_DIR/<knob>.csv (a row per variant), OUT_DIR/<knob>.png (wall seconds, log scale,
-against the q-p' path distance; failed variants drawn as crosses at the top), the variant scenes
+Writes OUT_DIR/<knob>.csv (a row per variant), OUT_DIR/<knob>.png (the q-p' path distance
+against wall seconds and against grain-steps, log scales; failed variants drawn as crosses at the
+top), the variant scenes
 OUT_DIR/<knob>/scenes/*.toml, their runs OUT_DIR/<knob>/runs/*, and `quicksand plot` of all the
 variants that finished in OUT_DIR/<knob>/plots/.
 
@@ -545,6 +546,8 @@ def point_label(knob, row):
 
 
 def chart(knob, rows, path):
+    """Error against cost, twice: wall seconds (what a user waits; carries the machine's load) and
+    grain-steps (exact, the same on any machine)."""
     try:
         import matplotlib
     except ImportError:
@@ -554,49 +557,55 @@ def chart(knob, rows, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
     ok = [r for r in rows if r.get("path_error") is not None and r.get("wall_s") is not None]
     bad = [r for r in rows if r["status"] != "ok" and r.get("wall_s") is not None]
     if not ok and not bad:
         print(f"quicksand study: {path}: not drawn: no variant has a cost", file=sys.stderr)
-        plt.close(fig)
         return
     ok.sort(key=lambda r: r["value"])   # the line joins the knob's values in order
-    ax.plot([r["wall_s"] for r in ok], [r["path_error"] for r in ok],
-            "o" if knob == "n" else "o-", color="C0", label="finished")
-    for k, r in enumerate(ok):
-        ax.annotate(point_label(knob, r).split(" ", 1)[1], (r["wall_s"], r["path_error"]),
-                    textcoords="offset points", xytext=(5, 5 if k % 2 == 0 else -12),
-                    fontsize="small")
     top = max([r["path_error"] for r in ok] + [0.01]) * 1.15
-    for k, r in enumerate(bad):   # labels stacked: failures often cost the same
-        ax.plot([r["wall_s"]], [top], "x", color="C3", markersize=10)
-        ax.annotate(f"{fmt_value(knob, r['value'])}: {r['status']}", (r["wall_s"], top),
-                    textcoords="offset points", xytext=(8, -14 - 11 * k), fontsize="small",
-                    color="C3")
-    if bad:
-        ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
-    ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
-    if any(r["wall_s"] > 0 for r in ok + bad):
-        ax.set_xscale("log")
-    if top > 0.2:   # errors over orders of magnitude: linear below 0.1%, logarithmic above
-        ax.set_yscale("symlog", linthresh=1e-3)
-        ax.set_ylim(bottom=0, top=top * 3)
-    else:
-        ax.set_ylim(bottom=0, top=top * 1.1)
     stage = "compression + shear" if knob == "n" else "the shear"
-    ax.set_xlabel(f"cost: wall seconds of {stage}")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), dpi=120, sharey=True)
+    for ax, key, xlabel in ((axes[0], "wall_s", f"wall seconds of {stage}"),
+                            (axes[1], "grain_steps", f"grain-steps of {stage}")):
+        cost_panel(ax, knob, ok, [r for r in bad if r.get(key)], key, top)
+        ax.set_xlabel("cost: " + xlabel)
+    if top > 0.2:   # errors over orders of magnitude: linear below 0.1%, logarithmic above
+        axes[0].set_yscale("symlog", linthresh=1e-3)
+        axes[0].set_ylim(bottom=0, top=top * 3)
+    else:
+        axes[0].set_ylim(bottom=0, top=top * 1.1)
     what = {"dt": "the finest dt_safety", "n": "the largest N"}.get(
         knob, "the scene's value (sensitivity)")
-    ax.set_ylabel("q-p' path distance / confining stress")
-    ax.set_title(f"{LABEL[knob]}: error against {what}")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    axes[0].set_ylabel("q-p' path distance / confining stress")
+    fig.suptitle(f"{LABEL[knob]}: error against {what}")
+    axes[0].legend(fontsize="small")
     fig.tight_layout()
     fig.savefig(path + ".partial.png")
     os.replace(path + ".partial.png", path)
     plt.close(fig)
     print(path)
+
+
+def cost_panel(ax, knob, ok, bad, key, top):
+    xs = [r[key] for r in ok]
+    ax.plot(xs, [r["path_error"] for r in ok], "o" if knob == "n" else "o-", color="C0",
+            label="finished")
+    for k, r in enumerate(ok):
+        ax.annotate(point_label(knob, r).split(" ", 1)[1], (r[key], r["path_error"]),
+                    textcoords="offset points", xytext=(5, 5 if k % 2 == 0 else -12),
+                    fontsize="small")
+    for k, r in enumerate(bad):   # labels stacked: failures often cost the same
+        ax.plot([r[key]], [top], "x", color="C3", markersize=10)
+        ax.annotate(f"{fmt_value(knob, r['value'])}: {r['status']}", (r[key], top),
+                    textcoords="offset points", xytext=(8, -14 - 11 * k), fontsize="small",
+                    color="C3")
+    if bad:
+        ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
+    ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
+    if any(r[key] > 0 for r in ok + bad):
+        ax.set_xscale("log")
+    ax.grid(True, which="both", alpha=0.3)
 
 
 if __name__ == "__main__":
