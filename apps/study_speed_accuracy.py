@@ -83,6 +83,8 @@ KNOB_KEY = {"dt": ("run", "dt_safety", 0.3), "kw": ("pore_water", "kw", 10e6),
             "nc": ("pore_water", "cells_per_part", 33), "skin": ("run", "skin", 0.1),
             "n": ("grains", "count", None)}
 LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min", "n": "N"}
+# `quicksand run`'s exit code for a run.json outcome status (README, "Exit codes").
+EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
 GRID_POINTS = 200
 EPS_END = 0.01
 LIQUEFIED = 0.1   # p' below this fraction of its maximum
@@ -296,9 +298,8 @@ class Study:
         old = read_run_json(run_dir)
         if old is not None and not (again or self.args.rerun) and dig(old, "outcome") is not None:
             row["message"] = "earlier run reused"
-            if "blew" in json.dumps(dig(old, "outcome")).lower():
-                return 3, None
-            return (0 if os.path.isfile(os.path.join(run_dir, "series.csv")) else 1), None
+            code = EXIT_CODE.get(dig(old, "outcome", "status"), 0)   # as `quicksand run` exited
+            return (code if os.path.isfile(os.path.join(run_dir, "series.csv")) else 1), None
         cmd = [self.args.quicksand, "run", variant, "-o", run_dir, "--overwrite"]
         if sample is not None:
             cmd += ["--from", sample]
