@@ -337,7 +337,7 @@ class Study:
             row["message"] = "the sample's own shear"
         else:
             code, elapsed = self.run_variant(row, name, self.variant_text(value, seed), sample)
-        row.update(name=name, value_seed=(value, seed), sample=sample)
+        row.update(name=name, sample=sample)
         return self.finish(row, code, elapsed, with_compression=sample is None)
 
     def repeat(self, row):
@@ -345,8 +345,8 @@ class Study:
         row's wall_s becomes the median of its runs."""
         if "name" not in row or row["status"] != "ok":
             return
-        value, seed = row["value_seed"]
-        self.run_variant(row, row["name"], self.variant_text(value, seed), row["sample"], True)
+        text = self.variant_text(row["value"], row["seed"])
+        self.run_variant(row, row["name"], text, row["sample"], True)
         wall, _, _, _ = run_cost(row["run_dir"], row["sample"] is None)
         if wall is not None:
             row["walls"].append(wall)
