@@ -35,6 +35,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.attribute("dt", snap.dt);
     w.attribute("skin", snap.skin);
     w.attribute("wall_work", snap.wall_work);
+    w.attribute("damping", snap.damping);
     w.attribute("rng_state", snap.rng_state);
     const Material& m = snap.material;
     w.doubles("material", {m.kn, m.kt, m.mu, m.restitution, m.rolling_stiffness, m.rolling_friction});
@@ -126,6 +127,7 @@ Snapshot read_checkpoint(const std::string& path) {
   s.dt = r.number("dt");
   s.skin = r.number("skin");
   s.wall_work = r.number("wall_work");
+  s.damping = r.number_or("damping", 0.0);  // version 3 files before it had none
   s.rng_state = r.text("rng_state");
   const auto m = r.doubles("material", 6);
   s.material = {m[0], m[1], m[2], m[3], m[4], m[5]};

@@ -136,6 +136,12 @@ struct Reader {
     return v;
   }
   double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
+  // An attribute newer files carry and older ones lack, which then means `absent`.
+  double number_or(const std::string& name, double absent) {
+    const AttributePath at(name);
+    if (H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) <= 0) return absent;
+    return number(name);
+  }
   std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
   std::string text(const std::string& name) {
     Handle a(open_attribute(name), H5Aclose);

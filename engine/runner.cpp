@@ -50,7 +50,7 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
               {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
               {"stability_study", sc.stability_study}, {"steps", sc.steps},
               {"until", sc.until_equilibrium ? "equilibrium" : sc.until_axial_strain > 0 ? "axial_strain" : "steps"},
-              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin},
+              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin}, {"damping", s.damping},
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
@@ -216,7 +216,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     const Material& a = snap.material;
     const Material& b = scene.material;
     refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
-                a.rolling_stiffness == b.rolling_stiffness && a.rolling_friction == b.rolling_friction);
+                a.rolling_stiffness == b.rolling_stiffness && a.rolling_friction == b.rolling_friction &&
+                snap.damping == scene.damping);
   } else {
     build_state(scene, rng, sim);
   }
@@ -251,7 +252,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_stage.hpp)
   const double energy0 = energies(sim).total();
-  const double work0 = sim.wall_work;
+  const double work0 = sim.wall_work, damping_work0 = sim.damping_work;
   Snapshot last_good = capture(sim, rng.state());
   RunResult result;
   bool warned = false;
@@ -307,14 +308,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     if (k % scene.check_interval == 0 || k == scene.steps) {
       const Energies e = energies(sim);
       const double mechanical = e.total();
-      const double budget = energy0 + (sim.wall_work - work0);
+      const double budget = energy0 + (sim.wall_work - work0) + (sim.damping_work - damping_work0);
       if (!std::isfinite(mechanical)) {
         blow_up("the energy is not finite (NaN or infinity)");
         break;
       }
       if (mechanical > scene.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
         blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene.energy_growth) +
-                " times what the start and the walls' work supplied (" + digits(budget) + " J)");
+                 " times what the start, the walls' work" + (sim.damping > 0.0 ? " and the damping" : "") +
+                " supplied (" + digits(budget) + " J)");
         break;
       }
       last_good = capture(sim, rng.state());

@@ -252,6 +252,11 @@ void read_equilibrium(Section eq, EquilibriumCriteria& c) {
   eq.finish();
 }
 
+double read_damping(Section& s) {
+  return s.number("damping", 0.0, non_negative,
+                  "a background damping rate >= 0 (1/s; 0: none, the paper's model)");
+}
+
 // A triaxial scene's stages say how long they run: its [run] has only the integrator's settings.
 void read_run(Section s, Scene& scene) {
   if (s.has("dt")) scene.dt = s.number("dt", 0.0, positive, "a time step > 0 (s)");
@@ -262,12 +267,16 @@ void read_run(Section s, Scene& scene) {
     s.fail("dt_safety", "at most 1 (dt_crit is the stability limit) unless stability_study = true");
   scene.skin = s.number("skin", 0.0, non_negative, "a neighbour-list skin >= 0 (m; 0: 0.1 R_min)");
   if (scene.triaxial) {
+    if (s.has("damping"))
+      s.fail("damping", "no damping in a triaxial scene's [run]: [compression] damping settles the "
+                        "sample, and the shear is never damped");
     for (const char* key : {"steps", "until", "equilibrium", "axial_strain"})
       if (s.has(key)) s.fail(key, "no stop condition in [run]: a triaxial scene's [compression] and "
                                   "[shear] set their own");
     s.finish();
     return;
   }
+  scene.damping = read_damping(s);
   scene.steps = s.integer("steps", 0, 1, "a number of steps >= 1");
   if (!s.has("steps")) s.fail("steps", "the number of steps to run (the most, with 'until')");
   const std::string until = s.text("until", "steps", {"steps", "equilibrium", "axial_strain"});
@@ -291,6 +300,7 @@ void read_compression(Section s, TriaxialSpec& t) {
   if (!s.has("steps")) s.fail("steps", "the most steps the compression may take to come to rest");
   read_equilibrium(s.sub("equilibrium"), t.equilibrium);
   t.compression_interval = s.integer("interval", 0, 1, "a number of steps >= 1 between series rows");
+  t.compression_damping = read_damping(s);
   s.finish();
 }
 

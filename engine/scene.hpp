@@ -79,6 +79,7 @@ struct TriaxialSpec {
   std::int64_t compression_steps = 0;  // the most
   EquilibriumCriteria equilibrium;
   std::int64_t compression_interval = 0;  // series rows every k steps (0: [output] interval)
+  double compression_damping = 0.0;  // 1/s, Simulation::damping while compressing (never shearing)
   // shear
   double inertial_number = 1e-3;  // gives the axial strain rate; or:
   double strain_rate = 0.0;       // 1/s (0: from the inertial number)
@@ -104,6 +105,7 @@ struct Scene {
   EquilibriumCriteria equilibrium;
   double until_axial_strain = 0.0;  // > 0: stop when eps_z (from the stage's start) reaches it
   double skin = 0.0;  // m; 0 means 0.1 R_min
+  double damping = 0.0;  // 1/s, Simulation::damping (a triaxial scene: [compression] damping)
   // [output]
   std::int64_t output_interval = 0;      // series rows every k steps (0: steps / 100)
   std::int64_t checkpoint_interval = 0;  // 0: only at the end

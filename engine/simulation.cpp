@@ -21,10 +21,22 @@ void half_kick(Grains& g, std::size_t i, double dt) {
   g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
 }
 
-void half_kick(Grains& g, double dt) {
-  const std::int64_t n = static_cast<std::int64_t>(g.size());
-#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
-  for (std::int64_t i = 0; i < n; ++i) half_kick(g, static_cast<std::size_t>(i), dt);
+// The damping force on a free grain (0 on a fixed one): -c m (v - v_box).
+Vec3 damping_force(const Grains& g, std::size_t i, const Box& box, double c) {
+  if (g.inv_mass[i] == 0.0) return {};
+  return -(c / g.inv_mass[i]) * (g.velocity[i] - box.strain_velocity(g.position[i]));
+}
+
+void damp(Grains& g, std::size_t i, const Box& box, double c) {
+  if (g.inv_mass[i] == 0.0) return;  // a fixed grain
+  g.force[i] += damping_force(g, i, box, c);
+  g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
+}
+
+// The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
+void damp_and_half_kick(Grains& g, std::size_t i, const Box& box, double c, double dt) {
+  if (c > 0.0) damp(g, i, box, c);
+  if (dt > 0.0) half_kick(g, i, dt);
 }
 
 // The first half kick and the drift in one pass over the grains (the arrays are read once);
@@ -85,14 +97,17 @@ void Simulation::relist() {
 ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
   report_.contacts =
       contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
-  if (stages.empty() && kick_dt > 0.0) {
-    // Walls are the last forces: each grain takes its half kick as soon as it has them.
-    box.add_contact_forces(grains, material, [&](std::size_t i) { half_kick(grains, i, kick_dt); });
+  const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, box, damping, kick_dt); };
+  if (stages.empty()) {
+    // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
+    box.add_contact_forces(grains, material, finish);
     return report_.contacts;
   }
   box.add_contact_forces(grains, material);
   for (auto& s : stages) s->add_forces(grains, box, grains.force);
-  if (kick_dt > 0.0) half_kick(grains, kick_dt);
+  const std::int64_t n = static_cast<std::int64_t>(grains.size());
+#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
+  for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));
   return report_.contacts;
 }
 
@@ -109,6 +124,13 @@ StepReport Simulation::advance() {
   // the energy stored in a liquefying shear, tripping the blow-up guard.
   for (int w = 0; w < Box::kWalls; ++w)
     wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
+  // The damping's reference moves with the box, so it drags grains along a squeeze: the power
+  // F . v_box it supplies that way (its dissipation -c m |v - v_box|^2 left out) enters the
+  // energy budget the blow-up guard checks, as the walls' work does.
+  if (damping > 0.0)
+    damping_work += dt * deterministic_sum<double>(grains.size(), [&](std::size_t i) {
+      return dot(damping_force(grains, i, box, damping), box.strain_velocity(grains.position[i]));
+    });
   box.update_speeds(material.kn, dt);
   ++step;
   time += dt;

@@ -13,6 +13,7 @@ void copy_plain_state(To& to, const From& from) {
   to.skin = from.skin;
   to.time = from.time;
   to.wall_work = from.wall_work;
+  to.damping = from.damping;
   to.step = from.step;
 }
 

@@ -23,6 +23,7 @@ struct Snapshot {
   Box box;
   Material material;
   double dt = 0.0, skin = 0.0, time = 0.0, wall_work = 0.0;
+  double damping = 0.0;  // 1/s, Simulation::damping: the stored forces include it
   std::int64_t step = 0;
   std::string rng_state;  // the scene RNG (std::mt19937_64 text form)
   std::optional<PoreWaterRecord> pore_water;  // the pore stage, when the run has one

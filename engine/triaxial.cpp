@@ -45,6 +45,7 @@ StageScenes stage_scenes(const Scene& scene) {
   c.steps = t.compression_steps;
   c.until_equilibrium = true;
   c.equilibrium = t.equilibrium;
+  c.damping = t.compression_damping;
   if (t.compression_interval) c.output_interval = t.compression_interval;
 
   Scene& s = out.shear;

@@ -17,6 +17,8 @@ quicksand_test(test_rolling engine/rolling_test.cpp)
 quicksand_test(test_servo_stress engine/servo_stress_test.cpp)
 quicksand_test(test_threads engine/threads_test.cpp)
 quicksand_test(test_stability engine/stability_test.cpp)
+quicksand_test(test_damping engine/damping_test.cpp)
+target_link_libraries(test_damping PRIVATE quicksand_hdf5)  # edits a checkpoint
 
 add_subdirectory(pore)
 
