@@ -50,7 +50,7 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
               {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
               {"stability_study", sc.stability_study}, {"steps", sc.steps},
               {"until", sc.until_equilibrium ? "equilibrium" : sc.until_axial_strain > 0 ? "axial_strain" : "steps"},
-              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin}, {"damping", s.damping},
+              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin}, {"damping", sc.damping},
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
@@ -78,13 +78,30 @@ void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
   });
 }
 
-bool at_equilibrium(const Simulation& s, const EquilibriumCriteria& c, const Energies& e) {
+// Every servo wall within the stress tolerance of its target.
+bool stress_reached(const Simulation& s, const EquilibriumCriteria& c) {
   for (int w = 0; w < Box::kWalls; ++w) {
     const Wall& wall = s.box.walls[w];
     if (wall.control == WallControl::servo &&
         std::abs(s.box.stress(w) - wall.target_stress) > c.stress_tolerance * wall.target_stress)
       return false;
   }
+  return true;
+}
+
+// [run] damping (Simulation::damping) acts from the first check at which the walls hold their
+// stress: the squeeze of a loose cloud is not slowed, nor its structure changed, only the
+// settling of the packing it makes. Checked on the absolute step, so a restart switches it on
+// where the uninterrupted run would.
+void settle(Simulation& s, const Scene& scene, std::ostream& log) {
+  if (scene.damping <= 0.0 || s.damping > 0.0 || !stress_reached(s, scene.equilibrium)) return;
+  s.damping = scene.damping;
+  log << "quicksand: the walls hold their stress at step " << s.step << ": damping " << s.damping
+      << " /s from now on\n";
+}
+
+bool at_equilibrium(const Simulation& s, const EquilibriumCriteria& c, const Energies& e) {
+  if (!stress_reached(s, c)) return false;
   const double elastic = e.contact + e.wall;
   return elastic > 0.0 && skeleton_kinetic_energy(s) < c.kinetic_ratio * elastic &&
          unbalanced_force_ratio(s) < c.unbalanced;
@@ -211,13 +228,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     if (!continuation) sim.box.set_reference();
     rng.set_state(snap.rng_state);
     stored_pore = std::move(snap.pore_water);
-    // A continuation with the same material keeps the stored forces, so it is bit-identical; a
-    // new stage (another material) evaluates them anew.
+    // The damping stays on where it was (with the scene's rate; see settle()).
+    sim.damping = snap.damping > 0.0 ? scene.damping : 0.0;
+    // A continuation with the same material and damping keeps the stored forces, so it is
+    // bit-identical; a new stage (another material) evaluates them anew.
     const Material& a = snap.material;
     const Material& b = scene.material;
     refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
                 a.rolling_stiffness == b.rolling_stiffness && a.rolling_friction == b.rolling_friction &&
-                snap.damping == scene.damping);
+                snap.damping == sim.damping);
   } else {
     build_state(scene, rng, sim);
   }
@@ -252,7 +271,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_stage.hpp)
   const double energy0 = energies(sim).total();
-  const double work0 = sim.wall_work, damping_work0 = sim.damping_work;
+  const double work0 = sim.wall_work;
   Snapshot last_good = capture(sim, rng.state());
   RunResult result;
   bool warned = false;
@@ -308,15 +327,14 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     if (k % scene.check_interval == 0 || k == scene.steps) {
       const Energies e = energies(sim);
       const double mechanical = e.total();
-      const double budget = energy0 + (sim.wall_work - work0) + (sim.damping_work - damping_work0);
+      const double budget = energy0 + (sim.wall_work - work0);
       if (!std::isfinite(mechanical)) {
         blow_up("the energy is not finite (NaN or infinity)");
         break;
       }
       if (mechanical > scene.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
         blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene.energy_growth) +
-                 " times what the start, the walls' work" + (sim.damping > 0.0 ? " and the damping" : "") +
-                " supplied (" + digits(budget) + " J)");
+                " times what the start and the walls' work supplied (" + digits(budget) + " J)");
         break;
       }
       last_good = capture(sim, rng.state());
@@ -329,6 +347,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
         break;
       }
     }
+    if (sim.step % scene.check_interval == 0) settle(sim, scene, log);
     const double eps_z = axial_strain(sim.box);
     if (scene.until_axial_strain > 0.0 && eps_z >= scene.until_axial_strain) {
       result.outcome = RunOutcome::axial_strain;
@@ -398,7 +417,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     info["final"] = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
                      {"unbalanced_force_ratio", unbalanced_force_ratio(state)},
                      {"coordination", cn.cn}, {"mechanical_coordination", cn.cn_mech},
-                     {"wall_stress", stresses},
+                     {"wall_stress", stresses}, {"damping", state.damping},
                      {"box", {state.box.length(0), state.box.length(1), state.box.length(2)}}};
     if (!pore.info.is_null()) {
       const PoreMeasures m = pore_measures(state);

@@ -21,21 +21,15 @@ void half_kick(Grains& g, std::size_t i, double dt) {
   g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
 }
 
-// The damping force on a free grain (0 on a fixed one): -c m (v - v_box).
-Vec3 damping_force(const Grains& g, std::size_t i, const Box& box, double c) {
-  if (g.inv_mass[i] == 0.0) return {};
-  return -(c / g.inv_mass[i]) * (g.velocity[i] - box.strain_velocity(g.position[i]));
-}
-
-void damp(Grains& g, std::size_t i, const Box& box, double c) {
+void damp(Grains& g, std::size_t i, double c) {
   if (g.inv_mass[i] == 0.0) return;  // a fixed grain
-  g.force[i] += damping_force(g, i, box, c);
+  g.force[i] -= (c / g.inv_mass[i]) * g.velocity[i];
   g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
 }
 
 // The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
-void damp_and_half_kick(Grains& g, std::size_t i, const Box& box, double c, double dt) {
-  if (c > 0.0) damp(g, i, box, c);
+void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
+  if (c > 0.0) damp(g, i, c);
   if (dt > 0.0) half_kick(g, i, dt);
 }
 
@@ -97,7 +91,7 @@ void Simulation::relist() {
 ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
   report_.contacts =
       contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
-  const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, box, damping, kick_dt); };
+  const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, damping, kick_dt); };
   if (stages.empty()) {
     // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
     box.add_contact_forces(grains, material, finish);
@@ -124,13 +118,6 @@ StepReport Simulation::advance() {
   // the energy stored in a liquefying shear, tripping the blow-up guard.
   for (int w = 0; w < Box::kWalls; ++w)
     wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
-  // The damping's reference moves with the box, so it drags grains along a squeeze: the power
-  // F . v_box it supplies that way (its dissipation -c m |v - v_box|^2 left out) enters the
-  // energy budget the blow-up guard checks, as the walls' work does.
-  if (damping > 0.0)
-    damping_work += dt * deterministic_sum<double>(grains.size(), [&](std::size_t i) {
-      return dot(damping_force(grains, i, box, damping), box.strain_velocity(grains.position[i]));
-    });
   box.update_speeds(material.kn, dt);
   ++step;
   time += dt;

@@ -30,12 +30,11 @@ class Simulation {
   std::int64_t step = 0;
   double time = 0.0;     // s
   double wall_work = 0.0;  // J, work done by the walls on the grains since the start
-  // 1/s: a background viscous force -c m (v - v_box) and torque -c I omega on every grain (v_box
-  // the box's strain velocity at the grain), for bringing a sample to rest: a packing of
-  // frictionless grains at the jamming point creeps along motions that load no contact, which
-  // neither the contact dashpots nor a force-proportional damping can stop. 0 in every physical stage.
+  // 1/s: a background viscous force -c m v and torque -c I omega on every grain, for bringing a
+  // sample to rest: a packing of frictionless grains at the jamming point creeps along motions
+  // that load no contact, which neither the contact dashpots nor a force-proportional damping
+  // can stop. It only dissipates. 0 in every physical stage (the runner decides when it acts).
   double damping = 0.0;
-  double damping_work = 0.0;  // J, what the damping's moving reference supplied (Simulation::advance)
   std::vector<std::unique_ptr<ForceStage>> stages;
 
   // Sorts the grains spatially (once, before any history exists), lists the contacts and

@@ -44,17 +44,6 @@ Bounds Box::bounds() const {
   return b;
 }
 
-Vec3 Box::strain_velocity(const Vec3& x) const {
-  Vec3 v;
-  for (int a = 0; a < 3; ++a) {
-    const Wall& lo = walls[2 * a];
-    const Wall& hi = walls[2 * a + 1];
-    // A wall's velocity along its axis is inward_speed towards the sample: + for the low wall.
-    v[a] = lo.inward_speed + (x[a] - lo.position) / length(a) * (-hi.inward_speed - lo.inward_speed);
-  }
-  return v;
-}
-
 void Box::add_contact_forces(Grains& g, const Material& m) {
   add_contact_forces(g, m, [](std::size_t) {});
 }

@@ -86,9 +86,6 @@ class Box {
   double approach_speed(int w, const Vec3& v) const {
     return outward(w) * v[axis(w)] + walls[w].inward_speed;
   }
-  // The velocity at x of the box's homogeneous strain: on each axis, linear between its two walls'
-  // velocities (a grain moving with it keeps its place relative to the walls).
-  Vec3 strain_velocity(const Vec3& x) const;
 
   // Adds every wall's contact force to the grains' forces and records each wall's force and count.
   void add_contact_forces(Grains& g, const Material& m);

@@ -1,11 +1,13 @@
 // The background damping that settles a sample (Simulation::damping): a free grain's velocity and
-// spin decay as exp(-c t), the box's own strain is not damped, the scene puts it in the
-// compression only, and a checkpoint keeps it.
+// spin decay as exp(-c t); a run switches it on once its walls hold their stress, and a restart
+// keeps it; the scene puts it in the compression only; a checkpoint stores it.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <sstream>
 
 #include "engine/checkpoint.hpp"
@@ -20,6 +22,8 @@
 
 namespace quicksand {
 namespace {
+
+namespace fs = std::filesystem;
 
 // One grain of radius 0.5 mm in the middle of a 1 cm box, out of the walls' reach.
 Simulation free_grain(double damping) {
@@ -61,76 +65,41 @@ TEST(Damping, NoneByDefault) {
   EXPECT_EQ(s.grains.velocity[0].x, 0.01);
 }
 
-// The walls squeeze the box: x_min moves in at 1 mm/s, x_max at 3 mm/s (towards the sample), so
-// the strain velocity runs linearly from +1 mm/s at x_min to -3 mm/s at x_max.
-TEST(Damping, TheBoxStrainIsNotDamped) {
-  Simulation s = free_grain(1000.0);
-  s.box.walls[0].control = s.box.walls[1].control = WallControl::velocity;
-  s.box.walls[0].inward_speed = 1e-3;
-  s.box.walls[1].inward_speed = 3e-3;
-  EXPECT_DOUBLE_EQ(s.box.strain_velocity({0.0, 0.002, 0.0}).x, 1e-3);
-  EXPECT_DOUBLE_EQ(s.box.strain_velocity({0.01, 0.0, 0.003}).x, -3e-3);
-  EXPECT_DOUBLE_EQ(s.box.strain_velocity({0.0025, 0.0, 0.0}).x, 0.0);
-  EXPECT_EQ(s.box.strain_velocity({0.0025, 0.007, 0.001}).y, 0.0);  // fixed walls: no strain
-  // A grain moving with the strain feels no damping; one at rest where the strain moves at
-  // -1 mm/s (the middle) is pushed along it with m c 1 mm/s.
-  s.grains.velocity[0] = s.box.strain_velocity(s.grains.position[0]);
-  s.refresh_forces();
-  EXPECT_EQ(norm(s.grains.force[0]), 0.0);
-  s.grains.velocity[0] = {};
-  s.refresh_forces();
-  const double m = 1.0 / s.grains.inv_mass[0];
-  EXPECT_NEAR(s.grains.force[0].x, -m * 1000.0 * 1e-3, 1e-12 * m);
-}
-
-// A grain at rest in the middle of the squeezing box above is dragged along the strain (-1 mm/s
-// there): the kinetic energy it gains came from the damping's moving reference, which
-// Simulation::damping_work counts for the blow-up guard. Energy balance: gained = supplied -
-// dissipated, so the gain is positive and at most the supply (to the leapfrog's 1e-6 of it).
-TEST(Damping, TheSupplyOfTheMovingReferenceIsCounted) {
-  Simulation s = free_grain(1000.0);
-  s.box.walls[0].control = s.box.walls[1].control = WallControl::velocity;
-  s.box.walls[0].inward_speed = s.box.walls[0].velocity = 1e-3;
-  s.box.walls[1].inward_speed = s.box.walls[1].velocity = 3e-3;
-  s.refresh_forces();
-  for (int k = 0; k < 20000; ++k) s.advance();  // c t = 2
-  const double gained = energies(s).kinetic;
-  EXPECT_GT(gained, 0.0);
-  EXPECT_LE(gained, s.damping_work * (1.0 + 1e-6));
-  // Dragged up from rest, v = u (1 - exp(-c t)): by c t = 2 the supply is m u^2 (1 - e^-2) and
-  // the gain m u^2 (1 - e^-2)^2 / 2. Tolerance 1% (u drifts by 0.1% as the walls close in).
-  const double m = 1.0 / s.grains.inv_mass[0], mu2 = m * 1e-3 * 1e-3, f = 1.0 - std::exp(-2.0);
-  EXPECT_NEAR(s.damping_work, mu2 * f, 0.01 * mu2 * f);
-  EXPECT_NEAR(gained, 0.5 * mu2 * f * f, 0.01 * mu2 * f * f);
-}
-
-// End to end: the squeeze of a cloud at solid fraction 0.3 drags its grains inwards, kinetic
-// energy that neither the start nor the walls supplied (the energy guard stopped this run at step
-// 100 before it counted the damping's supply); the run completes, with the damping in its checkpoint.
-TEST(Damping, DampedSqueezeIsNotABlowUp) {
-  const Scene scene = parse_scene(R"(
-seed = 2
-[grains]
-count = 200
-radius = [0.45e-3, 0.9e-3]
-solid_fraction = 0.3
-[material]
-mu = 0.0
+// [run] damping waits for the walls: a servo compression of a cloud at solid fraction 0.3 is
+// far from its 5 kPa after 2000 steps (undamped), the 5 kPa packing of tests/data holds it at
+// once (damped from the first check, step 100), and its restart keeps the damping on.
+TEST(Damping, ActsOnceTheWallsHoldTheirStress) {
+  const std::string settings = R"(
 [walls]
 all = { control = "servo", stress = 5.0e3 }
+[material]
+mu = 0.0
 [run]
-steps = 20000
+steps = 2000
 damping = 1.0e4
-)", "damped.toml");
-  RunOptions o;
-  o.out_dir = std::filesystem::temp_directory_path() / "quicksand-damped-squeeze";
-  o.overwrite = true;
-  std::ostringstream log;
-  const RunResult r = run_scene(scene, o, log);
-  EXPECT_EQ(r.outcome, RunOutcome::completed) << log.str();
-  const Snapshot end = read_checkpoint((o.out_dir / "checkpoint.h5").string());
-  EXPECT_EQ(end.damping, 1.0e4);
-  std::filesystem::remove_all(o.out_dir);
+)";
+  const fs::path dir = fs::temp_directory_path() / "quicksand-damping-settle";
+  auto run = [&](const std::string& grains, const fs::path& out, std::optional<fs::path> restart = {}) {
+    RunOptions o;
+    o.out_dir = out;
+    o.overwrite = true;
+    o.restart = restart;
+    std::ostringstream log;
+    EXPECT_EQ(run_scene(parse_scene(grains + settings, (dir / "s.toml").string()), o, log).outcome,
+              RunOutcome::completed) << log.str();
+    return std::pair{read_checkpoint((out / "checkpoint.h5").string()).damping, log.str()};
+  };
+  const auto cloud = run("seed = 2\n[grains]\ncount = 200\nradius = [0.45e-3, 0.9e-3]\nsolid_fraction = 0.3\n",
+                         dir / "cloud");
+  EXPECT_EQ(cloud.first, 0.0);
+  const std::string packed = "[grains]\nfile = \"" + std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt\"\n";
+  const auto held = run(packed, dir / "packed");
+  EXPECT_EQ(held.first, 1.0e4);
+  EXPECT_NE(held.second.find("hold their stress at step 100: damping 10000"), std::string::npos) << held.second;
+  const auto again = run(packed, dir / "packed", dir / "packed" / "checkpoint.h5");
+  EXPECT_EQ(again.first, 1.0e4);
+  EXPECT_EQ(again.second.find("hold their stress"), std::string::npos) << "switched on twice";
+  fs::remove_all(dir);
 }
 
 const std::string kTriaxial = R"(
