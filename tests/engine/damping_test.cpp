@@ -1,6 +1,6 @@
 // The background damping that settles a sample (Simulation::damping): a free grain's velocity and
 // spin decay as exp(-c t); a run switches it on once its walls hold their stress, and a restart
-// keeps it; the scene puts it in the compression only; a checkpoint stores it.
+// keeps it; a checkpoint stores it (the triaxial scene's [compression] damping: protocol_test.cpp).
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -16,9 +16,7 @@
 #include "engine/runner.hpp"
 #include "engine/simulation.hpp"
 #include "engine/snapshot.hpp"
-#include "engine/triaxial.hpp"
 #include "engine_test_support.hpp"
-#include "scene_error.hpp"
 
 namespace quicksand {
 namespace {
@@ -100,31 +98,6 @@ damping = 1.0e4
   EXPECT_EQ(again.first, 1.0e4);
   EXPECT_EQ(again.second.find("hold their stress"), std::string::npos) << "switched on twice";
   fs::remove_all(dir);
-}
-
-const std::string kTriaxial = R"(
-[grains]
-count = 10
-radius = [0.45e-3, 0.9e-3]
-solid_fraction = 0.3
-[compression]
-mu = 0.0
-steps = 1000
-damping = 500.0
-[shear]
-axial_strain = 0.01
-)";
-
-TEST(Damping, SceneDampsTheCompressionOnly) {
-  const StageScenes stages = stage_scenes(parse_scene(kTriaxial, "s.toml"));
-  EXPECT_EQ(stages.compression.damping, 500.0);
-  EXPECT_EQ(stages.shear.damping, 0.0);
-  const std::string plain = "[grains]\ncount = 10\nradius = [0.45e-3, 0.9e-3]\nsolid_fraction = 0.3\n[run]\nsteps = 10\ndamping = 20.0\n";
-  EXPECT_EQ(parse_scene(plain, "p.toml").damping, 20.0);
-  EXPECT_NE(test::scene_error(kTriaxial + "[run]\ndamping = 5.0\n").find("key 'run.damping'"), std::string::npos);
-  std::string negative = kTriaxial;
-  negative.replace(negative.find("500.0"), 5, "-1.0");
-  EXPECT_NE(test::scene_error(negative).find("key 'compression.damping'"), std::string::npos);
 }
 
 // The stored forces include the damping, so a checkpoint says which; files written before the

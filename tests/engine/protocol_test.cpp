@@ -1,6 +1,6 @@
 // The pieces of the triaxial protocol (PHYSICS.md section 5) on tiny scenes: strain-rate walls and
-// their ramp, the inertial number's rate, the axial-strain stop, the triaxial scene's checks,
-// the compressed-sample check of --from, and series.h5.
+// their ramp, the inertial number's rate, the axial-strain stop, the triaxial scene's checks and
+// its damped compression, the compressed-sample check of --from, and series.h5.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -138,6 +138,22 @@ TEST(Protocol, TriaxialSceneIsChecked) {
   std::string wall = kOneGrain;
   wall.replace(wall.find("strain_rate = 2.0"), 17, "strain_rate = 2.0, velocity = 1.0");
   EXPECT_NE(error_of(wall).find("exactly one of 'velocity'"), std::string::npos);
+}
+
+// [compression] damping settles the compressed sample; the shear is never damped, so a triaxial
+// [run] refuses it.
+TEST(Protocol, OnlyTheCompressionIsDamped) {
+  std::string damped = kTriaxial;
+  damped.replace(damped.find("steps = 1000"), 12, "steps = 1000\ndamping = 500.0");
+  const StageScenes stages = stage_scenes(parse_scene(damped, "s.toml"));
+  EXPECT_EQ(stages.compression.damping, 500.0);
+  EXPECT_EQ(stages.shear.damping, 0.0);
+  EXPECT_NE(error_of(kTriaxial + "[run]\ndamping = 5.0\n").find("key 'run.damping'"), std::string::npos);
+  damped.replace(damped.find("500.0"), 5, "-1.0");
+  EXPECT_NE(error_of(damped).find("key 'compression.damping'"), std::string::npos);
+  const std::string plain = "[grains]\ncount = 10\nradius = [0.45e-3, 0.9e-3]\nsolid_fraction = 0.3\n"
+                            "[run]\nsteps = 10\ndamping = 20.0\n";
+  EXPECT_EQ(parse_scene(plain, "p.toml").damping, 20.0);
 }
 
 // --from must shear the sample the scene describes: another mu0 is named with both values.
