@@ -1,9 +1,12 @@
 # The `quicksand` command wires the parts together.
-# The plotting and study scripts are embedded in the binary, so that the binary alone runs them.
+# The plotting and study scripts, and the module they share, are embedded in the binary, so that
+# the binary alone runs them.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py)
+             ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py
+             ${CMAKE_CURRENT_SOURCE_DIR}/liquefaction.py)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py PLOT_SCRIPT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py STUDY_SCRIPT)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/liquefaction.py LIQUEFACTION_MODULE)
 configure_file(embedded_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_scripts.hpp @ONLY)
 
 add_executable(quicksand quicksand.cpp embedded_python.cpp plot_command.cpp study_command.cpp)

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <utility>
+
+#include "embedded_scripts.hpp"
 
 namespace quicksand::apps {
 
@@ -14,12 +17,19 @@ int run_embedded_python(const std::string& command, const char* script,
   namespace fs = std::filesystem;
   std::string stem = command;
   for (char& c : stem) c = (c == ' ') ? '-' : c;
-  const fs::path file = fs::temp_directory_path() / (stem + "-" + std::to_string(getpid()) + ".py");
-  {
-    std::ofstream out(file);
-    out << script;
+  const fs::path folder = fs::temp_directory_path() / (stem + "-" + std::to_string(getpid()));
+  const fs::path file = folder / "script.py";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  // Python puts the script's folder first on its path, so the script imports the modules there.
+  const std::pair<fs::path, const char*> files[] = {{file, script},
+                                                    {folder / "liquefaction.py", kLiquefactionModule}};
+  for (const auto& [path, text] : files) {
+    std::ofstream out(path);
+    out << text;
     if (!out) {
-      std::cerr << command << ": cannot write " << file << "\n";
+      std::cerr << command << ": cannot write " << path << "\n";
+      fs::remove_all(folder, ec);
       return 1;
     }
   }
@@ -38,7 +48,7 @@ int run_embedded_python(const std::string& command, const char* script,
   }
   int status = 1;
   waitpid(child, &status, 0);
-  fs::remove(file);
+  fs::remove_all(folder, ec);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 

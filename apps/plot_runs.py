@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
+from liquefaction import liquefaction_strain  # noqa: E402
+
 COLUMNS = ("eps_z", "eps_v", "eps_v_cells", "p", "q", "p_eff", "q_eff", "u_b", "cn", "cn_mech")
 
 
@@ -63,7 +65,6 @@ def figure(out_dir, name, runs, draw, xlabel, ylabel, title, styles):
     print(path)
 
 
-LIQUEFIED = 0.1  # p' below this fraction of its peak so far: liquefied (the tests' threshold)
 SUMMARY = [
     ("run", "run"), ("cn0", "initial Cn"), ("cn_mech0", "initial mechanical Cn"),
     ("peak_q", "peak q (kPa)"), ("peak_q_eps_z", "eps_z at peak q (%)"),
@@ -79,17 +80,11 @@ def summarise(label, d):
     """The numbers docs/results.md quotes for one run (strains in %, stresses in kPa)."""
     k = max(range(len(d["q_eff"])), key=lambda i: d["q_eff"][i])
     peak = max(d["p_eff"])
-    liq, so_far = None, -float("inf")   # below 10% of the peak so far: hardening never is
-    for e, p in zip(d["eps_z"], d["p_eff"]):
-        so_far = max(so_far, p)
-        if p < LIQUEFIED * so_far:
-            liq = e
-            break
     return {
         "run": label, "cn0": d["cn"][0], "cn_mech0": d["cn_mech"][0],
         "peak_q": d["q_eff"][k], "peak_q_eps_z": d["eps_z"][k],
         "p0": d["p_eff"][0], "p_peak": peak, "p_low": min(d["p_eff"]), "p_end": d["p_eff"][-1],
-        "q_end": d["q_eff"][-1], "eps_liq": liq,
+        "q_end": d["q_eff"][-1], "eps_liq": liquefaction_strain(d["eps_z"], d["p_eff"]),
         "ub_max": max((u / p for u, p in zip(d["u_b"], d["p"]) if p > 0), default=0.0),
         "cn_end": d["cn"][-1], "eps_v_cells": max(abs(v) for v in d["eps_v_cells"]),
         "eps_v": max(abs(v) for v in d["eps_v"]), "eps_z_end": d["eps_z"][-1],

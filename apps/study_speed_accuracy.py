@@ -70,6 +70,8 @@ import subprocess
 import sys
 import time
 
+from liquefaction import liquefaction_strain
+
 DEFAULT_VALUES = {
     "dt": [0.05, 0.1, 0.3, 0.6, 1.0, 2.0],
     "kw": [0.0, 1e6, 1e7, 1e8],
@@ -87,7 +89,6 @@ LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min",
 EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
 GRID_POINTS = 200
 EPS_END = 0.01
-LIQUEFIED = 0.1   # p' below this fraction of its maximum
 
 FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",
           "cost_ratio", "steps", "grains",
@@ -178,17 +179,6 @@ def monotone(series):
     return out
 
 
-def liquefaction_strain(series):
-    """The first eps_z where p' is below LIQUEFIED of its peak so far (a sample that only
-    hardens never is, whatever its start)."""
-    peak = -math.inf
-    for e, p in zip(monotone(series), series["p_eff"]):
-        peak = max(peak, p)
-        if p < LIQUEFIED * peak:
-            return e
-    return None
-
-
 def measures(series):
     ez = monotone(series)
     end = min(EPS_END, ez[-1])
@@ -196,7 +186,7 @@ def measures(series):
         "eps_z_end": ez[-1],
         "peak_q": max(series["q_eff"]),
         "p_end": interp(end, ez, series["p_eff"]),
-        "eps_liq": liquefaction_strain(series),
+        "eps_liq": liquefaction_strain(ez, series["p_eff"]),
         "max_eps_v": max(abs(v) for v in series["eps_v_cells"]),
     }
 
