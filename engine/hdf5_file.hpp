@@ -122,10 +122,13 @@ struct Reader {
   std::vector<std::int64_t> ints(const std::string& name, long long rows) {
     return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
   }
-  hid_t open_attribute(const std::string& name) const {
+  bool has_attribute(const std::string& name) const {
     const AttributePath at(name);
-    if (H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) <= 0)
-      fail(name, "an attribute");
+    return H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) > 0;
+  }
+  hid_t open_attribute(const std::string& name) const {
+    if (!has_attribute(name)) fail(name, "an attribute");
+    const AttributePath at(name);
     return H5Aopen_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   }
   template <class T>
@@ -138,9 +141,7 @@ struct Reader {
   double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
   // An attribute newer files carry and older ones lack, which then means `absent`.
   double number_or(const std::string& name, double absent) {
-    const AttributePath at(name);
-    if (H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) <= 0) return absent;
-    return number(name);
+    return has_attribute(name) ? number(name) : absent;
   }
   std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
   std::string text(const std::string& name) {
