@@ -8,7 +8,7 @@ setup excluded for every code).
 
 Usage (from anywhere; default paths are relative to the repository root):
   bench/compare_peers.py [--N 14000|2000] [--steps 3000] [--runs 5] [--peers lammps,liggghts,yade|none]
-                         [--rolling] [--quicksand PATH] [--packing-dir DIR] [--skin METRES]
+                         [--rolling] [--quicksand PATH] [--packing FILE] [--skin METRES]
                          [--results-dir DIR] [--out FILE.json]
 Examples:
   bench/compare_peers.py                                   # N=14000, 3000 steps, 5 rounds, all peers
@@ -19,18 +19,24 @@ Configurations: Quicksand 1 thread, Quicksand 2 threads, each installed peer (1 
 with --rolling also Quicksand 1 thread with rolling resistance and LAMMPS's 'rolling' variant (granular +
 SDS rolling: a different law, a cost comparison only).
 
-Quicksand is run as  QUICKSAND --packing DIR/packing5k_N.txt --steps S --threads T [--rolling] [--skin X]
+The packing (default: tests/data/packing5k_2000.txt, bench/peers/packing5k_14000.txt; bench/peers/README.md
+says what they are) is written once as a LAMMPS data file for LAMMPS and LIGGGHTS; YADE reads the text file.
+Quicksand is run as  QUICKSAND --packing PACKING --steps S --threads T [--rolling] [--skin X]
 and must print one line  RESULT {json}  (keys N, steps, threads, rolling, loop_s, setup_s,
 grain_steps_per_s, contacts_per_grain, engine_bytes, engine_bytes_per_grain).
-Peers are run through DIR/run_peers.py CODE N S VARIANT 1 (one run per call), with $PEERS_RESULTS set to a
-fresh folder for this invocation; each run's record is the last line of its TAG.runs.jsonl (field 'loop').
+Peers run bench/peers/lammps.in, liggghts.in and yade_run.py, one thread, one run per round; each one's
+own timer of the timed steps is the record and its output is kept in the results folder.
 A peer whose program (lmp, liggghts, yade) is not on PATH is skipped with a note; a peer that fails is
 dropped from later rounds with a note. Exits non-zero if the Quicksand binary is missing or fails.
 Quote the ratios measured side by side, with nothing else running; the absolute figures are machine noise.
 """
-import argparse, datetime, json, os, platform, shutil, statistics, subprocess, sys, tempfile, time
+import argparse, datetime, json, os, platform, re, shutil, statistics, subprocess, sys, tempfile, time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PEERS_DIR = os.path.join(REPO, 'bench', 'peers')
+PACKINGS = {2000: os.path.join(REPO, 'tests', 'data', 'packing5k_2000.txt'),
+            14000: os.path.join(PEERS_DIR, 'packing5k_14000.txt')}
+DENSITY = 3000
 PEER_PROGRAMS = {'lammps': 'lmp', 'liggghts': 'liggghts', 'yade': 'yade'}
 PEER_NAMES = {'lammps': 'LAMMPS', 'liggghts': 'LIGGGHTS', 'yade': 'YADE'}
 MT_THREADS = 2
@@ -50,7 +56,7 @@ def tail(text, n=15):
 
 
 def run_group(cmd, timeout, env=None, stderr=subprocess.PIPE):
-    """Run cmd in its own process group; on timeout kill the whole group (run_peers.py's child too).
+    """Run cmd in its own process group; on timeout kill the whole group.
     Returns (rc, stdout, stderr); rc is -1 on timeout."""
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=stderr, text=True, env=env, start_new_session=True)
     try:
@@ -107,39 +113,69 @@ def run_quicksand(cfg, a, packing):
                 engine_bytes_per_grain=res.get('engine_bytes_per_grain'), raw=res, cmd=cmd)
 
 
-def run_peer(cfg, a, resdir, rnd):
-    """One run_peers.py call with RUNS=1; the run's record is the newest line of TAG.runs.jsonl."""
-    pk = os.environ.get('PEERS_PACKING', 'packing5k')
-    tag = '%s_%d_%d_%s' % (cfg.code, a.N, a.steps, cfg.variant) + ('' if pk == 'packing' else '_' + pk)
-    jsonl = os.path.join(resdir, tag + '.runs.jsonl')
-    before = sum(1 for _ in open(jsonl)) if os.path.exists(jsonl) else 0
-    cmd = [sys.executable, a.run_peers, cfg.code, str(a.N), str(a.steps), cfg.variant, '1']
-    env = dict(os.environ, PEERS_RESULTS=resdir)
+def read_packing(path):
+    """The packing's box sides (header 'Lx= Ly= Lz=') and its grains as (x, y, z, r) strings."""
+    with open(path) as f:
+        header = f.readline()
+        grains = [line.split() for line in f if line.strip()]
+    box = dict(t.split('=', 1) for t in header.split() if '=' in t)
+    try:
+        return [box[k] for k in ('Lx', 'Ly', 'Lz')], grains
+    except KeyError as e:
+        die('%s: the first line must give the box as Lx=.. Ly=.. Lz=.. (no %s)' % (path, e))
+
+
+def write_lammps_data(packing, path):
+    """LAMMPS's and LIGGGHTS's data file of the packing (atom style sphere: id type diameter density
+    x y z); the box reaches 5% past the walls so that no grain touching one is lost."""
+    sides, grains = read_packing(packing)
+    with open(path, 'w') as f:
+        f.write('%s as a LAMMPS data file; walls at 0 and Lx, Ly, Lz\n\n' % os.path.basename(packing))
+        f.write('%d atoms\n2 atom types\n\n' % len(grains))
+        for side, axis in zip(sides, 'xyz'):
+            pad = 0.05 * float(side)
+            f.write('%r %r %slo %shi\n' % (-pad, float(side) + pad, axis, axis))
+        f.write('\nAtoms # sphere\n\n')
+        for i, (x, y, z, r) in enumerate(grains, 1):
+            f.write('%d 1 %r %d %s %s %s\n' % (i, 2 * float(r), DENSITY, x, y, z))
+    return sides
+
+
+def peer_command(cfg, a, packing, data, sides):
+    if cfg.code == 'yade':
+        return ['yade', '-j1', '-n', '-x', os.path.join(PEERS_DIR, 'yade_run.py'), packing, str(a.steps)]
+    box = []
+    for axis, side in zip(('Lx', 'Ly', 'Lz'), sides):
+        box += ['-var', axis, side]
+    common = ['-var', 'data', data] + box + ['-var', 'nsteps', str(a.steps), '-log', 'none']
+    if cfg.code == 'lammps':
+        return ['lmp', '-in', os.path.join(PEERS_DIR, 'lammps.in'),
+                '-var', 'rolling', '1' if cfg.variant == 'rolling' else '0'] + common
+    return ['liggghts', '-in', os.path.join(PEERS_DIR, 'liggghts.in')] + common
+
+
+def run_peer(cfg, a, packing, data, sides, resdir, rnd):
+    """One run of a peer code, one thread; its own timer of the timed steps ('Loop time' in LAMMPS
+    and LIGGGHTS, a clock around O.run in YADE) is the record."""
+    cmd = peer_command(cfg, a, packing, data, sides)
     t0 = time.perf_counter()
-    rc, out, _ = run_group(cmd, a.timeout, env=env, stderr=subprocess.STDOUT)
+    rc, out, _ = run_group(cmd, a.timeout, env=dict(os.environ, OMP_NUM_THREADS='1'),
+                           stderr=subprocess.STDOUT)
     wall = time.perf_counter() - t0
-    with open(os.path.join(resdir, '%s.round%d.log' % (tag, rnd + 1)), 'w') as f:
+    with open(os.path.join(resdir, '%s.round%d.log' % (cfg.key, rnd + 1)), 'w') as f:
         f.write(' '.join(cmd) + '\n' + out)
-    raw_out = os.path.join(resdir, tag + '.run0.out')    # run_peers.py names it run0 every call: keep a copy
-    if os.path.exists(raw_out):
-        shutil.copyfile(raw_out, os.path.join(resdir, '%s.round%d.out' % (tag, rnd + 1)))
-    rows = [json.loads(l) for l in open(jsonl)] if os.path.exists(jsonl) else []
-    if rc != 0 or len(rows) != before + 1:
-        return None, 'run_peers.py %s failed (rc=%d, %d new records):\n%s' % (
-            cfg.code, rc, len(rows) - before, tail(out))
-    rec = rows[-1]
-    summary = None
-    for l in out.splitlines():
-        if l.startswith('SUMMARY '):
-            try:
-                summary = json.loads(l[len('SUMMARY '):])
-            except ValueError:
-                pass
-    if summary and (summary.get('N') != a.N or summary.get('steps') != a.steps):
-        note('run_peers.py SUMMARY has N=%s steps=%s' % (summary.get('N'), summary.get('steps')))
-    loop = float(rec['loop'])
-    return dict(loop_s=loop, setup_s=rec.get('setup'), wall_s=wall, grain_steps_per_s=a.N * a.steps / loop,
-                Z=rec.get('Z'), raw=rec, cmd=summary.get('cmd') if summary else ' '.join(cmd)), None
+    if cfg.code == 'yade':
+        timed = re.findall(r'^TIMED_SECONDS (\S+)', out, re.M)
+    else:
+        timed = [t for t, n in re.findall(r'Loop time of (\S+) on 1 procs for (\d+) steps', out)
+                 if int(n) == a.steps]
+    contacts = re.findall(r'^CONTACTS_PER_GRAIN (\S+)', out, re.M)
+    if rc != 0 or not timed or not contacts:
+        return None, '%s failed (rc=%d, no timed steps or contact count in its output):\n%s' % (
+            cfg.label, rc, tail(out))
+    loop = float(timed[-1])
+    return dict(loop_s=loop, setup_s=wall - loop, wall_s=wall, grain_steps_per_s=a.N * a.steps / loop,
+                Z=float(contacts[-1]), cmd=' '.join(cmd)), None
 
 
 def mmm(v):
@@ -152,9 +188,10 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--quicksand', default=os.path.join(REPO, 'build', 'bench', 'quicksand_bench_run'),
                     help='Quicksand bench binary (default: REPO/build/bench/quicksand_bench_run)')
-    ap.add_argument('--packing-dir', default=os.path.normpath(os.path.join(REPO, '..', 'shared', 'bench', 'peers')),
-                    help='folder with packing5k_N.txt and run_peers.py (default: REPO/../shared/bench/peers)')
-    ap.add_argument('--N', type=int, default=14000, choices=(14000, 2000), help='grains (default 14000)')
+    ap.add_argument('--packing', default=None,
+                    help='packing file, header Lx= Ly= Lz= then x y z r lines (default: the packing of N grains)')
+    ap.add_argument('--N', type=int, default=14000,
+                    help='grains: 2000 or 14000 (the shipped packings), any with --packing (default 14000)')
     ap.add_argument('--steps', type=int, default=3000, help='timed steps per run (default 3000)')
     ap.add_argument('--runs', type=int, default=5, help='rounds; each runs every configuration once (default 5)')
     ap.add_argument('--peers', default='lammps,liggghts,yade',
@@ -176,20 +213,20 @@ def main():
             'or pass --quicksand PATH' % a.quicksand)
     if not os.access(a.quicksand, os.X_OK):
         die('Quicksand bench binary is not executable: %s' % a.quicksand)
-    a.packing_dir = os.path.abspath(a.packing_dir)
-    packing = os.path.join(a.packing_dir, 'packing5k_%d.txt' % a.N)
+    if a.packing is None and a.N not in PACKINGS:
+        die('no packing of %d grains is shipped (2000, 14000): pass --packing FILE' % a.N)
+    packing = os.path.abspath(a.packing or PACKINGS[a.N])
     if not os.path.isfile(packing):
-        die('packing file not found: %s (see --packing-dir)' % packing)
-    a.run_peers = os.path.join(a.packing_dir, 'run_peers.py')
+        die('packing file not found: %s (see --packing)' % packing)
+    grains = len(read_packing(packing)[1])
+    if grains != a.N:
+        die('%s holds %d grains, not --N %d' % (packing, grains, a.N))
 
     peers = [] if a.peers.strip().lower() in ('none', '') else [p.strip().lower() for p in a.peers.split(',') if p.strip()]
     bad = [p for p in peers if p not in PEER_PROGRAMS]
     if bad:
         die('unknown peer(s) %s; choose from lammps,liggghts,yade or none' % ','.join(bad))
     notes = []
-    if peers and not os.path.isfile(a.run_peers):
-        notes.append('run_peers.py not found in %s: all peers skipped' % a.packing_dir)
-        peers = []
     avail = []
     for p in peers:
         if shutil.which(PEER_PROGRAMS[p]) is None:
@@ -217,6 +254,8 @@ def main():
         else:
             resdir = tempfile.mkdtemp(prefix='quicksand-peers-%s-' % stamp)
         print('peer results and raw outputs: %s' % resdir, flush=True)
+        data = os.path.join(resdir, 'packing_%d.data' % a.N)
+        sides = write_lammps_data(packing, data)
 
     ncpu = os.cpu_count()
     if ncpu is not None and ncpu < MT_THREADS:
@@ -233,7 +272,7 @@ def main():
             if c.kind == 'quicksand':
                 rec, err = run_quicksand(c, a, packing), None
             else:
-                rec, err = run_peer(c, a, resdir, rnd)
+                rec, err = run_peer(c, a, packing, data, sides, resdir, rnd)
             if err:
                 c.failed = err
                 notes.append('%s dropped in round %d: %s (last output: %s; logs in %s)'
