@@ -11,7 +11,7 @@
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/random.hpp"
 #include "engine/resources.hpp"
 #include "engine/runner.hpp"
@@ -106,7 +106,7 @@ int check_command(const std::string& scene_path) {
   sim.prepare();
   if (scene.pore_water) {
     quicksand::pore::MeshReport report;
-    sim.stages.push_back(quicksand::PoreStage::build(*scene.pore_water, sim.grains, sim.box, &report));
+    sim.force_terms.push_back(quicksand::PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, &report));
     std::cout << scene_path << ": pore water mesh: " << quicksand::summary(report) << "\n";
   }
   const quicksand::StableStep stable = quicksand::apply_time_step(scene, sim);
@@ -122,7 +122,7 @@ int measure_command(const std::string& checkpoint) {
   const quicksand::Snapshot snap = quicksand::read_checkpoint(checkpoint);
   quicksand::Simulation s;
   quicksand::restore(s, snap);
-  if (snap.pore_water) s.stages.push_back(std::make_unique<quicksand::PoreStage>(*snap.pore_water, s.grains, s.box));
+  if (snap.pore_water) s.force_terms.push_back(std::make_unique<quicksand::PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
   const Eigen::Matrix3d effective = quicksand::contact_stress(s, true), total = quicksand::wall_stress(s.box);
   const auto eff = quicksand::invariants(effective), tot = quicksand::invariants(total);
   const quicksand::Energies e = quicksand::energies(s);

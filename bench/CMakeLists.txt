@@ -11,9 +11,9 @@ target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DAT
 add_executable(quicksand_stability_sweep stability_sweep.cpp)
 target_link_libraries(quicksand_stability_sweep PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
 target_compile_definitions(quicksand_stability_sweep PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-add_executable(quicksand_stage_cost stage_cost.cpp)
-target_link_libraries(quicksand_stage_cost PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
-target_compile_definitions(quicksand_stage_cost PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_executable(quicksand_feature_cost feature_cost.cpp)
+target_link_libraries(quicksand_feature_cost PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
+target_compile_definitions(quicksand_feature_cost PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_executable(quicksand_inverted_cells inverted_cells.cpp)
 target_link_libraries(quicksand_inverted_cells PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/packing_file.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stability.hpp"
 
@@ -56,12 +56,12 @@ int main(int argc, char** argv) {
   const bool pore = kw >= 0.0;
   quicksand::pore::MeshReport mesh;
   if (pore) {
-    sim.stages.push_back(quicksand::PoreStage::build({kw, cells_per_part, 1}, sim.grains, sim.box, &mesh));
+    sim.force_terms.push_back(quicksand::PoreWaterTerm::build({kw, cells_per_part, 1}, sim.grains, sim.box, &mesh));
     sim.refresh_forces();
   }
   // The peers' fixed dt must be stable here too: the pore stiffness lowers the limit (at Nc = 3
   // below 1e-7 s on the 14000-grain packing), and a blown-up run times nothing.
-  const double dt_crit = quicksand::stable_step(sim.grains, sim.material, sim.stages_omega2()).dt_crit;
+  const double dt_crit = quicksand::stable_step(sim.grains, sim.material, sim.force_terms_omega2()).dt_crit;
   if (sim.dt > dt_crit) {
     std::cerr << "dt = " << sim.dt << " s is above the stability limit " << dt_crit
               << " s of this scene\n";

@@ -12,7 +12,7 @@
 
 #include "engine/contact_records.hpp"
 #include "engine/packing_file.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/series.hpp"
 #include "engine/simulation.hpp"
 #include "export/snapshot_writer.hpp"
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     sim.dt = 1e-7;
     sim.skin = 0.1 * r_min;
     sim.prepare();
-    sim.stages.push_back(quicksand::PoreStage::build({10e6, 33, 1}, sim.grains, sim.box, nullptr));
+    sim.force_terms.push_back(quicksand::PoreWaterTerm::build({10e6, 33, 1}, sim.grains, sim.box, nullptr));
     sim.refresh_forces();
     for (int k = 0; k < 20; ++k) sim.advance();  // friction springs and pore pressures
 

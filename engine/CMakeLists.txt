@@ -20,7 +20,7 @@ add_library(quicksand_engine STATIC
   triaxial.cpp
   run_files.cpp
   runner.cpp
-  pore_stage.cpp
+  pore_water_term.cpp
 )
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
@@ -29,7 +29,7 @@ target_link_libraries(quicksand_engine
   PRIVATE quicksand_warnings)
 
 # The pore-water constraint is a library of its own (it includes only engine/vec3.hpp, so the
-# dependency runs one way: engine -> pore); pore_stage.cpp wires it in as a force stage.
+# dependency runs one way: engine -> pore); pore_water_term.cpp wires it in as a force term.
 add_subdirectory(pore)
 target_link_libraries(quicksand_engine PUBLIC quicksand_pore)
 target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT_VERSION}")

@@ -80,7 +80,7 @@ Energies energies(const Simulation& s) {
                   roll);
   });
   e.wall = s.box.elastic_energy(g, m);
-  for (const auto& stage : s.stages) e.stages += stage->energy();
+  for (const auto& term : s.force_terms) e.force_terms += term->energy();
   return e;
 }
 

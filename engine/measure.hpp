@@ -14,8 +14,8 @@ struct Energies {
   double kinetic = 0.0;  // J, translation + rotation
   double contact = 0.0;  // J, normal, tangential and rolling springs of grain-grain contacts
   double wall = 0.0;     // J, normal springs of wall contacts
-  double stages = 0.0;   // J, stored by the extra stages (pore water)
-  double total() const { return kinetic + contact + wall + stages; }
+  double force_terms = 0.0;   // J, stored by the extra force terms (pore water)
+  double total() const { return kinetic + contact + wall + force_terms; }
 };
 Energies energies(const Simulation& s);
 

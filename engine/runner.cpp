@@ -12,7 +12,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/random.hpp"
 #include "engine/run_files.hpp"
 #include "engine/scene_setup.hpp"
@@ -192,11 +192,11 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
   const bool continued = stored.has_value();
   if (continued) {
     check_continuation(scene, *stored);
-    sim.stages.push_back(std::make_unique<PoreStage>(std::move(*stored), sim.grains, sim.box));
+    sim.force_terms.push_back(std::make_unique<PoreWaterTerm>(std::move(*stored), sim.grains, sim.box));
     out.info["source"] = "checkpoint";
   } else {
     pore::MeshReport r;
-    sim.stages.push_back(PoreStage::build(spec, sim.grains, sim.box, &r));
+    sim.force_terms.push_back(PoreWaterTerm::build(spec, sim.grains, sim.box, &r));
     log << "quicksand: pore water mesh: " << summary(r) << "\n";
     out.info = {{"source", "built"}, {"slivers", r.n_slivers},
                 {"min_relative_volume", r.min_relative_volume},
@@ -208,7 +208,7 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
                 {"seconds", r.triangulation_seconds + r.partition_seconds}};
     out.changed_forces = true;
   }
-  const PoreStage& stage = *find_pore_stage(sim);
+  const PoreWaterTerm& stage = *find_pore_water(sim);
   out.info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
                    {"build", "start"}, {"boundary_layer", spec.boundary_layer},
                    {"layer_reference_volume", stage.constraint().layer_reference_volume()},
@@ -338,7 +338,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       << digits(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
       << " s), " << stop_condition(scene) << "\n";
 
-  InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_stage.hpp)
+  InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_water_term.hpp)
   auto checkpoint_state = [&] {
     Snapshot snap = capture(sim, rng.state());
     snap.stage = *origin;

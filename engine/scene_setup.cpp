@@ -203,7 +203,7 @@ void apply_settings(const Scene& scene, Simulation& s) {
 }
 
 StableStep apply_time_step(const Scene& scene, Simulation& s) {
-  const StableStep stable = stable_step(s.grains, s.material, s.stages_omega2());
+  const StableStep stable = stable_step(s.grains, s.material, s.force_terms_omega2());
   if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
     throw SceneError(scene.path + ": key 'run.dt': expected at most the stability limit dt_crit = " +
                      metres(stable.dt_crit) + " s (docs/physics.md section 2), got " + metres(*scene.dt) +

@@ -15,8 +15,8 @@ void build_state(const Scene& scene, Rng& rng, Simulation& s);
 // material, wall control, servo gain and skin: what listing the contacts needs.
 void apply_settings(const Scene& scene, Simulation& s);
 // The time step: run.dt checked against the stability limit, or dt_safety times the limit, and the
-// servo's default speed cap (which follows dt). The limit includes the stages' stiffness
-// (pore water), so this comes after the stages are attached. Returns the limit it checked.
+// servo's default speed cap (which follows dt). The limit includes the force terms' stiffness
+// (pore water), so this comes after the force terms are attached. Returns the limit it checked.
 StableStep apply_time_step(const Scene& scene, Simulation& s);
 
 }  // namespace quicksand

@@ -9,7 +9,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/hdf5_file.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 
 namespace quicksand {
 namespace {

@@ -188,13 +188,13 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
   report_.contacts =
       contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
   const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, damping, kick_dt); };
-  if (stages.empty()) {
+  if (force_terms.empty()) {
     // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
     box.add_contact_forces(grains, material, finish);
     return report_.contacts;
   }
   box.add_contact_forces(grains, material);
-  for (auto& s : stages) s->add_forces(grains, box, grains.force);
+  for (auto& term : force_terms) term->add_forces(grains, box, grains.force);
   const std::int64_t n = static_cast<std::int64_t>(grains.size());
 #pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
   for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));
@@ -232,9 +232,9 @@ StepReport Simulation::advance() {
   return report_;
 }
 
-double Simulation::stages_omega2() const {
+double Simulation::force_terms_omega2() const {
   double w2 = 0.0;
-  for (const auto& s : stages) w2 += s->max_stiffness_over_mass(grains);
+  for (const auto& term : force_terms) w2 += term->max_stiffness_over_mass(grains);
   return w2;
 }
 

@@ -1,5 +1,5 @@
-// The state of a run and one time step: an ordered list of stages (integrate, relist when stale,
-// contact forces, wall forces, extra stages such as pore water, integrate, servo). Everything needed
+// The state of a run and one time step: an ordered sequence of steps (integrate, relist when stale,
+// contact forces, wall forces, extra force terms such as pore water, integrate, servo). Everything needed
 // to continue is plain data here, which is what a checkpoint stores.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include "engine/contacts.hpp"
 #include "engine/grains.hpp"
 #include "engine/material.hpp"
-#include "engine/stage.hpp"
+#include "engine/force_term.hpp"
 #include "engine/walls.hpp"
 
 namespace quicksand {
@@ -37,7 +37,7 @@ class Simulation {
   // that load no contact, which neither the contact dashpots nor a force-proportional damping
   // can stop. It only dissipates. 0 in every physical stage (the runner decides when it acts).
   double damping = 0.0;
-  std::vector<std::unique_ptr<ForceStage>> stages;
+  std::vector<std::unique_ptr<ForceTerm>> force_terms;
 
   // Sorts the grains spatially (once, before any history exists), lists the contacts and
   // evaluates the forces of the initial state, which the first half-kick needs.
@@ -51,14 +51,14 @@ class Simulation {
   // from the same motion, and its walls' dashpots see the same approach speeds.
   void set_affine(bool on);
   // Re-evaluates the forces of the current state without advancing any spring (the start of a
-  // run, or after a change of material or stages).
+  // run, or after a change of material or force terms).
   ContactStats refresh_forces() { return evaluate_forces(0.0, 0.0); }
 
   const Contacts& contacts() const { return contacts_; }
   Contacts& contacts() { return contacts_; }
   const StepReport& last_report() const { return report_; }
   std::size_t bytes() const { return grains.bytes() + contacts_.bytes(); }
-  double stages_omega2() const;
+  double force_terms_omega2() const;
 
  private:
   Bounds list_bounds() const;

@@ -24,7 +24,7 @@ Snapshot capture(const Simulation& s, const std::string& rng_state) {
   copy_plain_state(snap, s);
   snap.springs = s.contacts().records(s.grains);
   snap.rng_state = rng_state;
-  if (const PoreStage* pore = find_pore_stage(s)) snap.pore_water = pore->record();
+  if (const PoreWaterTerm* pore = find_pore_water(s)) snap.pore_water = pore->record();
   return snap;
 }
 
@@ -36,8 +36,8 @@ void restore(Simulation& s, const Snapshot& snap) {
 
 void restore_with_pore_water(Simulation& s, const Snapshot& snap) {
   restore(s, snap);
-  s.stages.clear();
-  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
+  s.force_terms.clear();
+  if (snap.pore_water) s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
 }
 
 }  // namespace quicksand

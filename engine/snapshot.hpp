@@ -11,7 +11,7 @@
 #include "engine/contacts.hpp"
 #include "engine/grains.hpp"
 #include "engine/material.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/simulation.hpp"
 #include "engine/walls.hpp"
 
@@ -34,13 +34,13 @@ struct Snapshot {
   double damping = 0.0;  // 1/s, Simulation::damping: the stored forces include it
   std::int64_t step = 0;
   std::string rng_state;  // the scene RNG (std::mt19937_64 text form)
-  std::optional<PoreWaterRecord> pore_water;  // the pore stage, when the run has one
+  std::optional<PoreWaterRecord> pore_water;  // the pore-water term, when the run has one
   StageOrigin stage;
 };
 
 Snapshot capture(const Simulation& s, const std::string& rng_state);
 // Puts the snapshot's state into s and relists its contacts. Stages are left as they are: the
-// caller decides whether the scene continues the snapshot's pore water (PoreStage from the record).
+// caller decides whether the scene continues the snapshot's pore water (PoreWaterTerm from the record).
 void restore(Simulation& s, const Snapshot& snap);
 // restore() with the snapshot's own pore water as the stage: the state exactly as it was, to look
 // at (the last good state of a blown-up run), not to continue with another scene.

@@ -18,7 +18,7 @@ StableStep stable_step(const Grains& g, const Material& m, double extra_omega2) 
   }
   StableStep s;
   s.omega2_contacts = worst;
-  s.omega2_stages = extra_omega2;
+  s.omega2_force_terms = extra_omega2;
   // Stiffnesses acting on one grain add: the pore springs come on top of the contact springs.
   const double omega2 = worst + extra_omega2;
   s.dt_crit = omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();

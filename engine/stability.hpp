@@ -16,10 +16,10 @@ inline constexpr double kCoordination = 6.0;
 struct StableStep {
   double dt_crit = 0.0;          // s
   double omega2_contacts = 0.0;  // 1/s^2, from the contact springs
-  double omega2_stages = 0.0;    // 1/s^2, from other stages (pore water)
+  double omega2_force_terms = 0.0;  // 1/s^2, from the extra force terms (pore water)
 };
 
-// `extra_omega2` is the largest stiffness-over-mass of the other stages (ForceStage).
+// `extra_omega2` is the largest stiffness-over-mass of the extra force terms (ForceTerm).
 StableStep stable_step(const Grains& g, const Material& m, double extra_omega2 = 0.0);
 
 }  // namespace quicksand

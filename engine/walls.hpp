@@ -25,7 +25,7 @@ struct Wall {
   double inward_speed = 0.0;    // m/s, its speed now; set by the servo for `servo`
   double target_stress = 0.0;   // Pa, compression positive (servo)
   // Results of the last force evaluation:
-  // N, normal force the grains (and the stages: the pore water's boundary layer) exert on the
+  // N, normal force the grains (and the force terms: the pore water's boundary layer) exert on the
   // wall, outward positive, and its static part (kn overlap, the water's push), which the servo
   // controls.
   double force = 0.0;

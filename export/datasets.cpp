@@ -17,7 +17,7 @@
 
 #include "engine/contact_records.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 
 namespace quicksand::vtk_export {
 namespace {
@@ -148,7 +148,7 @@ vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s) {
 }
 
 vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
-  if (!find_pore_stage(s)) return nullptr;
+  if (!find_pore_water(s)) return nullptr;
   const std::vector<PoreCellRecord> cells = pore_records(s);
   const std::size_t n = cells.size();
   const Grains& g = s.grains;
@@ -178,7 +178,7 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
   add_field_data(data, s);
   // The water between the mesh's hull and the walls is no cell: its pressure and volumes go with
   // the pores as field data (zeros without the layer), so u_b can be recomputed from the files.
-  const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
+  const pore::PoreConstraint& water = find_pore_water(s)->constraint();
   auto layer = doubles("boundary_layer", 3, 1);
   layer->SetValue(0, water.layer_pressure());
   layer->SetValue(1, water.layer_volume());

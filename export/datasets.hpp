@@ -17,7 +17,7 @@ namespace quicksand::vtk_export {
 
 vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s);
 vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s);
-// Null for a dry run (no pore stage).
+// Null for a dry run (no pore-water term).
 vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s);
 vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s);
 

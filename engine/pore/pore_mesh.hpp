@@ -63,7 +63,7 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
 
 // How many meshes build_pore_mesh has triangulated in this process (any thread). A dry scene must
 // leave it unchanged: a stage the scene does not enable costs nothing (issue 6). Read by a test and
-// by bench/stage_cost.cpp.
+// by bench/feature_cost.cpp.
 std::size_t pore_meshes_built();
 
 }  // namespace quicksand::pore

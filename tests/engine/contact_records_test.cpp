@@ -7,7 +7,7 @@
 
 #include "engine/contact_records.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {
@@ -152,12 +152,12 @@ TEST(ContactRecords, PoreCells) {
   test::load_packing(s, test::paper_material(0.2, 0.2), 0.3);
   s.prepare();
   EXPECT_TRUE(pore_records(s).empty());  // dry
-  s.stages.push_back(PoreStage::build({10e6, 33, 1}, s.grains, s.box, nullptr));
+  s.force_terms.push_back(PoreWaterTerm::build({10e6, 33, 1}, s.grains, s.box, nullptr));
   s.refresh_forces();
   s.box.walls[1].control = WallControl::velocity;
   s.box.walls[1].inward_speed = 0.01;
   for (int k = 0; k < 200; ++k) s.advance();
-  const pore::PoreConstraint& c = find_pore_stage(s)->constraint();
+  const pore::PoreConstraint& c = find_pore_water(s)->constraint();
   const std::vector<PoreCellRecord> cells = pore_records(s);
   ASSERT_EQ(cells.size(), c.n_cells());
   double uv = 0.0;

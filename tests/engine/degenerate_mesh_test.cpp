@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stability.hpp"
 #include "engine_test_support.hpp"
@@ -93,10 +93,10 @@ TEST(DegenerateMesh, LatticesBuildAndRunFinite) {
       Simulation s;
       load(s, lattice);
       pore::MeshReport report;
-      s.stages.push_back(PoreStage::build({10e6, nc, 1}, s.grains, s.box, &report));
+      s.force_terms.push_back(PoreWaterTerm::build({10e6, nc, 1}, s.grains, s.box, &report));
       s.refresh_forces();
-      const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
-      const double bound = s.stages_omega2();
+      const pore::PoreConstraint& water = find_pore_water(s)->constraint();
+      const double bound = s.force_terms_omega2();
       ASSERT_TRUE(std::isfinite(bound) && bound > 0.0) << bound;
       const StableStep stable = stable_step(s.grains, s.material, bound);
       s.dt = Scene{}.dt_safety * stable.dt_crit;

@@ -19,7 +19,7 @@
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/series.hpp"
@@ -35,16 +35,16 @@ namespace fs = std::filesystem;
 
 constexpr double kKw = 10e6;  // Pa, Table I
 
-// Builds the pore stage on the prepared grains and evaluates the forces with it.
-const PoreStage& add_pore_water(Simulation& s, double kw, double cells_per_part,
+// Builds the pore-water term on the prepared grains and evaluates the forces with it.
+const PoreWaterTerm& add_pore_water(Simulation& s, double kw, double cells_per_part,
                                 bool layer = true) {
-  s.stages.push_back(PoreStage::build({kw, cells_per_part, 1, layer}, s.grains, s.box, nullptr));
+  s.force_terms.push_back(PoreWaterTerm::build({kw, cells_per_part, 1, layer}, s.grains, s.box, nullptr));
   s.refresh_forces();
-  return *find_pore_stage(s);
+  return *find_pore_water(s);
 }
 
 double dt_crit(const Simulation& s) {
-  return stable_step(s.grains, s.material, s.stages_omega2()).dt_crit;
+  return stable_step(s.grains, s.material, s.force_terms_omega2()).dt_crit;
 }
 
 double total_mass(const Grains& g) {
@@ -68,7 +68,7 @@ TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
   test::load_packing(s, test::paper_material(/*mu=*/0.0, /*e=*/1.0), 1.0);
   s.prepare();
   const Energies at_rest = energies(s);
-  const PoreStage& water = add_pore_water(s, kKw, 33);
+  const PoreWaterTerm& water = add_pore_water(s, kKw, 33);
   s.dt = 0.08 * dt_crit(s);
   const double elastic = at_rest.contact + at_rest.wall;
   test::randomise_velocities(s.grains, std::sqrt(2.0 * elastic / (3.0 * total_mass(s.grains))), 0.0,
@@ -83,7 +83,7 @@ TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
     s.advance();
     const Energies e = energies(s);
     max_error = std::max(max_error, std::abs(e.total() - s.wall_work - e0) / e0);
-    max_pore = std::max(max_pore, e.stages);
+    max_pore = std::max(max_pore, e.force_terms);
     max_layer = std::max(max_layer, std::abs(water.constraint().layer_pressure()));
   }
   EXPECT_LT(max_error, 1e-4);
@@ -105,7 +105,7 @@ TEST(PoreWater, LayerPushOnAWallIsMinusTheEnergyGradient) {
   Simulation s;
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
   s.prepare();
-  const std::unique_ptr<PoreStage> water = PoreStage::build({kKw, 33, 1}, s.grains, s.box, nullptr);
+  const std::unique_ptr<PoreWaterTerm> water = PoreWaterTerm::build({kKw, 33, 1}, s.grains, s.box, nullptr);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> jiggle(-1e-7, 1e-7);  // m, about 2e-4 R
   for (Vec3& x : s.grains.position) x += Vec3{jiggle(rng), jiggle(rng), jiggle(rng)};
@@ -160,7 +160,7 @@ Squeeze squeeze(Simulation& s, double speed, double lateral, int steps) {
     out.finite = std::isfinite(e);
     out.max_energy_ratio = std::max(out.max_energy_ratio, e / (e0 + s.wall_work));
   }
-  out.eps_cells = -find_pore_stage(s)->constraint().volumetric_strain();
+  out.eps_cells = -find_pore_water(s)->constraint().volumetric_strain();
   return out;
 }
 
@@ -202,7 +202,7 @@ TEST(PoreWater, WaterKeepsTheVolumeOfASqueezedPacking) {
   Simulation wet, dry;
   loosened_packing(wet);
   loosened_packing(dry);
-  const PoreStage& water = add_pore_water(wet, kKw, 33);
+  const PoreWaterTerm& water = add_pore_water(wet, kKw, 33);
   add_pore_water(dry, 0.0, 33);
   // One dt for both, the default fraction of the stable step with the water.
   wet.dt = dry.dt = Scene{}.dt_safety * dt_crit(wet);
@@ -271,7 +271,7 @@ TEST(PoreWater, FirstInvertedCellIsReportedOnce) {
   Simulation s;
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
   s.prepare();
-  const PoreStage& water = add_pore_water(s, kKw, 33);
+  const PoreWaterTerm& water = add_pore_water(s, kKw, 33);
   InversionWatch watch(s);
   ASSERT_EQ(water.constraint().inverted_cells(), 0u);
   EXPECT_EQ(watch.check(s), "");
@@ -525,7 +525,7 @@ Simulation restored(const fs::path& dir) {
   const Snapshot snap = read_checkpoint((dir / "checkpoint.h5").string());
   Simulation s;
   restore(s, snap);
-  if (snap.pore_water) s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
+  if (snap.pore_water) s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
   return s;
 }
 
@@ -533,7 +533,7 @@ Simulation restored(const fs::path& dir) {
 // 4: the walls' stress is the contacts' plus the whole water's); returns the largest difference of
 // the diagonal over p.
 double static_identity_error(const Simulation& s) {
-  const PoreStage* water = find_pore_stage(s);
+  const PoreWaterTerm* water = find_pore_water(s);
   const double v = s.box.volume();
   const Eigen::Matrix3d walls = v * wall_stress(s.box);
   const Eigen::Matrix3d rhs = v * contact_stress(s, true) +

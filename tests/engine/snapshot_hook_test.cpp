@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "engine/checkpoint.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/triaxial.hpp"
@@ -47,7 +47,7 @@ RunResult run(const std::string& text, const fs::path& out, Seen& seen,
   o.stop = stop;
   o.outputs.snapshot = [&](const Simulation& s) {
     seen.steps.push_back(s.step);
-    seen.with_pores.push_back(find_pore_stage(s) != nullptr);
+    seen.with_pores.push_back(find_pore_water(s) != nullptr);
     EXPECT_GT(s.box.reference_volume(), 0.0);
   };
   std::ostringstream log;

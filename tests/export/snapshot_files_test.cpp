@@ -20,7 +20,7 @@
 
 #include "engine/contact_records.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine_test_support.hpp"

@@ -12,7 +12,7 @@
 
 #include "engine/checkpoint.hpp"
 #include "engine/measure.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/series.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/triaxial.hpp"
@@ -95,8 +95,8 @@ void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
   ASSERT_TRUE(snap.pore_water.has_value());
   Simulation s;
   restore(s, snap);
-  s.stages.push_back(std::make_unique<PoreStage>(*snap.pore_water, s.grains, s.box));
-  const pore::PoreConstraint& water = find_pore_stage(s)->constraint();
+  s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
+  const pore::PoreConstraint& water = find_pore_water(s)->constraint();
   double weighted = 0.0, v0 = 0.0;
   for (std::int32_t p = 0; p < water.n_parts(); ++p) {
     weighted += water.part_pressure(p) * water.part_reference_volume(p);

@@ -1,4 +1,4 @@
-// "Stages a scene does not enable cost nothing" (issue 6), measured in one process, the variants
+// "Features a scene does not enable cost nothing" (issue 6), measured in one process, the variants
 // interleaved round by round so a busy neighbour slows them all alike; medians over the rounds.
 // - A dry scene never triangulates: the pore meshes built by a dry run_scene (0) against a wet one.
 // - Rolling resistance off against on: the bare step loop (Simulation::advance) on the same state.
@@ -24,7 +24,7 @@
 
 #include "engine/measure.hpp"
 #include "engine/pore/pore_mesh.hpp"
-#include "engine/pore_stage.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/scene_setup.hpp"
@@ -60,7 +60,7 @@ void prepare(const Scene& scene, Simulation& sim) {
   apply_settings(scene, sim);
   sim.prepare();
   if (scene.pore_water) {
-    sim.stages.push_back(PoreStage::build(*scene.pore_water, sim.grains, sim.box, nullptr));
+    sim.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, nullptr));
     sim.refresh_forces();
   }
   apply_time_step(scene, sim);
@@ -128,7 +128,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Cost of the stages a scene does not enable"};
+  CLI::App app{"Cost of the features a scene does not enable"};
   std::string packing = QUICKSAND_TEST_DATA "/packing5k_2000.txt";
   std::int64_t steps = 5000;
   int rounds = 5, threads = 1;
@@ -139,10 +139,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
   packing = fs::absolute(packing).string();
-  const fs::path dir = fs::temp_directory_path() / "quicksand-stage-cost";
+  const fs::path dir = fs::temp_directory_path() / "quicksand-feature-cost";
 
   auto scene = [&](bool rolling, std::int64_t interval, bool pore) {
-    return parse_scene(scene_text(packing, steps, rolling, interval, pore), "stage_cost.toml");
+    return parse_scene(scene_text(packing, steps, rolling, interval, pore), "feature_cost.toml");
   };
   const Scene rolling_off = scene(false, steps, false), rolling_on = scene(true, steps, false);
   const Scene dry_rows = scene(false, 1000, false);

@@ -1,4 +1,4 @@
-// The pore-water constraint of engine/pore (docs/physics.md section 3) as a force stage of the
+// The pore-water constraint of engine/pore (docs/physics.md section 3) as a force term of the
 // simulation, and what a checkpoint keeps of it. CGAL stays behind build_pore_mesh.
 #pragma once
 
@@ -13,11 +13,11 @@
 #include "engine/scene.hpp"
 #include "engine/series.hpp"
 #include "engine/simulation.hpp"
-#include "engine/stage.hpp"
+#include "engine/force_term.hpp"
 
 namespace quicksand {
 
-// The stage as plain data: the mesh with its partition and reference volumes (a restart must reuse
+// The term as plain data: the mesh with its partition and reference volumes (a restart must reuse
 // them: rebuilding would act as a drainage event), the boundary layer's reference volume V0_L
 // (none: the paper's hull-only mesh), the settings it was built with, and the pore stiffness bound
 // of the state it was built on.
@@ -30,18 +30,18 @@ struct PoreWaterRecord {
   double stiffness_over_mass = 0.0;  // 1/s^2
 };
 
-class PoreStage final : public ForceStage {
+class PoreWaterTerm final : public ForceTerm {
  public:
   // Validates the record against the grains (std::invalid_argument) and evaluates the volumes at
   // the grains' positions and the box's, so that energy() and the measures describe this state
   // from the start (a restored state keeps its stored grain and wall forces, which already hold the
   // pore forces).
-  PoreStage(PoreWaterRecord record, const Grains& g, const Box& box);
+  PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box& box);
   // Triangulates the grains' current centres and partitions the cells (build_pore_mesh; `report`
   // may be null), takes the boundary layer's V0_L from the box if the spec asks for the layer, then
   // bounds the pore stiffness on them. The mesh holds local grain indices: the grains must be in
   // their final order (Simulation::prepare sorts them), never reordered after.
-  static std::unique_ptr<PoreStage> build(const PoreWaterSpec& spec, const Grains& g,
+  static std::unique_ptr<PoreWaterTerm> build(const PoreWaterSpec& spec, const Grains& g,
                                           const Box& box, pore::MeshReport* report);
 
   const char* name() const override { return "pore_water"; }
@@ -66,8 +66,8 @@ class PoreStage final : public ForceStage {
   double stiffness_over_mass_;
 };
 
-// The simulation's pore stage, or null for a dry run.
-const PoreStage* find_pore_stage(const Simulation& s);
+// The simulation's pore-water term, or null for a dry run.
+const PoreWaterTerm* find_pore_water(const Simulation& s);
 
 // The pore-water measures of docs/physics.md section 4 after the last force evaluation; all zero for a
 // dry run (series.csv has no blanks).
