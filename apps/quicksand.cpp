@@ -16,7 +16,7 @@
 #include "engine/resources.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene_setup.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 #include "engine/triaxial.hpp"
 #include "plot_command.hpp"
 #include "study_command.hpp"
@@ -119,16 +119,16 @@ int check_command(const std::string& scene_path) {
 
 // The measurements of docs/physics.md section 4 of a checkpoint's state, for a look without ParaView.
 int measure_command(const std::string& checkpoint) {
-  const quicksand::Snapshot snap = quicksand::read_checkpoint(checkpoint);
+  const quicksand::SavedState saved = quicksand::read_checkpoint(checkpoint);
   quicksand::Simulation s;
-  quicksand::restore(s, snap);
-  if (snap.pore_water) s.force_terms.push_back(std::make_unique<quicksand::PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
+  quicksand::restore(s, saved);
+  if (saved.pore_water) s.force_terms.push_back(std::make_unique<quicksand::PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
   const Eigen::Matrix3d effective = quicksand::contact_stress(s, true), total = quicksand::wall_stress(s.box);
   const auto eff = quicksand::invariants(effective), tot = quicksand::invariants(total);
   const quicksand::Energies e = quicksand::energies(s);
   const quicksand::Coordination cn = quicksand::coordination(s);
   const Eigen::IOFormat rows(6, 0, " ", "\n", "    ");
-  std::cout << checkpoint << ": step " << snap.step << ", time " << snap.time << " s, "
+  std::cout << checkpoint << ": step " << saved.step << ", time " << saved.time << " s, "
             << s.grains.size() << " grains\n"
             << "  effective stress (Christoffersen, wall contacts included), Pa:\n" << effective.format(rows)
             << "\n  total stress (walls), Pa:\n" << total.format(rows) << "\n"

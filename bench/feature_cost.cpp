@@ -29,7 +29,7 @@
 #include "engine/scene.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/series.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 
 namespace {
 

@@ -33,27 +33,27 @@ int main(int argc, char** argv) {
   std::string path;
   app.add_option("checkpoint", path, "a run's checkpoint.h5 with pore water")->required();
   CLI11_PARSE(app, argc, argv);
-  const Snapshot snap = read_checkpoint(path);
-  if (!snap.pore_water) {
+  const SavedState saved = read_checkpoint(path);
+  if (!saved.pore_water) {
     std::fprintf(stderr, "%s: no pore water\n", path.c_str());
     return 2;
   }
-  const pore::PoreMesh& mesh = snap.pore_water->mesh;
-  const auto& x = snap.grains.position;
+  const pore::PoreMesh& mesh = saved.pore_water->mesh;
+  const auto& x = saved.grains.position;
   const std::vector<pore::Cell> neighbours = pore::face_neighbours(mesh.cells);
   const double mean_v0 =
       std::accumulate(mesh.reference_volume.begin(), mesh.reference_volume.end(), 0.0) /
       static_cast<double>(mesh.cells.size());
   const double mean_r =
-      std::accumulate(snap.grains.radius.begin(), snap.grains.radius.end(), 0.0) /
-      static_cast<double>(snap.grains.size());
+      std::accumulate(saved.grains.radius.begin(), saved.grains.radius.end(), 0.0) /
+      static_cast<double>(saved.grains.size());
   Tally all, inverted;
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
     const pore::Cell& v = mesh.cells[c];
     const Vec3 centroid = 0.25 * (x[v[0]] + x[v[1]] + x[v[2]] + x[v[3]]);
     double wall = 1e300;
     for (int w = 0; w < Box::kWalls; ++w)
-      wall = std::min(wall, std::abs(centroid[Box::axis(w)] - snap.box.walls[w].position));
+      wall = std::min(wall, std::abs(centroid[Box::axis(w)] - saved.box.walls[w].position));
     const bool hull = std::count(neighbours[c].begin(), neighbours[c].end(), pore::kHull) > 0;
     for (Tally* t : {&all, &inverted}) {
       if (t == &inverted && pore::tet_volume(x[v[0]], x[v[1]], x[v[2]], x[v[3]]) > 0.0) continue;
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       t->near_wall += wall < 2.0 * mean_r;
     }
   }
-  std::printf("%s: step %lld\n", path.c_str(), static_cast<long long>(snap.step));
+  std::printf("%s: step %lld\n", path.c_str(), static_cast<long long>(saved.step));
   all.print("all");
   if (inverted.cells) inverted.print("inverted");
   return 0;

@@ -10,7 +10,7 @@ add_library(quicksand_engine STATIC
   contact_records.cpp
   packing_file.cpp
   scene.cpp
-  snapshot.cpp
+  saved_state.cpp
   generator.cpp
   resources.cpp
   scene_setup.cpp

@@ -21,24 +21,24 @@ using hdf5::silence_hdf5;
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const Snapshot& snap) {
+void write_checkpoint(const std::string& path, const SavedState& saved) {
   hdf5::write_sealed<CheckpointError>(path, [&](Writer& w) {
     w.attribute("format", std::string("quicksand-checkpoint"));
     w.attribute("version", std::int64_t{kCheckpointVersion});
-    w.attribute("step", snap.step);
-    w.attribute("time", snap.time);
-    w.attribute("dt", snap.dt);
-    w.attribute("skin", snap.skin);
-    w.attribute("wall_work", snap.wall_work);
-    w.attribute("damping", snap.damping);
-    w.attribute("affine", std::int64_t{snap.box.affine ? 1 : 0});  // how the stored wall forces were made
-    w.attribute("rng_state", snap.rng_state);
-    w.attribute("stage_start_step", snap.stage.start_step);
-    w.attribute("stage_energy_reference", snap.stage.energy_reference);
-    const Material& m = snap.material;
+    w.attribute("step", saved.step);
+    w.attribute("time", saved.time);
+    w.attribute("dt", saved.dt);
+    w.attribute("skin", saved.skin);
+    w.attribute("wall_work", saved.wall_work);
+    w.attribute("damping", saved.damping);
+    w.attribute("affine", std::int64_t{saved.box.affine ? 1 : 0});  // how the stored wall forces were made
+    w.attribute("rng_state", saved.rng_state);
+    w.attribute("stage_start_step", saved.stage.start_step);
+    w.attribute("stage_energy_reference", saved.stage.energy_reference);
+    const Material& m = saved.material;
     w.doubles("material", {m.kn, m.kt, m.mu, m.restitution, m.rolling_stiffness, m.rolling_friction});
 
-    const Grains& g = snap.grains;
+    const Grains& g = saved.grains;
     w.group("grains");
     w.ints("grains/id", g.id);
     w.vec3s("grains/position", g.position);
@@ -52,7 +52,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
 
     std::vector<std::int64_t> id_i, id_j;
     std::vector<Vec3> tangential, rolling;
-    for (const SpringRecord& r : snap.springs) {
+    for (const SpringRecord& r : saved.springs) {
       id_i.push_back(r.id_i);
       id_j.push_back(r.id_j);
       tangential.push_back(r.springs.tangential);
@@ -66,7 +66,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
 
     std::vector<std::int64_t> control, contacts;
     std::vector<double> position, speed, target, force, elastic;
-    for (const Wall& wall : snap.box.walls) {
+    for (const Wall& wall : saved.box.walls) {
       control.push_back(static_cast<std::int64_t>(wall.control));
       contacts.push_back(wall.contacts);
       position.push_back(wall.position);
@@ -83,12 +83,12 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
     w.doubles("walls/target_stress", target);
     w.doubles("walls/force", force);
     w.doubles("walls/elastic_force", elastic);
-    w.doubles("walls/servo", {snap.box.servo.gain, snap.box.servo.max_speed});
-    const auto& ref = snap.box.reference_length;
+    w.doubles("walls/servo", {saved.box.servo.gain, saved.box.servo.max_speed});
+    const auto& ref = saved.box.reference_length;
     w.doubles("walls/reference_length", {ref[0], ref[1], ref[2]});
 
-    if (snap.pore_water) {
-      const PoreWaterRecord& pw = *snap.pore_water;
+    if (saved.pore_water) {
+      const PoreWaterRecord& pw = *saved.pore_water;
       const pore::PoreMesh& mesh = pw.mesh;
       w.group("pore_water");
       w.dataset("pore_water/cells", H5T_NATIVE_INT32, mesh.cells.data(), mesh.cells.size(), 4);
@@ -107,7 +107,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snap) {
 
 namespace {
 
-Snapshot read_verified(const std::string& path) {
+SavedState read_verified(const std::string& path) {
   silence_hdf5();
   if (!std::filesystem::exists(path)) throw CheckpointError(path + ": no such checkpoint file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw CheckpointError(path + ": not an HDF5 file (corrupt or truncated checkpoint)");
@@ -122,7 +122,7 @@ Snapshot read_verified(const std::string& path) {
                           (version < kCheckpointVersion ? " (written by an older Quicksand, before "
                                                           "checkpoints carried digests)" : ""));
   r.verify_digests();
-  Snapshot s;
+  SavedState s;
   s.step = r.integer("step");
   s.time = r.number("time");
   s.dt = r.number("dt");
@@ -220,7 +220,7 @@ Snapshot read_verified(const std::string& path) {
 
 }  // namespace
 
-Snapshot read_checkpoint(const std::string& path) {
+SavedState read_checkpoint(const std::string& path) {
   try {
     return read_verified(path);
   } catch (const std::length_error&) {  // an extent no file of this size holds

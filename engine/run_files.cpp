@@ -63,11 +63,11 @@ void RunFiles::snapshot(const Simulation& s) {
   snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s); });
 }
 
-void RunFiles::checkpoint(const Snapshot& snap) {
+void RunFiles::checkpoint(const SavedState& saved) {
   if (series_failed_) return;  // a continuation from here would lack the row that failed
-  if (guarded("the checkpoint of step " + std::to_string(snap.step),
-              [&] { write_checkpoint(checkpoint_path().string(), snap); }))
-    checkpoint_step_ = snap.step;
+  if (guarded("the checkpoint of step " + std::to_string(saved.step),
+              [&] { write_checkpoint(checkpoint_path().string(), saved); }))
+    checkpoint_step_ = saved.step;
   guarded("series.h5", [&] { series_->save_h5(); });
 }
 

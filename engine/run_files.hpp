@@ -12,7 +12,7 @@
 
 #include "engine/runner.hpp"
 #include "engine/series.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 
 namespace quicksand {
 
@@ -29,7 +29,7 @@ class RunFiles {
 
   void row(const Simulation& s);
   void snapshot(const Simulation& s);  // at most once per step
-  void checkpoint(const Snapshot& snap);  // checkpoint.h5, then series.h5 from the rows so far
+  void checkpoint(const SavedState& saved);  // checkpoint.h5, then series.h5 from the rows so far
   void grains(const Grains& g);           // grains.csv
 
   bool failed() const { return !failure_.empty(); }

@@ -276,24 +276,24 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   std::optional<PoreWaterRecord> stored_pore;
   std::optional<StageOrigin> origin;  // a continuation's, from its checkpoint; else set below
   if (options.restart) {
-    Snapshot snap = read_checkpoint(options.restart->string());
-    restore(sim, snap);
-    stored_affine = snap.box.affine;
-    if (continuation) origin = snap.stage;
+    SavedState saved = read_checkpoint(options.restart->string());
+    restore(sim, saved);
+    stored_affine = saved.box.affine;
+    if (continuation) origin = saved.stage;
     else sim.box.set_reference();
-    rng.set_state(snap.rng_state);
-    stored_pore = std::move(snap.pore_water);
+    rng.set_state(saved.rng_state);
+    stored_pore = std::move(saved.pore_water);
     // The damping stays on where it was (with the scene's rate; see settle()).
-    sim.damping = snap.damping > 0.0 ? scene.damping : 0.0;
+    sim.damping = saved.damping > 0.0 ? scene.damping : 0.0;
     // A continuation with the same material and damping keeps the stored forces, so it is
     // bit-identical; a new stage (another material) evaluates them anew.
-    const Material& a = snap.material;
+    const Material& a = saved.material;
     const Material& b = scene.material;
     // (The wall dashpot reads the grains' motion relative to an affine stretch: a change of
     // method changes the forces too.)
     refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
                 a.rolling_stiffness == b.rolling_stiffness && a.rolling_friction == b.rolling_friction &&
-                snap.damping == sim.damping && scene.affine == stored_affine);
+                saved.damping == sim.damping && scene.affine == stored_affine);
   } else {
     build_state(scene, rng, sim);
   }
@@ -340,11 +340,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
 
   InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_water_term.hpp)
   auto checkpoint_state = [&] {
-    Snapshot snap = capture(sim, rng.state());
-    snap.stage = *origin;
-    return snap;
+    SavedState saved = capture(sim, rng.state());
+    saved.stage = *origin;
+    return saved;
   };
-  Snapshot last_good = checkpoint_state();
+  SavedState last_good = checkpoint_state();
   RunResult result;
   bool warned = false;
   auto last_progress = Clock::now();

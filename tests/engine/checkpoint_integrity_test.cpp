@@ -57,9 +57,9 @@ fs::path wet_checkpoint(const fs::path& dir) {
 TEST(CheckpointIntegrity, TheSameStateGivesTheSameBytes) {
   const fs::path dir = scratch("same");
   const fs::path original = wet_checkpoint(dir);
-  const Snapshot snap = read_checkpoint(original.string());
-  ASSERT_TRUE(snap.pore_water);
-  write_checkpoint((dir / "again.h5").string(), snap);
+  const SavedState saved = read_checkpoint(original.string());
+  ASSERT_TRUE(saved.pore_water);
+  write_checkpoint((dir / "again.h5").string(), saved);
   EXPECT_EQ(bytes_of(dir / "again.h5"), bytes_of(original));
   fs::remove_all(dir);
 }

@@ -14,7 +14,7 @@
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/simulation.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 #include "engine/triaxial.hpp"
 #include "engine_test_support.hpp"
 

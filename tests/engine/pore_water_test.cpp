@@ -23,7 +23,7 @@
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
 #include "engine/series.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 #include "engine/simulation.hpp"
 #include "engine/stability.hpp"
 #include "engine_test_support.hpp"
@@ -416,8 +416,8 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
   ASSERT_EQ(run(pore_scene("400"), straight).outcome, RunOutcome::completed);
   ASSERT_EQ(run(pore_scene("200"), first).outcome, RunOutcome::completed);
   ASSERT_EQ(run(pore_scene("200"), second, first / "checkpoint.h5").outcome, RunOutcome::completed);
-  const Snapshot a = read_checkpoint((straight / "checkpoint.h5").string());
-  const Snapshot b = read_checkpoint((second / "checkpoint.h5").string());
+  const SavedState a = read_checkpoint((straight / "checkpoint.h5").string());
+  const SavedState b = read_checkpoint((second / "checkpoint.h5").string());
   EXPECT_EQ(b.step, 400);
   EXPECT_EQ(a.dt, b.dt);
   EXPECT_EQ(a.grains.id, b.grains.id);
@@ -522,10 +522,10 @@ double box_volume(const fs::path& dir) {
 
 // The state of a run's checkpoint with its pore water, forces as stored.
 Simulation restored(const fs::path& dir) {
-  const Snapshot snap = read_checkpoint((dir / "checkpoint.h5").string());
+  const SavedState saved = read_checkpoint((dir / "checkpoint.h5").string());
   Simulation s;
-  restore(s, snap);
-  if (snap.pore_water) s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
+  restore(s, saved);
+  if (saved.pore_water) s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
   return s;
 }
 

@@ -52,10 +52,10 @@ void expect_restart_bit_identical(const std::string& walls_extra, const std::str
   ASSERT_EQ(run(packing_scene("steps = 200", "", walls_extra), first).outcome, RunOutcome::completed);
   ASSERT_EQ(run(packing_scene("steps = 200", "", walls_extra), second, first / "checkpoint.h5").outcome,
             RunOutcome::completed);
-  const Snapshot a = read_checkpoint((straight / "checkpoint.h5").string());
+  const SavedState a = read_checkpoint((straight / "checkpoint.h5").string());
   {
     const fs::path& other = second;
-    const Snapshot b = read_checkpoint((other / "checkpoint.h5").string());
+    const SavedState b = read_checkpoint((other / "checkpoint.h5").string());
     EXPECT_EQ(a.step, 400);
     EXPECT_EQ(b.step, 400) << other;
     EXPECT_EQ(a.grains.id, b.grains.id) << other;
@@ -91,7 +91,7 @@ TEST(Run, BlowUpIsCaughtAndTheLastGoodStateKept) {
   EXPECT_NE(r.message.find("blew up"), std::string::npos);
   EXPECT_NE(r.message.find("last good state"), std::string::npos);
   EXPECT_LT(r.steps, 2000);
-  const Snapshot good = read_checkpoint((out / "checkpoint.h5").string());
+  const SavedState good = read_checkpoint((out / "checkpoint.h5").string());
   EXPECT_LT(good.step, r.steps);
   for (const Vec3& x : good.grains.position) ASSERT_TRUE(std::isfinite(norm2(x)));
   EXPECT_TRUE(fs::exists(out / "run.json"));

@@ -123,7 +123,7 @@ TEST(Stability, EstimateIsSafeAndWithinThreeTimesOfTheRealLimit) {
     EXPECT_LE(beyond.steps, 100);
     EXPECT_NE(beyond.message.find("blew up at step"), std::string::npos) << beyond.message;
     EXPECT_NE(beyond.message.find("last good state (step 0)"), std::string::npos) << beyond.message;
-    const Snapshot good = read_checkpoint((dir / "checkpoint.h5").string());
+    const SavedState good = read_checkpoint((dir / "checkpoint.h5").string());
     EXPECT_EQ(good.step, 0);
     EXPECT_EQ(good.pore_water.has_value(), c.kw >= 0.0);
     for (const Vec3& x : good.grains.position) ASSERT_TRUE(std::isfinite(norm2(x)));

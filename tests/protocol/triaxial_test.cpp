@@ -14,7 +14,7 @@
 #include "engine/measure.hpp"
 #include "engine/pore_water_term.hpp"
 #include "engine/series.hpp"
-#include "engine/snapshot.hpp"
+#include "engine/saved_state.hpp"
 #include "engine/triaxial.hpp"
 
 namespace quicksand {
@@ -61,9 +61,9 @@ fs::path run_dir(const std::string& name, std::uint64_t seed) {
 // and it equals the boundary's tensor (the walls' contact forces where they act), every component
 // off-diagonal ones included, within 1% of p (the average-stress theorem holds at rest only).
 void expect_stress_matches_walls(const fs::path& checkpoint) {
-  const Snapshot snap = read_checkpoint(checkpoint.string());
+  const SavedState saved = read_checkpoint(checkpoint.string());
   Simulation s;
-  restore(s, snap);
+  restore(s, saved);
   const Eigen::Matrix3d effective = contact_stress(s, true), walls = wall_stress(s.box);
   for (int a = 0; a < 3; ++a)
     EXPECT_NEAR(effective(a, a), walls(a, a), 0.02 * walls(a, a)) << "axis " << a << " of " << checkpoint;
@@ -79,9 +79,9 @@ void expect_stress_matches_walls(const fs::path& checkpoint) {
 // central cube's p' within 15% of the whole sample's. Measured with the affine compression: see
 // docs/results.md, "Homogeneous samples" (the walls-driven compression gave 0.455 on seed 1).
 void expect_homogeneous(const fs::path& checkpoint) {
-  const Snapshot snap = read_checkpoint(checkpoint.string());
+  const SavedState saved = read_checkpoint(checkpoint.string());
   Simulation s;
-  restore(s, snap);
+  restore(s, saved);
   const Homogeneity h = homogeneity(s);
   EXPECT_NEAR(h.centre_ratio(), 1.0, 0.15) << checkpoint;
   std::printf("%s: central p' %.3f of the whole sample's; windows spread %.3f\n", checkpoint.c_str(),
@@ -91,11 +91,11 @@ void expect_homogeneous(const fs::path& checkpoint) {
 // The cells' volumetric strain is exactly minus the V0-weighted mean pore pressure over Kw
 // (u_P = -Kw (V_P - V0_P) / V0_P summed with weights V0_P), to rounding (1e-9 relative).
 void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
-  const Snapshot snap = read_checkpoint(checkpoint.string());
-  ASSERT_TRUE(snap.pore_water.has_value());
+  const SavedState saved = read_checkpoint(checkpoint.string());
+  ASSERT_TRUE(saved.pore_water.has_value());
   Simulation s;
-  restore(s, snap);
-  s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*snap.pore_water, s.grains, s.box));
+  restore(s, saved);
+  s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
   const pore::PoreConstraint& water = find_pore_water(s)->constraint();
   double weighted = 0.0, v0 = 0.0;
   for (std::int32_t p = 0; p < water.n_parts(); ++p) {

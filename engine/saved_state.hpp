@@ -25,7 +25,7 @@ struct StageOrigin {
   double energy_reference = 0.0;  // J: the mechanical energy at the start less the walls' work by then
 };
 
-struct Snapshot {
+struct SavedState {
   Grains grains;  // in the engine's local order (the order of the sums)
   std::vector<SpringRecord> springs;
   Box box;
@@ -38,12 +38,12 @@ struct Snapshot {
   StageOrigin stage;
 };
 
-Snapshot capture(const Simulation& s, const std::string& rng_state);
-// Puts the snapshot's state into s and relists its contacts. Stages are left as they are: the
-// caller decides whether the scene continues the snapshot's pore water (PoreWaterTerm from the record).
-void restore(Simulation& s, const Snapshot& snap);
-// restore() with the snapshot's own pore water as the stage: the state exactly as it was, to look
+SavedState capture(const Simulation& s, const std::string& rng_state);
+// Puts the saved state into s and relists its contacts. Force terms are left as they are: the
+// caller decides whether the scene continues the saved pore water (PoreWaterTerm from the record).
+void restore(Simulation& s, const SavedState& saved);
+// restore() with the saved pore water as the force term: the state exactly as it was, to look
 // at (the last good state of a blown-up run), not to continue with another scene.
-void restore_with_pore_water(Simulation& s, const Snapshot& snap);
+void restore_with_pore_water(Simulation& s, const SavedState& saved);
 
 }  // namespace quicksand
