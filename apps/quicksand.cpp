@@ -18,8 +18,8 @@
 #include "engine/scene_setup.hpp"
 #include "engine/saved_state.hpp"
 #include "engine/triaxial.hpp"
-#include "plot_command.hpp"
-#include "study_command.hpp"
+#include "apps/plot_command.hpp"
+#include "apps/study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK
 #include "apps/render_command.hpp"
 #include "export/snapshot_writer.hpp"
@@ -203,14 +203,14 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(scene_path, out, restart, from, seed, overwrite);
     if (check->parsed()) return check_command(scene_path);
     if (measure->parsed()) return measure_command(checkpoint);
-    if (plot->parsed()) return plot_command(plot_dir, plotted);
+    if (plot->parsed()) return quicksand::apps::plot_command(plot_dir, plotted);
     if (study->parsed()) {
       std::vector<std::string> rest = study->remaining();
       if (rest.empty()) {
         std::cerr << "quicksand study: name the study: quicksand study speed-accuracy --help\n";
         return 2;
       }
-      return study_command(rest.front(), {rest.begin() + 1, rest.end()});
+      return quicksand::apps::study_command(rest.front(), {rest.begin() + 1, rest.end()});
     }
 #ifdef QUICKSAND_HAS_VTK
     if (render->parsed()) return quicksand::apps::render_command(render_args, argc, argv);

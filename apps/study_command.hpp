@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+namespace quicksand::apps {
+
 // `args` are the study's own options (after the study's name); the script gets this binary as
 // --quicksand. Returns the exit status (2 on bad input, the message naming the file or option).
 int study_command(const std::string& study, const std::vector<std::string>& args);
+
+}  // namespace quicksand::apps

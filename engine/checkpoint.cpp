@@ -161,15 +161,15 @@ SavedState read_verified(const std::string& path) {
   for (long long k = 0; k < m_contacts; ++k)
     s.springs.push_back({id_i[k], id_j[k], {tangential[k], rolling[k]}});
 
-  const auto control = r.ints("walls/control", 6);
-  const auto contacts = r.ints("walls/contacts", 6);
-  const auto position = r.doubles("walls/position", 6);
-  const auto speed = r.doubles("walls/inward_speed", 6);
-  const auto target = r.doubles("walls/target_stress", 6);
-  const auto force = r.doubles("walls/force", 6);
-  const auto elastic = r.doubles("walls/elastic_force", 6);
+  const auto control = r.ints("walls/control", kWalls);
+  const auto contacts = r.ints("walls/contacts", kWalls);
+  const auto position = r.doubles("walls/position", kWalls);
+  const auto speed = r.doubles("walls/inward_speed", kWalls);
+  const auto target = r.doubles("walls/target_stress", kWalls);
+  const auto force = r.doubles("walls/force", kWalls);
+  const auto elastic = r.doubles("walls/elastic_force", kWalls);
   const auto servo = r.doubles("walls/servo", 2);
-  for (int w = 0; w < 6; ++w) {
+  for (int w = 0; w < kWalls; ++w) {
     if (control[w] < 0 || control[w] > 2) r.fail("walls/control", "0 (fixed), 1 (velocity) or 2 (servo)");
     s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w],
                       force[w], elastic[w], contacts[w]};

@@ -66,7 +66,9 @@ struct Homogeneity {
 Homogeneity homogeneity(const Simulation& s);
 
 // Axial strain of the box from its reference length, compression positive.
-inline double axial_strain(const Box& box) { return 1.0 - box.length(2) / box.reference_length[2]; }
+inline double axial_strain(const Box& box) {
+  return 1.0 - box.length(kAxialAxis) / box.reference_length[kAxialAxis];
+}
 
 // Diagonal stress tensor from the wall forces (force on a wall over its current area), Pa.
 Eigen::Matrix3d wall_stress(const Box& box);

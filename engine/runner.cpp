@@ -51,8 +51,7 @@ nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& 
   j["run"] = {{"dt", s.dt}, {"dt_crit", stable.dt_crit}, {"dt_over_dt_crit", s.dt / stable.dt_crit},
               {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
               {"stability_study", sc.stability_study}, {"steps", sc.steps},
-              {"until", sc.until_equilibrium ? "equilibrium" : sc.until_axial_strain > 0 ? "axial_strain" : "steps"},
-              {"axial_strain", sc.until_axial_strain}, {"skin", s.skin}, {"damping", sc.damping},
+              {"until", sc.until.name()}, {"axial_strain", sc.until.axial_strain}, {"skin", s.skin}, {"damping", sc.damping},
               {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
                                {"unbalanced", sc.equilibrium.unbalanced},
                                {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
@@ -117,9 +116,14 @@ std::string digits(double v, int precision = 3) {
 // What ends the run, for the log: "until eps_z = 0.01", "until at rest, at most 3000000 steps".
 std::string stop_condition(const Scene& scene) {
   const std::string most = scene.steps == Scene::kNoStepLimit ? "" : std::to_string(scene.steps) + " steps";
-  if (scene.until_axial_strain > 0.0)
-    return "until eps_z = " + digits(scene.until_axial_strain) + (most.empty() ? "" : ", at most " + most);
-  if (scene.until_equilibrium) return "until at rest, at most " + most;
+  switch (scene.until.kind) {
+    case StopCondition::Kind::axial_strain:
+      return "until eps_z = " + digits(scene.until.axial_strain) + (most.empty() ? "" : ", at most " + most);
+    case StopCondition::Kind::equilibrium:
+      return "until at rest, at most " + most;
+    case StopCondition::Kind::steps:
+      break;
+  }
   return most;
 }
 
@@ -392,7 +396,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       }
       last_good = checkpoint_state();
       log << inversions.check(sim);
-      if (scene.until_equilibrium && at_equilibrium(sim, scene.equilibrium, e)) {
+      if (scene.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim, scene.equilibrium, e)) {
         result.outcome = RunOutcome::equilibrium;
         result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +
                          "% of their targets, at rest) after " + std::to_string(k) + " steps";
@@ -402,9 +406,9 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
     }
     if (sim.step % scene.check_interval == 0) settle(sim, scene, log);
     const double eps_z = axial_strain(sim.box);
-    if (scene.until_axial_strain > 0.0 && eps_z >= scene.until_axial_strain) {
+    if (scene.until.is(StopCondition::Kind::axial_strain) && eps_z >= scene.until.axial_strain) {
       result.outcome = RunOutcome::axial_strain;
-      result.message = "reached the axial strain " + digits(scene.until_axial_strain) + " after " +
+      result.message = "reached the axial strain " + digits(scene.until.axial_strain) + " after " +
                        std::to_string(k) + " steps";
       files.row(sim);
       break;
@@ -432,8 +436,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
       // The ETA of a strain-controlled stage follows the strain, not the step cap; both count
       // from where this invocation started.
       const double ran = static_cast<double>(sim.step - first);
-      const double done = scene.until_axial_strain > 0.0
-                              ? std::max(eps_z - eps_z0, 1e-12) / (scene.until_axial_strain - eps_z0)
+      const double done = scene.until.is(StopCondition::Kind::axial_strain)
+                              ? std::max(eps_z - eps_z0, 1e-12) / (scene.until.axial_strain - eps_z0)
                               : ran / static_cast<double>(scene.steps - (first - start));
       log << "\r  step " << sim.step << "  eps_z " << std::scientific << std::setprecision(3)
           << eps_z << "  " << std::fixed << std::setprecision(0) << ran / elapsed << " steps/s  ETA "
@@ -445,7 +449,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream&
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (result.outcome == RunOutcome::completed)
     result.message = "completed " + std::to_string(result.steps) + " steps" +
-                     (scene.until_equilibrium ? ", " + rest_report(sim, scene) : "");
+                     (scene.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim, scene) : "");
 
   const bool good = result.outcome != RunOutcome::blew_up;
   files.checkpoint(good ? checkpoint_state() : last_good);

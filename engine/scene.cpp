@@ -237,7 +237,7 @@ void read_walls(Section s, Scene& scene) {
   };
   apply("all", 0, 5);
   for (int a = 0; a < 3; ++a) apply(std::string(1, "xyz"[a]), 2 * a, 2 * a + 1);
-  for (int k = 0; k < 6; ++k) apply(Box::name(k), k, k);
+  for (int k = 0; k < kWalls; ++k) apply(Box::name(k), k, k);
   scene.servo.gain = s.number("servo_gain", scene.servo.gain, [](double v) { return v > 0 && v < 2; },
                               "a servo gain in (0, 2) (0.5 is critically safe)");
   scene.servo.max_speed = s.number("servo_max_speed", 0.0, non_negative,
@@ -282,11 +282,12 @@ void read_run(Section s, Scene& scene) {
   scene.steps = s.integer("steps", 0, 1, "a number of steps >= 1");
   if (!s.has("steps")) s.fail("steps", "the number of steps to run (the most, with 'until')");
   const std::string until = s.text("until", "steps", {"steps", "equilibrium", "axial_strain"});
-  scene.until_equilibrium = until == "equilibrium";
+  if (until == "equilibrium") scene.until.kind = StopCondition::Kind::equilibrium;
   read_equilibrium(s.sub("equilibrium"), scene.equilibrium);
   if (until == "axial_strain") {
     if (!s.has("axial_strain")) s.fail("axial_strain", "the axial strain to stop at, with until = 'axial_strain'");
-    scene.until_axial_strain = s.number("axial_strain", 0.0, [](double v) { return v > 0 && v < 1; },
+    scene.until.kind = StopCondition::Kind::axial_strain;
+    scene.until.axial_strain = s.number("axial_strain", 0.0, [](double v) { return v > 0 && v < 1; },
                                         "an axial strain in (0, 1)");
   } else if (s.has("axial_strain")) {
     s.fail("axial_strain", "until = 'axial_strain' to stop at an axial strain");
@@ -354,6 +355,15 @@ void read_pore_water(Section s, Scene& scene) {
 }
 
 }  // namespace
+
+const char* StopCondition::name() const {
+  switch (kind) {
+    case Kind::equilibrium: return "equilibrium";
+    case Kind::axial_strain: return "axial_strain";
+    case Kind::steps: break;
+  }
+  return "steps";
+}
 
 Scene parse_scene(const std::string& text, const std::string& path) {
   toml::table root;

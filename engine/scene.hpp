@@ -97,13 +97,22 @@ struct TriaxialSpec {
   std::int64_t shear_steps = 0;   // the most (0: no limit but the strain)
 };
 
+// What ends a run before its step limit ([run] until).
+struct StopCondition {
+  enum class Kind { steps, equilibrium, axial_strain };
+  Kind kind = Kind::steps;
+  double axial_strain = 0.0;  // Kind::axial_strain: eps_z (from the stage's start) to stop at
+  bool is(Kind k) const { return kind == k; }
+  const char* name() const;  // the scene's word: "steps", "equilibrium", "axial_strain"
+};
+
 struct Scene {
   std::string path;  // the file it came from
   std::uint64_t seed = 1;
   GrainSource grains;
   Material material;
   std::optional<Vec3> box_min, box_max;  // from [box], or the packing file's header
-  std::array<WallSpec, 6> walls;
+  std::array<WallSpec, kWalls> walls;
   ServoSettings servo;  // max_speed 0: the speed of an inertial number 5e-3 (scene_setup.cpp)
   bool affine = false;  // [walls] affine: the grain centres follow the walls (Box::affine)
   // [run]
@@ -112,9 +121,8 @@ struct Scene {
   bool stability_study = false;  // lifts the refusal of dt > dt_crit
   std::int64_t steps = 0;        // steps to run (the most, with an `until` condition)
   static constexpr std::int64_t kNoStepLimit = std::numeric_limits<std::int64_t>::max() / 2;  // `until` alone bounds it
-  bool until_equilibrium = false;
-  EquilibriumCriteria equilibrium;
-  double until_axial_strain = 0.0;  // > 0: stop when eps_z (from the stage's start) reaches it
+  StopCondition until;
+  EquilibriumCriteria equilibrium;  // what `until = "equilibrium"` asks of the sample
   double skin = 0.0;  // m; 0 means 0.1 R_min
   double damping = 0.0;  // 1/s, Simulation::damping (a triaxial scene: [compression] damping)
   // [output]

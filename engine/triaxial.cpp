@@ -45,7 +45,7 @@ StageScenes stage_scenes(const Scene& scene) {
   c.material.mu = t.compression_mu;
   for (WallSpec& w : c.walls) w = {WallControl::servo, t.stress};
   c.steps = t.compression_steps;
-  c.until_equilibrium = true;
+  c.until.kind = StopCondition::Kind::equilibrium;
   c.equilibrium = t.equilibrium;
   c.damping = t.compression_damping;
   c.affine = t.affine_compression;
@@ -53,8 +53,11 @@ StageScenes stage_scenes(const Scene& scene) {
 
   Scene& s = out.shear;
   s.triaxial.reset();
-  for (int w = 0; w < 4; ++w) s.walls[w] = {WallControl::servo, t.stress};
-  for (int w = 4; w < 6; ++w) {
+  for (int w = 0; w < kWalls; ++w) {
+    if (Box::axis(w) != kAxialAxis) {
+      s.walls[w] = {WallControl::servo, t.stress};
+      continue;
+    }
     WallSpec& z = s.walls[w];
     z = {WallControl::velocity};
     z.strain_rate = t.strain_rate;
@@ -62,7 +65,7 @@ StageScenes stage_scenes(const Scene& scene) {
     z.ramp_strain = t.ramp_strain;
   }
   s.steps = t.shear_steps ? t.shear_steps : Scene::kNoStepLimit;
-  s.until_axial_strain = t.axial_strain;
+  s.until = {StopCondition::Kind::axial_strain, t.axial_strain};
   if (!s.output_interval) s.output_interval = kShearInterval;
   return out;
 }

@@ -16,6 +16,12 @@
 
 namespace quicksand {
 
+// The walls by index (see the top of this file) and the cell's loading axis: the triaxial
+// protocol moves the kZMin and kZMax walls and measures eps_z along kAxialAxis.
+inline constexpr int kWalls = 6;
+inline constexpr int kXMin = 0, kXMax = 1, kYMin = 2, kYMax = 3, kZMin = 4, kZMax = 5;
+inline constexpr int kAxialAxis = 2;
+
 enum class WallControl { fixed, velocity, servo };
 std::string to_string(WallControl c);
 
@@ -64,10 +70,10 @@ struct ServoAxes {
 
 // Per-wall totals of one force evaluation (summed in fixed blocks).
 struct WallSums {
-  std::array<double, 6> force{}, elastic{};
-  std::array<std::int64_t, 6> contacts{};
+  std::array<double, kWalls> force{}, elastic{};
+  std::array<std::int64_t, kWalls> contacts{};
   WallSums& operator+=(const WallSums& o) {
-    for (int w = 0; w < 6; ++w) {
+    for (int w = 0; w < kWalls; ++w) {
       force[w] += o.force[w];
       elastic[w] += o.elastic[w];
       contacts[w] += o.contacts[w];
@@ -78,7 +84,7 @@ struct WallSums {
 
 class Box {
  public:
-  static constexpr int kWalls = 6;
+  static constexpr int kWalls = quicksand::kWalls;
   static int axis(int w) { return w / 2; }
   static double outward(int w) { return (w % 2) ? 1.0 : -1.0; }
   static const char* name(int w);

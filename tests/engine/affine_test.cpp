@@ -44,7 +44,7 @@ TEST(Affine, FreeCentresFollowTheStretchNotTheTranslation) {
   for (int k = 0; k < 1000; ++k) s.advance();
   const double stretch = s.box.length(0) / 0.01;
   ASSERT_NEAR(stretch, 1.0 - 2 * 0.5 * 1e-4 / 0.01, 1e-12);
-  ASSERT_NEAR(s.box.walls[4].position, 0.3 * 1e-4, 1e-15);
+  ASSERT_NEAR(s.box.walls[kZMin].position, 0.3 * 1e-4, 1e-15);
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(s.grains.position[k].x, 0.005 + (x0[k].x - 0.005) * stretch, 1e-12 * 0.01) << k;
     EXPECT_EQ(s.grains.position[k].y, x0[k].y) << k;
@@ -98,8 +98,8 @@ TEST(Affine, OneStrainForEveryServoAxis) {
   }
   s.prepare(false);
   for (int k = 0; k < 200; ++k) s.advance();
-  EXPECT_NEAR(s.box.walls[2].inward_speed, 0.1, 1e-12);
-  EXPECT_NEAR(s.box.walls[0].inward_speed, 0.1 * s.box.length(0) / s.box.length(1), 1e-12);
+  EXPECT_NEAR(s.box.walls[kYMin].inward_speed, 0.1, 1e-12);
+  EXPECT_NEAR(s.box.walls[kXMin].inward_speed, 0.1 * s.box.length(0) / s.box.length(1), 1e-12);
   EXPECT_NEAR(s.box.length(1) / s.box.length(0), 1.2, 1e-12);
   EXPECT_NEAR(s.box.length(2) / s.box.length(0), 1.0, 1e-12);
 }
@@ -158,12 +158,12 @@ TEST(Affine, BoxShiftsWhereAnAxisWallsDiffer) {
   const SampleResponse sample = sample_response(s);
   s.box.update_speeds(s.material.kn, s.dt, &sample);
   const double expected = s.box.servo.gain * s.box.area(1) / (s.material.kn * s.dt) * 0.5 * sigma;
-  EXPECT_NEAR(s.box.walls[0].inward_speed, expected, 1e-9 * expected);   // x_min moves in: +x
-  EXPECT_NEAR(s.box.walls[1].inward_speed, -expected, 1e-9 * expected);  // x_max moves out: +x
+  EXPECT_NEAR(s.box.walls[kXMin].inward_speed, expected, 1e-9 * expected);   // x_min moves in: +x
+  EXPECT_NEAR(s.box.walls[kXMax].inward_speed, -expected, 1e-9 * expected);  // x_max moves out: +x
   s.box.servo.max_speed = 100.0;
   s.box.update_speeds(s.material.kn, s.dt, &sample);
-  EXPECT_EQ(s.box.walls[0].inward_speed, 1.0);
-  EXPECT_EQ(s.box.walls[1].inward_speed, -1.0);
+  EXPECT_EQ(s.box.walls[kXMin].inward_speed, 1.0);
+  EXPECT_EQ(s.box.walls[kXMax].inward_speed, -1.0);
 }
 
 // Under a symmetric stretch a grain at rest against a wall does not approach it: the stretch
@@ -187,9 +187,9 @@ TEST(Affine, WallDashpotSeesTheMotionRelativeToTheStretch) {
 TEST(Affine, SwitchingTheStretchKeepsTheMotion) {
   Simulation s = test::one_grain({0.01, 0.01, 0.01}, {0.0095, 0.0075, 0.005});
   s.grains.velocity[0] = {0.01, -0.02, 0.03};
-  s.box.walls[0].inward_speed = 0.1;   // x: a stretch of 0.2 with a translation of 0.1
-  s.box.walls[1].inward_speed = 0.3;
-  s.box.walls[3].inward_speed = 0.4;   // y: 0.2, the low wall still
+  s.box.walls[kXMin].inward_speed = 0.1;   // x: a stretch of 0.2 with a translation of 0.1
+  s.box.walls[kXMax].inward_speed = 0.3;
+  s.box.walls[kYMax].inward_speed = 0.4;   // y: 0.2, the low wall still
   s.box.affine = true;
   const double approach = s.box.approach_speed(1, s.grains.velocity[0]);
   s.set_affine(false);

@@ -105,7 +105,7 @@ TEST(ContactRecords, WallContactFields) {
   const double expected = s.material.damping_factor() * std::sqrt(kKn * mass(kR)) * 0.01;
   expect_near(c.viscous_force, {-expected, 0, 0}, 1e-12);
   // Its total is what the wall law put on the wall.
-  EXPECT_NEAR(s.box.walls[0].force, -(c.normal_force + c.viscous_force).x, 1e-12 * kKn * kDelta);
+  EXPECT_NEAR(s.box.walls[kXMin].force, -(c.normal_force + c.viscous_force).x, 1e-12 * kKn * kDelta);
 }
 
 TEST(ContactRecords, RecordsGiveMeasuresStress) {
@@ -154,8 +154,8 @@ TEST(ContactRecords, PoreCells) {
   EXPECT_TRUE(pore_records(s).empty());  // dry
   s.force_terms.push_back(PoreWaterTerm::build({10e6, 33, 1}, s.grains, s.box, nullptr));
   s.refresh_forces();
-  s.box.walls[1].control = WallControl::velocity;
-  s.box.walls[1].inward_speed = 0.01;
+  s.box.walls[kXMax].control = WallControl::velocity;
+  s.box.walls[kXMax].inward_speed = 0.01;
   for (int k = 0; k < 200; ++k) s.advance();
   const pore::PoreConstraint& c = find_pore_water(s)->constraint();
   const std::vector<PoreCellRecord> cells = pore_records(s);

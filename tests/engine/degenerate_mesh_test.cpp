@@ -100,8 +100,8 @@ TEST(DegenerateMesh, LatticesBuildAndRunFinite) {
       ASSERT_TRUE(std::isfinite(bound) && bound > 0.0) << bound;
       const StableStep stable = stable_step(s.grains, s.material, bound);
       s.dt = Scene{}.dt_safety * stable.dt_crit;
-      s.box.walls[5].control = WallControl::velocity;
-      s.box.walls[5].inward_speed = 0.05;
+      s.box.walls[kZMax].control = WallControl::velocity;
+      s.box.walls[kZMax].inward_speed = 0.05;
       const std::size_t inverted_at_start = water.inverted_cells();
       const double e0 = energies(s).total();
       double max_ratio = 0.0, max_u = 0.0;

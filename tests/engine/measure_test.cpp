@@ -24,8 +24,8 @@ Simulation assembly(const std::vector<std::pair<Vec3, double>>& grains, bool wal
     s.grains.add(static_cast<std::int64_t>(k), grains[k].first, grains[k].second, 3000.0);
   s.box = Box::around({-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01});
   if (walls) {
-    s.box.walls[0].position = grains.front().first.x - grains.front().second + kDelta;
-    s.box.walls[1].position = grains[2].first.x + grains[2].second - kDelta;
+    s.box.walls[kXMin].position = grains.front().first.x - grains.front().second + kDelta;
+    s.box.walls[kXMax].position = grains[2].first.x + grains[2].second - kDelta;
   }
   s.dt = 1e-8;
   s.skin = 1e-5;
@@ -89,8 +89,8 @@ TEST(Measure, WholeBoxRegionEqualsTheSampleStressWithoutWalls) {
 // forces are equal and opposite, so their first moments in y and z cancel).
 TEST(Measure, BoundaryStressOfAGrainBetweenTwoWalls) {
   Simulation s = assembly({{{0.0, 0.003, -0.002}, kR}});
-  s.box.walls[0].position = -kR + kDelta;
-  s.box.walls[1].position = kR - kDelta;
+  s.box.walls[kXMin].position = -kR + kDelta;
+  s.box.walls[kXMax].position = kR - kDelta;
   const double expected = 2.0 * kKn * kDelta * (kR - kDelta) / s.box.volume();
   const Eigen::Matrix3d boundary = boundary_stress(s), contacts = contact_stress(s, true);
   EXPECT_NEAR(boundary(0, 0), expected, 1e-9 * expected);
@@ -105,7 +105,7 @@ TEST(Measure, BoundaryStressOfAGrainBetweenTwoWalls) {
 TEST(Measure, BoundaryStressSeesWhereAWallIsLoaded) {
   const double y = 0.003;
   Simulation s = assembly({{{0.0, y, 0.0}, kR}});
-  s.box.walls[1].position = kR - kDelta;
+  s.box.walls[kXMax].position = kR - kDelta;
   const double V = s.box.volume(), f = kKn * kDelta;
   const Eigen::Matrix3d boundary = boundary_stress(s);
   const double xx = f * 0.5 * s.box.length(0) / V, xy = 0.5 * f * y / V;

@@ -73,7 +73,7 @@ TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
   const double elastic = at_rest.contact + at_rest.wall;
   test::randomise_velocities(s.grains, std::sqrt(2.0 * elastic / (3.0 * total_mass(s.grains))), 0.0,
                              20240611);
-  Wall& top = s.box.walls[5];
+  Wall& top = s.box.walls[kZMax];
   top.control = WallControl::velocity;
   top.velocity = top.inward_speed = 2e-3;
   s.refresh_forces();
@@ -110,7 +110,7 @@ TEST(PoreWater, LayerPushOnAWallIsMinusTheEnergyGradient) {
   std::uniform_real_distribution<double> jiggle(-1e-7, 1e-7);  // m, about 2e-4 R
   for (Vec3& x : s.grains.position) x += Vec3{jiggle(rng), jiggle(rng), jiggle(rng)};
   Box squeezed = s.box;
-  squeezed.walls[5].position -= 1e-4 * squeezed.length(2);
+  squeezed.walls[kZMax].position -= 1e-4 * squeezed.length(2);
   std::vector<Vec3> discarded(s.grains.size());
   auto water_on = [&](Box b) {  // the walls with the water's push alone
     for (Wall& w : b.walls) w.force = w.elastic_force = 0.0;
@@ -148,8 +148,8 @@ Squeeze squeeze(Simulation& s, double speed, double lateral, int steps) {
     s.box.walls[w].control = WallControl::servo;
     s.box.walls[w].target_stress = lateral;
   }
-  s.box.walls[5].control = WallControl::velocity;
-  s.box.walls[5].velocity = s.box.walls[5].inward_speed = speed;
+  s.box.walls[kZMax].control = WallControl::velocity;
+  s.box.walls[kZMax].velocity = s.box.walls[kZMax].inward_speed = speed;
   s.box.servo.max_speed = 5.0 * speed;
   const double e0 = energies(s).total();
   Squeeze out;

@@ -48,16 +48,16 @@ TEST(Protocol, StrainRateWallsRampUpLinearly) {
   const Scene scene = parse_scene(kOneGrain, "one-grain.toml");
   Simulation s = set_up(scene);
   const double full = 2.0 * 0.01 / 2.0;
-  EXPECT_DOUBLE_EQ(s.box.walls[5].velocity, full);
-  EXPECT_DOUBLE_EQ(s.box.walls[4].velocity, full);
+  EXPECT_DOUBLE_EQ(s.box.walls[kZMax].velocity, full);
+  EXPECT_DOUBLE_EQ(s.box.walls[kZMin].velocity, full);
   const double ramp_time = 2.0 * 1e-4 / 2.0;
   while (s.time < 0.5 * ramp_time) s.advance();
-  EXPECT_NEAR(s.box.walls[5].inward_speed, full * s.time / ramp_time, full * s.dt / ramp_time);
+  EXPECT_NEAR(s.box.walls[kZMax].inward_speed, full * s.time / ramp_time, full * s.dt / ramp_time);
   while (s.time < ramp_time) s.advance();
   const double ramp_strain = axial_strain(s.box);
   EXPECT_NEAR(ramp_strain, 1e-4, 2.0 * 2.0 * s.dt);  // rate x dt of strain per step, both walls
   for (int k = 0; k < 10; ++k) s.advance();
-  EXPECT_DOUBLE_EQ(s.box.walls[5].inward_speed, full);
+  EXPECT_DOUBLE_EQ(s.box.walls[kZMax].inward_speed, full);
 }
 
 // rate = I / (R_mean sqrt(rho / p0)), p0 the servo target: 1e-3 / (0.5e-3 sqrt(3000 / 5000)).
@@ -66,7 +66,7 @@ TEST(Protocol, InertialNumberGivesTheStrainRate) {
   text.replace(text.find("strain_rate = 2.0"), 17, "inertial_number = 1.0e-3");
   const Simulation s = set_up(parse_scene(text, "one-grain.toml"));
   const double rate = 1e-3 / (0.5e-3 * std::sqrt(3000.0 / 5e3));
-  EXPECT_NEAR(s.box.walls[5].velocity, rate * 0.01 / 2.0, 1e-12 * rate);
+  EXPECT_NEAR(s.box.walls[kZMax].velocity, rate * 0.01 / 2.0, 1e-12 * rate);
 }
 
 // The run stops at the first step whose axial strain reaches the target, and says so.
@@ -114,11 +114,12 @@ TEST(Protocol, TriaxialSceneIsChecked) {
   ASSERT_TRUE(ok.triaxial.has_value());
   const StageScenes stages = stage_scenes(ok);
   EXPECT_EQ(stages.compression.material.mu, 0.2);
-  EXPECT_TRUE(stages.compression.until_equilibrium);
-  EXPECT_EQ(stages.shear.walls[5].control, WallControl::velocity);
-  EXPECT_EQ(stages.shear.walls[5].inertial_number, 1e-3);
-  EXPECT_EQ(stages.shear.walls[0].stress, 5e3);
-  EXPECT_EQ(stages.shear.until_axial_strain, 0.01);
+  EXPECT_TRUE(stages.compression.until.is(StopCondition::Kind::equilibrium));
+  EXPECT_EQ(stages.shear.walls[kZMax].control, WallControl::velocity);
+  EXPECT_EQ(stages.shear.walls[kZMax].inertial_number, 1e-3);
+  EXPECT_EQ(stages.shear.walls[kXMin].stress, 5e3);
+  EXPECT_TRUE(stages.shear.until.is(StopCondition::Kind::axial_strain));
+  EXPECT_EQ(stages.shear.until.axial_strain, 0.01);
   // The compression is affine unless the scene asks for the walls method; the shear never is.
   EXPECT_TRUE(stages.compression.affine);
   EXPECT_FALSE(stages.shear.affine);

@@ -69,7 +69,7 @@ TEST(SceneKeys, TheMostSpecificWallControlWins) {
       cloud("", "", "x_min = { control = \"fixed\" }\nz = { control = \"velocity\", velocity = 0.01 }\n"),
       "walls.toml");
   const Simulation s = set_up(scene);
-  EXPECT_EQ(s.box.walls[0].control, WallControl::fixed);
+  EXPECT_EQ(s.box.walls[kXMin].control, WallControl::fixed);
   for (int w : {1, 2, 3}) EXPECT_EQ(s.box.walls[w].control, WallControl::servo) << Box::name(w);
   for (int w : {4, 5}) {
     EXPECT_EQ(s.box.walls[w].control, WallControl::velocity) << Box::name(w);
@@ -104,7 +104,7 @@ TEST(SceneKeys, TriaxialKeysReachTheirStages) {
   EXPECT_EQ(st.compression.material.mu, 0.1);
   for (const WallSpec& w : st.compression.walls) EXPECT_EQ(w.stress, 4.0e3);
   EXPECT_EQ(st.shear.steps, 999);
-  EXPECT_EQ(st.shear.until_axial_strain, 0.002);
+  EXPECT_EQ(st.shear.until.axial_strain, 0.002);
   for (int w : {4, 5}) {
     EXPECT_EQ(st.shear.walls[w].strain_rate, 0.5);
     EXPECT_EQ(st.shear.walls[w].inertial_number, 0.0);  // a strain rate replaces the default I

@@ -55,10 +55,10 @@ TEST(Scene, GoodFileGivesItsSettings) {
   EXPECT_EQ(s.grains.count, 50);
   EXPECT_DOUBLE_EQ(s.material.mu, 0.3);
   EXPECT_DOUBLE_EQ(s.material.kn, 1e6);  // Table I default
-  EXPECT_EQ(s.walls[0].control, WallControl::servo);
-  EXPECT_DOUBLE_EQ(s.walls[3].stress, 5e3);
-  EXPECT_EQ(s.walls[4].control, WallControl::velocity);  // "z" overrides "all"
-  EXPECT_DOUBLE_EQ(s.walls[5].inward_speed, 0.01);
+  EXPECT_EQ(s.walls[kXMin].control, WallControl::servo);
+  EXPECT_DOUBLE_EQ(s.walls[kYMax].stress, 5e3);
+  EXPECT_EQ(s.walls[kZMin].control, WallControl::velocity);  // "z" overrides "all"
+  EXPECT_DOUBLE_EQ(s.walls[kZMax].inward_speed, 0.01);
   EXPECT_EQ(error_of(kGood), "");
 }
 

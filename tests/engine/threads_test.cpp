@@ -36,7 +36,7 @@ State run(int threads) {
   EXPECT_EQ(team, threads);  // the team really has that many threads
   Simulation s;
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/0.12), 0.3);
-  Wall& top = s.box.walls[5];
+  Wall& top = s.box.walls[kZMax];
   top.control = WallControl::servo;
   top.target_stress = 5.0e3;
   s.box.servo.max_speed = 1e-4 * test::min_radius(s.grains) / s.dt;

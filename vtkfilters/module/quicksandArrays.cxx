@@ -10,7 +10,7 @@
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
-namespace quicksand {
+namespace quicksand::filters {
 vtkDataArray* RequireArray(vtkAlgorithm* filter, vtkFieldData* data, const char* where,
                            const char* name, int components, vtkIdType tuples) {
   if (!name || !*name) {
@@ -72,4 +72,4 @@ void SetFieldValue(vtkFieldData* data, const char* name, const double* values, i
   array->InsertNextTuple(values);
   data->AddArray(array);
 }
-}  // namespace quicksand
+}  // namespace quicksand::filters

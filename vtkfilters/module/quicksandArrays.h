@@ -12,7 +12,7 @@ class vtkDataObject;
 class vtkDataSet;
 class vtkFieldData;
 
-namespace quicksand {
+namespace quicksand::filters {
 // The numeric array `name` in `data` with `components` components and at least `tuples`
 // tuples, or nullptr after a vtkErrorMacro on `filter` naming the array and `where`
 // ("contacts cell data", ...).
@@ -34,6 +34,6 @@ inline const char* OrNone(const char* name) { return name ? name : "(none)"; }
 // The grain-grain/wall flag of a contact: the run directory's `wall` is -1 between two grains
 // and the wall's index 0-5 otherwise.
 inline bool IsWallContact(double wall) { return wall >= 0.0; }
-}  // namespace quicksand
+}  // namespace quicksand::filters
 
 #endif

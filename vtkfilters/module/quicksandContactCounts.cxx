@@ -11,7 +11,7 @@
 #include "vtkDataSet.h"
 #include "vtkSMPTools.h"
 
-namespace quicksand {
+namespace quicksand::filters {
 namespace {
 constexpr vtkIdType unknown_grain = -2;
 }
@@ -96,22 +96,23 @@ CoordinationSum& CoordinationSum::operator+=(const CoordinationSum& other) {
 
 CoordinationSum GrainTerm(const GrainContacts& counts, vtkIdType grain) {
   CoordinationSum term;
-  term.value[0] = counts.grains[grain];
-  term.value[1] = 1.0;
+  term.value[CoordinationSum::kGrainContacts] = counts.grains[grain];
+  term.value[CoordinationSum::kGrains] = 1.0;
   if (counts.rattler[grain]) {
-    term.value[4] = 1.0;
+    term.value[CoordinationSum::kRattlers] = 1.0;
   } else {
-    term.value[2] = counts.mechanical[grain];
-    term.value[3] = 1.0;
+    term.value[CoordinationSum::kMechanicalContacts] = counts.mechanical[grain];
+    term.value[CoordinationSum::kNonRattlers] = 1.0;
   }
   return term;
 }
 
 CoordinationMeasure MeasureCoordination(const CoordinationSum& sum) {
   CoordinationMeasure m;
-  const double grains = sum.value[1], rest = sum.value[3];
-  m.cn = grains > 0.0 ? sum.value[0] / grains : 0.0;
-  m.cn_mech = rest > 0.0 ? sum.value[2] / rest : 0.0;
+  const double grains = sum.value[CoordinationSum::kGrains];
+  const double rest = sum.value[CoordinationSum::kNonRattlers];
+  m.cn = grains > 0.0 ? sum.value[CoordinationSum::kGrainContacts] / grains : 0.0;
+  m.cn_mech = rest > 0.0 ? sum.value[CoordinationSum::kMechanicalContacts] / rest : 0.0;
   return m;
 }
-}  // namespace quicksand
+}  // namespace quicksand::filters

@@ -15,7 +15,7 @@ class vtkAlgorithm;
 class vtkDataArray;
 class vtkDataSet;
 
-namespace quicksand {
+namespace quicksand::filters {
 // The contact arrays naming the two grains of each contact and whether it is a wall contact.
 struct ContactIds {
   vtkDataArray* id_i = nullptr;
@@ -39,11 +39,14 @@ struct GrainContacts {
 bool CountContacts(vtkAlgorithm* filter, vtkDataArray* grain_ids, const ContactIds& contacts,
                    GrainContacts& out);
 
-// Partial sums over grains, one flat array for a reduction across ranks: [0] grain-grain
-// contacts of the grains summed, [1] grains, [2] mechanical contacts of the non-rattlers,
-// [3] non-rattlers, [4] rattlers.
+// Partial sums over grains, one flat array for a reduction across ranks.
 struct CoordinationSum {
   static constexpr int size = 5;
+  static constexpr int kGrainContacts = 0;       // grain-grain contacts of the grains summed
+  static constexpr int kGrains = 1;
+  static constexpr int kMechanicalContacts = 2;  // grain-grain contacts among the non-rattlers
+  static constexpr int kNonRattlers = 3;
+  static constexpr int kRattlers = 4;
   std::array<double, size> value{};
   CoordinationSum& operator+=(const CoordinationSum& other);
 };
@@ -54,6 +57,6 @@ struct CoordinationMeasure {
   double cn_mech = 0.0;  // 0 when every grain counted is a rattler
 };
 CoordinationMeasure MeasureCoordination(const CoordinationSum& sum);
-}  // namespace quicksand
+}  // namespace quicksand::filters
 
 #endif

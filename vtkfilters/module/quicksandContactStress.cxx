@@ -10,7 +10,7 @@
 #include "vtkDataSet.h"
 #include "vtkMath.h"
 
-namespace quicksand {
+namespace quicksand::filters {
 bool ContactForces::Find(vtkAlgorithm* filter, vtkDataSet* contacts, const char* contact_point_name,
                          const char* branch_name, const char* normal_force_name,
                          const char* tangential_force_name, const char* wall_name) {
@@ -46,10 +46,10 @@ StressSum ContactTerm(const ContactForces& contacts, vtkIdType contact) {
   StressSum term;
   for (int a = 0; a < 3; ++a) {
     for (int c = 0; c < 3; ++c) {
-      term.value[3 * a + c] = (f[a] + tangential[a]) * b[c];
+      term.value[StressSum::Moment(a, c)] = (f[a] + tangential[a]) * b[c];
     }
   }
-  term.value[9] = 1.0;
+  term.value[StressSum::kContacts] = 1.0;
   return term;
 }
 
@@ -58,7 +58,7 @@ StressMeasure MeasureStress(const StressSum& sum, double volume) {
   double sigma[3][3];
   for (int a = 0; a < 3; ++a) {
     for (int c = 0; c < 3; ++c) {
-      sigma[a][c] = 0.5 * (sum.value[3 * a + c] + sum.value[3 * c + a]) / volume;
+      sigma[a][c] = 0.5 * (sum.value[StressSum::Moment(a, c)] + sum.value[StressSum::Moment(c, a)]) / volume;
       m.sigma[3 * a + c] = sigma[a][c];
     }
   }
@@ -71,4 +71,4 @@ StressMeasure MeasureStress(const StressSum& sum, double volume) {
   m.q = std::sqrt(0.5 * ((s1 - s2) * (s1 - s2) + (s2 - s3) * (s2 - s3) + (s3 - s1) * (s3 - s1)));
   return m;
 }
-}  // namespace quicksand
+}  // namespace quicksand::filters

@@ -13,7 +13,7 @@ class vtkAlgorithm;
 class vtkDataSet;
 class vtkDataArray;
 
-namespace quicksand {
+namespace quicksand::filters {
 // The contact arrays the stress reads, looked up by name in the contacts' cell data.
 struct ContactForces {
   vtkDataArray* contact_point = nullptr;
@@ -31,9 +31,12 @@ struct ContactForces {
 };
 
 // Partial sums over contacts, one flat array so that a reduction across ranks (MPI) combines
-// them in one call: [0, 9) sum of f_a b_b (row a, column b), [9] the contacts counted.
+// them in one call: [Moment(a, b)] sum of f_a b_b (row a, column b), [kContacts] the contacts
+// counted.
 struct StressSum {
   static constexpr int size = 10;
+  static constexpr int kContacts = 9;
+  static constexpr int Moment(int a, int b) { return 3 * a + b; }
   std::array<double, size> value{};
   StressSum& operator+=(const StressSum& other);
 };
@@ -48,6 +51,6 @@ struct StressMeasure {
   double q = 0.0;  // sqrt(((s1 - s2)^2 + (s2 - s3)^2 + (s3 - s1)^2) / 2) (Eq. 2), Pa
 };
 StressMeasure MeasureStress(const StressSum& sum, double volume);
-}  // namespace quicksand
+}  // namespace quicksand::filters
 
 #endif

@@ -11,7 +11,7 @@
 #include "vtkSMPTools.h"
 #include "vtkType.h"
 
-namespace quicksand {
+namespace quicksand::filters {
 // Sum of term(i) for i in [0, n). Sum is default-constructible to zero and has +=.
 template <class Sum, class Term>
 Sum DeterministicSum(vtkIdType n, const Term& term) {
@@ -33,6 +33,6 @@ Sum DeterministicSum(vtkIdType n, const Term& term) {
   }
   return total;
 }
-}  // namespace quicksand
+}  // namespace quicksand::filters
 
 #endif

@@ -9,7 +9,7 @@
 #include "vtkMatrix4x4.h"
 #include "vtkSphere.h"
 
-namespace quicksand {
+namespace quicksand::filters {
 bool Region::Contains(const double x[3]) const {
   if (!function) {
     return true;
@@ -51,4 +51,4 @@ double EnclosedVolume(vtkImplicitFunction* function) {
   const double scale = std::abs(vtkMath::Determinant3x3(a));
   return scale > 0.0 ? local / scale : 0.0;
 }
-}  // namespace quicksand
+}  // namespace quicksand::filters

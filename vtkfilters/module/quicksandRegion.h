@@ -5,7 +5,7 @@
 
 class vtkImplicitFunction;
 
-namespace quicksand {
+namespace quicksand::filters {
 struct Region {
   vtkImplicitFunction* function = nullptr;  // nullptr: everything is inside
 
@@ -18,6 +18,6 @@ struct Region {
 // scaled by its transform). 0 for anything else (a plane, a cylinder: unbounded, or a shape
 // whose volume only the user knows).
 double EnclosedVolume(vtkImplicitFunction* function);
-}  // namespace quicksand
+}  // namespace quicksand::filters
 
 #endif

@@ -74,7 +74,7 @@ int vtkQuicksandCoordination::RequestData(vtkInformation*, vtkInformationVector*
                                           vtkInformationVector* outputVector) {
   vtkDataSet* grains = vtkDataSet::GetData(inputVector[0]);
   vtkDataSet* contacts =
-      quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
+      quicksand::filters::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
   vtkDataSet* output = vtkDataSet::GetData(outputVector);
   if (!contacts) {
     return 0;
@@ -82,17 +82,17 @@ int vtkQuicksandCoordination::RequestData(vtkInformation*, vtkInformationVector*
   output->ShallowCopy(grains);
 
   const vtkIdType n = grains->GetNumberOfPoints();
-  vtkDataArray* ids = quicksand::RequireArray(this, grains->GetPointData(), "grains point data",
+  vtkDataArray* ids = quicksand::filters::RequireArray(this, grains->GetPointData(), "grains point data",
                                               this->GrainIdArrayName, 1, n);
-  quicksand::ContactIds contact_ids;
+  quicksand::filters::ContactIds contact_ids;
   const bool found_contact_ids = contact_ids.Find(this, contacts, this->FirstGrainArrayName,
                                                   this->SecondGrainArrayName, this->WallArrayName);
-  quicksand::GrainContacts counts;
-  if (!ids || !found_contact_ids || !quicksand::CountContacts(this, ids, contact_ids, counts)) {
+  quicksand::filters::GrainContacts counts;
+  if (!ids || !found_contact_ids || !quicksand::filters::CountContacts(this, ids, contact_ids, counts)) {
     return 0;
   }
 
-  const quicksand::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
+  const quicksand::filters::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
   std::vector<unsigned char> in_region(static_cast<std::size_t>(n));
   vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
     for (vtkIdType g = begin; g < end; ++g) {
@@ -101,23 +101,23 @@ int vtkQuicksandCoordination::RequestData(vtkInformation*, vtkInformationVector*
       in_region[g] = region.Contains(x);
     }
   });
-  quicksand::CoordinationSum sum =
-      quicksand::DeterministicSum<quicksand::CoordinationSum>(n, [&](vtkIdType g) {
-        return in_region[g] ? quicksand::GrainTerm(counts, g) : quicksand::CoordinationSum{};
+  quicksand::filters::CoordinationSum sum =
+      quicksand::filters::DeterministicSum<quicksand::filters::CoordinationSum>(n, [&](vtkIdType g) {
+        return in_region[g] ? quicksand::filters::GrainTerm(counts, g) : quicksand::filters::CoordinationSum{};
       });
-  this->ReducePartialSums(sum.value.data(), quicksand::CoordinationSum::size);
+  this->ReducePartialSums(sum.value.data(), quicksand::filters::CoordinationSum::size);
 
   AddPointArray<vtkIntArray>(output, "contact_count", counts.grains);
   AddPointArray<vtkIntArray>(output, "wall_contact_count", counts.walls);
   AddPointArray<vtkUnsignedCharArray>(output, "rattler", counts.rattler);
   AddPointArray<vtkUnsignedCharArray>(output, "in_region", in_region);
 
-  const quicksand::CoordinationMeasure m = quicksand::MeasureCoordination(sum);
+  const quicksand::filters::CoordinationMeasure m = quicksand::filters::MeasureCoordination(sum);
   vtkFieldData* fields = output->GetFieldData();
-  quicksand::SetFieldValue(fields, "cn", &m.cn, 1);
-  quicksand::SetFieldValue(fields, "cn_mech", &m.cn_mech, 1);
-  quicksand::SetFieldValue(fields, "grains_in_region", &sum.value[1], 1);
-  quicksand::SetFieldValue(fields, "rattlers_in_region", &sum.value[4], 1);
+  quicksand::filters::SetFieldValue(fields, "cn", &m.cn, 1);
+  quicksand::filters::SetFieldValue(fields, "cn_mech", &m.cn_mech, 1);
+  quicksand::filters::SetFieldValue(fields, "grains_in_region", &sum.value[quicksand::filters::CoordinationSum::kGrains], 1);
+  quicksand::filters::SetFieldValue(fields, "rattlers_in_region", &sum.value[quicksand::filters::CoordinationSum::kRattlers], 1);
   return 1;
 }
 
@@ -125,8 +125,8 @@ void vtkQuicksandCoordination::PrintSelf(ostream& os, vtkIndent indent) {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ImplicitFunction: " << this->ImplicitFunction << "\n";
   os << indent << "WholeSample: " << this->WholeSample << "\n";
-  os << indent << "GrainIdArrayName: " << quicksand::OrNone(this->GrainIdArrayName) << "\n";
-  os << indent << "FirstGrainArrayName: " << quicksand::OrNone(this->FirstGrainArrayName) << "\n";
-  os << indent << "SecondGrainArrayName: " << quicksand::OrNone(this->SecondGrainArrayName) << "\n";
-  os << indent << "WallArrayName: " << quicksand::OrNone(this->WallArrayName) << "\n";
+  os << indent << "GrainIdArrayName: " << quicksand::filters::OrNone(this->GrainIdArrayName) << "\n";
+  os << indent << "FirstGrainArrayName: " << quicksand::filters::OrNone(this->FirstGrainArrayName) << "\n";
+  os << indent << "SecondGrainArrayName: " << quicksand::filters::OrNone(this->SecondGrainArrayName) << "\n";
+  os << indent << "WallArrayName: " << quicksand::filters::OrNone(this->WallArrayName) << "\n";
 }

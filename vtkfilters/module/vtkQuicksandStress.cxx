@@ -53,24 +53,24 @@ int vtkQuicksandStress::RequestData(vtkInformation*, vtkInformationVector** inpu
   vtkDataSet* output = vtkDataSet::GetData(outputVector);
   output->ShallowCopy(contacts);
 
-  quicksand::ContactForces forces;
+  quicksand::filters::ContactForces forces;
   if (!forces.Find(this, contacts, this->ContactPointArrayName, this->BranchArrayName,
                    this->NormalForceArrayName, this->TangentialForceArrayName,
                    this->WallArrayName)) {
     return 0;
   }
-  const quicksand::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
+  const quicksand::filters::Region region{this->WholeSample ? nullptr : this->ImplicitFunction};
 
   double volume = 0.0;
   if (region.IsWholeSample()) {
-    vtkDataArray* box = quicksand::RequireArray(
+    vtkDataArray* box = quicksand::filters::RequireArray(
         this, contacts->GetFieldData(), "contacts field data", this->BoxSizeArrayName, 3, 1);
     if (!box) {
       return 0;
     }
     volume = box->GetComponent(0, 0) * box->GetComponent(0, 1) * box->GetComponent(0, 2);
   } else {
-    volume = quicksand::EnclosedVolume(region.function);
+    volume = quicksand::filters::EnclosedVolume(region.function);
     if (volume <= 0.0) {
       volume = this->Volume;
     }
@@ -86,27 +86,27 @@ int vtkQuicksandStress::RequestData(vtkInformation*, vtkInformationVector** inpu
 
   // The whole sample counts every contact, wall contacts included; a sub-volume only the
   // grain-grain contacts whose contact point lies inside (engine/measure.cpp).
-  quicksand::StressSum sum = quicksand::DeterministicSum<quicksand::StressSum>(
+  quicksand::filters::StressSum sum = quicksand::filters::DeterministicSum<quicksand::filters::StressSum>(
       contacts->GetNumberOfCells(), [&](vtkIdType c) {
         if (!region.IsWholeSample()) {
           double x[3];
           forces.ContactPoint(c, x);
           if (forces.IsWall(c) || !region.Contains(x)) {
-            return quicksand::StressSum{};
+            return quicksand::filters::StressSum{};
           }
         }
-        return quicksand::ContactTerm(forces, c);
+        return quicksand::filters::ContactTerm(forces, c);
       });
-  this->ReducePartialSums(sum.value.data(), quicksand::StressSum::size);
+  this->ReducePartialSums(sum.value.data(), quicksand::filters::StressSum::size);
 
-  const quicksand::StressMeasure m = quicksand::MeasureStress(sum, volume);
+  const quicksand::filters::StressMeasure m = quicksand::filters::MeasureStress(sum, volume);
   vtkFieldData* fields = output->GetFieldData();
-  quicksand::SetFieldValue(fields, "effective_stress", m.sigma.data(), 9);
-  quicksand::SetFieldValue(fields, "principal_stress", m.principal.data(), 3);
-  quicksand::SetFieldValue(fields, "p_eff", &m.p, 1);
-  quicksand::SetFieldValue(fields, "q_eff", &m.q, 1);
-  quicksand::SetFieldValue(fields, "region_volume", &volume, 1);
-  quicksand::SetFieldValue(fields, "contacts_in_region", &sum.value[9], 1);
+  quicksand::filters::SetFieldValue(fields, "effective_stress", m.sigma.data(), 9);
+  quicksand::filters::SetFieldValue(fields, "principal_stress", m.principal.data(), 3);
+  quicksand::filters::SetFieldValue(fields, "p_eff", &m.p, 1);
+  quicksand::filters::SetFieldValue(fields, "q_eff", &m.q, 1);
+  quicksand::filters::SetFieldValue(fields, "region_volume", &volume, 1);
+  quicksand::filters::SetFieldValue(fields, "contacts_in_region", &sum.value[quicksand::filters::StressSum::kContacts], 1);
   return 1;
 }
 
@@ -115,12 +115,12 @@ void vtkQuicksandStress::PrintSelf(ostream& os, vtkIndent indent) {
   os << indent << "ImplicitFunction: " << this->ImplicitFunction << "\n";
   os << indent << "WholeSample: " << this->WholeSample << "\n";
   os << indent << "Volume: " << this->Volume << "\n";
-  os << indent << "ContactPointArrayName: " << quicksand::OrNone(this->ContactPointArrayName)
+  os << indent << "ContactPointArrayName: " << quicksand::filters::OrNone(this->ContactPointArrayName)
      << "\n";
-  os << indent << "BranchArrayName: " << quicksand::OrNone(this->BranchArrayName) << "\n";
-  os << indent << "NormalForceArrayName: " << quicksand::OrNone(this->NormalForceArrayName) << "\n";
-  os << indent << "TangentialForceArrayName: " << quicksand::OrNone(this->TangentialForceArrayName)
+  os << indent << "BranchArrayName: " << quicksand::filters::OrNone(this->BranchArrayName) << "\n";
+  os << indent << "NormalForceArrayName: " << quicksand::filters::OrNone(this->NormalForceArrayName) << "\n";
+  os << indent << "TangentialForceArrayName: " << quicksand::filters::OrNone(this->TangentialForceArrayName)
      << "\n";
-  os << indent << "WallArrayName: " << quicksand::OrNone(this->WallArrayName) << "\n";
-  os << indent << "BoxSizeArrayName: " << quicksand::OrNone(this->BoxSizeArrayName) << "\n";
+  os << indent << "WallArrayName: " << quicksand::filters::OrNone(this->WallArrayName) << "\n";
+  os << indent << "BoxSizeArrayName: " << quicksand::filters::OrNone(this->BoxSizeArrayName) << "\n";
 }

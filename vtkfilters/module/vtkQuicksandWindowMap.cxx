@@ -142,7 +142,7 @@ int vtkQuicksandWindowMap::RequestData(vtkInformation*, vtkInformationVector** i
                                        vtkInformationVector* outputVector) {
   vtkDataSet* grains = vtkDataSet::GetData(inputVector[0]);
   vtkDataSet* contacts =
-      quicksand::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
+      quicksand::filters::SingleDataSet(this, vtkDataObject::GetData(inputVector[1]), "contacts");
   vtkImageData* image = vtkImageData::GetData(outputVector);
   if (!contacts) {
     return 0;
@@ -152,19 +152,19 @@ int vtkQuicksandWindowMap::RequestData(vtkInformation*, vtkInformationVector** i
     return 0;
   }
 
-  quicksand::ContactForces forces;
-  quicksand::ContactIds contact_ids;
+  quicksand::filters::ContactForces forces;
+  quicksand::filters::ContactIds contact_ids;
   const bool found_forces =
       forces.Find(this, contacts, this->ContactPointArrayName, this->BranchArrayName,
                   this->NormalForceArrayName, this->TangentialForceArrayName, this->WallArrayName);
   const bool found_ids = contact_ids.Find(this, contacts, this->FirstGrainArrayName,
                                           this->SecondGrainArrayName, this->WallArrayName);
   vtkDataArray* ids =
-      quicksand::RequireArray(this, grains->GetPointData(), "grains point data",
+      quicksand::filters::RequireArray(this, grains->GetPointData(), "grains point data",
                               this->GrainIdArrayName, 1, grains->GetNumberOfPoints());
-  quicksand::GrainContacts counts;
+  quicksand::filters::GrainContacts counts;
   if (!found_forces || !found_ids || !ids ||
-      !quicksand::CountContacts(this, ids, contact_ids, counts)) {
+      !quicksand::filters::CountContacts(this, ids, contact_ids, counts)) {
     return 0;
   }
 
@@ -210,17 +210,17 @@ int vtkQuicksandWindowMap::RequestData(vtkInformation*, vtkInformationVector** i
     grid.ForEachWindowHolding(x, [&](vtkIdType w) { window_grains[w].push_back(g); });
   }
 
-  constexpr int per_window = quicksand::StressSum::size + quicksand::CoordinationSum::size;
+  constexpr int per_window = quicksand::filters::StressSum::size + quicksand::filters::CoordinationSum::size;
   std::vector<double> sums(static_cast<std::size_t>(windows * per_window));
   vtkSMPTools::For(0, windows, [&](vtkIdType begin, vtkIdType end) {
     for (vtkIdType w = begin; w < end; ++w) {
-      quicksand::StressSum stress;
+      quicksand::filters::StressSum stress;
       for (vtkIdType c : window_contacts[w]) {
-        stress += quicksand::ContactTerm(forces, c);
+        stress += quicksand::filters::ContactTerm(forces, c);
       }
-      quicksand::CoordinationSum coordination;
+      quicksand::filters::CoordinationSum coordination;
       for (vtkIdType g : window_grains[w]) {
-        coordination += quicksand::GrainTerm(counts, g);
+        coordination += quicksand::filters::GrainTerm(counts, g);
       }
       auto out = sums.begin() + w * per_window;
       out = std::copy(stress.value.begin(), stress.value.end(), out);
@@ -248,26 +248,26 @@ int vtkQuicksandWindowMap::RequestData(vtkInformation*, vtkInformationVector** i
   const double volume = grid.Volume();
   vtkSMPTools::For(0, windows, [&](vtkIdType begin, vtkIdType end) {
     for (vtkIdType w = begin; w < end; ++w) {
-      quicksand::StressSum stress;
-      quicksand::CoordinationSum coordination;
+      quicksand::filters::StressSum stress;
+      quicksand::filters::CoordinationSum coordination;
       auto in = sums.begin() + w * per_window;
-      std::copy(in, in + quicksand::StressSum::size, stress.value.begin());
-      std::copy(in + quicksand::StressSum::size, in + per_window, coordination.value.begin());
-      const quicksand::StressMeasure s = quicksand::MeasureStress(stress, volume);
-      const quicksand::CoordinationMeasure c = quicksand::MeasureCoordination(coordination);
+      std::copy(in, in + quicksand::filters::StressSum::size, stress.value.begin());
+      std::copy(in + quicksand::filters::StressSum::size, in + per_window, coordination.value.begin());
+      const quicksand::filters::StressMeasure s = quicksand::filters::MeasureStress(stress, volume);
+      const quicksand::filters::CoordinationMeasure c = quicksand::filters::MeasureCoordination(coordination);
       sigma->SetTypedTuple(w, s.sigma.data());
       principal->SetTypedTuple(w, s.principal.data());
       p->SetValue(w, s.p);
       q->SetValue(w, s.q);
       cn->SetValue(w, c.cn);
       cn_mech->SetValue(w, c.cn_mech);
-      contact_count->SetValue(w, stress.value[9]);
-      grain_count->SetValue(w, coordination.value[1]);
+      contact_count->SetValue(w, stress.value[quicksand::filters::StressSum::kContacts]);
+      grain_count->SetValue(w, coordination.value[quicksand::filters::CoordinationSum::kGrains]);
     }
   });
-  quicksand::SetFieldValue(image->GetFieldData(), "window_size", grid.size, 3);
+  quicksand::filters::SetFieldValue(image->GetFieldData(), "window_size", grid.size, 3);
   const double overlap[3] = {grid.Overlap(0), grid.Overlap(1), grid.Overlap(2)};
-  quicksand::SetFieldValue(image->GetFieldData(), "window_overlap", overlap, 3);
+  quicksand::filters::SetFieldValue(image->GetFieldData(), "window_overlap", overlap, 3);
   return 1;
 }
 
@@ -291,6 +291,6 @@ void vtkQuicksandWindowMap::PrintSelf(ostream& os, vtkIndent indent) {
                                     {"BranchArrayName", this->BranchArrayName},
                                     {"NormalForceArrayName", this->NormalForceArrayName},
                                     {"TangentialForceArrayName", this->TangentialForceArrayName}}) {
-    os << indent << label << ": " << quicksand::OrNone(name) << "\n";
+    os << indent << label << ": " << quicksand::filters::OrNone(name) << "\n";
   }
 }
