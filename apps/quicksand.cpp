@@ -99,17 +99,10 @@ int check_command(const std::string& scene_path) {
   const quicksand::Scene scene = loaded.triaxial ? quicksand::stage_scenes(loaded).compression : loaded;
   quicksand::Simulation sim;
   quicksand::Rng rng(scene.seed);
-  quicksand::build_state(scene, rng, sim);
-  quicksand::apply_settings(scene, sim);
-  // The run's order: the pore mesh is built on the sorted grains, and the stability limit
-  // includes it.
-  sim.prepare();
-  if (scene.pore_water) {
-    quicksand::pore::MeshReport report;
-    sim.force_terms.push_back(quicksand::PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, &report));
+  quicksand::pore::MeshReport report;
+  const quicksand::StableStep stable = quicksand::set_up(scene, rng, sim, &report);
+  if (scene.pore_water)
     std::cout << scene_path << ": pore water mesh: " << quicksand::summary(report) << "\n";
-  }
-  const quicksand::StableStep stable = quicksand::apply_time_step(scene, sim);
   std::cout << scene_path << ": valid; " << sim.grains.size() << " grains in a box of "
             << sim.box.length(0) << " x " << sim.box.length(1) << " x " << sim.box.length(2)
             << " m; stability limit dt_crit = " << stable.dt_crit << " s, dt = " << sim.dt
@@ -121,8 +114,7 @@ int check_command(const std::string& scene_path) {
 int measure_command(const std::string& checkpoint) {
   const quicksand::SavedState saved = quicksand::read_checkpoint(checkpoint);
   quicksand::Simulation s;
-  quicksand::restore(s, saved);
-  if (saved.pore_water) s.force_terms.push_back(std::make_unique<quicksand::PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
+  quicksand::restore_with_pore_water(s, saved);
   const Eigen::Matrix3d effective = quicksand::contact_stress(s, true), total = quicksand::wall_stress(s.box);
   const auto eff = quicksand::invariants(effective), tot = quicksand::invariants(total);
   const quicksand::Energies e = quicksand::energies(s);

@@ -53,17 +53,10 @@ double seconds_of(const std::function<void()>& f) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The scene's state, prepared as run_scene prepares it, with its pore water.
+// The scene's state, set up as run_scene sets it up, with its pore water.
 void prepare(const Scene& scene, Simulation& sim) {
   Rng rng(scene.seed);
-  build_state(scene, rng, sim);
-  apply_settings(scene, sim);
-  sim.prepare();
-  if (scene.pore_water) {
-    sim.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, nullptr));
-    sim.refresh_forces();
-  }
-  apply_time_step(scene, sim);
+  set_up(scene, rng, sim);
 }
 
 // The timed loop of the scene's steps (set-up not timed).

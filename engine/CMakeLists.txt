@@ -19,6 +19,8 @@ add_library(quicksand_engine STATIC
   series.cpp
   triaxial.cpp
   run_files.cpp
+  equilibrium.cpp
+  run_record.cpp
   runner.cpp
   pore_water_term.cpp
 )

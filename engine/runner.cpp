@@ -11,10 +11,13 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/checkpoint.hpp"
+#include "engine/equilibrium.hpp"
+#include "engine/format.hpp"
 #include "engine/measure.hpp"
 #include "engine/pore_water_term.hpp"
 #include "engine/random.hpp"
 #include "engine/run_files.hpp"
+#include "engine/run_record.hpp"
 #include "engine/scene_setup.hpp"
 #include "engine/series.hpp"
 
@@ -22,96 +25,6 @@ namespace quicksand {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-nlohmann::json describe(const Scene& sc, const Simulation& s, const StableStep& stable) {
-  nlohmann::json j;
-  j["scene_file"] = sc.path;
-  j["seed"] = sc.seed;
-  const GrainSource& g = sc.grains;
-  j["grains"] = {{"source", g.kind == GrainSource::Kind::generate ? "generate"
-                            : g.kind == GrainSource::Kind::file   ? "file"
-                                                                  : "list"},
-                 {"count", s.grains.size()}, {"density", g.density},
-                 {"radius", {g.radius_min, g.radius_max}}, {"solid_fraction", g.solid_fraction},
-                 {"file", g.file}, {"fixed", g.fixed}, {"max_initial_overlap", g.max_initial_overlap}};
-  const Material& m = s.material;
-  j["material"] = {{"kn", m.kn}, {"kt", m.kt}, {"mu", m.mu}, {"restitution", m.restitution},
-                   {"rolling_stiffness", m.rolling_stiffness}, {"rolling_friction", m.rolling_friction}};
-  for (int w = 0; w < Box::kWalls; ++w) {
-    const Wall& wall = s.box.walls[w];
-    j["walls"][Box::name(w)] = {{"control", to_string(wall.control)}, {"position", wall.position},
-                                {"target_stress", wall.target_stress}, {"inward_speed", wall.inward_speed},
-                                {"velocity", wall.velocity}, {"ramp_acceleration", wall.acceleration}};
-  }
-  j["box"] = {{"reference_length", s.box.reference_length},
-              {"length", {s.box.length(0), s.box.length(1), s.box.length(2)}}};
-  j["walls"]["servo_gain"] = s.box.servo.gain;
-  j["walls"]["servo_max_speed"] = s.box.servo.max_speed;
-  j["walls"]["affine"] = s.box.affine;
-  j["run"] = {{"dt", s.dt}, {"dt_crit", stable.dt_crit}, {"dt_over_dt_crit", s.dt / stable.dt_crit},
-              {"dt_crit_contacts", stable_step(s.grains, s.material).dt_crit},
-              {"stability_study", sc.stability_study}, {"steps", sc.steps},
-              {"until", sc.until.name()}, {"axial_strain", sc.until.axial_strain}, {"skin", s.skin}, {"damping", sc.damping},
-              {"equilibrium", {{"stress_tolerance", sc.equilibrium.stress_tolerance},
-                               {"unbalanced", sc.equilibrium.unbalanced},
-                               {"kinetic_ratio", sc.equilibrium.kinetic_ratio}}}};
-  j["output"] = {{"interval", sc.output_interval}, {"checkpoint_interval", sc.checkpoint_interval},
-                 {"snapshot_interval", sc.snapshot_interval}};
-  j["limits"] = {{"overlap_warn", sc.overlap_warn}, {"overlap_stop", sc.overlap_stop},
-                 {"energy_growth", sc.energy_growth}, {"check_interval", sc.check_interval}};
-  return j;
-}
-
-nlohmann::json describe(const Homogeneity& h) {
-  return {{"p_eff", h.whole}, {"p_eff_centre", h.centre}, {"centre_ratio", h.centre_ratio()},
-          {"window_p_eff", h.windows}, {"window_spread", h.window_spread()},
-          {"window_min_ratio", h.window_min() / h.window_mean()},
-          {"window_max_ratio", h.window_max() / h.window_mean()}};
-}
-
-// Every servo wall within the stress tolerance of its target.
-bool stress_reached(const Simulation& s, const EquilibriumCriteria& c) {
-  for (int w = 0; w < Box::kWalls; ++w) {
-    const Wall& wall = s.box.walls[w];
-    if (wall.control == WallControl::servo &&
-        std::abs(s.box.stress(w) - wall.target_stress) > c.stress_tolerance * wall.target_stress)
-      return false;
-  }
-  return true;
-}
-
-// Whether the servo walls hold what they control: their own stress, or in an affine step the
-// sample's mean stress (Box::hold_sample_stress), which the walls' reaches only once it is at rest.
-bool servo_holds(const Simulation& s, const EquilibriumCriteria& c) {
-  if (!s.box.affine) return stress_reached(s, c);
-  const ServoAxes servo = s.box.servo_axes();
-  if (servo.axes == 0) return true;
-  return std::abs(servo.mean_excess(sample_response(s))) <= c.stress_tolerance * servo.mean_target;
-}
-
-// [run] damping (Simulation::damping) acts from the first check at which the servo holds its
-// stress: the squeeze of a loose cloud is not slowed, nor its structure changed, only the
-// settling of the packing it makes. Checked on the absolute step, so a restart switches it on
-// where the uninterrupted run would.
-void settle(Simulation& s, const Scene& scene, std::ostream& log) {
-  if (scene.damping <= 0.0 || s.damping > 0.0 || !servo_holds(s, scene.equilibrium)) return;
-  s.damping = scene.damping;
-  log << "quicksand: the " << (s.box.affine ? "sample holds its" : "walls hold their") << " stress at step "
-      << s.step << ": damping " << s.damping << " /s from now on\n";
-}
-
-bool at_equilibrium(const Simulation& s, const EquilibriumCriteria& c, const Energies& e) {
-  if (!stress_reached(s, c)) return false;
-  const double elastic = e.contact + e.wall;
-  return elastic > 0.0 && skeleton_kinetic_energy(s) < c.kinetic_ratio * elastic &&
-         unbalanced_force_ratio(s) < c.unbalanced;
-}
-
-std::string digits(double v, int precision = 3) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
-}
 
 // What ends the run, for the log: "until eps_z = 0.01", "until at rest, at most 3000000 steps".
 std::string stop_condition(const Scene& scene) {
@@ -127,35 +40,9 @@ std::string stop_condition(const Scene& scene) {
   return most;
 }
 
-// Which of the at-rest criteria a state misses, with its value and limit, and what to do.
-std::string rest_report(const Simulation& s, const Scene& scene) {
-  const EquilibriumCriteria& c = scene.equilibrium;
-  double worst = 0.0;
-  for (int w = 0; w < Box::kWalls; ++w) {
-    const Wall& wall = s.box.walls[w];
-    if (wall.control == WallControl::servo && wall.target_stress > 0.0)
-      worst = std::max(worst, std::abs(s.box.stress(w) / wall.target_stress - 1.0));
-  }
-  const Energies e = energies(s);
-  const double elastic = e.contact + e.wall;
-  const double kinetic = skeleton_kinetic_energy(s) / elastic;
-  const double unbalanced = unbalanced_force_ratio(s);
-  std::string out = "not at rest: walls within " + digits(100 * worst) + "% of their targets (limit " +
-                    digits(100 * c.stress_tolerance) + "%), ";
-  if (!(elastic > 0.0)) return out + "no contact carries load yet";
-  out += "unbalanced force ratio " + digits(unbalanced) + " (limit " + digits(c.unbalanced) +
-         "), kinetic energy of the load-carrying grains " + digits(kinetic) + " of the elastic (limit " +
-         digits(c.kinetic_ratio) + ")";
-  if (kinetic >= c.kinetic_ratio)
-    out += std::string("; grains in light contact lose their spin only by sliding: a settling ") +
-           "damping (" + (scene.damping > 0.0 ? "higher than " + digits(scene.damping) + " /s" : "e.g. 1e4 /s") +
-           ", [run] damping, or [compression] damping in a triaxial scene) brings such a sample to rest";
-  return out;
-}
-
 struct PoreWaterSetup {
   nlohmann::json info;          // run.json's "pore_water"; null for a dry run
-  bool changed_forces = false;  // the state's forces were computed without (or with another) stage
+  bool changed_forces = false;  // the state's forces were computed without (or with other) water
 };
 
 // A restart continues the checkpoint's pore water exactly as it was built.
@@ -179,8 +66,38 @@ void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   if (spec.boundary_layer != layer) refuse("boundary_layer", word(layer), word(spec.boundary_layer));
 }
 
-// The scene's pore water, on grains in their final order: the checkpoint's mesh when it has one
-// (never rebuilt on restart), else one built from the current centres.
+// run.json's "pore_water" for a mesh just built.
+nlohmann::json built_mesh(const pore::MeshReport& r) {
+  return {{"source", "built"}, {"slivers", r.n_slivers},
+          {"min_relative_volume", r.min_relative_volume},
+          {"cells_per_part_mean", r.cells_per_part_mean},
+          {"cells_per_part_std", r.cells_per_part_std},
+          {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
+          {"triangulation_seconds", r.triangulation_seconds},
+          {"partition_seconds", r.partition_seconds},
+          {"seconds", r.triangulation_seconds + r.partition_seconds}};
+}
+
+// Completes run.json's "pore_water" (`info`: where the mesh came from) with the settings and the
+// mesh the state holds, and logs them.
+nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nlohmann::json info,
+                                   std::ostream& log) {
+  const PoreWaterSpec& spec = *scene.pore_water;
+  const PoreWaterTerm& water = *find_pore_water(sim);
+  info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
+               {"build", "start"}, {"boundary_layer", spec.boundary_layer},
+               {"layer_reference_volume", water.constraint().layer_reference_volume()},
+               {"cells", water.constraint().n_cells()},
+               {"parts", water.constraint().n_parts()},
+               {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)}});
+  log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << water.constraint().n_cells()
+      << " cells in " << water.constraint().n_parts() << " parts"
+      << (info["source"] == "checkpoint" ? ", continued from the checkpoint" : "") << "\n";
+  return info;
+}
+
+// The scene's pore water on a restored state: the checkpoint's mesh when it has one (never
+// rebuilt on restart), else one built from the current centres.
 PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterRecord> stored,
                                  Simulation& sim, std::ostream& log) {
   PoreWaterSetup out;
@@ -192,36 +109,19 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
     }
     return out;
   }
-  const PoreWaterSpec& spec = *scene.pore_water;
-  const bool continued = stored.has_value();
-  if (continued) {
+  nlohmann::json info;
+  if (stored) {
     check_continuation(scene, *stored);
     sim.force_terms.push_back(std::make_unique<PoreWaterTerm>(std::move(*stored), sim.grains, sim.box));
-    out.info["source"] = "checkpoint";
+    info["source"] = "checkpoint";
   } else {
     pore::MeshReport r;
-    sim.force_terms.push_back(PoreWaterTerm::build(spec, sim.grains, sim.box, &r));
+    sim.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, &r));
     log << "quicksand: pore water mesh: " << summary(r) << "\n";
-    out.info = {{"source", "built"}, {"slivers", r.n_slivers},
-                {"min_relative_volume", r.min_relative_volume},
-                {"cells_per_part_mean", r.cells_per_part_mean},
-                {"cells_per_part_std", r.cells_per_part_std},
-                {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
-                {"triangulation_seconds", r.triangulation_seconds},
-                {"partition_seconds", r.partition_seconds},
-                {"seconds", r.triangulation_seconds + r.partition_seconds}};
+    info = built_mesh(r);
     out.changed_forces = true;
   }
-  const PoreWaterTerm& stage = *find_pore_water(sim);
-  out.info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
-                   {"build", "start"}, {"boundary_layer", spec.boundary_layer},
-                   {"layer_reference_volume", stage.constraint().layer_reference_volume()},
-                   {"cells", stage.constraint().n_cells()},
-                   {"parts", stage.constraint().n_parts()},
-                   {"stiffness_over_mass", stage.max_stiffness_over_mass(sim.grains)}});
-  log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << stage.constraint().n_cells()
-      << " cells in " << stage.constraint().n_parts() << " parts"
-      << (continued ? ", continued from the checkpoint" : "") << "\n";
+  out.info = describe_pore_water(scene, sim, std::move(info), log);
   return out;
 }
 
@@ -261,241 +161,310 @@ bool continues_run(const std::filesystem::path& checkpoint, const std::filesyste
          fs::equivalent(fs::absolute(checkpoint).parent_path(), fs::absolute(run_dir));
 }
 
-RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
-  namespace fs = std::filesystem;
+namespace {
+
+// One stage of a run: set up (fresh or from a checkpoint), stepped to its stop condition under
+// the blow-up guard, its outputs written through RunFiles, and run.json at the end.
+class StageRun {
+ public:
+  StageRun(const Scene& scene, const RunOptions& options, std::ostream& log);
+  RunResult run();
+
+ private:
+  void check_run_directory() const;
+  void set_up_fresh();
+  void restore_checkpoint();
+  void open_outputs();
+  // One step and what follows it; false once the run stops.
+  bool step();
+  bool overlaps_allowed(const StepReport& rep);
+  bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
+  bool reached_strain(std::int64_t k, double eps_z);
+  void write_due_outputs(std::int64_t k);
+  bool stop_requested();
+  void report_progress(double eps_z);
+  void finish();
+  void write_run_json();
+
+  std::int64_t start() const { return origin_.start_step; }
+  bool series_due() const {
+    const std::int64_t n = sim_.step - start();
+    return n % interval_ == 0 || n == scene_.steps;
+  }
+  // Snapshots fall on multiples of the absolute step.
+  bool snapshot_due(std::int64_t step) const {
+    return scene_.snapshot_interval && (step == start() || step % scene_.snapshot_interval == 0);
+  }
+  SavedState checkpoint_state() const {
+    SavedState saved = capture(sim_, rng_.state());
+    saved.stage = origin_;
+    return saved;
+  }
+  void blow_up(const std::string& why);
+
+  const Scene& scene_;
+  const RunOptions& options_;
+  std::ostream& log_;
   // A run that continues its own directory's checkpoint is the same stage going on: it keeps the
   // stage's reference box and appends to its series. From any other checkpoint a new stage starts.
-  const bool continuation = options.restart && continues_run(*options.restart, options.out_dir);
-  if (!options.overwrite && fs::exists(options.out_dir / "run.json")) {
-    if (!continuation)
-      throw RunDirectoryError(options.out_dir.string() + " holds a run already (run.json): expected "
-                              "a new directory, its own checkpoint to continue (--restart " +
-                              (options.out_dir / "checkpoint.h5").string() + "), or --overwrite");
+  const bool continuation_;
+  const Clock::time_point started_ = Clock::now();
+  Simulation sim_;
+  Rng rng_;
+  StableStep stable_;
+  PoreWaterSetup pore_;
+  std::optional<StageOrigin> stored_origin_;  // a continuation's, from its checkpoint
+  StageOrigin origin_;
+  std::int64_t interval_ = 1;  // series rows, counted from the stage's start
+  std::optional<RunFiles> files_;
+  std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once
+  SavedState last_good_;
+  RunResult result_;
+  bool warned_ = false;
+  std::int64_t first_ = 0;  // this invocation's first step, for its speed and ETA
+  double eps_z0_ = 0.0;
+  Clock::time_point last_progress_ = Clock::now();
+};
+
+StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& log)
+    : scene_(scene),
+      options_(options),
+      log_(log),
+      continuation_(options.restart && continues_run(*options.restart, options.out_dir)),
+      rng_(scene.seed) {
+  check_run_directory();
+  if (options.restart) restore_checkpoint();
+  else set_up_fresh();
+  origin_ = stored_origin_ ? *stored_origin_ : StageOrigin{sim_.step, energies(sim_).total() - sim_.wall_work};
+  interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
+  open_outputs();
+  inversions_.emplace(sim_);
+  last_good_ = checkpoint_state();
+  first_ = sim_.step;
+  eps_z0_ = axial_strain(sim_.box);
+}
+
+void StageRun::check_run_directory() const {
+  if (!options_.overwrite && std::filesystem::exists(options_.out_dir / "run.json") && !continuation_)
+    throw RunDirectoryError(options_.out_dir.string() + " holds a run already (run.json): expected "
+                            "a new directory, its own checkpoint to continue (--restart " +
+                            (options_.out_dir / "checkpoint.h5").string() + "), or --overwrite");
+}
+
+void StageRun::set_up_fresh() {
+  pore::MeshReport mesh;
+  stable_ = set_up(scene_, rng_, sim_, &mesh);
+  if (scene_.pore_water) {
+    log_ << "quicksand: pore water mesh: " << summary(mesh) << "\n";
+    pore_.info = describe_pore_water(scene_, sim_, built_mesh(mesh), log_);
   }
-  const auto started = Clock::now();
-  Simulation sim;
-  Rng rng(scene.seed);
-  bool refresh = true;
-  bool stored_affine = false;  // whether the restored forces were made under an affine stretch
-  std::optional<PoreWaterRecord> stored_pore;
-  std::optional<StageOrigin> origin;  // a continuation's, from its checkpoint; else set below
-  if (options.restart) {
-    SavedState saved = read_checkpoint(options.restart->string());
-    restore(sim, saved);
-    stored_affine = saved.box.affine;
-    if (continuation) origin = saved.stage;
-    else sim.box.set_reference();
-    rng.set_state(saved.rng_state);
-    stored_pore = std::move(saved.pore_water);
-    // The damping stays on where it was (with the scene's rate; see settle()).
-    sim.damping = saved.damping > 0.0 ? scene.damping : 0.0;
-    // A continuation with the same material and damping keeps the stored forces, so it is
-    // bit-identical; a new stage (another material) evaluates them anew.
-    const Material& a = saved.material;
-    const Material& b = scene.material;
-    // (The wall dashpot reads the grains' motion relative to an affine stretch: a change of
-    // method changes the forces too.)
-    refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
-                a.rolling_stiffness == b.rolling_stiffness && a.rolling_friction == b.rolling_friction &&
-                saved.damping == sim.damping && scene.affine == stored_affine);
-  } else {
-    build_state(scene, rng, sim);
-  }
-  const ServoSettings stored_servo = sim.box.servo;
-  apply_settings(scene, sim);
-  if (options.restart) {
-    sim.relist();  // the skin or material may differ from the checkpoint's; springs carry over
-  } else {
-    sim.prepare();  // sorts the grains: the pore mesh below holds their final local indices
-    refresh = false;
-  }
-  // Pore water after the grains have their final order and before the time step, whose stability
-  // limit includes the pore stiffness.
-  const PoreWaterSetup pore = attach_pore_water(scene, std::move(stored_pore), sim, log);
-  if (refresh || pore.changed_forces) sim.refresh_forces();
-  const StableStep stable = apply_time_step(scene, sim);
+}
+
+void StageRun::restore_checkpoint() {
+  SavedState saved = read_checkpoint(options_.restart->string());
+  restore(sim_, saved);
+  if (continuation_) stored_origin_ = saved.stage;
+  else sim_.box.set_reference();
+  rng_.set_state(saved.rng_state);
+  // The damping stays on where it was (with the scene's rate; see settle()).
+  sim_.damping = saved.damping > 0.0 ? scene_.damping : 0.0;
+  // A continuation with the same material and damping keeps the stored forces, so it is
+  // bit-identical; a new stage (another material) evaluates them anew. (The wall dashpot reads
+  // the grains' motion relative to an affine stretch: a change of method changes the forces too.)
+  const Material& a = saved.material;
+  const Material& b = scene_.material;
+  const bool refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
+                         a.rolling_stiffness == b.rolling_stiffness &&
+                         a.rolling_friction == b.rolling_friction && saved.damping == sim_.damping &&
+                         scene_.affine == saved.box.affine);
+  const ServoSettings stored_servo = sim_.box.servo;
+  apply_settings(scene_, sim_);
+  sim_.relist();  // the skin or material may differ from the checkpoint's; springs carry over
+  // Pore water before the time step, whose stability limit includes the pore stiffness.
+  pore_ = attach_pore_water(scene_, std::move(saved.pore_water), sim_, log_);
+  if (refresh || pore_.changed_forces) sim_.refresh_forces();
+  stable_ = apply_time_step(scene_, sim_);
   // The servo's default speed cap follows the box a run starts with: a continuation keeps it.
-  if (options.restart && scene.servo.max_speed == 0.0)
-    sim.box.servo.max_speed = stored_servo.max_speed;
+  if (scene_.servo.max_speed == 0.0) sim_.box.servo.max_speed = stored_servo.max_speed;
+}
 
-  if (!origin) origin = StageOrigin{sim.step, energies(sim).total() - sim.wall_work};
-  const std::int64_t start = origin->start_step;
-  // The output grids are counted from the stage's start, so a continuation writes what the
-  // uninterrupted stage writes; snapshots fall on multiples of the absolute step.
-  const std::int64_t interval =
-      scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
-  auto series_due = [&] {
-    const std::int64_t n = sim.step - start;
-    return n % interval == 0 || n == scene.steps;
-  };
-  auto snapshot_due = [&](std::int64_t step) {
-    return scene.snapshot_interval && (step == start || step % scene.snapshot_interval == 0);
-  };
+// A continuation first cuts its outputs back to the checkpoint (a killed run wrote past it).
+void StageRun::open_outputs() {
+  files_.emplace(options_.out_dir, options_.outputs,
+                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt);
+  if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step));
+  else files_->row(sim_);
+}
 
-  // A continuation first cuts its outputs back to the checkpoint (a killed run wrote past it).
-  RunFiles files(options.out_dir, options.outputs,
-                 continuation ? std::optional(SeriesResume{sim.step, series_due()}) : std::nullopt);
-  if (continuation) files.resume_snapshots(sim, sim.time, snapshot_due(sim.step));
-  else files.row(sim);
-
-  log << "quicksand: " << sim.grains.size() << " grains, dt = " << sim.dt << " s ("
-      << digits(sim.dt / stable.dt_crit) << " of the stability limit " << stable.dt_crit
-      << " s), " << stop_condition(scene) << "\n";
-
-  InversionWatch inversions(sim);  // the first inverted pore cell is reported once (pore_water_term.hpp)
-  auto checkpoint_state = [&] {
-    SavedState saved = capture(sim, rng.state());
-    saved.stage = *origin;
-    return saved;
-  };
-  SavedState last_good = checkpoint_state();
-  RunResult result;
-  bool warned = false;
-  auto last_progress = Clock::now();
-  const std::int64_t first = sim.step;  // this invocation's, for its speed
-  const double eps_z0 = axial_strain(sim.box);
-  auto blow_up = [&](const std::string& why) {
-    result.outcome = RunOutcome::blew_up;
-    result.message = "the run blew up at step " + std::to_string(sim.step) + ": " + why +
-                     ". The last good state (step " + std::to_string(last_good.step) +
-                     ") is in " + files.checkpoint_path().string() +
-                     "; lower run.dt or run.dt_safety";
-  };
-
-  if (!continuation && scene.snapshot_interval) files.snapshot(sim);
-
-  while (sim.step - start < scene.steps && !files.failed()) {
-    const StepReport& rep = sim.advance();
-    const std::int64_t k = sim.step - start;  // the stage's step count
-    const double overlap = rep.contacts.max_overlap_ratio;
-    if (!(overlap <= scene.overlap_stop)) {
-      blow_up("an overlap reached " + digits(overlap) + " of the smaller radius (limits.overlap_stop = " +
-              digits(scene.overlap_stop) + ")");
-      break;
-    }
-    if (overlap > scene.overlap_warn && !warned) {
-      log << "quicksand: warning: at step " << sim.step << " an overlap reached " << digits(overlap)
-          << " of the smaller radius (limits.overlap_warn = " << scene.overlap_warn
-          << "), 10 times what the paper's grains reach at 5 kPa (about 1e-4): the stress is high "
-             "for these contacts and the results may depend on their stiffness; check against a run "
-             "with a larger material.kn\n";
-      warned = true;
-    }
-    if (k % scene.check_interval == 0 || k == scene.steps) {
-      const Energies e = energies(sim);
-      const double mechanical = e.total();
-      const double budget = origin->energy_reference + sim.wall_work;
-      if (!std::isfinite(mechanical)) {
-        blow_up("the energy is not finite (NaN or infinity)");
-        break;
-      }
-      if (mechanical > scene.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
-        blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene.energy_growth) +
-                " times what the start and the walls' work supplied (" + digits(budget) + " J)");
-        break;
-      }
-      last_good = checkpoint_state();
-      log << inversions.check(sim);
-      if (scene.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim, scene.equilibrium, e)) {
-        result.outcome = RunOutcome::equilibrium;
-        result.message = "at equilibrium (walls within " + digits(100 * scene.equilibrium.stress_tolerance) +
-                         "% of their targets, at rest) after " + std::to_string(k) + " steps";
-        if (!series_due()) files.row(sim);
-        break;
-      }
-    }
-    if (sim.step % scene.check_interval == 0) settle(sim, scene, log);
-    const double eps_z = axial_strain(sim.box);
-    if (scene.until.is(StopCondition::Kind::axial_strain) && eps_z >= scene.until.axial_strain) {
-      result.outcome = RunOutcome::axial_strain;
-      result.message = "reached the axial strain " + digits(scene.until.axial_strain) + " after " +
-                       std::to_string(k) + " steps";
-      files.row(sim);
-      break;
-    }
-    // The row and the snapshot of a step come before its checkpoint: a run killed in between
-    // continues from an earlier checkpoint and writes them again (the continuation keeps only
-    // what lies at or before its checkpoint).
-    if (series_due()) files.row(sim);
-    if (snapshot_due(sim.step)) files.snapshot(sim);
-    if (scene.checkpoint_interval && k % scene.checkpoint_interval == 0) files.checkpoint(checkpoint_state());
-    if (options.stop && options.stop->load()) {
-      result.outcome = RunOutcome::interrupted;
-      result.message = "interrupted at step " + std::to_string(sim.step) + "; resume with --restart " +
-                       files.checkpoint_path().string();
-      if (!series_due()) files.row(sim);
-      break;
-    }
-    if (files.failed()) {
-      if (!series_due()) files.row(sim);  // the step it stopped at, as an interrupt does
-      break;
-    }
-    if (options.progress && Clock::now() - last_progress > std::chrono::seconds(1)) {
-      last_progress = Clock::now();
-      const double elapsed = std::chrono::duration<double>(last_progress - started).count();
-      // The ETA of a strain-controlled stage follows the strain, not the step cap; both count
-      // from where this invocation started.
-      const double ran = static_cast<double>(sim.step - first);
-      const double done = scene.until.is(StopCondition::Kind::axial_strain)
-                              ? std::max(eps_z - eps_z0, 1e-12) / (scene.until.axial_strain - eps_z0)
-                              : ran / static_cast<double>(scene.steps - (first - start));
-      log << "\r  step " << sim.step << "  eps_z " << std::scientific << std::setprecision(3)
-          << eps_z << "  " << std::fixed << std::setprecision(0) << ran / elapsed << " steps/s  ETA "
-          << elapsed * (1.0 - done) / done << " s   " << std::defaultfloat << std::flush;
-    }
+RunResult StageRun::run() {
+  log_ << "quicksand: " << sim_.grains.size() << " grains, dt = " << sim_.dt << " s ("
+       << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
+       << " s), " << stop_condition(scene_) << "\n";
+  if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
+  while (sim_.step - start() < scene_.steps && !files_->failed() && step()) {
   }
-  if (options.progress) log << "\n";
-  result.steps = sim.step - start;
-  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
-  if (result.outcome == RunOutcome::completed)
-    result.message = "completed " + std::to_string(result.steps) + " steps" +
-                     (scene.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim, scene) : "");
+  if (options_.progress) log_ << "\n";
+  finish();
+  write_run_json();
+  return result_;
+}
 
-  const bool good = result.outcome != RunOutcome::blew_up;
-  files.checkpoint(good ? checkpoint_state() : last_good);
-  files.grains(good ? sim.grains : last_good.grains);
+bool StageRun::step() {
+  const StepReport& rep = sim_.advance();
+  const std::int64_t k = sim_.step - start();  // the stage's step count
+  if (!overlaps_allowed(rep)) return false;
+  if ((k % scene_.check_interval == 0 || k == scene_.steps) && !check(k)) return false;
+  if (sim_.step % scene_.check_interval == 0) settle(sim_, scene_, log_);
+  const double eps_z = axial_strain(sim_.box);
+  if (reached_strain(k, eps_z)) return false;
+  write_due_outputs(k);
+  if (stop_requested()) return false;
+  if (files_->failed()) {
+    if (!series_due()) files_->row(sim_);  // the step it stopped at, as an interrupt does
+    return false;
+  }
+  report_progress(eps_z);
+  return true;
+}
+
+void StageRun::blow_up(const std::string& why) {
+  result_.outcome = RunOutcome::blew_up;
+  result_.message = "the run blew up at step " + std::to_string(sim_.step) + ": " + why +
+                    ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
+                    files_->checkpoint_path().string() + "; lower run.dt or run.dt_safety";
+}
+
+bool StageRun::overlaps_allowed(const StepReport& rep) {
+  const double overlap = rep.contacts.max_overlap_ratio;
+  if (!(overlap <= scene_.overlap_stop)) {
+    blow_up("an overlap reached " + digits(overlap) + " of the smaller radius (limits.overlap_stop = " +
+            digits(scene_.overlap_stop) + ")");
+    return false;
+  }
+  if (overlap > scene_.overlap_warn && !warned_) {
+    log_ << "quicksand: warning: at step " << sim_.step << " an overlap reached " << digits(overlap)
+         << " of the smaller radius (limits.overlap_warn = " << scene_.overlap_warn
+         << "), 10 times what the paper's grains reach at 5 kPa (about 1e-4): the stress is high "
+            "for these contacts and the results may depend on their stiffness; check against a run "
+            "with a larger material.kn\n";
+    warned_ = true;
+  }
+  return true;
+}
+
+bool StageRun::check(std::int64_t k) {
+  const Energies e = energies(sim_);
+  const double mechanical = e.total();
+  const double budget = origin_.energy_reference + sim_.wall_work;
+  if (!std::isfinite(mechanical)) {
+    blow_up("the energy is not finite (NaN or infinity)");
+    return false;
+  }
+  if (mechanical > scene_.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
+    blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene_.energy_growth) +
+            " times what the start and the walls' work supplied (" + digits(budget) + " J)");
+    return false;
+  }
+  last_good_ = checkpoint_state();
+  log_ << inversions_->check(sim_);
+  if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim_, scene_.equilibrium, e)) {
+    result_.outcome = RunOutcome::equilibrium;
+    result_.message = "at equilibrium (walls within " + digits(100 * scene_.equilibrium.stress_tolerance) +
+                      "% of their targets, at rest) after " + std::to_string(k) + " steps";
+    if (!series_due()) files_->row(sim_);
+    return false;
+  }
+  return true;
+}
+
+bool StageRun::reached_strain(std::int64_t k, double eps_z) {
+  if (!scene_.until.is(StopCondition::Kind::axial_strain) || eps_z < scene_.until.axial_strain) return false;
+  result_.outcome = RunOutcome::axial_strain;
+  result_.message = "reached the axial strain " + digits(scene_.until.axial_strain) + " after " +
+                    std::to_string(k) + " steps";
+  files_->row(sim_);
+  return true;
+}
+
+// The row and the snapshot of a step come before its checkpoint: a run killed in between
+// continues from an earlier checkpoint and writes them again (the continuation keeps only what
+// lies at or before its checkpoint).
+void StageRun::write_due_outputs(std::int64_t k) {
+  if (series_due()) files_->row(sim_);
+  if (snapshot_due(sim_.step)) files_->snapshot(sim_);
+  if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) files_->checkpoint(checkpoint_state());
+}
+
+bool StageRun::stop_requested() {
+  if (!options_.stop || !options_.stop->load()) return false;
+  result_.outcome = RunOutcome::interrupted;
+  result_.message = "interrupted at step " + std::to_string(sim_.step) + "; resume with --restart " +
+                    files_->checkpoint_path().string();
+  if (!series_due()) files_->row(sim_);
+  return true;
+}
+
+// The ETA of a strain-controlled stage follows the strain, not the step cap; both count from
+// where this invocation started.
+void StageRun::report_progress(double eps_z) {
+  if (!options_.progress || Clock::now() - last_progress_ <= std::chrono::seconds(1)) return;
+  last_progress_ = Clock::now();
+  const double elapsed = std::chrono::duration<double>(last_progress_ - started_).count();
+  const double ran = static_cast<double>(sim_.step - first_);
+  const double done = scene_.until.is(StopCondition::Kind::axial_strain)
+                          ? std::max(eps_z - eps_z0_, 1e-12) / (scene_.until.axial_strain - eps_z0_)
+                          : ran / static_cast<double>(scene_.steps - (first_ - start()));
+  log_ << "\r  step " << sim_.step << "  eps_z " << std::scientific << std::setprecision(3) << eps_z
+       << "  " << std::fixed << std::setprecision(0) << ran / elapsed << " steps/s  ETA "
+       << elapsed * (1.0 - done) / done << " s   " << std::defaultfloat << std::flush;
+}
+
+// The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up
+// of the last good state (restored with its own pore water to be looked at).
+void StageRun::finish() {
+  result_.steps = sim_.step - start();
+  result_.seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+  if (result_.outcome == RunOutcome::completed)
+    result_.message = "completed " + std::to_string(result_.steps) + " steps" +
+                      (scene_.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim_, scene_) : "");
+  const bool good = result_.outcome != RunOutcome::blew_up;
+  files_->checkpoint(good ? checkpoint_state() : last_good_);
+  files_->grains(good ? sim_.grains : last_good_.grains);
   if (good) {
-    files.snapshot(sim);
-  } else if (options.outputs.snapshot) {
+    files_->snapshot(sim_);
+  } else if (options_.outputs.snapshot) {
     Simulation kept;
-    restore_with_pore_water(kept, last_good);
-    files.snapshot(kept);
+    restore_with_pore_water(kept, last_good_);
+    files_->snapshot(kept);
   }
-  if (files.failed()) report_output_failure(files, sim.step, result);
-  nlohmann::json info = describe(scene, sim, stable);
-  info["outcome"] = {{"status", to_string(result.outcome)},
-                     {"message", result.message}, {"steps", result.steps}, {"final_step", sim.step},
-                     {"time", sim.time}, {"restart", options.restart ? options.restart->string() : ""}};
-  {
-    const Simulation& state = sim;  // the final (or, after a blow-up, the failing) state
-    const Energies e = energies(state);
-    const Coordination cn = coordination(state);
-    std::vector<double> stresses;
-    for (int w = 0; w < Box::kWalls; ++w) stresses.push_back(state.box.stress(w));
-    info["final"] = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
-                     {"unbalanced_force_ratio", unbalanced_force_ratio(state)},
-                     {"coordination", cn.cn}, {"mechanical_coordination", cn.cn_mech},
-                     {"wall_stress", stresses}, {"damping", state.damping},
-                     {"box", {state.box.length(0), state.box.length(1), state.box.length(2)}},
-                     {"homogeneity", describe(homogeneity(state))}};
-    if (!pore.info.is_null()) {
-      const PoreMeasures m = pore_measures(state);
-      info["final"]["pore_water"] = {{"eps_v_cells", m.eps_v_cells}, {"u_b", m.u_b},
-                                     {"inverted_cells", m.inverted_cells}, {"e_pore", m.energy}};
-    }
-  }
-  if (!pore.info.is_null()) info["pore_water"] = pore.info;
-  const double ran = static_cast<double>(sim.step - first);  // by this invocation, in result.seconds
-  info["timing"] = {{"seconds", result.seconds},
-                    {"grain_steps_per_s", result.seconds > 0 ? sim.grains.size() * ran / result.seconds : 0.0}};
+  if (files_->failed()) report_output_failure(*files_, sim_.step, result_);
+}
+
+// run.json: the final measures are those of the state it stopped at (after a blow-up, the
+// failing one).
+void StageRun::write_run_json() {
+  nlohmann::json info = describe_run(scene_, sim_, stable_);
+  info["outcome"] = {{"status", to_string(result_.outcome)}, {"message", result_.message},
+                     {"steps", result_.steps}, {"final_step", sim_.step}, {"time", sim_.time},
+                     {"restart", options_.restart ? options_.restart->string() : ""}};
+  info["final"] = final_measures(sim_);
+  if (!pore_.info.is_null()) info["pore_water"] = pore_.info;
+  const double ran = static_cast<double>(sim_.step - first_);  // by this invocation, in result.seconds
+  info["timing"] = {{"seconds", result_.seconds},
+                    {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};
   try {
-    write_atomically(options.out_dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
+    write_atomically(options_.out_dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
   } catch (const std::exception& e) {
-    if (result.outcome != RunOutcome::blew_up) result.outcome = RunOutcome::output_failed;
-    result.message += std::string("; run.json could not be written (") + e.what() + ")";
+    if (result_.outcome != RunOutcome::blew_up) result_.outcome = RunOutcome::output_failed;
+    result_.message += std::string("; run.json could not be written (") + e.what() + ")";
   }
-  return result;
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
+  return StageRun(scene, options, log).run();
 }
 
 }  // namespace quicksand

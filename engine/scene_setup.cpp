@@ -3,21 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
+#include "engine/format.hpp"
 #include "engine/generator.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/pore_water_term.hpp"
 #include "engine/resources.hpp"
 
 namespace quicksand {
 namespace {
-
-std::string metres(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 std::vector<PackedGrain> scene_grains(const Scene& scene, Rng& rng, Vec3& lo, Vec3& hi) {
   const GrainSource& src = scene.grains;
@@ -35,8 +29,8 @@ std::vector<PackedGrain> scene_grains(const Scene& scene, Rng& rng, Vec3& lo, Ve
   } else {
     const double side = std::cbrt(solid / src.solid_fraction);
     if (!std::isfinite(side))  // a denormal fraction: the cube would be infinite
-      throw SceneError(scene.path + ": key 'grains.solid_fraction': " + metres(src.solid_fraction) +
-                       " needs a box of side " + metres(side) + " m for these grains; expected a "
+      throw SceneError(scene.path + ": key 'grains.solid_fraction': " + digits(src.solid_fraction, 6) +
+                       " needs a box of side " + digits(side, 6) + " m for these grains; expected a "
                        "fraction that gives a finite box (a loose cloud is 0.2-0.4)");
     lo = {};
     hi = {side, side, side};
@@ -45,7 +39,7 @@ std::vector<PackedGrain> scene_grains(const Scene& scene, Rng& rng, Vec3& lo, Ve
   // (A box made from solid_fraction gives it back within rounding.)
   if (fraction > kMaxCloudFraction * (1.0 + 1e-9))
     throw SceneError(scene.path + ": key 'box': too small for " + std::to_string(src.count) +
-                     " generated grains: their solid fraction would be " + metres(fraction) +
+                     " generated grains: their solid fraction would be " + digits(fraction, 6) +
                      ", expected at most 0.45 for a random cloud");
   try {
     return place_at_random(radii, lo, hi, rng);
@@ -62,9 +56,9 @@ void check_fit(const Scene& scene, const std::vector<PackedGrain>& grains, Vec3 
       const double x = grains[k].position[a], r = grains[k].radius;
       if (x - lo[a] < r * (1.0 - tol) || hi[a] - x < r * (1.0 - tol))
         throw SceneError(scene.path + ": key 'box': too small for the grains: grain " +
-                         std::to_string(k) + " (centre " + "xyz"[a] + " = " + metres(x) +
-                         " m, radius " + metres(r) + " m) crosses the wall at " +
-                         metres(x - lo[a] < hi[a] - x ? lo[a] : hi[a]) +
+                         std::to_string(k) + " (centre " + "xyz"[a] + " = " + digits(x, 6) +
+                         " m, radius " + digits(r, 6) + " m) crosses the wall at " +
+                         digits(x - lo[a] < hi[a] - x ? lo[a] : hi[a], 6) +
                          " m; expected every grain inside the box");
     }
 }
@@ -86,8 +80,8 @@ void check_overlaps(const Scene& scene, const std::vector<PackedGrain>& grains, 
       throw SceneError(scene.path + ": key 'grains." +
                        (scene.grains.kind == GrainSource::Kind::file ? "file" : "list") +
                        "': grains " + std::to_string(i) + " and " + std::to_string(j) +
-                       " overlap by " + metres(overlap) + " m; expected at most max_initial_overlap = " +
-                       metres(tol) + " of the smaller radius");
+                       " overlap by " + digits(overlap, 6) + " m; expected at most max_initial_overlap = " +
+                       digits(tol, 6) + " of the smaller radius");
   }
 }
 
@@ -206,11 +200,22 @@ StableStep apply_time_step(const Scene& scene, Simulation& s) {
   const StableStep stable = stable_step(s.grains, s.material, s.force_terms_omega2());
   if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
     throw SceneError(scene.path + ": key 'run.dt': expected at most the stability limit dt_crit = " +
-                     metres(stable.dt_crit) + " s (docs/physics.md section 2), got " + metres(*scene.dt) +
+                     digits(stable.dt_crit, 6) + " s (docs/physics.md section 2), got " + digits(*scene.dt, 6) +
                      " s; set run.stability_study = true to run it anyway");
   s.dt = scene.dt ? *scene.dt : scene.dt_safety * stable.dt_crit;
   s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : default_servo_speed(s);
   return stable;
+}
+
+StableStep set_up(const Scene& scene, Rng& rng, Simulation& s, pore::MeshReport* mesh) {
+  build_state(scene, rng, s);
+  apply_settings(scene, s);
+  s.prepare();
+  if (scene.pore_water) {
+    s.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, s.grains, s.box, mesh));
+    s.refresh_forces();
+  }
+  return apply_time_step(scene, s);
 }
 
 }  // namespace quicksand

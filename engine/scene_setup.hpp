@@ -8,6 +8,9 @@
 #include "engine/stability.hpp"
 
 namespace quicksand {
+namespace pore {
+struct MeshReport;
+}
 
 // Fills s with the scene's grains, material and walls (SceneError on what cannot be run).
 void build_state(const Scene& scene, Rng& rng, Simulation& s);
@@ -18,5 +21,9 @@ void apply_settings(const Scene& scene, Simulation& s);
 // servo's default speed cap (which follows dt). The limit includes the force terms' stiffness
 // (pore water), so this comes after the force terms are attached. Returns the limit it checked.
 StableStep apply_time_step(const Scene& scene, Simulation& s);
+// A fresh state of the scene in the run's order: the grains built and their settings applied,
+// sorted (the pore mesh holds their final indices), the pore water built on them and the forces
+// evaluated with it, then the time step. `mesh` receives the pore mesh's report (may be null).
+StableStep set_up(const Scene& scene, Rng& rng, Simulation& s, pore::MeshReport* mesh = nullptr);
 
 }  // namespace quicksand

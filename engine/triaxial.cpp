@@ -4,9 +4,9 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "engine/atomic_file.hpp"
+#include "engine/format.hpp"
 #include "engine/resources.hpp"
 
 namespace quicksand {
@@ -25,13 +25,6 @@ nlohmann::json read_json(const fs::path& path) {
   } catch (const nlohmann::json::exception& e) {
     throw RunDirectoryError(path.string() + ": not a run.json (" + e.what() + ")");
   }
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -83,7 +76,7 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
     const double kept = info.value(at, std::numeric_limits<double>::quiet_NaN());
     if (asked == kept) return;
     throw SceneError(scene.path + ": key '" + key + "': expected the compressed sample's " +
-                     number(kept) + " (" + (dir / "run.json").string() + "), got " + number(asked));
+                     digits(kept, 6) + " (" + (dir / "run.json").string() + "), got " + digits(asked, 6));
   };
   same("seed", static_cast<double>(scene.seed), "/seed"_json_pointer);
   if (scene.grains.kind == GrainSource::Kind::generate)

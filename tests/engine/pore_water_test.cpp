@@ -524,8 +524,7 @@ double box_volume(const fs::path& dir) {
 Simulation restored(const fs::path& dir) {
   const SavedState saved = read_checkpoint((dir / "checkpoint.h5").string());
   Simulation s;
-  restore(s, saved);
-  if (saved.pore_water) s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
+  restore_with_pore_water(s, saved);
   return s;
 }
 

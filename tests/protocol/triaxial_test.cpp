@@ -94,8 +94,7 @@ void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
   const SavedState saved = read_checkpoint(checkpoint.string());
   ASSERT_TRUE(saved.pore_water.has_value());
   Simulation s;
-  restore(s, saved);
-  s.force_terms.push_back(std::make_unique<PoreWaterTerm>(*saved.pore_water, s.grains, s.box));
+  restore_with_pore_water(s, saved);
   const pore::PoreConstraint& water = find_pore_water(s)->constraint();
   double weighted = 0.0, v0 = 0.0;
   for (std::int32_t p = 0; p < water.n_parts(); ++p) {
