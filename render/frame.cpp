@@ -201,6 +201,145 @@ void write_png(vtkRenderWindow* window, const fs::path& png) {
   fs::rename(temporary, png);
 }
 
+// Where the frame looks: the box's bounds, the cut (clip_axis, -1 for none), the axis the camera
+// looks along (from its high side), the view's up and horizontal axes.
+struct View {
+  double bounds[6];
+  int cut, look, up, across;
+  double middle(int a) const { return 0.5 * (bounds[2 * a] + bounds[2 * a + 1]); }
+};
+
+View view_of(const SnapshotData& snap, const FrameOptions& options) {
+  View v;
+  snap.walls->GetBounds(v.bounds);
+  v.cut = options.clip_axis;
+  v.look = v.cut >= 0 ? v.cut : 1;
+  v.up = v.look == 2 ? 1 : 2;
+  v.across = 3 - v.look - v.up;
+  return v;
+}
+
+// The arrays the frame reads, each checked before anything is drawn.
+void require_arrays(const SnapshotData& snap, const std::string& field) {
+  const bool pore_field = is_pore_field(field);
+  if (pore_field && !snap.pores)
+    throw RunReadError(snap.vtm.string() + ": no pores block (a dry run): cannot colour by '" +
+                       field + "'; expected a run with [pore_water]");
+  require_point_array(snap.grains, "radius", snap.grains_file);
+  if (!pore_field) require_point_array(snap.grains, field.c_str(), snap.grains_file);
+  require_cell_array(snap.contacts, "force", snap.contacts_file);
+  require_cell_array(snap.contacts, "contact_point", snap.contacts_file);
+  if (snap.pores) require_cell_array(snap.pores, pore_field ? field.c_str() : "partition", snap.pores_file);
+}
+
+// Grains as shaded spheres: with a cut, those below the cut plane in one half of the view, so
+// that the cut face shows the inside of the packing. A grain field colours them (its colours go
+// to `field_lut`); with a pore field they stay grey.
+vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, const std::string& field,
+                                      vtkSmartPointer<vtkLookupTable>& field_lut) {
+  vtkSmartPointer<vtkPolyData> grains = snap.grains;
+  if (v.cut >= 0)
+    grains = keep_side(keep_side(snap.grains, v.cut, v.middle(v.cut), false), v.across, v.middle(v.across), false);
+  vtkNew<vtkPointGaussianMapper> mapper;
+  mapper->SetInputData(grains);
+  mapper->SetScaleArray("radius");
+  mapper->SetScaleFactor(1.0);
+  mapper->SetSplatShaderCode(kSphereSplat);
+  mapper->EmissiveOff();
+  if (is_pore_field(field)) {
+    mapper->ScalarVisibilityOff();
+  } else {
+    vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
+    const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
+    field_lut = ramp(0.0, hi, 0.667, 0.0);
+    if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
+    mapper->SetLookupTable(field_lut);
+    mapper->SetScalarModeToUsePointFieldData();
+    mapper->SelectColorArray(field.c_str());
+    mapper->UseLookupTableScalarRangeOn();
+    mapper->ScalarVisibilityOn();
+  }
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.75, 0.75, 0.72);
+  return actor;
+}
+
+// The pore cells sliced on the cut plane, in the other half of the view, coloured by the pore
+// field (its colours go to `field_lut`) or else by partition.
+vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View& v, const std::string& field,
+                                           vtkSmartPointer<vtkLookupTable>& field_lut) {
+  const char* cell_field = is_pore_field(field) ? field.c_str() : "partition";
+  const auto half = keep_side(slice(snap.pores, v.cut, v.middle(v.cut)), v.across, v.middle(v.across), true);
+  const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
+  const auto lut = field == "pore_pressure" ? ramp(range[0], range[1], 0.667, 0.0) : partition_colours(range[1]);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(half);
+  mapper->SetLookupTable(lut);
+  mapper->SetScalarModeToUseCellFieldData();
+  mapper->SelectColorArray(cell_field);
+  mapper->UseLookupTableScalarRangeOn();
+  mapper->ScalarVisibilityOn();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  if (is_pore_field(field)) field_lut = lut;
+  return actor;
+}
+
+// In front of the slice, the strong force chains of a slab two grain diameters deep, with their
+// colour bar on the overlay; nothing when the slab holds no chain.
+void add_force_chains(const SnapshotData& snap, const View& v, const FrameOptions& options, int font,
+                      vtkRenderer* renderer, vtkRenderer* overlay) {
+  const double r_max = snap.grains->GetPointData()->GetArray("radius")->GetRange(0)[1];
+  const auto chains = force_chains(snap.contacts, v.cut, v.middle(v.cut), v.middle(v.cut) + 4.0 * r_max,
+                                   v.across, v.middle(v.across));
+  if (chains->GetNumberOfCells() == 0) return;
+  const double* range = chains->GetCellData()->GetScalars()->GetRange(0);
+  auto lut = ramp(range[0], range[1], 0.15, 0.0);
+  lut->SetSaturationRange(0.3, 1.0);
+  lut->SetValueRange(0.5, 0.15);
+  lut->Build();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(chains);
+  mapper->SetLookupTable(lut);
+  mapper->UseLookupTableScalarRangeOn();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetLineWidth(std::max(2.0, options.height / 250.0));
+  renderer->AddActor(actor);
+  overlay->AddActor2D(colour_bar(lut, "force chains: contact |force| (N)", true, font));
+}
+
+// The time, axial strain and step in the top left corner.
+void add_caption(const SnapshotData& snap, const FrameOptions& options, int font, vtkRenderer* overlay) {
+  char corner[160];
+  std::snprintf(corner, sizeof corner, "t = %.4g s   axial strain = %.4g   step %lld", snap.time,
+                snap.axial_strain, snap.step);
+  vtkNew<vtkTextActor> text;
+  text->SetInput(corner);
+  text->GetTextProperty()->SetColor(0, 0, 0);
+  text->GetTextProperty()->SetFontSize(font);
+  text->SetDisplayPosition(10, options.height - 10 - font);
+  overlay->AddActor2D(text);
+}
+
+// A parallel projection along the view's axis that fits the box in the renderer's viewport.
+void place_camera(const View& v, const FrameOptions& options, vtkRenderer* renderer) {
+  vtkCamera* camera = renderer->GetActiveCamera();
+  double focus[3], eye[3], view_up[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) focus[a] = eye[a] = v.middle(a);
+  eye[v.look] += 4.0 * (v.bounds[2 * v.look + 1] - v.bounds[2 * v.look]);
+  view_up[v.up] = 1.0;
+  camera->SetFocalPoint(focus);
+  camera->SetPosition(eye);
+  camera->SetViewUp(view_up);
+  camera->ParallelProjectionOn();
+  renderer->ResetCamera(v.bounds);
+  const double aspect = 0.8 * options.width / (0.86 * options.height);
+  camera->SetParallelScale(0.55 * std::max(v.bounds[2 * v.up + 1] - v.bounds[2 * v.up],
+                                           (v.bounds[2 * v.across + 1] - v.bounds[2 * v.across]) / aspect));
+}
+
 }  // namespace
 
 vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display) {
@@ -213,27 +352,8 @@ vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display) {
 
 void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRenderWindow* window,
                   const fs::path& png) {
-  const std::string& field = options.field;
-  const bool pore_field = is_pore_field(field);
-  const bool pores = snap.pores != nullptr;
-  if (pore_field && !pores)
-    throw RunReadError(snap.vtm.string() + ": no pores block (a dry run): cannot colour by '" +
-                       field + "'; expected a run with [pore_water]");
-  require_point_array(snap.grains, "radius", snap.grains_file);
-  if (!pore_field) require_point_array(snap.grains, field.c_str(), snap.grains_file);
-  require_cell_array(snap.contacts, "force", snap.contacts_file);
-  require_cell_array(snap.contacts, "contact_point", snap.contacts_file);
-  const char* cell_field = pore_field ? field.c_str() : "partition";
-  if (pores) require_cell_array(snap.pores, cell_field, snap.pores_file);
-
-  double bounds[6];
-  snap.walls->GetBounds(bounds);
-  auto middle = [&](int a) { return 0.5 * (bounds[2 * a] + bounds[2 * a + 1]); };
-  const int cut = options.clip_axis;
-  const int look = cut >= 0 ? cut : 1;  // the camera looks along this axis, from its high side
-  const int up = look == 2 ? 1 : 2;
-  const int across = 3 - look - up;  // the view's horizontal axis
-
+  require_arrays(snap, options.field);
+  const View view = view_of(snap, options);
   // The sample in the left 80% of the frame, over a white backdrop that holds the colour bars
   // and the text (a layer above 0 does not clear its background).
   vtkNew<vtkRenderer> renderer, overlay;
@@ -242,100 +362,15 @@ void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRend
   renderer->SetViewport(0.0, 0.08, 0.8, 0.94);
   const int font = std::max(11, options.height / 45);  // pixels
 
-  // Grains: with a cut, those below the cut plane in one half of the view, so that the cut
-  // face shows the inside of the packing.
-  vtkSmartPointer<vtkPolyData> grains = snap.grains;
-  if (cut >= 0)
-    grains = keep_side(keep_side(snap.grains, cut, middle(cut), false), across, middle(across), false);
-  vtkNew<vtkPointGaussianMapper> grain_mapper;
-  grain_mapper->SetInputData(grains);
-  grain_mapper->SetScaleArray("radius");
-  grain_mapper->SetScaleFactor(1.0);
-  grain_mapper->SetSplatShaderCode(kSphereSplat);
-  grain_mapper->EmissiveOff();
   vtkSmartPointer<vtkLookupTable> field_lut;
-  if (pore_field) {
-    grain_mapper->ScalarVisibilityOff();
-  } else {
-    vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
-    const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
-    field_lut = ramp(0.0, hi, 0.667, 0.0);
-    if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
-    grain_mapper->SetLookupTable(field_lut);
-    grain_mapper->SetScalarModeToUsePointFieldData();
-    grain_mapper->SelectColorArray(field.c_str());
-    grain_mapper->UseLookupTableScalarRangeOn();
-    grain_mapper->ScalarVisibilityOn();
+  renderer->AddActor(grain_actor(snap, view, options.field, field_lut));
+  if (view.cut >= 0) {
+    if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, field_lut));
+    add_force_chains(snap, view, options, font, renderer, overlay);
   }
-  vtkNew<vtkActor> grain_actor;
-  grain_actor->SetMapper(grain_mapper);
-  grain_actor->GetProperty()->SetColor(0.75, 0.75, 0.72);
-  renderer->AddActor(grain_actor);
-
-  // The other half of the view: the pore cells sliced on the cut plane and, in front of the
-  // slice, the strong force chains of a slab two grain diameters deep.
-  vtkNew<vtkPolyDataMapper> slice_mapper, chain_mapper;
-  vtkNew<vtkActor> slice_actor, chain_actor;
-  vtkSmartPointer<vtkLookupTable> chain_lut;
-  if (cut >= 0) {
-    if (pores) {
-      const auto half = keep_side(slice(snap.pores, cut, middle(cut)), across, middle(across), true);
-      const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
-      const auto lut = pore_field && field == "pore_pressure" ? ramp(range[0], range[1], 0.667, 0.0)
-                                                              : partition_colours(range[1]);
-      slice_mapper->SetInputData(half);
-      slice_mapper->SetLookupTable(lut);
-      slice_mapper->SetScalarModeToUseCellFieldData();
-      slice_mapper->SelectColorArray(cell_field);
-      slice_mapper->UseLookupTableScalarRangeOn();
-      slice_mapper->ScalarVisibilityOn();
-      slice_actor->SetMapper(slice_mapper);
-      renderer->AddActor(slice_actor);
-      if (pore_field) field_lut = lut;
-    }
-    const double r_max = snap.grains->GetPointData()->GetArray("radius")->GetRange(0)[1];
-    const auto chains =
-        force_chains(snap.contacts, cut, middle(cut), middle(cut) + 4.0 * r_max, across, middle(across));
-    if (chains->GetNumberOfCells() > 0) {
-      const double* range = chains->GetCellData()->GetScalars()->GetRange(0);
-      chain_lut = ramp(range[0], range[1], 0.15, 0.0);
-      chain_lut->SetSaturationRange(0.3, 1.0);
-      chain_lut->SetValueRange(0.5, 0.15);
-      chain_lut->Build();
-      chain_mapper->SetInputData(chains);
-      chain_mapper->SetLookupTable(chain_lut);
-      chain_mapper->UseLookupTableScalarRangeOn();
-      chain_actor->SetMapper(chain_mapper);
-      chain_actor->GetProperty()->SetLineWidth(std::max(2.0, options.height / 250.0));
-      renderer->AddActor(chain_actor);
-      overlay->AddActor2D(colour_bar(chain_lut, "force chains: contact |force| (N)", true, font));
-    }
-  }
-  if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(field), false, font));
-
-  char corner[160];
-  std::snprintf(corner, sizeof corner, "t = %.4g s   axial strain = %.4g   step %lld", snap.time,
-                snap.axial_strain, snap.step);
-  vtkNew<vtkTextActor> text;
-  text->SetInput(corner);
-  text->GetTextProperty()->SetColor(0, 0, 0);
-  text->GetTextProperty()->SetFontSize(font);
-  text->SetDisplayPosition(10, options.height - 10 - font);
-  overlay->AddActor2D(text);
-
-  vtkCamera* camera = renderer->GetActiveCamera();
-  double focus[3], eye[3], view_up[3] = {0, 0, 0};
-  for (int a = 0; a < 3; ++a) focus[a] = eye[a] = middle(a);
-  eye[look] += 4.0 * (bounds[2 * look + 1] - bounds[2 * look]);
-  view_up[up] = 1.0;
-  camera->SetFocalPoint(focus);
-  camera->SetPosition(eye);
-  camera->SetViewUp(view_up);
-  camera->ParallelProjectionOn();
-  renderer->ResetCamera(bounds);
-  const double aspect = 0.8 * options.width / (0.86 * options.height);
-  camera->SetParallelScale(0.55 * std::max(bounds[2 * up + 1] - bounds[2 * up],
-                                           (bounds[2 * across + 1] - bounds[2 * across]) / aspect));
+  if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(options.field), false, font));
+  add_caption(snap, options, font, overlay);
+  place_camera(view, options, renderer);
 
   window->SetSize(options.width, options.height);
   window->SetNumberOfLayers(2);
