@@ -1,12 +1,17 @@
 # The `quicksand` command wires the parts together.
-# The plotting and study scripts, and the module they share, are embedded in the binary, so that
-# the binary alone runs them.
+# The plotting and study scripts, and the modules they import, are embedded in the binary, so
+# that the binary alone runs them.
+set(QUICKSAND_PYTHON_MODULES liquefaction.py study_scene.py study_metrics.py study_chart.py)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py
-             ${CMAKE_CURRENT_SOURCE_DIR}/liquefaction.py)
+             ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_runs.py PLOT_SCRIPT)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/study_speed_accuracy.py STUDY_SCRIPT)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/liquefaction.py LIQUEFACTION_MODULE)
+set(PYTHON_MODULES "")
+foreach(module IN LISTS QUICKSAND_PYTHON_MODULES)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module})
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${module} text)
+  string(APPEND PYTHON_MODULES "    {\"${module}\", R\"QUICKSAND_SCRIPT(${text})QUICKSAND_SCRIPT\"},\n")
+endforeach()
 configure_file(embedded_scripts.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_scripts.hpp @ONLY)
 
 add_executable(quicksand quicksand.cpp embedded_python.cpp plot_command.cpp study_command.cpp)

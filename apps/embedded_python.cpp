@@ -22,8 +22,8 @@ int run_embedded_python(const std::string& command, const char* script,
   std::error_code ec;
   fs::create_directories(folder, ec);
   // Python puts the script's folder first on its path, so the script imports the modules there.
-  const std::pair<fs::path, const char*> files[] = {{file, script},
-                                                    {folder / "liquefaction.py", kLiquefactionModule}};
+  std::vector<std::pair<fs::path, const char*>> files{{file, script}};
+  for (const auto& [name, text] : kPythonModules) files.emplace_back(folder / name, text);
   for (const auto& [path, text] : files) {
     std::ofstream out(path);
     out << text;

@@ -60,17 +60,16 @@ an error), 2 bad input (the message names the file).
 """
 import argparse
 import csv
-import json
-import math
 import os
-import re
 import shutil
 import statistics
 import subprocess
 import sys
 import time
 
-from liquefaction import liquefaction_strain
+from study_chart import LABEL, chart, point_label
+from study_metrics import compare, cost_ratios, dig, read_run_json, read_series, run_cost
+from study_scene import KNOB_KEY, fail, fmt_value, read_scene, with_keys
 
 DEFAULT_VALUES = {
     "dt": [0.05, 0.1, 0.3, 0.6, 1.0, 2.0],
@@ -79,164 +78,14 @@ DEFAULT_VALUES = {
     "skin": [0.02, 0.05, 0.1, 0.3, 1.0],
     "n": [500, 1000, 2000, 4000, 8000],
 }
-# Where each knob lives in the scene ([section], key; section None: top level), and the default a
-# scene without the key gets. skin is in units of R_min here, in metres in the scene.
-KNOB_KEY = {"dt": ("run", "dt_safety", 0.3), "kw": ("pore_water", "kw", 10e6),
-            "nc": ("pore_water", "cells_per_part", 33), "skin": ("run", "skin", 0.1),
-            "n": ("grains", "count", None)}
-LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min", "n": "N"}
 # `quicksand run`'s exit code for a run.json outcome status (README, "Exit codes").
 EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
-GRID_POINTS = 200
-EPS_END = 0.01
 
 FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",
           "cost_ratio", "steps", "grains",
           "grain_steps", "dt_s", "eps_z_end", "path_error", "peak_q_kPa", "peak_q_diff_kPa",
           "p_end_kPa", "p_end_diff_kPa", "eps_liq", "eps_liq_diff", "max_eps_v_cells",
           "max_eps_v_cells_diff", "run_dir", "message"]
-
-
-def fail(message):
-    print(f"quicksand study: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def fmt_value(knob, v):
-    if knob in ("nc", "n"):
-        return str(int(v))
-    if knob == "kw":
-        return f"{v:.0e}".replace("+0", "").replace("+", "") if v else "0"
-    return f"{v:g}"
-
-
-def set_key(text, section, key, value):
-    """The scene text with `key = value` in [section] (None: the top level, before any table):
-    the line replaced, or added, or the section appended. Only this key changes."""
-    lines = text.splitlines()
-    if section is None:
-        start, end = -1, next((j for j, ln in enumerate(lines) if re.match(r"^\s*\[", ln)),
-                              len(lines))
-    else:
-        start = next((i for i, ln in enumerate(lines)
-                      if re.match(rf"^\s*\[{re.escape(section)}\]", ln)), None)
-        if start is None:
-            return text.rstrip("\n") + f"\n\n[{section}]\n{key} = {value}\n"
-        end = next((j for j in range(start + 1, len(lines)) if re.match(r"^\s*\[", lines[j])),
-                   len(lines))
-    for j in range(start + 1, end):
-        m = re.match(rf"^(\s*){re.escape(key)}\s*=\s*[^#]*?(\s*#.*)?$", lines[j])
-        if m:
-            lines[j] = f"{m.group(1)}{key} = {value}{m.group(2) or ''}"
-            return "\n".join(lines) + "\n"
-    lines.insert(start + 1, f"{key} = {value}")
-    return "\n".join(lines) + "\n"
-
-
-def read_series(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        raise ValueError(f"{path}: cannot read it ({e.strerror})")
-    if not rows:
-        raise ValueError(f"{path}: no rows")
-    need = ("eps_z", "p_eff", "q_eff", "eps_v_cells")
-    missing = [c for c in need if c not in rows[0]]
-    if missing:
-        raise ValueError(f"{path}: missing columns {', '.join(missing)}")
-    try:
-        return {c: [float(r[c]) for r in rows] for c in need}
-    except (TypeError, ValueError):
-        raise ValueError(f"{path}: a row that is not numbers")
-
-
-def interp(x, xs, ys):
-    """Linear interpolation in a non-decreasing xs (held at the ends)."""
-    if x <= xs[0]:
-        return ys[0]
-    if x >= xs[-1]:
-        return ys[-1]
-    lo, hi = 0, len(xs) - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if xs[mid] <= x:
-            lo = mid
-        else:
-            hi = mid
-    if xs[hi] == xs[lo]:
-        return ys[hi]
-    t = (x - xs[lo]) / (xs[hi] - xs[lo])
-    return ys[lo] + t * (ys[hi] - ys[lo])
-
-
-def monotone(series):
-    """eps_z made non-decreasing (a running maximum), so that interpolation is defined."""
-    out, m = [], -math.inf
-    for v in series["eps_z"]:
-        m = max(m, v)
-        out.append(m)
-    return out
-
-
-def measures(series):
-    ez = monotone(series)
-    end = min(EPS_END, ez[-1])
-    return {
-        "eps_z_end": ez[-1],
-        "peak_q": max(series["q_eff"]),
-        "p_end": interp(end, ez, series["p_eff"]),
-        "eps_liq": liquefaction_strain(ez, series["p_eff"]),
-        "max_eps_v": max(abs(v) for v in series["eps_v_cells"]),
-    }
-
-
-def path_error(a, b, sigma_c):
-    ea, eb = monotone(a), monotone(b)
-    end = min(EPS_END, ea[-1], eb[-1])
-    if end <= 0:
-        return math.nan
-    total = 0.0
-    for k in range(GRID_POINTS):
-        e = end * k / (GRID_POINTS - 1)
-        dp = interp(e, ea, a["p_eff"]) - interp(e, eb, b["p_eff"])
-        dq = interp(e, ea, a["q_eff"]) - interp(e, eb, b["q_eff"])
-        total += math.hypot(dp, dq)
-    return total / GRID_POINTS / sigma_c
-
-
-def read_run_json(run_dir):
-    path = os.path.join(run_dir, "run.json")
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except OSError:
-        return None
-    except ValueError as e:
-        raise ValueError(f"{path}: not JSON ({e})")
-
-
-def dig(d, *keys):
-    for k in keys:
-        if not isinstance(d, dict) or k not in d:
-            return None
-        d = d[k]
-    return d
-
-
-def run_cost(run_dir, with_compression):
-    """wall seconds, steps, grains and dt of a run directory (None where absent); with
-    `with_compression` the compression stage's seconds and steps (run_dir/compression) are added."""
-    info = read_run_json(run_dir) or {}
-    wall, steps = dig(info, "timing", "seconds"), dig(info, "outcome", "steps")
-    grains, dt = dig(info, "grains", "count"), dig(info, "run", "dt")
-    if with_compression and wall is not None and steps is not None:
-        first = read_run_json(os.path.join(run_dir, "compression")) or {}
-        c_wall, c_steps = dig(first, "timing", "seconds"), dig(first, "outcome", "steps")
-        if c_wall is None or c_steps is None:
-            return None, None, grains, dt
-        wall, steps = wall + c_wall, steps + c_steps
-    return wall, steps, grains, dt
 
 
 class Study:
@@ -263,18 +112,17 @@ class Study:
 
     def variant_text(self, value, seed):
         section, key, _ = KNOB_KEY[self.knob]
-        text = self.scene_text
         if self.knob == "skin":
-            text = set_key(text, section, key, repr(value * self.r_min))
+            edits = [(section, key, value * self.r_min)]
         elif self.knob in ("nc", "n"):
-            text = set_key(text, section, key, str(int(value)))
+            edits = [(section, key, int(value))]
         else:
-            text = set_key(text, section, key, repr(float(value)))
+            edits = [(section, key, float(value))]
         if self.knob == "dt" and value > 1.0:
-            text = set_key(text, "run", "stability_study", "true")
+            edits.append(("run", "stability_study", True))
         if seed is not None:
-            text = set_key(text, None, "seed", str(seed))
-        return text
+            edits.append((None, "seed", seed))
+        return with_keys(self.scene_text, edits)
 
     def run_variant(self, row, name, text, sample, again=False):
         """Writes the variant scene and runs it (or, unless `again` or --rerun, reuses a finished
@@ -372,39 +220,6 @@ class Study:
         return row
 
 
-def cost_ratios(rows):
-    """Each row's wall time over the reference's in the same turn, median over the turns: a
-    change of load between turns cancels out (only with --repeats > 1)."""
-    ref = next((r for r in rows if r["reference"]), None)
-    if ref is None or len(ref.get("walls", [])) < 2:
-        return
-    for row in rows:
-        if len(row.get("walls", [])) == len(ref["walls"]):
-            row["cost_ratio"] = statistics.median(w / r for w, r in zip(row["walls"], ref["walls"]))
-
-
-def compare(rows, sigma_c):
-    """Fills every finished row's measures and its differences from the reference row's."""
-    ref = next((r for r in rows if r["reference"] and r["series"] is not None), None)
-    ref_m = measures(ref["series"]) if ref is not None else None
-    for row in rows:
-        if row["series"] is None:
-            continue
-        m = measures(row["series"])
-        row.update(eps_z_end=m["eps_z_end"], peak_q_kPa=m["peak_q"] / 1e3,
-                   p_end_kPa=m["p_end"] / 1e3, eps_liq=m["eps_liq"],
-                   max_eps_v_cells=m["max_eps_v"])
-        if ref_m is None:
-            continue
-        row.update(path_error=path_error(row["series"], ref["series"], sigma_c),
-                   peak_q_diff_kPa=(m["peak_q"] - ref_m["peak_q"]) / 1e3,
-                   p_end_diff_kPa=(m["p_end"] - ref_m["p_end"]) / 1e3,
-                   max_eps_v_cells_diff=m["max_eps_v"] - ref_m["max_eps_v"])
-        if m["eps_liq"] is not None and ref_m["eps_liq"] is not None:
-            row["eps_liq_diff"] = m["eps_liq"] - ref_m["eps_liq"]
-    return ref is not None
-
-
 def write_csv(path, rows):
     with open(path + ".partial", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
@@ -415,22 +230,6 @@ def write_csv(path, rows):
                         for k in FIELDS})
     os.replace(path + ".partial", path)
     print(path)
-
-
-def read_scene(path):
-    try:
-        with open(path) as f:
-            text = f.read()
-    except OSError as e:
-        fail(f"{path}: cannot read the scene ({e.strerror})")
-    try:
-        import tomllib
-    except ImportError:   # Python < 3.11: only the defaults are known
-        return text, {}
-    try:
-        return text, tomllib.loads(text)
-    except ValueError as e:
-        fail(f"{path}: not TOML ({e})")
 
 
 def sample_run(path):
@@ -527,76 +326,6 @@ def main():
         else:
             print(plots)
     return 0
-
-
-def point_label(knob, row):
-    label = f"{LABEL[knob].split(' ')[0]} {fmt_value(knob, row['value'])}"
-    if row.get("seed") is not None and knob == "n":
-        label += f" s{row['seed']}"
-    return label + (" (ref)" if row["reference"] else "")
-
-
-def chart(knob, rows, path):
-    """Error against cost, twice: wall seconds (what a user waits; carries the machine's load) and
-    grain-steps (exact, the same on any machine)."""
-    try:
-        import matplotlib
-    except ImportError:
-        print(f"quicksand study: {path}: not drawn: {sys.executable} has no matplotlib "
-              "(Debian: python3-matplotlib)", file=sys.stderr)
-        return
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ok = [r for r in rows if r.get("path_error") is not None and r.get("wall_s") is not None]
-    bad = [r for r in rows if r["status"] != "ok" and r.get("wall_s") is not None]
-    if not ok and not bad:
-        print(f"quicksand study: {path}: not drawn: no variant has a cost", file=sys.stderr)
-        return
-    ok.sort(key=lambda r: r["value"])   # the line joins the knob's values in order
-    top = max([r["path_error"] for r in ok] + [0.01]) * 1.15
-    stage = "compression + shear" if knob == "n" else "the shear"
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), dpi=120, sharey=True)
-    for ax, key, xlabel in ((axes[0], "wall_s", f"wall seconds of {stage}"),
-                            (axes[1], "grain_steps", f"grain-steps of {stage}")):
-        cost_panel(ax, knob, ok, [r for r in bad if r.get(key)], key, top)
-        ax.set_xlabel("cost: " + xlabel)
-    if top > 0.2:   # errors over orders of magnitude: linear below 0.1%, logarithmic above
-        axes[0].set_yscale("symlog", linthresh=1e-3)
-        axes[0].set_ylim(bottom=0, top=top * 3)
-    else:
-        axes[0].set_ylim(bottom=0, top=top * 1.1)
-    what = {"dt": "the finest dt_safety", "n": "the largest N"}.get(
-        knob, "the scene's value (sensitivity)")
-    axes[0].set_ylabel("q-p' path distance / confining stress")
-    fig.suptitle(f"{LABEL[knob]}: error against {what}")
-    axes[0].legend(fontsize="small")
-    fig.tight_layout()
-    fig.savefig(path + ".partial.png")
-    os.replace(path + ".partial.png", path)
-    plt.close(fig)
-    print(path)
-
-
-def cost_panel(ax, knob, ok, bad, key, top):
-    xs = [r[key] for r in ok]
-    ax.plot(xs, [r["path_error"] for r in ok], "o" if knob == "n" else "o-", color="C0",
-            label="finished")
-    for k, r in enumerate(ok):
-        ax.annotate(point_label(knob, r).split(" ", 1)[1], (r[key], r["path_error"]),
-                    textcoords="offset points", xytext=(5, 5 if k % 2 == 0 else -12),
-                    fontsize="small")
-    for k, r in enumerate(bad):   # labels stacked: failures often cost the same
-        ax.plot([r[key]], [top], "x", color="C3", markersize=10)
-        ax.annotate(f"{fmt_value(knob, r['value'])}: {r['status']}", (r[key], top),
-                    textcoords="offset points", xytext=(8, -14 - 11 * k), fontsize="small",
-                    color="C3")
-    if bad:
-        ax.plot([], [], "x", color="C3", label="failed (drawn at the top)")
-    ax.axhline(0.01, color="grey", linestyle=":", label="1% of the confining stress")
-    if any(r[key] > 0 for r in ok + bad):
-        ax.set_xscale("log")
-    ax.grid(True, which="both", alpha=0.3)
 
 
 if __name__ == "__main__":
