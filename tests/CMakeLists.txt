@@ -150,8 +150,12 @@ add_test(NAME plot.scales COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(plot.scales PROPERTIES PASS_REGULAR_EXPRESSION "plot_test: passed")
 
 # Every relative link, image and repository path README.md and docs/*.md name exists.
-add_test(NAME docs.links COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/links_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.links COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/structure/links_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.links PROPERTIES PASS_REGULAR_EXPRESSION "links_test: passed")
+# The layers of docs/architecture.md: every #include of engine/, export/, render/ and vtkfilters/
+# stays within what its layer may know.
+add_test(NAME structure.layers COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/structure/layers_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(structure.layers PROPERTIES PASS_REGULAR_EXPRESSION "layers_test: passed")
 
 # Every scene shipped in scenes/ is valid (`quicksand check`: keys, values, grains, box, dt).
 file(GLOB_RECURSE shipped_scenes RELATIVE ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/scenes/*.toml)

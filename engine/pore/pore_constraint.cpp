@@ -9,7 +9,6 @@
 
 #include "engine/pore/cell_graph.hpp"
 #include "engine/pore/tet_geometry.hpp"
-#include "engine/reduce.hpp"
 
 namespace quicksand::pore {
 namespace {
@@ -106,7 +105,7 @@ double PoreConstraint::boundary_layer_volume(const PoreMesh& mesh, double box_vo
 }
 
 void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volume,
-                                std::span<Vec3> forces) {
+                                std::span<Vec3> forces, std::size_t threaded_from) {
   check_size("positions", positions.size(), n_grains_);
   check_size("forces", forces.size(), n_grains_);
   const Vec3* x = positions.data();
@@ -114,9 +113,8 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volu
   const auto n_faces = static_cast<std::ptrdiff_t>(faces_.size());
   const auto n_grains = static_cast<std::ptrdiff_t>(n_grains_);
   // Each loop writes only its own entries, each sum runs in a fixed order: no atomics and no
-  // reduction whose result depends on the number of threads. A small mesh stays on one thread
-  // (the engine's threshold: a team woken every step costs more than it saves).
-#pragma omp parallel if (n_grains > static_cast<std::ptrdiff_t>(quicksand::parallel_threshold))
+  // reduction whose result depends on the number of threads.
+#pragma omp parallel if (n_grains > static_cast<std::ptrdiff_t>(threaded_from))
   {
 #pragma omp for schedule(static)
     for (std::ptrdiff_t p = 0; p < n_parts; ++p) {

@@ -32,9 +32,11 @@ class PoreConstraint {
   static double boundary_layer_volume(const PoreMesh& mesh, double box_volume);
 
   // Adds the pore forces (N) to forces[grain] from the current positions (m) and box volume (m^3;
-  // only the boundary layer reads it). Threaded with OpenMP; the result is bitwise the same for
-  // any number of threads.
-  void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces);
+  // only the boundary layer reads it). Threaded with OpenMP from `threaded_from` grains on (below,
+  // waking a team every step costs more than it saves; the engine passes its own threshold); the
+  // result is bitwise the same for any number of threads.
+  void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces,
+                  std::size_t threaded_from = 4096);
 
   // An upper bound on the largest omega^2 (1/s^2) of the pore stiffness K = sum_P Kw/V0_P g_P g_P^T
   // (g_P = dV_P/dx) on the grains' masses, for the stable time step; inv_mass = 0 for fixed grains.

@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "engine/pore/pore_constraint.hpp"
-#include "engine/reduce.hpp"
 #include "pore_test_support.hpp"
 
 namespace quicksand::pore {
@@ -23,11 +22,11 @@ namespace {
 
 using test::det_volume;
 
-// box_volume matters only to a constraint with a boundary layer.
+// box_volume matters only to a constraint with a boundary layer; threaded_from 0 threads any size.
 std::vector<Vec3> pore_forces(PoreConstraint& pc, const std::vector<Vec3>& x,
-                              double box_volume = 0.0) {
+                              double box_volume = 0.0, std::size_t threaded_from = 4096) {
   std::vector<Vec3> f(x.size());
-  pc.add_forces(x, box_volume, f);
+  pc.add_forces(x, box_volume, f, threaded_from);
   return f;
 }
 
@@ -211,13 +210,11 @@ TEST(PoreConstraint, CountsInvertedCells) {
 }
 
 // With and without the boundary layer (the packing is 1.678 cm wide). 2000 grains are
-// below the size where a team starts: the threshold is lowered so the loops really are threaded.
+// below the size where a team starts: threaded_from 0 so that the loops really are threaded.
 TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   const std::vector<Vec3> x0 = test::packing2000();
   const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
   const double box = std::pow(0.0168, 3);
-  const std::size_t saved_threshold = quicksand::parallel_threshold;
-  quicksand::parallel_threshold = 0;
   for (const bool layer : {false, true}) {
     PoreConstraint pc(
         mesh, 1e7, x0.size(),
@@ -225,15 +222,14 @@ TEST(PoreConstraint, SameBitsForAnyThreadCount) {
     const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
-    const std::vector<Vec3> one = pore_forces(pc, x, 0.999 * box);
+    const std::vector<Vec3> one = pore_forces(pc, x, 0.999 * box, 0);
     const double energy_one = pc.energy();
     omp_set_num_threads(4);
-    const std::vector<Vec3> four = pore_forces(pc, x, 0.999 * box);
+    const std::vector<Vec3> four = pore_forces(pc, x, 0.999 * box, 0);
     omp_set_num_threads(threads);
     EXPECT_EQ(one, four) << "layer " << layer;  // bitwise
     EXPECT_EQ(energy_one, pc.energy()) << "layer " << layer;
   }
-  quicksand::parallel_threshold = saved_threshold;
 }
 
 // The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely; with the

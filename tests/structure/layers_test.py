@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""The layers of docs/architecture.md, checked on every #include of the sources.
+
+usage: layers_test.py REPO
+
+Each folder may include the project's headers only from the folders listed for it, and none of
+the libraries it must not know (the engine no VTK or Qt; render and the filters no engine). A
+rule broken prints the file, the line and the rule, and the exit code is 1. The test fails too when
+a folder it checks has no source file (a moved tree must move the rules with it).
+"""
+import os
+import re
+import sys
+
+# folder: (project folders it may include from, library header patterns it must not include).
+# The longest matching folder applies (engine/pore before engine).
+NO_VTK_QT = [r"^vtk", r"^Q[A-Z]", r"^Qt", r"^QVTK"]
+RULES = {
+    "engine/pore": (["engine/pore/", "engine/vec3.hpp"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/"]),
+    "engine": (["engine/"], NO_VTK_QT),
+    "export": (["engine/", "export/"], [r"^Q[A-Z]", r"^Qt"]),
+    "render": (["render/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
+    "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
+}
+PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "tests/", "bench/")
+SOURCE = re.compile(r"\.(c|cc|cpp|cxx|h|hh|hpp|hxx)$")
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
+
+
+def rule_for(path):
+    best = None
+    for folder in RULES:
+        if path.startswith(folder + "/") and (best is None or len(folder) > len(best)):
+            best = folder
+    return best
+
+
+def check(repo):
+    broken, seen = [], {folder: 0 for folder in RULES}
+    for top in ("engine", "export", "render", "vtkfilters"):
+        for dirpath, _, files in os.walk(os.path.join(repo, top)):
+            for name in sorted(files):
+                if not SOURCE.search(name):
+                    continue
+                path = os.path.relpath(os.path.join(dirpath, name), repo)
+                folder = rule_for(path)
+                seen[folder] += 1
+                allowed, forbidden = RULES[folder]
+                with open(os.path.join(repo, path), errors="replace") as f:
+                    for number, line in enumerate(f, 1):
+                        m = INCLUDE.match(line)
+                        if not m:
+                            continue
+                        header = m.group(2)
+                        if header.startswith(PROJECT_ROOTS):
+                            if not any(header == a or (a.endswith("/") and header.startswith(a))
+                                       for a in allowed):
+                                broken.append(f"{path}:{number}: includes {header}: {folder}/ may "
+                                              f"include only {', '.join(allowed) or 'its own headers'}")
+                        elif any(re.search(p, header) for p in forbidden):
+                            broken.append(f"{path}:{number}: includes {header}: {folder}/ must not "
+                                          "know that library")
+    for folder, count in seen.items():
+        if count == 0:
+            broken.append(f"{folder}/: no source file found: update the rules in {__file__}")
+    return broken
+
+
+def main(repo):
+    broken = check(repo)
+    for b in broken:
+        print(b)
+    if broken:
+        print(f"layers_test: {len(broken)} includes break the layers")
+        return 1
+    print("layers_test: passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(*sys.argv[1:]))
