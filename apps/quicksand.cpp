@@ -9,15 +9,15 @@
 #include <filesystem>
 #include <iostream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/random.hpp"
-#include "engine/resources.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene_setup.hpp"
-#include "engine/saved_state.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/random.hpp"
+#include "engine/scene/resources.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/core/saved_state.hpp"
+#include "engine/protocol/triaxial.hpp"
 #include "apps/plot_command.hpp"
 #include "apps/study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK

@@ -22,14 +22,14 @@
 #include <string>
 #include <vector>
 
-#include "engine/measure.hpp"
+#include "engine/core/measure.hpp"
 #include "engine/pore/pore_mesh.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
-#include "engine/scene_setup.hpp"
-#include "engine/series.hpp"
-#include "engine/saved_state.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/saved_state.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <numeric>
 #include <vector>
 
-#include "engine/checkpoint.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/pore/cell_graph.hpp"
 #include "engine/pore/tet_geometry.hpp"
 

@@ -3,9 +3,9 @@
 // Benchmarks, not tests: they never fail.
 #include <benchmark/benchmark.h>
 
-#include "engine/contact_batch.hpp"
-#include "engine/packing_file.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/contact_batch.hpp"
+#include "engine/scene/packing_file.hpp"
+#include "engine/core/simulation.hpp"
 
 namespace {
 

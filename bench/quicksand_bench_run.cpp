@@ -11,10 +11,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "engine/packing_file.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/scene/packing_file.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Quicksand on the peers' benchmark scene"};

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <vtkRenderWindow.h>
 
-#include "engine/contact_records.hpp"
-#include "engine/packing_file.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/series.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/contact_records.hpp"
+#include "engine/scene/packing_file.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/simulation.hpp"
 #include "export/snapshot_writer.hpp"
 #include "render/frame.hpp"
 #include "render/headless.hpp"

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
 #include "tests/engine/stability_scene.hpp"
 
 namespace {

@@ -1,28 +1,31 @@
 # The engine: grains, contacts, walls, integrator, measurements, scenes, checkpoints.
 # It knows no VTK and no Qt (docs/architecture.md).
+# One library in four folders, each depending only on those before it (tests/structure/layers_test.py):
+# core (the physics of a step and its measures), scene (scene files and the initial state), io
+# (checkpoints, series, run.json), protocol (the run loop and the triaxial protocol).
 add_library(quicksand_engine STATIC
-  neighbour_list.cpp
-  contacts.cpp
-  walls.cpp
-  stability.cpp
-  simulation.cpp
-  measure.cpp
-  contact_records.cpp
-  packing_file.cpp
-  scene.cpp
-  saved_state.cpp
-  generator.cpp
-  resources.cpp
-  scene_setup.cpp
-  hdf5_digest.cpp
-  checkpoint.cpp
-  series.cpp
-  triaxial.cpp
-  run_files.cpp
-  equilibrium.cpp
-  run_record.cpp
-  runner.cpp
-  pore_water_term.cpp
+  core/neighbour_list.cpp
+  core/contacts.cpp
+  core/walls.cpp
+  core/stability.cpp
+  core/simulation.cpp
+  core/measure.cpp
+  core/contact_records.cpp
+  core/saved_state.cpp
+  core/pore_water_term.cpp
+  scene/packing_file.cpp
+  scene/scene.cpp
+  scene/generator.cpp
+  scene/resources.cpp
+  scene/scene_setup.cpp
+  io/hdf5_digest.cpp
+  io/checkpoint.cpp
+  io/series.cpp
+  io/run_record.cpp
+  protocol/equilibrium.cpp
+  protocol/run_files.cpp
+  protocol/runner.cpp
+  protocol/triaxial.cpp
 )
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
@@ -30,8 +33,8 @@ target_link_libraries(quicksand_engine
   PRIVATE tomlplusplus::tomlplusplus quicksand_hdf5 nlohmann_json::nlohmann_json
   PRIVATE quicksand_warnings)
 
-# The pore-water constraint is a library of its own (it includes only engine/vec3.hpp, so the
-# dependency runs one way: engine -> pore); pore_water_term.cpp wires it in as a force term.
+# The pore-water constraint is a library of its own (it includes only engine/core/vec3.hpp, so the
+# dependency runs one way: engine -> pore); core/pore_water_term.cpp wires it in as a force term.
 add_subdirectory(pore)
 target_link_libraries(quicksand_engine PUBLIC quicksand_pore)
 target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT_VERSION}")

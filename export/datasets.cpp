@@ -15,9 +15,9 @@
 
 #include <string>
 
-#include "engine/contact_records.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
+#include "engine/core/contact_records.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
 
 namespace quicksand::vtk_export {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <vtkSmartPointer.h>
 
-#include "engine/series.hpp"
-#include "engine/simulation.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/simulation.hpp"
 
 class vtkPolyData;
 class vtkUnstructuredGrid;

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/atomic_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "export/datasets.hpp"
 
 namespace quicksand::vtk_export {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/series.hpp"
-#include "engine/simulation.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/simulation.hpp"
 
 namespace quicksand::vtk_export {
 

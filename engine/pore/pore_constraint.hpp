@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "engine/pore/pore_mesh.hpp"
-#include "engine/vec3.hpp"
+#include "engine/core/vec3.hpp"
 
 namespace quicksand::pore {
 

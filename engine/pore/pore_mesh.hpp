@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "engine/vec3.hpp"
+#include "engine/core/vec3.hpp"
 
 namespace quicksand::pore {
 

@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "engine/vec3.hpp"
+#include "engine/core/vec3.hpp"
 
 namespace quicksand::pore {
 

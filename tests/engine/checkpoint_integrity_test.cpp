@@ -1,4 +1,4 @@
-// Checkpoints are verified on read (engine/hdf5_digest.hpp): a file changed after it was written
+// Checkpoints are verified on read (engine/io/hdf5_digest.hpp): a file changed after it was written
 // is refused, naming the object, and never read as another state. Every object's digest covers
 // its attributes and data; the same state always gives the same bytes (no timestamps).
 #include <gtest/gtest.h>
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/checkpoint.hpp"
-#include "engine/hdf5_file.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
 
 using namespace quicksand;
 namespace fs = std::filesystem;

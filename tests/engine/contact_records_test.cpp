@@ -1,13 +1,13 @@
-// The flat contact and pore-cell records a snapshot writes (engine/contact_records.hpp,
+// The flat contact and pore-cell records a snapshot writes (engine/core/contact_records.hpp,
 // pore_records): each field against its definition on hand-built assemblies (docs/physics.md section 1),
 // and the Christoffersen stress recomputed from the records alone equal to measure's (section 4).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/contact_records.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
+#include "engine/core/contact_records.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -9,13 +9,13 @@
 #include <utility>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/measure.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
-#include "engine/simulation.hpp"
-#include "engine/saved_state.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/saved_state.hpp"
+#include "engine/protocol/triaxial.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -10,12 +10,12 @@
 #include <random>
 #include <string>
 
-#include "engine/measure.hpp"
-#include "engine/packing_file.hpp"
-#include "engine/random.hpp"
-#include "engine/scene_setup.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/scene/packing_file.hpp"
+#include "engine/core/random.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 
 namespace quicksand::test {
 

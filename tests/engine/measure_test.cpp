@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/measure.hpp"
+#include "engine/core/measure.hpp"
 
 namespace quicksand {
 namespace {

@@ -17,15 +17,15 @@
 #include <string>
 #include <vector>
 
-#include "engine/checkpoint.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
-#include "engine/series.hpp"
-#include "engine/saved_state.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/saved_state.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -10,12 +10,12 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/hdf5_file.hpp"
-#include "engine/measure.hpp"
-#include "engine/scene_setup.hpp"
-#include "engine/series.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/io/hdf5_file.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/io/series.hpp"
+#include "engine/protocol/triaxial.hpp"
 #include "engine_test_support.hpp"
 #include "scene_error.hpp"
 

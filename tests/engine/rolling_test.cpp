@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <numbers>
 
-#include "engine/contact_law.hpp"
-#include "engine/measure.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/core/contact_law.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

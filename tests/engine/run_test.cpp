@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
 
 using namespace quicksand;
 namespace fs = std::filesystem;

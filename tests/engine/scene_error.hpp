@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "engine/random.hpp"
-#include "engine/scene.hpp"
-#include "engine/scene_setup.hpp"
+#include "engine/core/random.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/scene/scene_setup.hpp"
 
 namespace quicksand::test {
 

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "engine/scene.hpp"
-#include "engine/scene_setup.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/protocol/triaxial.hpp"
 #include "engine_test_support.hpp"
 
 using namespace quicksand;

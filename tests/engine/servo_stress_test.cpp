@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "engine/measure.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -8,11 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
+#include "engine/protocol/triaxial.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

@@ -12,11 +12,11 @@
 #include <sstream>
 #include <string>
 
-#include "engine/checkpoint.hpp"
-#include "engine/measure.hpp"
-#include "engine/runner.hpp"
-#include "engine/simulation.hpp"
-#include "engine/stability.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
 #include "stability_scene.hpp"
 

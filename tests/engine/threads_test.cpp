@@ -8,9 +8,9 @@
 #include <cstring>
 #include <vector>
 
-#include "engine/measure.hpp"
-#include "engine/reduce.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/reduce.hpp"
+#include "engine/core/simulation.hpp"
 #include "engine_test_support.hpp"
 
 namespace quicksand {

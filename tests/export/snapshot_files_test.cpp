@@ -18,11 +18,11 @@
 #include <regex>
 #include <sstream>
 
-#include "engine/contact_records.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/runner.hpp"
-#include "engine/scene.hpp"
+#include "engine/core/contact_records.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/protocol/runner.hpp"
+#include "engine/scene/scene.hpp"
 #include "engine_test_support.hpp"
 #include "export/snapshot_writer.hpp"
 

@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/packing_file.hpp"
+#include "engine/scene/packing_file.hpp"
 #include "engine/pore/pore_constraint.hpp"
 
 using quicksand::Vec3;

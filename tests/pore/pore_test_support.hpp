@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/packing_file.hpp"
+#include "engine/scene/packing_file.hpp"
 #include "engine/pore/pore_mesh.hpp"
-#include "engine/vec3.hpp"
+#include "engine/core/vec3.hpp"
 
 namespace quicksand::pore::test {
 

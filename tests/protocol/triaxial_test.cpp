@@ -10,12 +10,12 @@
 #include <filesystem>
 #include <sstream>
 
-#include "engine/checkpoint.hpp"
-#include "engine/measure.hpp"
-#include "engine/pore_water_term.hpp"
-#include "engine/series.hpp"
-#include "engine/saved_state.hpp"
-#include "engine/triaxial.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/saved_state.hpp"
+#include "engine/protocol/triaxial.hpp"
 
 namespace quicksand {
 namespace {

@@ -13,11 +13,15 @@ import re
 import sys
 
 # folder: (project folders it may include from, library header patterns it must not include).
-# The longest matching folder applies (engine/pore before engine).
+# The longest matching folder applies.
 NO_VTK_QT = [r"^vtk", r"^Q[A-Z]", r"^Qt", r"^QVTK"]
 RULES = {
-    "engine/pore": (["engine/pore/", "engine/vec3.hpp"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/"]),
-    "engine": (["engine/"], NO_VTK_QT),
+    "engine/pore": (["engine/pore/", "engine/core/vec3.hpp"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/"]),
+    # The engine's folders, each on those before it: core, scene, io, protocol.
+    "engine/core": (["engine/core/", "engine/pore/"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/", r"^toml"]),
+    "engine/scene": (["engine/core/", "engine/pore/", "engine/scene/"], NO_VTK_QT + [r"^hdf5"]),
+    "engine/io": (["engine/core/", "engine/pore/", "engine/scene/", "engine/io/"], NO_VTK_QT),
+    "engine/protocol": (["engine/"], NO_VTK_QT),
     "export": (["engine/", "export/"], [r"^Q[A-Z]", r"^Qt"]),
     "render": (["render/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
@@ -44,6 +48,9 @@ def check(repo):
                     continue
                 path = os.path.relpath(os.path.join(dirpath, name), repo)
                 folder = rule_for(path)
+                if folder is None:
+                    broken.append(f"{path}: in no layer of {__file__}: place it in one")
+                    continue
                 seen[folder] += 1
                 allowed, forbidden = RULES[folder]
                 with open(os.path.join(repo, path), errors="replace") as f:

@@ -1,5 +1,5 @@
 // The filters on a snapshot the engine wrote against the engine's own measurements of the same
-// state (engine/measure.hpp): the Christoffersen stress over a box, a sphere and the whole sample
+// state (engine/core/measure.hpp): the Christoffersen stress over a box, a sphere and the whole sample
 // (wall contacts included), p' and q, Cn and mechanical Cn, and the homogeneity measure (the
 // central cube and a 3x3x3 window map, as a user would take them in ParaView). Relative 1e-9: the files hold every
 // physical array in Float64, so what differs is the order of the sums.
@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/measure.hpp"
+#include "engine/core/measure.hpp"
 #include "engine_run.hpp"
 #include "filter_test_support.h"
 #include "vtkBox.h"

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "../engine/engine_test_support.hpp"
-#include "engine/series.hpp"
+#include "engine/io/series.hpp"
 #include "export/snapshot_writer.hpp"
 
 namespace quicksand::test {

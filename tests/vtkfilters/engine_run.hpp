@@ -1,11 +1,11 @@
 // An engine state written by the project's snapshot writer, for the cross-checks of the filters
-// against the engine's own measurements (engine/measure.hpp) on the same state.
+// against the engine's own measurements (engine/core/measure.hpp) on the same state.
 #pragma once
 
 #include <filesystem>
 
-#include "engine/measure.hpp"
-#include "engine/simulation.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/simulation.hpp"
 
 namespace quicksand::test {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "engine/measure.hpp"
+#include "engine/core/measure.hpp"
 #include "engine_run.hpp"
 
 namespace {

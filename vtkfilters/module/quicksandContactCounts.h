@@ -1,5 +1,5 @@
 // Contacts per grain and the coordination numbers of docs/physics.md section 4, as the engine
-// defines them (engine/measure.cpp: contact_counts, coordination): Cn = 2 (grain-grain
+// defines them (engine/core/measure.cpp: contact_counts, coordination): Cn = 2 (grain-grain
 // contacts) / grains; rattlers are the grains with fewer than 2 contacts, wall contacts
 // counted, left out in one pass; the mechanical Cn is 2 (grain-grain contacts among the rest)
 // / (the rest). Over a sub-volume both become means over the grains whose centre lies inside.

@@ -1,6 +1,6 @@
 // Parallel sums whose value does not depend on the thread count or the SMP backend's
 // scheduling: blocks of a fixed size are summed in parallel and then added in block order.
-// The engine sums the same way (engine/reduce.hpp), so a filter and the engine agree to
+// The engine sums the same way (engine/core/reduce.hpp), so a filter and the engine agree to
 // rounding on the same state, run after run.
 #ifndef quicksandDeterministicSum_h
 #define quicksandDeterministicSum_h

@@ -11,7 +11,7 @@
  * whose centre lies inside), and field data `cn`, `cn_mech`, `grains_in_region`,
  * `rattlers_in_region`.
  *
- * The definitions are the engine's (engine/measure.cpp, coordination): over the grains inside,
+ * The definitions are the engine's (engine/core/measure.cpp, coordination): over the grains inside,
  * cn is the mean number of grain-grain contacts (2 contacts / grains for the whole sample), and
  * cn_mech leaves out the rattlers, found in one pass over the whole input, and counts only
  * contacts between two non-rattlers. Inside means an implicit function value <= 0; with no

@@ -85,7 +85,7 @@ int vtkQuicksandStress::RequestData(vtkInformation*, vtkInformationVector** inpu
   }
 
   // The whole sample counts every contact, wall contacts included; a sub-volume only the
-  // grain-grain contacts whose contact point lies inside (engine/measure.cpp).
+  // grain-grain contacts whose contact point lies inside (engine/core/measure.cpp).
   quicksand::filters::StressSum sum = quicksand::filters::DeterministicSum<quicksand::filters::StressSum>(
       contacts->GetNumberOfCells(), [&](vtkIdType c) {
         if (!region.IsWholeSample()) {

@@ -8,7 +8,7 @@
  * Pa, compression positive), `principal_stress` (s1 >= s2 >= s3, Pa), `p_eff` and `q_eff`
  * (docs/physics.md Eqs. 1-2, Pa), `region_volume` (m^3) and `contacts_in_region`.
  *
- * The definitions are the engine's (engine/measure.cpp, contact_stress): sigma = sym(sum f b) / V
+ * The definitions are the engine's (engine/core/measure.cpp, contact_stress): sigma = sym(sum f b) / V
  * with f = normal_force + tangential_force (no viscous force).
  * - With an implicit function: the grain-grain contacts whose contact point lies inside
  *   (function value <= 0); V is the volume of a vtkBox or vtkSphere (also under a linear

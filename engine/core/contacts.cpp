@@ -1,0 +1,241 @@
+#include "engine/core/contacts.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "engine/core/reduce.hpp"
+
+namespace quicksand {
+
+void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Material& m) {
+  // Keep the old pairs' springs to merge: both lists are sorted by (first, second).
+  const std::vector<std::int32_t> old_first(list_.first().begin(), list_.first().end());
+  const std::vector<std::int32_t> old_second(list_.second().begin(), list_.second().end());
+  std::vector<Vec3> old_tangential = std::move(tangential_);
+  std::vector<Vec3> old_rolling = std::move(rolling_);
+
+  list_.build(g.position, g.radius, bounds, skin);
+  const std::size_t pairs = list_.size();
+  const auto first = list_.first();
+  const auto second = list_.second();
+  tangential_.assign(pairs, Vec3{});
+  rolling_.assign(m.rolling() || !old_rolling.empty() ? pairs : 0, Vec3{});
+  std::size_t o = 0;
+  for (std::size_t p = 0; p < pairs && o < old_first.size(); ++p) {
+    while (o < old_first.size() && (old_first[o] < first[p] ||
+                                    (old_first[o] == first[p] && old_second[o] < second[p])))
+      ++o;  // an old pair not listed any more is beyond the skin: it cannot be touching
+    if (o < old_first.size() && old_first[o] == first[p] && old_second[o] == second[p]) {
+      tangential_[p] = old_tangential[o];
+      if (!old_rolling.empty()) rolling_[p] = old_rolling[o];
+    }
+  }
+
+  dashpot_.resize(pairs);
+  const double factor = m.damping_factor();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const double inv_sum = g.inv_mass[first[p]] + g.inv_mass[second[p]];
+    dashpot_[p] = inv_sum > 0.0 ? factor * std::sqrt(m.kn / inv_sum) : 0.0;
+  }
+  force_i_.assign(pairs, Vec3{});
+  torque_i_.assign(pairs, Vec3{});
+  torque_j_.assign(pairs, Vec3{});
+}
+
+// Pairs are listed by (first, second), so a grain's contributions, in pair order, are: the pairs
+// where it is second (lower first, so earlier pairs), then its own. A serial loop that adds each
+// pair's force to first and subtracts it from second therefore sums every grain in one canonical
+// order. Threads each take a range of grains and scatter the same way; the only pairs that cross
+// ranges (second beyond the range: a thin layer, the grains being sorted spatially) are evaluated
+// first and stored, and the grains they reach take them, in pair order, before anything else.
+// The sums, and so the whole run, are bitwise the same for any number of threads.
+template <bool Rolling>
+ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
+  const auto first = list_.first();
+  const auto second = list_.second();
+  const auto own = list_.own_begin();
+  const auto partner_begin = list_.partner_begin();
+  const auto partner = list_.partner_pairs();
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const std::int64_t pairs = static_cast<std::int64_t>(list_.size());
+  std::int64_t touching = 0;
+  double max_ratio = 0.0;
+
+  crossing_.resize(std::max<std::size_t>(crossing_.size(), omp_get_max_threads()));
+#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(parallel_threshold))
+  {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    auto range_start = [&](int k) {  // grain ranges balanced on pair counts
+      if (k >= threads) return n;
+      return static_cast<std::int64_t>(
+          std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin());
+    };
+    const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
+
+    // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
+    // evaluated again but still take their place in the order of the sums.
+    ContactBatch<Rolling> batch;
+    std::int64_t queue[ContactBatch<Rolling>::kLanes * 2];
+    bool stored[ContactBatch<Rolling>::kLanes * 2];
+    int queued = 0;
+    // Raw pointers held locally: through the lambdas' references the compiler would reload them.
+    const Vec3* const x = g.position.data();
+    const Vec3* const v = g.velocity.data();
+    const Vec3* const w = g.angular_velocity.data();
+    const double* const r = g.radius.data();
+    const double* const dash = dashpot_.data();
+    Vec3* const spring_t = tangential_.data();
+    Vec3* const spring_r = rolling_.data();
+    const std::int32_t* const pf = first.data();
+    const std::int32_t* const ps = second.data();
+    auto enqueue = [&, x, v, w, r, dash, spring_t, spring_r, pf, ps](std::int64_t p, bool is_stored) {
+      queue[queued] = p;
+      stored[queued++] = is_stored;
+      if (is_stored) return;
+      const std::int32_t i = pf[p], j = ps[p];
+      batch.add(x[i], x[j], v[i], v[j], w[i], w[j], r[i], r[j], dash[p], spring_t[p],
+                Rolling ? spring_r[p] : Vec3{});
+    };
+    // Evaluates the batch and hands each queued pair, in order, to `use(p, lane or -1)`.
+    auto flush = [&, spring_t, spring_r](auto&& use) {
+      batch.evaluate(c);
+      for (int q = 0, lane = 0; q < queued; ++q) {
+        const std::int64_t p = queue[q];
+        if (stored[q]) {
+          use(p, -1);
+          continue;
+        }
+        spring_t[p] = batch.tangential(lane);
+        if constexpr (Rolling) spring_r[p] = batch.rolling(lane);
+        touching += batch.touching(lane);
+        max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
+        use(p, lane++);
+      }
+      batch.size = 0;
+      queued = 0;
+    };
+
+    // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
+    // Only the earlier ranges have them, so all threads share their evaluation evenly.
+    auto store = [&](std::int64_t p, int lane) {
+      if (lane < 0) return;  // (phase 1 queues no stored pair)
+      force_i_[p] = batch.force(lane);
+      torque_i_[p] = batch.torque_i(lane);
+      torque_j_[p] = batch.torque_j(lane);
+    };
+    std::vector<std::int64_t>& mine = crossing_[t];
+    mine.clear();
+    for (std::int64_t i = begin; i < end; ++i)
+      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
+#pragma omp barrier
+    std::size_t total = 0;
+    for (int k = 0; k < threads; ++k) total += crossing_[k].size();
+    const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
+    for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
+      const auto& list = crossing_[k];
+      for (std::size_t q = 0; q < list.size(); ++q, ++at) {
+        if (at < from || at >= to) continue;
+        enqueue(list[q], false);
+        if (batch.full()) flush(store);
+      }
+    }
+    flush(store);
+#pragma omp barrier
+    // 2. Each grain first takes the crossing pairs of earlier ranges where it is second.
+    for (std::int64_t i = begin; i < end; ++i) {
+      Vec3 f, tq;
+      for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
+        const std::int32_t p = partner[k];
+        if (first[p] >= begin) break;
+        f -= force_i_[p];
+        tq += torque_j_[p];
+      }
+      g.force[i] = f;
+      g.torque[i] = tq;
+    }
+    // 3. Then every pair of the range in pair order: added to first, subtracted from second.
+    Vec3* const force = g.force.data();
+    Vec3* const torque = g.torque.data();
+    auto scatter = [&, pf, ps, force, torque](std::int64_t p, int lane) {
+      const std::int32_t i = pf[p], j = ps[p];
+      if (lane < 0) {
+        force[i] += force_i_[p];
+        torque[i] += torque_i_[p];
+        return;
+      }
+      const Vec3 f = batch.force(lane);
+      force[i] += f;
+      torque[i] += batch.torque_i(lane);
+      force[j] -= f;
+      torque[j] += batch.torque_j(lane);
+    };
+    for (std::int64_t p = own[begin]; p < own[end]; ++p) {
+      enqueue(p, second[p] >= end);
+      if (batch.full() || queued == 2 * ContactBatch<Rolling>::kLanes) flush(scatter);
+    }
+    flush(scatter);
+  }
+  return {touching, max_ratio};
+}
+
+ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rolling) {
+  if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
+  return rolling ? evaluate<true>(g, c) : evaluate<false>(g, c);
+}
+
+std::size_t Contacts::bytes() const {
+  return list_.bytes() + (tangential_.size() + rolling_.size()) * sizeof(Vec3) +
+         dashpot_.size() * sizeof(double) + 3 * force_i_.size() * sizeof(Vec3);
+}
+
+std::vector<SpringRecord> Contacts::records(const Grains& g) const {
+  std::vector<SpringRecord> out;
+  const auto first = list_.first();
+  const auto second = list_.second();
+  for (std::size_t p = 0; p < tangential_.size(); ++p) {
+    const ContactSprings s{tangential_[p], rolling_.empty() ? Vec3{} : rolling_[p]};
+    if (s == ContactSprings{}) continue;
+    out.push_back({g.id[first[p]], g.id[second[p]], s});
+  }
+  return out;
+}
+
+void Contacts::restore(const Grains& g, std::span<const SpringRecord> records) {
+  std::unordered_map<std::int64_t, std::int32_t> local;
+  local.reserve(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) local.emplace(g.id[i], static_cast<std::int32_t>(i));
+  const auto second = list_.second();
+  const auto own = list_.own_begin();
+  for (const SpringRecord& r : records) {
+    const auto a = local.find(r.id_i), b = local.find(r.id_j);
+    if (a == local.end() || b == local.end())
+      throw std::runtime_error("contact history names grain id " +
+                               std::to_string(a == local.end() ? r.id_i : r.id_j) +
+                               ", which the grains do not have");
+    std::int32_t i = a->second, j = b->second;
+    ContactSprings springs = r.springs;
+    if (i > j) {  // listed the other way round: v_t changes sign with the pair, v_r does not
+      std::swap(i, j);
+      springs.tangential = -springs.tangential;
+    }
+    const auto begin = second.begin() + own[i], end = second.begin() + own[i + 1];
+    const auto at = std::lower_bound(begin, end, j);
+    if (at == end || *at != j)
+      throw std::runtime_error("contact history between grains " + std::to_string(r.id_i) +
+                               " and " + std::to_string(r.id_j) +
+                               ": they are not within the neighbour skin");
+    const auto p = at - second.begin();
+    tangential_[p] = springs.tangential;
+    if (springs.rolling != Vec3{}) {
+      if (rolling_.empty()) rolling_.assign(list_.size(), Vec3{});
+      rolling_[p] = springs.rolling;
+    }
+  }
+}
+
+}  // namespace quicksand

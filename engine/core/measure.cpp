@@ -1,0 +1,310 @@
+#include "engine/core/measure.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "engine/core/contact_geometry.hpp"
+#include "engine/core/reduce.hpp"
+
+namespace quicksand {
+namespace {
+
+struct Sum3 {
+  Vec3 v;
+  Sum3& operator+=(const Sum3& o) {
+    v += o.v;
+    return *this;
+  }
+};
+
+struct Tensor {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Tensor& operator+=(const Tensor& o) {
+    m += o.m;
+    return *this;
+  }
+};
+
+Eigen::Matrix3d outer(const Vec3& a, const Vec3& b) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = a[r] * b[c];
+  return m;
+}
+
+// Sums term(p) over the listed pairs grain by grain (each grain's own pairs in (i, j) order, in
+// blocks of grains), so the bits depend on the touching pairs alone and not on which others the
+// list holds: a continued run, whose list was built at another step, measures what the
+// uninterrupted run measures. Terms of pairs not touching must be zero.
+template <class T, class Term>
+T pair_sum(const Simulation& s, Term&& term) {
+  const auto own = s.contacts().list().own_begin();
+  if (own.size() != s.grains.size() + 1) return T{};  // not listed yet
+  return deterministic_sum<T>(s.grains.size(), [&](std::size_t i) {
+    T sum{};
+    for (auto p = own[i]; p < own[i + 1]; ++p) sum += term(static_cast<std::size_t>(p));
+    return sum;
+  });
+}
+
+double kinetic_energy(const Grains& g, std::size_t i) {
+  if (g.fixed(i)) return 0.0;
+  return 0.5 * (norm2(g.velocity[i]) / g.inv_mass[i] + norm2(g.angular_velocity[i]) / g.inv_inertia[i]);
+}
+
+}  // namespace
+
+Energies energies(const Simulation& s) {
+  const Grains& g = s.grains;
+  Energies e;
+  e.kinetic = deterministic_sum<double>(g.size(), [&](std::size_t i) { return kinetic_energy(g, i); });
+  const Material& m = s.material;
+  e.contact = pair_sum<double>(s, [&](std::size_t p) {
+    const PairContact c = pair_contact(s, p);
+    if (!c.touching) return 0.0;
+    const auto rolling = s.contacts().rolling_springs();
+    double roll = 0.0;
+    if (!rolling.empty()) {
+      // The spring grows with R_e (w_i - w_j) x n but its torques act through each grain's own
+      // radius (Eq. 9), so they do R_mean / R_e times the spring's work: the energy stored is
+      // that much more than 1/2 beta kt xi_r^2 (exact for equal radii, where no energy exists
+      // otherwise; docs/physics.md section 1).
+      const double ri = g.radius[s.contacts().first()[p]], rj = g.radius[s.contacts().second()[p]];
+      const double mean_over_effective = 0.5 * (ri + rj) * (ri + rj) / (ri * rj);
+      roll = mean_over_effective * m.rolling_stiffness * m.kt * norm2(rolling[p]);
+    }
+    return 0.5 * (m.kn * c.overlap * c.overlap + m.kt * norm2(s.contacts().tangential_springs()[p]) +
+                  roll);
+  });
+  e.wall = s.box.elastic_energy(g, m);
+  for (const auto& term : s.force_terms) e.force_terms += term->energy();
+  return e;
+}
+
+Vec3 linear_momentum(const Grains& g) {
+  return deterministic_sum<Sum3>(g.size(), [&](std::size_t i) {
+           return Sum3{g.fixed(i) ? Vec3{} : (1.0 / g.inv_mass[i]) * g.velocity[i]};
+         }).v;
+}
+
+Vec3 angular_momentum(const Grains& g) {
+  return deterministic_sum<Sum3>(g.size(), [&](std::size_t i) {
+           if (g.fixed(i)) return Sum3{};
+           return Sum3{(1.0 / g.inv_mass[i]) * cross(g.position[i], g.velocity[i]) +
+                       (1.0 / g.inv_inertia[i]) * g.angular_velocity[i]};
+         }).v;
+}
+
+Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
+  Tensor sum = pair_sum<Tensor>(s, [&](std::size_t p) {
+    const PairContact c = pair_contact(s, p);
+    return c.touching ? Tensor{outer(c.force(), c.branch)} : Tensor{};
+  });
+  if (with_walls) {
+    sum += deterministic_sum<Tensor>(s.grains.size(), [&](std::size_t i) {
+      Tensor t;
+      for_each_wall_contact(s, i, [&](const WallContact& c) {
+        t.m += outer((s.material.kn * c.overlap) * c.normal, c.gap * c.normal);
+      });
+      return t;
+    });
+  }
+  const Eigen::Matrix3d sigma = sum.m / s.box.volume();
+  return 0.5 * (sigma + sigma.transpose());
+}
+
+bool Region::contains(const Vec3& x) const {
+  if (shape == Shape::sphere) return norm2(x - centre) <= radius * radius;
+  return x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y && x.z >= lo.z && x.z <= hi.z;
+}
+
+double Region::volume() const {
+  if (shape == Shape::sphere) return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  return (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+}
+
+Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region) {
+  const Tensor sum = pair_sum<Tensor>(s, [&](std::size_t p) {
+    const PairContact c = pair_contact(s, p);
+    if (!c.touching) return Tensor{};
+    return region.contains(contact_point(s, p, c.branch)) ? Tensor{outer(c.force(), c.branch)}
+                                                          : Tensor{};
+  });
+  const Eigen::Matrix3d sigma = sum.m / region.volume();
+  return 0.5 * (sigma + sigma.transpose());
+}
+
+Eigen::Matrix3d boundary_stress(const Simulation& s) {
+  const Bounds b = s.box.bounds();
+  const Vec3 centre = 0.5 * (b.lo + b.hi);
+  const Tensor sum = deterministic_sum<Tensor>(s.grains.size(), [&](std::size_t i) {
+    Tensor t;
+    for_each_wall_contact(s, i, [&](const WallContact& c) {
+      const Vec3 on_grain = -(s.material.kn * c.overlap) * c.normal;
+      t.m -= outer(s.grains.position[i] + c.gap * c.normal - centre, on_grain);
+    });
+    return t;
+  });
+  const Eigen::Matrix3d sigma = sum.m / s.box.volume();
+  return 0.5 * (sigma + sigma.transpose());
+}
+
+namespace {
+
+// 27 stress sums, one a window.
+struct WindowTensors {
+  std::array<Eigen::Matrix3d, 27> m;
+  WindowTensors() { m.fill(Eigen::Matrix3d::Zero()); }
+  WindowTensors& operator+=(const WindowTensors& o) {
+    for (std::size_t k = 0; k < m.size(); ++k) m[k] += o.m[k];
+    return *this;
+  }
+};
+
+double mean_pressure(const Eigen::Matrix3d& sigma) { return sigma.trace() / 3.0; }
+
+}  // namespace
+
+Homogeneity homogeneity(const Simulation& s) {
+  Homogeneity h;
+  h.whole = mean_pressure(contact_stress(s, true));
+  const Bounds b = s.box.bounds();
+  const Vec3 centre = 0.5 * (b.lo + b.hi), half = 0.25 * (b.hi - b.lo);
+  h.centre = mean_pressure(contact_stress(s, Region::box(centre - half, centre + half)));
+
+  const double r_max = s.grains.size() ? *std::max_element(s.grains.radius.begin(), s.grains.radius.end()) : 0;
+  Vec3 lo = b.lo, size;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] += 2.0 * r_max;
+    size[a] = (b.hi[a] - b.lo[a] - 4.0 * r_max) / 3.0;
+  }
+  // Each contact point falls in at most one window: the windows tile the inset box, half-open.
+  auto window_of = [&](const Vec3& x) {
+    int k[3];
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor((x[a] - lo[a]) / size[a]);
+      if (!(f >= 0.0 && f < 3.0)) return -1;
+      k[a] = static_cast<int>(f);
+    }
+    return k[0] + 3 * (k[1] + 3 * k[2]);
+  };
+  const WindowTensors sums = pair_sum<WindowTensors>(s, [&](std::size_t p) {
+    WindowTensors t;
+    const PairContact c = pair_contact(s, p);
+    if (!c.touching) return t;
+    const int w = window_of(contact_point(s, p, c.branch));
+    if (w >= 0) t.m[static_cast<std::size_t>(w)] = outer(c.force(), c.branch);
+    return t;
+  });
+  // A box narrower than two largest diameters has no inner windows.
+  const double volume = size.x > 0.0 && size.y > 0.0 && size.z > 0.0 ? size.x * size.y * size.z
+                                                                     : std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < h.windows.size(); ++k) h.windows[k] = mean_pressure(sums.m[k]) / volume;
+  return h;
+}
+
+double Homogeneity::window_mean() const {
+  double sum = 0.0;
+  for (double p : windows) sum += p;
+  return sum / static_cast<double>(windows.size());
+}
+
+double Homogeneity::window_spread() const {
+  const double mean = window_mean();
+  double sum2 = 0.0;
+  for (double p : windows) sum2 += (p - mean) * (p - mean);
+  return std::sqrt(sum2 / static_cast<double>(windows.size())) / mean;
+}
+
+double Homogeneity::window_min() const { return *std::min_element(windows.begin(), windows.end()); }
+double Homogeneity::window_max() const { return *std::max_element(windows.begin(), windows.end()); }
+
+ContactCounts contact_counts(const Simulation& s) {
+  const Grains& g = s.grains;
+  ContactCounts n{std::vector<int>(g.size(), 0), std::vector<int>(g.size(), 0)};
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    if (!pair_contact(s, p).touching) continue;
+    ++n.grains[s.contacts().first()[p]];
+    ++n.grains[s.contacts().second()[p]];
+  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for_each_wall_contact(s, i, [&](const WallContact&) { ++n.walls[i]; });
+  return n;
+}
+
+std::vector<bool> rattlers(const ContactCounts& n) {
+  std::vector<bool> out(n.grains.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = n.grains[i] + n.walls[i] < 2;
+  return out;
+}
+
+double skeleton_kinetic_energy(const Simulation& s) {
+  const std::vector<bool> rattler = rattlers(contact_counts(s));
+  return deterministic_sum<double>(s.grains.size(), [&](std::size_t i) {
+    return rattler[i] ? 0.0 : kinetic_energy(s.grains, i);
+  });
+}
+
+Coordination coordination(const Simulation& s) {
+  const ContactCounts n = contact_counts(s);
+  const std::size_t grains = s.grains.size();
+  Coordination c;
+  if (grains == 0) return c;
+  const std::vector<bool> rattler = rattlers(n);
+  std::size_t pairs = 0, kept = 0;
+  for (std::size_t i = 0; i < grains; ++i) {
+    c.rattlers += rattler[i];
+    pairs += n.grains[i];
+  }
+  c.cn = static_cast<double>(pairs) / static_cast<double>(grains);  // pairs counted twice
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
+    if (!rattler[i] && !rattler[j] && pair_contact(s, p).touching) ++kept;
+  }
+  const std::size_t rest = grains - c.rattlers;
+  c.cn_mech = rest ? 2.0 * static_cast<double>(kept) / static_cast<double>(rest) : 0.0;
+  return c;
+}
+
+Eigen::Matrix3d wall_stress(const Box& box) {
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  for (int a = 0; a < 3; ++a)
+    sigma(a, a) = 0.5 * (box.stress(2 * a) + box.stress(2 * a + 1));
+  return sigma;
+}
+
+double unbalanced_force_ratio(const Simulation& s) {
+  const Grains& g = s.grains;
+  struct Mean {
+    double sum = 0.0;
+    std::int64_t count = 0;
+    Mean& operator+=(const Mean& o) {
+      sum += o.sum;
+      count += o.count;
+      return *this;
+    }
+  };
+  const Mean resultant = deterministic_sum<Mean>(g.size(), [&](std::size_t i) {
+    return g.fixed(i) ? Mean{} : Mean{norm(g.force[i]), 1};
+  });
+  const Mean contact = pair_sum<Mean>(s, [&](std::size_t p) {
+    const PairContact c = pair_contact(s, p);
+    return c.touching ? Mean{norm(c.force()), 1} : Mean{};
+  });
+  if (contact.count == 0 || resultant.count == 0) return std::numeric_limits<double>::infinity();
+  return (resultant.sum / resultant.count) / (contact.sum / contact.count);
+}
+
+StressInvariants invariants(const Eigen::Matrix3d& sigma) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(sigma, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d s = es.eigenvalues();
+  const double p = s.sum() / 3.0;
+  const double q = std::sqrt(0.5 * ((s(0) - s(1)) * (s(0) - s(1)) + (s(1) - s(2)) * (s(1) - s(2)) +
+                                    (s(2) - s(0)) * (s(2) - s(0))));
+  return {p, q};
+}
+
+}  // namespace quicksand

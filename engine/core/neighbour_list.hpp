@@ -1,0 +1,50 @@
+// Verlet half list from a cell grid: every pair (i < j) whose surfaces are closer than `skin`,
+// sorted by (i, j). Building costs O(N); the list stays valid until some grain has moved more than
+// skin / 2 since the build, so a static packing is listed once.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/core/vec3.hpp"
+
+namespace quicksand {
+
+struct Bounds {
+  Vec3 lo, hi;
+};
+
+class NeighbourList {
+ public:
+  // Lists the pairs of `position` (radii `radius`) inside `bounds` (grains outside are clamped to
+  // the border cells, so a stray grain is still found by its neighbours).
+  void build(std::span<const Vec3> position, std::span<const double> radius, Bounds bounds,
+             double skin);
+  // Positions at the last build: the list is stale once a grain has moved more than half the skin
+  // from its reference (the integrator checks that while it moves the grains).
+  std::span<const Vec3> reference() const { return reference_; }
+  double stale_distance2() const { return 0.25 * skin_ * skin_; }
+
+  std::size_t size() const { return first_.size(); }
+  std::span<const std::int32_t> first() const { return first_; }
+  std::span<const std::int32_t> second() const { return second_; }
+  // Pairs in which grain i is the first member: [own_begin[i], own_begin[i + 1]).
+  std::span<const std::int32_t> own_begin() const { return own_begin_; }
+  // Pairs in which grain i is the second member: partner_pairs[partner_begin[i] .. [i + 1]).
+  std::span<const std::int32_t> partner_begin() const { return partner_begin_; }
+  std::span<const std::int32_t> partner_pairs() const { return partner_pairs_; }
+  std::size_t bytes() const;
+
+ private:
+  std::vector<std::int32_t> first_, second_, own_begin_, partner_begin_, partner_pairs_;
+  std::vector<Vec3> reference_;  // positions at the last build
+  double skin_ = 0.0;
+};
+
+// Grain order along the cells of a grid of the given spacing (x fastest): listing grains in this
+// order keeps neighbours close in memory.
+std::vector<std::int32_t> spatial_order(std::span<const Vec3> position, Bounds bounds,
+                                        double spacing);
+
+}  // namespace quicksand

@@ -1,0 +1,116 @@
+#include "engine/core/pore_water_term.hpp"
+
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "engine/core/measure.hpp"
+
+namespace quicksand {
+
+PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box& box)
+    : constraint_(std::move(record.mesh), record.kw, g.size(), record.layer_reference_volume),
+      cells_per_part_(record.cells_per_part),
+      seed_(record.seed),
+      stiffness_over_mass_(record.stiffness_over_mass) {
+  std::vector<Vec3> discarded(g.size());
+  constraint_.add_forces(g.position, box.volume(), discarded, parallel_threshold);
+}
+
+void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force) {
+  constraint_.add_forces(g.position, box.volume(), force, parallel_threshold);
+  if (!constraint_.has_boundary_layer()) return;
+  // E_L = Kw (V_L - V0_L)^2 / (2 V0_L) with dV_L = A_w per unit outward move of wall w.
+  for (int w = 0; w < Box::kWalls; ++w) {
+    const double push = constraint_.layer_pressure() * box.area(w);
+    box.walls[w].force += push;
+    box.walls[w].elastic_force += push;
+  }
+}
+
+PoreWaterRecord PoreWaterTerm::record() const {
+  PoreWaterRecord r{constraint_.mesh(), std::nullopt, constraint_.kw(), cells_per_part_, seed_,
+                    stiffness_over_mass_};
+  if (constraint_.has_boundary_layer()) r.layer_reference_volume = constraint_.layer_reference_volume();
+  return r;
+}
+
+std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
+                                            const Box& box, pore::MeshReport* report) {
+  PoreWaterRecord r;
+  r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report);
+  if (spec.boundary_layer)
+    r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
+  r.kw = spec.kw;
+  r.cells_per_part = spec.cells_per_part;
+  r.seed = spec.seed;
+  // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
+  auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
+  term->stiffness_over_mass_ = term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
+  return term;
+}
+
+const PoreWaterTerm* find_pore_water(const Simulation& s) {
+  for (const auto& term : s.force_terms)
+    if (const auto* p = dynamic_cast<const PoreWaterTerm*>(term.get())) return p;
+  return nullptr;
+}
+
+PoreMeasures pore_measures(const Simulation& s) {
+  const PoreWaterTerm* water = find_pore_water(s);
+  if (!water) return {};
+  const pore::PoreConstraint& c = water->constraint();
+  // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
+  return {0.0 - c.volumetric_strain(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
+          c.energy()};
+}
+
+InversionWatch::InversionWatch(const Simulation& s) {
+  if (const PoreWaterTerm* water = find_pore_water(s)) {
+    at_start_ = water->constraint().inverted_cells();
+    done_ = false;
+  }
+}
+
+std::string InversionWatch::check(const Simulation& s) {
+  if (done_) return {};
+  const std::size_t now = find_pore_water(s)->constraint().inverted_cells();
+  if (now <= at_start_) return {};
+  done_ = true;
+  std::ostringstream w;
+  w.precision(3);
+  w << "quicksand: warning: at step " << s.step << " (axial strain eps_z = "
+    << axial_strain(s.box) << ") " << now - at_start_
+    << " pore cell(s) turned inside out (V <= 0, " << now << " of "
+    << find_pore_water(s)->constraint().n_cells()
+    << " now): the fixed mesh no longer follows the pore space there; series.csv counts them "
+       "(inverted_cells)\n";
+  return w.str();
+}
+
+std::vector<PoreCellRecord> pore_records(const Simulation& s) {
+  const PoreWaterTerm* water = find_pore_water(s);
+  if (!water) return {};
+  const pore::PoreConstraint& c = water->constraint();
+  const pore::PoreMesh& mesh = c.mesh();
+  std::vector<PoreCellRecord> out(c.n_cells());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double v = c.cell_volume(k), v0 = mesh.reference_volume[k];
+    out[k] = {mesh.cells[k], mesh.part[k], c.part_pressure(mesh.part[k]), 1.0 - v / v0, v, v0,
+              v <= 0.0};
+  }
+  return out;
+}
+
+std::string summary(const pore::MeshReport& r) {
+  std::ostringstream s;
+  s.precision(3);
+  s << r.n_cells << " cells (" << r.n_slivers << " slivers, smallest " << r.min_relative_volume
+    << " of the mean volume), " << r.n_parts << " parts of " << r.cells_per_part_mean << " +- "
+    << r.cells_per_part_std << " cells, built in " << r.triangulation_seconds + r.partition_seconds
+    << " s (triangulation " << r.triangulation_seconds << " s, partition " << r.partition_seconds
+    << " s)";
+  return s.str();
+}
+
+}  // namespace quicksand

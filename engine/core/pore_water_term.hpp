@@ -1,0 +1,132 @@
+// The pore-water constraint of engine/pore (docs/physics.md section 3) as a force term of the
+// simulation, and what a checkpoint keeps of it. CGAL stays behind build_pore_mesh.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/pore/pore_constraint.hpp"
+#include "engine/pore/pore_mesh.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/core/force_term.hpp"
+
+namespace quicksand {
+
+// [pore_water] (docs/physics.md section 3): the undrained pore-water constraint on the Delaunay cells of
+// the grain centres. The mesh is built from the centres at the start of the run (`build = "start"`,
+// after set-up or restart) unless the restarted checkpoint holds one, which then carries on. It is
+// never rebuilt during a run: the paper's strains are small, and a rebuild must conserve water
+// (docs/physics.md section 3 item 3), which no scene has needed yet; series.csv counts inverted cells
+// to show when one would.
+struct PoreWaterSpec {
+  double kw = 10e6;              // Pa, bulk modulus of the water (Table I)
+  double cells_per_part = 33.0;  // Nc, mean cells per part (the paper: 33; 3 in its conclusion)
+  int seed = 1;                  // METIS seed
+  // The water between the mesh's hull and the walls as one more part (pore/pore_constraint.hpp);
+  // false: the paper's hull-only mesh, whose boundary layer drains freely.
+  bool boundary_layer = true;
+};
+
+// The term as plain data: the mesh with its partition and reference volumes (a restart must reuse
+// them: rebuilding would act as a drainage event), the boundary layer's reference volume V0_L
+// (none: the paper's hull-only mesh), the settings it was built with, and the pore stiffness bound
+// of the state it was built on.
+struct PoreWaterRecord {
+  pore::PoreMesh mesh;
+  std::optional<double> layer_reference_volume;  // m^3
+  double kw = 0.0;                               // Pa
+  double cells_per_part = 0.0;       // Nc asked for (the mesh has its own achieved mean)
+  int seed = 0;                      // METIS seed
+  double stiffness_over_mass = 0.0;  // 1/s^2
+};
+
+class PoreWaterTerm final : public ForceTerm {
+ public:
+  // Validates the record against the grains (std::invalid_argument) and evaluates the volumes at
+  // the grains' positions and the box's, so that energy() and the measures describe this state
+  // from the start (a restored state keeps its stored grain and wall forces, which already hold the
+  // pore forces).
+  PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box& box);
+  // Triangulates the grains' current centres and partitions the cells (build_pore_mesh; `report`
+  // may be null), takes the boundary layer's V0_L from the box if the spec asks for the layer, then
+  // bounds the pore stiffness on them. The mesh holds local grain indices: the grains must be in
+  // their final order (Simulation::prepare sorts them), never reordered after.
+  static std::unique_ptr<PoreWaterTerm> build(const PoreWaterSpec& spec, const Grains& g,
+                                          const Box& box, pore::MeshReport* report);
+
+  const char* name() const override { return "pore_water"; }
+  // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
+  // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
+  void add_forces(const Grains& g, Box& box, std::span<Vec3> force) override;
+  // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
+  // and a restart must choose the same one to continue bit-identically. The bound moves with the
+  // strain only as much as the cell volumes do (small, docs/physics.md section 3).
+  double max_stiffness_over_mass(const Grains&) const override { return stiffness_over_mass_; }
+  double energy() const override { return constraint_.energy(); }
+
+  const pore::PoreConstraint& constraint() const { return constraint_; }
+  double cells_per_part() const { return cells_per_part_; }
+  int seed() const { return seed_; }
+  PoreWaterRecord record() const;
+
+ private:
+  pore::PoreConstraint constraint_;
+  double cells_per_part_;
+  int seed_;
+  double stiffness_over_mass_;
+};
+
+// The simulation's pore-water term, or null for a dry run.
+const PoreWaterTerm* find_pore_water(const Simulation& s);
+
+// The pore-water measures of docs/physics.md section 4 after the last force evaluation; all zero for a
+// dry run (series.csv has no blanks).
+struct PoreMeasures {
+  // Volumetric strain of the pore network, 1 - sum V / sum V0: compression positive like the
+  // sample's eps_v (PoreConstraint::volumetric_strain is the opposite, the sign of Eq. 20).
+  double eps_v_cells = 0.0;
+  // Pa, bulk pore pressure: (sum over cells of u V + u_L V_L) / V_box, the whole water's mean (the
+  // layer's term is 0 without one: the paper's u_b)
+  double u_b = 0.0;
+  std::size_t inverted_cells = 0;  // cells with V <= 0
+  double energy = 0.0;             // J, stored in the water
+};
+PoreMeasures pore_measures(const Simulation& s);
+
+// The mesh is kept fixed (docs/physics.md section 3: the paper's strains are small), so at large strain
+// grains move through the faces of their cells and fold them over (V <= 0). An inverted cell does
+// no numerical harm (only a part's V0_P is divided by), but it shows that the mesh no longer
+// describes the pore space around it. The run loop asks this watch at each check: it gives one
+// warning line, with the step and the axial strain, the first time more cells are inverted than at
+// the start of the run (a lattice's slivers, or a continued large-strain run, may start inverted).
+class InversionWatch {
+ public:
+  explicit InversionWatch(const Simulation& s);
+  // The warning, once; empty before, after and in a dry run.
+  std::string check(const Simulation& s);
+
+ private:
+  std::size_t at_start_ = 0;
+  bool done_ = true;
+};
+
+// One pore cell after the last force evaluation, as the pores file of a snapshot holds it.
+struct PoreCellRecord {
+  pore::Cell grains;                // local grain indices of the corners
+  std::int32_t partition = 0;       // the cell's part
+  double pore_pressure = 0.0;       // Pa, its part's u_P
+  double volumetric_strain = 0.0;   // of the cell, 1 - V / V0: compression positive like eps_v
+  double volume = 0.0;              // V, m^3, signed
+  double reference_volume = 0.0;    // V0, m^3
+  bool inverted = false;            // V <= 0
+};
+// Every cell in mesh order; empty for a dry run.
+std::vector<PoreCellRecord> pore_records(const Simulation& s);
+
+// One line for the log: cells, slivers, parts and their spread, build time.
+std::string summary(const pore::MeshReport& r);
+
+}  // namespace quicksand

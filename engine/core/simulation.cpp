@@ -1,0 +1,241 @@
+#include "engine/core/simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <optional>
+
+#include "engine/core/contact_geometry.hpp"
+#include "engine/core/reduce.hpp"
+
+namespace quicksand {
+namespace {
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v = std::move(out);
+}
+
+void half_kick(Grains& g, std::size_t i, double dt) {
+  g.velocity[i] += (0.5 * dt * g.inv_mass[i]) * g.force[i];
+  g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
+}
+
+void damp(Grains& g, std::size_t i, double c) {
+  if (g.inv_mass[i] == 0.0) return;  // a fixed grain
+  g.force[i] -= (c / g.inv_mass[i]) * g.velocity[i];
+  g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
+}
+
+// The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
+void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
+  if (c > 0.0) damp(g, i, c);
+  if (dt > 0.0) half_kick(g, i, dt);
+}
+
+// The box's strain over one step as a map of points: per axis, a stretch about the box's centre
+// by the ratio of its lengths. A translation of the box is not carried: grains are moved by the
+// walls' contacts then, or a sample whose walls drift together would ride along with them, never
+// loading the wall it leaves.
+struct AffineMap {
+  Vec3 centre, scale;
+  AffineMap(const Bounds& before, const Bounds& after) {
+    for (int a = 0; a < 3; ++a) {
+      centre[a] = 0.5 * (before.lo[a] + before.hi[a]);
+      scale[a] = (after.hi[a] - after.lo[a]) / (before.hi[a] - before.lo[a]);
+    }
+  }
+  // An axis that did not stretch is left alone: c + (x - c) would round x.
+  Vec3 operator()(const Vec3& x) const {
+    Vec3 y = x;
+    for (int a = 0; a < 3; ++a)
+      if (scale[a] != 1.0) y[a] = centre[a] + (x[a] - centre[a]) * scale[a];
+    return y;
+  }
+  // The displacement the map gave the point now at y.
+  Vec3 displacement(const Vec3& y) const {
+    Vec3 d;
+    for (int a = 0; a < 3; ++a) d[a] = (y[a] - centre[a]) * (1.0 - 1.0 / scale[a]);
+    return d;
+  }
+};
+
+// The first half kick and the drift in one pass over the grains (the arrays are read once), the
+// free centres then carried by `map` if given; returns whether a grain has left its neighbour-list
+// reference (NaN counts).
+bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const AffineMap* map) {
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const auto reference = list.reference();
+  const bool listed = reference.size() == g.size();
+  const double limit2 = list.stale_distance2();
+  bool stale = !listed;
+#pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(parallel_threshold))
+  for (std::int64_t i = 0; i < n; ++i) {
+    half_kick(g, static_cast<std::size_t>(i), dt);
+    g.position[i] += dt * g.velocity[i];
+    if (map && !g.fixed(static_cast<std::size_t>(i))) g.position[i] = (*map)(g.position[i]);
+    stale = stale || !listed || !(norm2(g.position[i] - reference[i]) <= limit2);
+  }
+  return stale;
+}
+
+// The work the forces of the state resist the map's displacements with: -sum F . d (J).
+double affine_work(const Grains& g, const AffineMap& map) {
+  return deterministic_sum<double>(g.size(), [&](std::size_t i) {
+    return g.fixed(i) ? 0.0 : -dot(g.force[i], map.displacement(g.position[i]));
+  });
+}
+
+}  // namespace
+
+SampleResponse sample_response(const Simulation& s) {
+  struct Sums {
+    std::array<double, 3> stress{};
+    std::array<std::array<double, 3>, 3> modulus{};
+    Sums& operator+=(const Sums& o) {
+      for (int a = 0; a < 3; ++a) {
+        stress[a] += o.stress[a];
+        for (int b = 0; b < 3; ++b) modulus[a][b] += o.modulus[a][b];
+      }
+      return *this;
+    }
+  };
+  const double kn = s.material.kn;
+  const auto own = s.contacts().list().own_begin();
+  // Grain by grain, each adding its own pairs in list order: blocks of grains, not of listed
+  // pairs, so the sums do not depend on which untouching pairs the list holds (its skin, or when
+  // a restart relisted), and a continued run follows the same servo speeds bit for bit.
+  const Sums sum = deterministic_sum<Sums>(s.grains.size(), [&](std::size_t i) {
+    Sums t;
+    for (std::int32_t p = own[i]; p < own[i + 1]; ++p) {
+      const PairContact c = pair_contact(s, static_cast<std::size_t>(p));
+      if (!c.touching) continue;
+      // A stretch eps_b shortens the branch's b-part by eps_b b_b: the overlap grows by
+      // eps_b b_b^2 / |b| and f_a b_a by kn eps_b b_a^2 b_b^2 / |b|^2.
+      const Vec3 f = c.force();
+      const double b2 = norm2(c.branch);
+      for (int a = 0; a < 3; ++a) {
+        t.stress[a] += f[a] * c.branch[a];
+        for (int b = 0; b < 3; ++b)
+          t.modulus[a][b] += kn * c.branch[a] * c.branch[a] * c.branch[b] * c.branch[b] / b2;
+      }
+    }
+    // The map moves the centre, not the wall's plane: the gap shrinks by eps_a gap.
+    for_each_wall_contact(s, i, [&](const WallContact& c) {
+      const int a = Box::axis(c.wall);
+      t.stress[a] += kn * c.overlap * c.gap;
+      t.modulus[a][a] += kn * c.gap * c.gap;
+    });
+    return t;
+  });
+  const double volume = s.box.volume();
+  SampleResponse out;
+  for (int a = 0; a < 3; ++a) {
+    out.stress[a] = sum.stress[a] / volume;
+    for (int b = 0; b < 3; ++b) out.modulus[a][b] = sum.modulus[a][b] / volume;
+  }
+  return out;
+}
+
+Bounds Simulation::list_bounds() const {
+  // The walls bound the grains; a margin of one largest diameter keeps grains pressed into a
+  // wall (or strays) inside the grid's edge cells.
+  Bounds b = box.bounds();
+  const double r = grains.size() ? *std::max_element(grains.radius.begin(), grains.radius.end()) : 0;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] -= 2 * r;
+    b.hi[a] += 2 * r;
+  }
+  return b;
+}
+
+void Simulation::prepare(bool sort_grains) {
+  if (sort_grains && grains.size() > 1) {
+    const double r = *std::max_element(grains.radius.begin(), grains.radius.end());
+    const auto order = spatial_order(grains.position, list_bounds(), 2.0 * r + skin);
+    permute(grains.id, order);
+    permute(grains.position, order);
+    permute(grains.velocity, order);
+    permute(grains.angular_velocity, order);
+    permute(grains.force, order);
+    permute(grains.torque, order);
+    permute(grains.radius, order);
+    permute(grains.inv_mass, order);
+    permute(grains.inv_inertia, order);
+  }
+  relist();
+  // Velocity Verlet starts from the forces of the state; a restored state brings its own.
+  refresh_forces();
+}
+
+void Simulation::set_affine(bool on) {
+  if (on == box.affine) return;
+  const double sign = on ? -1.0 : 1.0;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    if (!grains.fixed(i)) grains.velocity[i] += sign * box.stretch_velocity(grains.position[i]);
+  box.affine = on;
+}
+
+void Simulation::relist() {
+  contacts_.relist(grains, list_bounds(), skin, material);
+  report_ = {};
+}
+
+ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
+  report_.contacts =
+      contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
+  const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, damping, kick_dt); };
+  if (force_terms.empty()) {
+    // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
+    box.add_contact_forces(grains, material, finish);
+    return report_.contacts;
+  }
+  box.add_contact_forces(grains, material);
+  for (auto& term : force_terms) term->add_forces(grains, box, grains.force);
+  const std::int64_t n = static_cast<std::int64_t>(grains.size());
+#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
+  for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));
+  return report_.contacts;
+}
+
+StepReport Simulation::advance() {
+  std::array<double, Box::kWalls> force_before{};
+  for (int w = 0; w < Box::kWalls; ++w) force_before[w] = box.walls[w].force;
+  // The walls move first (the drift reads no wall), so an affine step knows its map.
+  const Bounds walls_before = box.bounds();
+  const std::array<double, Box::kWalls> moves = box.advance(dt);
+  const std::optional<AffineMap> map =
+      box.affine ? std::optional<AffineMap>(std::in_place, walls_before, box.bounds()) : std::nullopt;
+  report_.relisted = kick_and_drift(grains, dt, contacts_.list(), map ? &*map : nullptr);
+  // The map's work by the trapezoid rule, as the walls' below.
+  if (map) wall_work += 0.5 * affine_work(grains, *map);
+  if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
+  evaluate_forces(dt, dt);
+  if (map) wall_work += 0.5 * affine_work(grains, *map);
+  // The walls' work on the grains and the water (they push out, a wall moves in) by the trapezoid
+  // rule: the force before the move alone undercounts a stiff push by k dx^2 / 2 every step, and
+  // the servo's step-to-step moves on the boundary layer (k = Kw A^2 / V_L) made that several times
+  // the energy stored in a liquefying shear, tripping the blow-up guard.
+  for (int w = 0; w < Box::kWalls; ++w)
+    wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
+  if (box.affine) {
+    const SampleResponse sample = sample_response(*this);
+    box.update_speeds(material.kn, dt, &sample);
+  } else {
+    box.update_speeds(material.kn, dt);
+  }
+  ++step;
+  time += dt;
+  return report_;
+}
+
+double Simulation::force_terms_omega2() const {
+  double w2 = 0.0;
+  for (const auto& term : force_terms) w2 += term->max_stiffness_over_mass(grains);
+  return w2;
+}
+
+}  // namespace quicksand

@@ -1,0 +1,76 @@
+// The state of a run and one time step: an ordered sequence of steps (integrate, relist when stale,
+// contact forces, wall forces, extra force terms such as pore water, integrate, servo). Everything needed
+// to continue is plain data here, which is what a checkpoint stores.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/core/contacts.hpp"
+#include "engine/core/grains.hpp"
+#include "engine/core/material.hpp"
+#include "engine/core/force_term.hpp"
+#include "engine/core/walls.hpp"
+
+namespace quicksand {
+
+struct StepReport {
+  ContactStats contacts;
+  bool relisted = false;
+};
+
+class Simulation {
+ public:
+  Grains grains;
+  Box box;
+  Material material;
+  double dt = 0.0;       // s
+  double skin = 0.0;     // m, neighbour-list skin
+  std::int64_t step = 0;
+  double time = 0.0;     // s
+  // J, work done on the grains since the start by the walls and, with `box.affine`, by the box's
+  // stretch carried into the sample (the energy budget of the blow-up guard).
+  double wall_work = 0.0;
+  // 1/s: a background viscous force -c m v and torque -c I omega on every grain, for bringing a
+  // sample to rest: a packing of frictionless grains at the jamming point creeps along motions
+  // that load no contact, which neither the contact dashpots nor a force-proportional damping
+  // can stop. It only dissipates. 0 in every physical stage (the runner decides when it acts).
+  double damping = 0.0;
+  std::vector<std::unique_ptr<ForceTerm>> force_terms;
+
+  // Sorts the grains spatially (once, before any history exists), lists the contacts and
+  // evaluates the forces of the initial state, which the first half-kick needs.
+  void prepare(bool sort_grains = true);
+  // Lists the contacts and evaluates forces without reordering (after a checkpoint restore).
+  void relist();
+  StepReport advance();
+  // Switches the affine stretch on or off (Box::affine). Under it the grains' velocities are their
+  // motion relative to the stretch, so each free grain gains or loses the stretch's velocity at
+  // its centre, at the walls' present speeds: a shear that follows an affine compression starts
+  // from the same motion, and its walls' dashpots see the same approach speeds.
+  void set_affine(bool on);
+  // Re-evaluates the forces of the current state without advancing any spring (the start of a
+  // run, or after a change of material or force terms).
+  ContactStats refresh_forces() { return evaluate_forces(0.0, 0.0); }
+
+  const Contacts& contacts() const { return contacts_; }
+  Contacts& contacts() { return contacts_; }
+  const StepReport& last_report() const { return report_; }
+  std::size_t bytes() const { return grains.bytes() + contacts_.bytes(); }
+  double force_terms_omega2() const;
+
+ private:
+  Bounds list_bounds() const;
+  // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step), and
+  // with kick_dt > 0 the velocities then take the half kick of velocity Verlet.
+  ContactStats evaluate_forces(double spring_dt, double kick_dt);
+  Contacts contacts_;
+  StepReport report_;
+};
+
+// The whole sample's contact stress and affine stiffness along the axes (SampleResponse), which
+// the servo walls of an affine step hold.
+SampleResponse sample_response(const Simulation& s);
+
+}  // namespace quicksand

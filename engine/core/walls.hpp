@@ -1,0 +1,187 @@
+// The six rigid walls of the triaxial cell, planes normal to the axes. Wall w sits on axis w / 2,
+// on the low side for even w and the high side for odd w: 0 x_min, 1 x_max, ..., 5 z_max.
+// A wall is fixed, moved at a prescribed speed, or servo-controlled to a target normal stress.
+// Wall-grain contacts use the normal law of docs/physics.md with the grain's mass; walls are frictionless.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "engine/core/grains.hpp"
+#include "engine/core/material.hpp"
+#include "engine/core/neighbour_list.hpp"
+#include "engine/core/reduce.hpp"
+
+namespace quicksand {
+
+// The walls by index (see the top of this file) and the cell's loading axis: the triaxial
+// protocol moves the kZMin and kZMax walls and measures eps_z along kAxialAxis.
+inline constexpr int kWalls = 6;
+inline constexpr int kXMin = 0, kXMax = 1, kYMin = 2, kYMax = 3, kZMin = 4, kZMax = 5;
+inline constexpr int kAxialAxis = 2;
+
+enum class WallControl { fixed, velocity, servo };
+std::string to_string(WallControl c);
+
+struct Wall {
+  WallControl control = WallControl::fixed;
+  double position = 0.0;        // m, coordinate of the plane on its axis
+  double inward_speed = 0.0;    // m/s, its speed now; set by the servo for `servo`
+  double target_stress = 0.0;   // Pa, compression positive (servo)
+  // Results of the last force evaluation:
+  // N, normal force the grains (and the force terms: the pore water's boundary layer) exert on the
+  // wall, outward positive, and its static part (kn overlap, the water's push), which the servo
+  // controls.
+  double force = 0.0;
+  double elastic_force = 0.0;
+  std::int64_t contacts = 0;
+  // Velocity control: the speed the wall runs at once its ramp is over, and the ramp's
+  // acceleration (m/s^2; 0: no ramp). Settings of the scene, applied on every start.
+  double velocity = 0.0;
+  double acceleration = 0.0;
+};
+
+struct ServoSettings {
+  double gain = 0.5;        // alpha in v = alpha A (sigma - target) / (Kn N_contacts dt)
+  double max_speed = 0.0;   // m/s cap on the servo's wall speed (set from the grains if 0)
+};
+
+// The sample's own response along each axis, for servo walls that hold the sample's stress rather
+// than their own (an affine compression: the grains' jamming loads the interior at once, and the
+// walls feel it only once the load has reached them): the whole-sample contact stress sigma_aa,
+// wall contacts included (Pa), and its stiffness against stretches of the axes carried into the
+// sample, the normal springs' affine modulus M_ab = d sigma_aa / d eps_b (Pa).
+struct SampleResponse {
+  std::array<double, 3> stress{};
+  std::array<std::array<double, 3>, 3> modulus{};
+};
+
+// The servo walls of each axis and their mean target (Pa), and the mean over the servo axes of the
+// sample's stress minus that target: what an affine servo holds (Box::hold_sample_stress).
+struct ServoAxes {
+  std::array<int, 3> walls{};
+  std::array<double, 3> target{};
+  int axes = 0;
+  double mean_target = 0.0;
+  double mean_excess(const SampleResponse& sample) const;
+};
+
+// Per-wall totals of one force evaluation (summed in fixed blocks).
+struct WallSums {
+  std::array<double, kWalls> force{}, elastic{};
+  std::array<std::int64_t, kWalls> contacts{};
+  WallSums& operator+=(const WallSums& o) {
+    for (int w = 0; w < kWalls; ++w) {
+      force[w] += o.force[w];
+      elastic[w] += o.elastic[w];
+      contacts[w] += o.contacts[w];
+    }
+    return *this;
+  }
+};
+
+class Box {
+ public:
+  static constexpr int kWalls = quicksand::kWalls;
+  static int axis(int w) { return w / 2; }
+  static double outward(int w) { return (w % 2) ? 1.0 : -1.0; }
+  static const char* name(int w);
+
+  std::array<Wall, kWalls> walls;
+  ServoSettings servo;
+  // Lengths at the start of the run's stage (m): strains are measured from them and a strain-rate
+  // wall's speed follows from them; a continued run keeps them.
+  std::array<double, 3> reference_length{};
+  // The grain centres follow the box's stretch: each step maps every free centre from the walls'
+  // old span to their new one, axis by axis about the box's centre, so the compaction acts
+  // everywhere at once instead of being driven in from the walls (docs/physics.md section 6). The
+  // servo walls then hold the sample's stress (hold_sample_stress), equal to theirs at rest, and a
+  // contact's dashpot sees only the motion relative to the stretch. A setting of the scene, like
+  // the walls' controls (a checkpoint records it only to say how its forces were made); false
+  // in every physical stage.
+  bool affine = false;
+
+  static Box around(Vec3 lo, Vec3 hi);
+  double length(int a) const { return walls[2 * a + 1].position - walls[2 * a].position; }
+  double area(int w) const;
+  double volume() const { return length(0) * length(1) * length(2); }
+  double stress(int w) const { return walls[w].force / area(w); }
+  // Distance from x to wall w's plane, positive inside the box.
+  double gap(int w, const Vec3& x) const { return -outward(w) * (x[axis(w)] - walls[w].position); }
+  Bounds bounds() const;
+  // The normal law of a wall contact (docs/physics.md section 1, the grain's own mass as m_e): the
+  // dashpot m gamma_n (N s/m, 0 for a fixed grain; `factor` is Material::damping_factor()) and the
+  // approach speed of a grain of velocity v towards wall w, the wall's own motion included.
+  static double contact_dashpot(double factor, double kn, double inv_mass) {
+    return inv_mass > 0.0 ? factor * std::sqrt(kn / inv_mass) : 0.0;
+  }
+  double approach_speed(int w, const Vec3& v) const {
+    return outward(w) * v[axis(w)] + walls[w].inward_speed - (affine ? stretch_speed(axis(w)) : 0.0);
+  }
+  // The inward speed of either wall of axis a in the stretch alone, (v_low + v_high) / 2: under the
+  // affine map the grains' velocities are relative to the stretch, which closes a gap to a wall as
+  // a growing radius would, unseen by the dashpot (as between grains).
+  double stretch_speed(int a) const { return 0.5 * (walls[2 * a].inward_speed + walls[2 * a + 1].inward_speed); }
+  // The velocity the stretch alone gives a point x (m/s): 0 at the box's centre, minus each
+  // axis' stretch_speed at its walls. Adding it turns a velocity relative to the stretch into one
+  // in the box's frame (Simulation::set_affine).
+  Vec3 stretch_velocity(const Vec3& x) const;
+
+  // Adds every wall's contact force to the grains' forces and records each wall's force and count.
+  void add_contact_forces(Grains& g, const Material& m);
+  // The same, calling then(i) once grain i has its wall forces: the integrator's half kick rides
+  // along instead of making another pass over the grains.
+  template <class Then>
+  void add_contact_forces(Grains& g, const Material& m, Then&& then);
+  void set_reference() { for (int a = 0; a < 3; ++a) reference_length[a] = length(a); }
+  double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
+  // Sets the servo walls' speed from their last elastic stress (the dashpot part of a wall force
+  // follows the wall's own speed and, fed back, would make the servo ring), or from the sample's
+  // when given, and moves the velocity walls' speed along their ramp.
+  void update_speeds(double kn, double dt, const SampleResponse* sample = nullptr);
+  // The servo walls' speeds for an affine step: they hold the sample's stress (SampleResponse) at
+  // their targets, every servo axis at one strain rate until the mean is near its target, and
+  // shift together where an axis' two walls carry different stresses.
+  void hold_sample_stress(const SampleResponse& sample, double kn, double dt);
+  ServoAxes servo_axes() const;
+  // Moves the walls over dt; returns each wall's inward move (m, 0 for a fixed wall), from which
+  // the simulation takes the walls' work for the energy budget.
+  std::array<double, kWalls> advance(double dt);
+  // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.
+  double elastic_energy(const Grains& g, const Material& m) const;
+
+ private:
+  void record(const WallSums& sums);
+};
+
+template <class Then>
+void Box::add_contact_forces(Grains& g, const Material& m, Then&& then) {
+  const double factor = m.damping_factor();
+  // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
+  std::array<double, 3> middle{};
+  for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
+  // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
+  // reduction, so both are independent of the thread count.
+  record(deterministic_block_sum<WallSums>(g.size(), [&](std::size_t begin, std::size_t end) {
+    WallSums s;
+    for (std::size_t i = begin; i < end; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
+        const double overlap = g.radius[i] - gap(w, g.position[i]);
+        if (!(overlap > 0.0)) continue;
+        const double push = m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
+                                                  approach_speed(w, g.velocity[i]);  // on the wall, outward
+        g.force[i][a] -= outward(w) * push;
+        s.force[w] += push;
+        s.elastic[w] += m.kn * overlap;
+        ++s.contacts[w];
+      }
+      then(i);
+    }
+    return s;
+  }));
+}
+
+}  // namespace quicksand

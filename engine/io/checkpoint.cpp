@@ -1,0 +1,233 @@
+#include "engine/io/checkpoint.hpp"
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/io/hdf5_file.hpp"
+
+namespace quicksand {
+namespace {
+
+using Writer = hdf5::Writer<CheckpointError>;
+using Reader = hdf5::Reader<CheckpointError>;
+using hdf5::Handle;
+using hdf5::silence_hdf5;
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const SavedState& saved) {
+  hdf5::write_sealed<CheckpointError>(path, [&](Writer& w) {
+    w.attribute("format", std::string("quicksand-checkpoint"));
+    w.attribute("version", std::int64_t{kCheckpointVersion});
+    w.attribute("step", saved.step);
+    w.attribute("time", saved.time);
+    w.attribute("dt", saved.dt);
+    w.attribute("skin", saved.skin);
+    w.attribute("wall_work", saved.wall_work);
+    w.attribute("damping", saved.damping);
+    w.attribute("affine", std::int64_t{saved.box.affine ? 1 : 0});  // how the stored wall forces were made
+    w.attribute("rng_state", saved.rng_state);
+    w.attribute("stage_start_step", saved.stage.start_step);
+    w.attribute("stage_energy_reference", saved.stage.energy_reference);
+    const Material& m = saved.material;
+    w.doubles("material", {m.kn, m.kt, m.mu, m.restitution, m.rolling_stiffness, m.rolling_friction});
+
+    const Grains& g = saved.grains;
+    w.group("grains");
+    w.ints("grains/id", g.id);
+    w.vec3s("grains/position", g.position);
+    w.vec3s("grains/velocity", g.velocity);
+    w.vec3s("grains/angular_velocity", g.angular_velocity);
+    w.vec3s("grains/force", g.force);
+    w.vec3s("grains/torque", g.torque);
+    w.doubles("grains/radius", g.radius);
+    w.doubles("grains/inv_mass", g.inv_mass);
+    w.doubles("grains/inv_inertia", g.inv_inertia);
+
+    std::vector<std::int64_t> id_i, id_j;
+    std::vector<Vec3> tangential, rolling;
+    for (const SpringRecord& r : saved.springs) {
+      id_i.push_back(r.id_i);
+      id_j.push_back(r.id_j);
+      tangential.push_back(r.springs.tangential);
+      rolling.push_back(r.springs.rolling);
+    }
+    w.group("contacts");
+    w.ints("contacts/id_i", id_i);
+    w.ints("contacts/id_j", id_j);
+    w.vec3s("contacts/tangential_spring", tangential);
+    w.vec3s("contacts/rolling_spring", rolling);
+
+    std::vector<std::int64_t> control, contacts;
+    std::vector<double> position, speed, target, force, elastic;
+    for (const Wall& wall : saved.box.walls) {
+      control.push_back(static_cast<std::int64_t>(wall.control));
+      contacts.push_back(wall.contacts);
+      position.push_back(wall.position);
+      speed.push_back(wall.inward_speed);
+      target.push_back(wall.target_stress);
+      force.push_back(wall.force);
+      elastic.push_back(wall.elastic_force);
+    }
+    w.group("walls");
+    w.ints("walls/control", control);
+    w.ints("walls/contacts", contacts);
+    w.doubles("walls/position", position);
+    w.doubles("walls/inward_speed", speed);
+    w.doubles("walls/target_stress", target);
+    w.doubles("walls/force", force);
+    w.doubles("walls/elastic_force", elastic);
+    w.doubles("walls/servo", {saved.box.servo.gain, saved.box.servo.max_speed});
+    const auto& ref = saved.box.reference_length;
+    w.doubles("walls/reference_length", {ref[0], ref[1], ref[2]});
+
+    if (saved.pore_water) {
+      const PoreWaterRecord& pw = *saved.pore_water;
+      const pore::PoreMesh& mesh = pw.mesh;
+      w.group("pore_water");
+      w.dataset("pore_water/cells", H5T_NATIVE_INT32, mesh.cells.data(), mesh.cells.size(), 4);
+      w.dataset("pore_water/part", H5T_NATIVE_INT32, mesh.part.data(), mesh.part.size(), 0);
+      w.doubles("pore_water/reference_volume", mesh.reference_volume);
+      w.attribute("pore_water/n_parts", std::int64_t{mesh.n_parts});
+      w.attribute("pore_water/kw", pw.kw);
+      w.attribute("pore_water/cells_per_part", pw.cells_per_part);
+      w.attribute("pore_water/seed", std::int64_t{pw.seed});
+      w.attribute("pore_water/stiffness_over_mass", pw.stiffness_over_mass);
+      w.attribute("pore_water/boundary_layer", std::int64_t{pw.layer_reference_volume.has_value()});
+      w.attribute("pore_water/layer_reference_volume", pw.layer_reference_volume.value_or(0.0));
+    }
+  });
+}
+
+namespace {
+
+SavedState read_verified(const std::string& path) {
+  silence_hdf5();
+  if (!std::filesystem::exists(path)) throw CheckpointError(path + ": no such checkpoint file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw CheckpointError(path + ": not an HDF5 file (corrupt or truncated checkpoint)");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw CheckpointError(path + ": cannot open the checkpoint (corrupt?)");
+  Reader r{path, file};
+  if (r.text("format") != "quicksand-checkpoint") r.fail("format", "'quicksand-checkpoint'");
+  const std::int64_t version = r.integer("version");
+  if (version != kCheckpointVersion)
+    r.fail("version", "version " + std::to_string(kCheckpointVersion) + ", got " +
+                          std::to_string(version) +
+                          (version < kCheckpointVersion ? " (written by an older Quicksand, before "
+                                                          "checkpoints carried digests)" : ""));
+  r.verify_digests();
+  SavedState s;
+  s.step = r.integer("step");
+  s.time = r.number("time");
+  s.dt = r.number("dt");
+  s.skin = r.number("skin");
+  s.wall_work = r.number("wall_work");
+  s.damping = r.number("damping");
+  const double affine = static_cast<double>(r.integer("affine"));
+  s.rng_state = r.text("rng_state");
+  s.stage.start_step = r.integer("stage_start_step");
+  s.stage.energy_reference = r.number("stage_energy_reference");
+  if (s.stage.start_step < 0 || s.stage.start_step > s.step)
+    r.fail("stage_start_step", "a step between 0 and the checkpoint's step " + std::to_string(s.step));
+  const auto m = r.doubles("material", 6);
+  s.material = {m[0], m[1], m[2], m[3], m[4], m[5]};
+
+  Grains& g = s.grains;
+  g.id = r.ints("grains/id", -1);
+  const long long n = static_cast<long long>(g.id.size());
+  g.position = r.vec3s("grains/position", n);
+  g.velocity = r.vec3s("grains/velocity", n);
+  g.angular_velocity = r.vec3s("grains/angular_velocity", n);
+  g.force = r.vec3s("grains/force", n);
+  g.torque = r.vec3s("grains/torque", n);
+  g.radius = r.doubles("grains/radius", n);
+  g.inv_mass = r.doubles("grains/inv_mass", n);
+  g.inv_inertia = r.doubles("grains/inv_inertia", n);
+  for (long long i = 0; i < n; ++i)
+    if (!(g.radius[i] > 0.0) || !std::isfinite(norm2(g.position[i])))
+      r.fail("grains", "finite positions and radii > 0 (grain " + std::to_string(g.id[i]) + ")");
+
+  const auto id_i = r.ints("contacts/id_i", -1);
+  const long long m_contacts = static_cast<long long>(id_i.size());
+  const auto id_j = r.ints("contacts/id_j", m_contacts);
+  const auto tangential = r.vec3s("contacts/tangential_spring", m_contacts);
+  const auto rolling = r.vec3s("contacts/rolling_spring", m_contacts);
+  for (long long k = 0; k < m_contacts; ++k)
+    s.springs.push_back({id_i[k], id_j[k], {tangential[k], rolling[k]}});
+
+  const auto control = r.ints("walls/control", kWalls);
+  const auto contacts = r.ints("walls/contacts", kWalls);
+  const auto position = r.doubles("walls/position", kWalls);
+  const auto speed = r.doubles("walls/inward_speed", kWalls);
+  const auto target = r.doubles("walls/target_stress", kWalls);
+  const auto force = r.doubles("walls/force", kWalls);
+  const auto elastic = r.doubles("walls/elastic_force", kWalls);
+  const auto servo = r.doubles("walls/servo", 2);
+  for (int w = 0; w < kWalls; ++w) {
+    if (control[w] < 0 || control[w] > 2) r.fail("walls/control", "0 (fixed), 1 (velocity) or 2 (servo)");
+    s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w],
+                      force[w], elastic[w], contacts[w]};
+  }
+  s.box.servo = {servo[0], servo[1]};
+  const auto reference = r.doubles("walls/reference_length", 3);
+  for (int a = 0; a < 3; ++a) s.box.reference_length[a] = reference[a];
+  if (affine != 0.0 && affine != 1.0) r.fail("affine", "0 or 1");
+  s.box.affine = affine == 1.0;
+
+  // A checkpoint without the group comes from a dry run.
+  if (H5Lexists(file, "pore_water", H5P_DEFAULT) > 0) {
+    PoreWaterRecord pw;
+    auto cells = r.dataset<pore::Cell>("pore_water/cells", H5T_NATIVE_INT32, -1, 4, 1);
+    const long long n_cells = static_cast<long long>(cells.size());
+    auto part = r.dataset<std::int32_t>("pore_water/part", H5T_NATIVE_INT32, n_cells, 0, 1);
+    auto volume = r.doubles("pore_water/reference_volume", n_cells);
+    const std::int64_t n_parts = r.integer("pore_water/n_parts");
+    if (n_parts < 1 || n_parts > n_cells)
+      r.fail("pore_water/n_parts", "between 1 and the number of cells");
+    try {
+      pw.mesh = pore::make_pore_mesh(std::move(cells), std::move(part), std::move(volume),
+                                     static_cast<std::int32_t>(n_parts), g.size());
+    } catch (const std::invalid_argument& e) {
+      r.fail("pore_water", std::string("a valid pore mesh (") + e.what() + ")");
+    }
+    const std::int64_t layer = r.integer("pore_water/boundary_layer");
+    if (layer != 0 && layer != 1) r.fail("pore_water/boundary_layer", "0 (hull-only mesh) or 1");
+    if (layer) {
+      pw.layer_reference_volume = r.number("pore_water/layer_reference_volume");
+      if (!(*pw.layer_reference_volume > 0.0) || !std::isfinite(*pw.layer_reference_volume))
+        r.fail("pore_water/layer_reference_volume", "a finite boundary-layer volume > 0 (m^3)");
+    }
+    pw.kw = r.number("pore_water/kw");
+    pw.cells_per_part = r.number("pore_water/cells_per_part");
+    const std::int64_t seed = r.integer("pore_water/seed");
+    if (seed < 0 || seed > std::numeric_limits<int>::max())
+      r.fail("pore_water/seed", "a METIS seed");
+    pw.seed = static_cast<int>(seed);
+    pw.stiffness_over_mass = r.number("pore_water/stiffness_over_mass");
+    for (const double v : {pw.kw, pw.stiffness_over_mass})
+      if (!(v >= 0.0) || !std::isfinite(v))
+        r.fail("pore_water", "a finite kw >= 0 and stiffness_over_mass >= 0");
+    s.pore_water = std::move(pw);
+  }
+  return s;
+}
+
+}  // namespace
+
+SavedState read_checkpoint(const std::string& path) {
+  try {
+    return read_verified(path);
+  } catch (const std::length_error&) {  // an extent no file of this size holds
+    throw CheckpointError(path + ": a dataset's dimensions exceed what the file holds (corrupt)");
+  } catch (const std::bad_alloc&) {
+    throw CheckpointError(path + ": a dataset's dimensions exceed the memory (corrupt?)");
+  }
+}
+
+}  // namespace quicksand

@@ -1,0 +1,26 @@
+// Checkpoints: a SavedState in HDF5 (checkpoint.h5), written under a temporary name, synced to the
+// disk and renamed so a reader never sees half a file. Every object carries a digest of its
+// content (hdf5_digest.hpp): reading refuses a file that changed after it was written, then checks
+// every dataset's shape and values and names what is wrong.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "engine/core/saved_state.hpp"
+
+namespace quicksand {
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  static constexpr const char* kHint = " (not a complete Quicksand checkpoint?)";
+};
+
+// 2: walls/reference_length; 3: the boundary layer; 4: digests and the stage's origin.
+inline constexpr int kCheckpointVersion = 4;
+
+void write_checkpoint(const std::string& path, const SavedState& saved);
+SavedState read_checkpoint(const std::string& path);
+
+}  // namespace quicksand

@@ -1,0 +1,207 @@
+// Small typed access to HDF5 files through the C API (what checkpoints and series.h5 need):
+// handles that close themselves, and readers and writers whose every failure throws `Error`
+// naming the file and the object. `Error::kHint` ends a reader's messages.
+#pragma once
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "engine/io/hdf5_digest.hpp"
+#include "engine/core/vec3.hpp"
+
+namespace quicksand::hdf5 {
+
+// Owns an HDF5 handle; every call that fails throws with the file and the object's name.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// Object creation properties without the modification times HDF5 records by default: the same
+// content makes the same bytes (a continued run's files equal the uninterrupted run's).
+inline hid_t untimed(hid_t property_class) {
+  const hid_t p = H5Pcreate(property_class);
+  if (p >= 0) H5Pset_obj_track_times(p, false);
+  return p;
+}
+
+// "group/name" is attribute `name` of `group`; a plain name is an attribute of the file.
+struct AttributePath {
+  std::string object, attribute;
+  explicit AttributePath(const std::string& name) {
+    const auto slash = name.find_last_of('/');
+    object = slash == std::string::npos ? "." : name.substr(0, slash);
+    attribute = slash == std::string::npos ? name : name.substr(slash + 1);
+  }
+};
+
+template <class Error>
+struct Writer {
+  const std::string& path;
+  hid_t file;
+
+  void fail(const std::string& what) const {
+    throw Error(path + ": cannot write '" + what + "'");
+  }
+  void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
+    const hsize_t dims[2] = {rows, cols};
+    Handle space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
+    const Handle properties(untimed(H5P_DATASET_CREATE), H5Pclose);
+    Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
+               H5Dclose);
+    if (!set.ok() || (rows && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+      fail(name);
+  }
+  void vec3s(const std::string& name, const std::vector<Vec3>& v) {
+    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 3);
+  }
+  void doubles(const std::string& name, const std::vector<double>& v) {
+    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 0);
+  }
+  void ints(const std::string& name, const std::vector<std::int64_t>& v) {
+    dataset(name, H5T_NATIVE_INT64, v.data(), v.size(), 0);
+  }
+  void group(const std::string& name) {
+    const Handle properties(untimed(H5P_GROUP_CREATE), H5Pclose);
+    Handle g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, properties, H5P_DEFAULT), H5Gclose);
+    if (!g.ok()) fail(name);
+  }
+  void attribute(const std::string& name, double v) { scalar_attribute(name, H5T_NATIVE_DOUBLE, &v); }
+  void attribute(const std::string& name, std::int64_t v) { scalar_attribute(name, H5T_NATIVE_INT64, &v); }
+  void attribute(const std::string& name, const std::string& v) {
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, std::max<std::size_t>(v.size(), 1));
+    scalar_attribute(name, type, v.empty() ? "" : v.data());
+  }
+  void scalar_attribute(const std::string& name, hid_t type, const void* v) {
+    const AttributePath at(name);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle a(H5Acreate_by_name(file, at.object.c_str(), at.attribute.c_str(), type, space,
+                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose);
+    if (!a.ok() || H5Awrite(a, type, v) < 0) fail(name);
+  }
+};
+
+template <class Error>
+struct Reader {
+  const std::string& path;
+  hid_t file;
+
+  [[noreturn]] void fail(const std::string& what, const std::string& expected) const {
+    throw Error(path + ": '" + what + "': expected " + expected + Error::kHint);
+  }
+  // Refuses a file any of whose objects no longer matches the digest it was written with.
+  void verify_digests() const {
+    std::string why;
+    const std::string object = first_mismatch(file, why);
+    if (!object.empty())
+      throw Error(path + ": '" + object + "' " + why + ": the file changed after it was written " +
+                  "(corrupt); nothing of it is read");
+  }
+  // Reads a dataset of `rows` x `cols` (cols 0: one-dimensional); rows < 0 takes what is there.
+  template <class T>
+  std::vector<T> dataset(const std::string& name, hid_t type, long long rows, hsize_t cols,
+                         std::size_t per_row) {
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) fail(name, "a dataset");
+    Handle set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank != (cols ? 2 : 1)) fail(name, cols ? "a two-dimensional dataset" : "a one-dimensional dataset");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    if ((cols && dims[1] != cols) || (rows >= 0 && dims[0] != static_cast<hsize_t>(rows)))
+      fail(name, std::to_string(rows) + " rows of " + std::to_string(cols ? cols : 1) + " values");
+    std::vector<T> out(dims[0] * per_row);
+    if (dims[0] && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+      fail(name, "readable values");
+    return out;
+  }
+  std::vector<Vec3> vec3s(const std::string& name, long long rows) {
+    return dataset<Vec3>(name, H5T_NATIVE_DOUBLE, rows, 3, 1);
+  }
+  std::vector<double> doubles(const std::string& name, long long rows) {
+    return dataset<double>(name, H5T_NATIVE_DOUBLE, rows, 0, 1);
+  }
+  std::vector<std::int64_t> ints(const std::string& name, long long rows) {
+    return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
+  }
+  bool has_attribute(const std::string& name) const {
+    const AttributePath at(name);
+    return H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) > 0;
+  }
+  hid_t open_attribute(const std::string& name) const {
+    if (!has_attribute(name)) fail(name, "an attribute");
+    const AttributePath at(name);
+    return H5Aopen_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  }
+  template <class T>
+  T scalar(const std::string& name, hid_t type) {
+    Handle a(open_attribute(name), H5Aclose);
+    T v{};
+    if (H5Aread(a, type, &v) < 0) fail(name, "a number");
+    return v;
+  }
+  double number(const std::string& name) { return scalar<double>(name, H5T_NATIVE_DOUBLE); }
+  std::int64_t integer(const std::string& name) { return scalar<std::int64_t>(name, H5T_NATIVE_INT64); }
+  std::string text(const std::string& name) {
+    Handle a(open_attribute(name), H5Aclose);
+    Handle type(H5Aget_type(a), H5Tclose);
+    if (H5Tget_class(type) != H5T_STRING) fail(name, "a string");
+    std::string v(H5Tget_size(type), '\0');
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem, v.size());
+    if (H5Aread(a, mem, v.data()) < 0) fail(name, "a string");
+    while (!v.empty() && v.back() == '\0') v.pop_back();
+    return v;
+  }
+};
+
+inline void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+// Writes an HDF5 file so that no reader or crash sees half of it and a later change is detected:
+// `body(writer)` fills path.partial, every object gets its digest (seal), the data reach the disk,
+// and the file is renamed to `path`. Every failure throws Error naming the file.
+template <class Error, class Body>
+void write_sealed(const std::string& path, Body body) {
+  silence_hdf5();
+  const std::string temporary = path + ".partial";
+  try {
+    {
+      const Handle properties(untimed(H5P_FILE_CREATE), H5Pclose);
+      Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, properties, H5P_DEFAULT), H5Fclose);
+      if (!file.ok()) throw Error(temporary + ": cannot create the file");
+      Writer<Error> w{path, file};
+      body(w);
+      if (!seal(file)) w.fail("digest");
+      if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
+    }
+    if (!sync_to_disk(temporary)) throw Error(temporary + ": cannot write the file to the disk");
+  } catch (...) {
+    std::error_code ignored;  // the half-written file goes (it may fill a disk); `path` stays as it was
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw Error(path + ": cannot rename " + temporary + " to it: " + ec.message());
+}
+
+}  // namespace quicksand::hdf5

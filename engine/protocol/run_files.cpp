@@ -1,0 +1,78 @@
+#include "engine/protocol/run_files.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <numeric>
+
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/checkpoint.hpp"
+
+namespace quicksand {
+
+void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
+  std::vector<std::size_t> by_id(g.size());
+  std::iota(by_id.begin(), by_id.end(), 0);
+  std::sort(by_id.begin(), by_id.end(), [&](auto a, auto b) { return g.id[a] < g.id[b]; });
+  write_atomically(path, [&](std::ostream& out) {
+    out << "id,x,y,z,radius,vx,vy,vz,wx,wy,wz,fx,fy,fz,tx,ty,tz,fixed\n" << std::setprecision(17);
+    for (std::size_t i : by_id) {
+      out << g.id[i];
+      for (const Vec3* v : {&g.position[i]}) out << ',' << v->x << ',' << v->y << ',' << v->z;
+      out << ',' << g.radius[i];
+      for (const Vec3* v : {&g.velocity[i], &g.angular_velocity[i], &g.force[i], &g.torque[i]})
+        out << ',' << v->x << ',' << v->y << ',' << v->z;
+      out << ',' << (g.fixed(i) ? 1 : 0) << '\n';
+    }
+  });
+}
+
+RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
+                   std::optional<SeriesResume> resume)
+    : dir_(dir), hooks_(hooks) {
+  if (resume) checkpoint_step_ = resume->step;
+  std::filesystem::create_directories(dir);
+  series_.emplace(dir, resume);  // throws before the run starts: nothing is computed yet
+}
+
+template <class Write>
+bool RunFiles::guarded(const std::string& what, Write write) {
+  try {
+    write();
+    return true;
+  } catch (const std::exception& e) {
+    if (failure_.empty()) failure_ = what + " could not be written (" + e.what() + ")";
+    return false;
+  }
+}
+
+void RunFiles::resume_snapshots(const Simulation& s, double time, bool due) {
+  if (!hooks_.resume) return;
+  bool kept = false;
+  guarded("the snapshots", [&] { kept = hooks_.resume(time, due); });
+  if (due && !kept) snapshot(s);
+}
+
+void RunFiles::row(const Simulation& s) {
+  if (series_failed_) return;
+  series_failed_ = !guarded("the series row of step " + std::to_string(s.step), [&] { series_->write(s); });
+}
+
+void RunFiles::snapshot(const Simulation& s) {
+  if (!hooks_.snapshot || s.step == snapped_ || snapshot_failed_) return;
+  snapped_ = s.step;
+  snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s); });
+}
+
+void RunFiles::checkpoint(const SavedState& saved) {
+  if (series_failed_) return;  // a continuation from here would lack the row that failed
+  if (guarded("the checkpoint of step " + std::to_string(saved.step),
+              [&] { write_checkpoint(checkpoint_path().string(), saved); }))
+    checkpoint_step_ = saved.step;
+  guarded("series.h5", [&] { series_->save_h5(); });
+}
+
+void RunFiles::grains(const Grains& g) {
+  guarded("grains.csv", [&] { write_grains_csv(dir_ / "grains.csv", g); });
+}
+
+}  // namespace quicksand

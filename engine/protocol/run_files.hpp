@@ -1,0 +1,58 @@
+// The files of a run directory as the step loop writes them: the series rows, the snapshots (the
+// caller's hook), the checkpoints with series.h5, and grains.csv. A write that fails (a full
+// disk, an unwritable folder) is recorded instead of thrown: the run stops after the step with
+// what can still be written, a checkpoint that fails leaves the previous one valid, and the
+// outcome names the file (RunOutcome::output_failed, exit 5).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "engine/protocol/runner.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/saved_state.hpp"
+
+namespace quicksand {
+
+class RunFiles {
+ public:
+  // `resume`: a continuation of the directory's own checkpoint, whose outputs are first cut back
+  // to it (SeriesWriter, StageOutputs::resume).
+  RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
+           std::optional<SeriesResume> resume);
+
+  // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
+  // write failed when the run stopped there), is written again.
+  void resume_snapshots(const Simulation& s, double time, bool due);
+
+  void row(const Simulation& s);
+  void snapshot(const Simulation& s);  // at most once per step
+  void checkpoint(const SavedState& saved);  // checkpoint.h5, then series.h5 from the rows so far
+  void grains(const Grains& g);           // grains.csv
+
+  bool failed() const { return !failure_.empty(); }
+  const std::string& failure() const { return failure_; }  // the first write that failed
+  std::filesystem::path checkpoint_path() const { return dir_ / "checkpoint.h5"; }
+  // The step of the checkpoint.h5 this run wrote last (a continuation's: the one it started from).
+  std::optional<std::int64_t> checkpoint_step() const { return checkpoint_step_; }
+
+ private:
+  template <class Write>
+  bool guarded(const std::string& what, Write write);
+
+  std::filesystem::path dir_;
+  const StageOutputs& hooks_;
+  std::optional<SeriesWriter> series_;
+  std::int64_t snapped_ = -1;
+  std::optional<std::int64_t> checkpoint_step_;
+  std::string failure_;
+  // A failed row keeps the checkpoint where it was (a continuation would lack that row); a failed
+  // snapshot hook is not called again. Either way the run stops after the step.
+  bool series_failed_ = false, snapshot_failed_ = false;
+};
+
+void write_grains_csv(const std::filesystem::path& path, const Grains& g);
+
+}  // namespace quicksand

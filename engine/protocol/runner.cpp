@@ -1,0 +1,470 @@
+#include "engine/protocol/runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/checkpoint.hpp"
+#include "engine/protocol/equilibrium.hpp"
+#include "engine/core/format.hpp"
+#include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/random.hpp"
+#include "engine/protocol/run_files.hpp"
+#include "engine/io/run_record.hpp"
+#include "engine/scene/scene_setup.hpp"
+#include "engine/io/series.hpp"
+
+namespace quicksand {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What ends the run, for the log: "until eps_z = 0.01", "until at rest, at most 3000000 steps".
+std::string stop_condition(const Scene& scene) {
+  const std::string most = scene.steps == Scene::kNoStepLimit ? "" : std::to_string(scene.steps) + " steps";
+  switch (scene.until.kind) {
+    case StopCondition::Kind::axial_strain:
+      return "until eps_z = " + digits(scene.until.axial_strain) + (most.empty() ? "" : ", at most " + most);
+    case StopCondition::Kind::equilibrium:
+      return "until at rest, at most " + most;
+    case StopCondition::Kind::steps:
+      break;
+  }
+  return most;
+}
+
+struct PoreWaterSetup {
+  nlohmann::json info;          // run.json's "pore_water"; null for a dry run
+  bool changed_forces = false;  // the state's forces were computed without (or with other) water
+};
+
+// A restart continues the checkpoint's pore water exactly as it was built.
+void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
+  const PoreWaterSpec& spec = *scene.pore_water;
+  auto refuse = [&](const std::string& key, const std::string& kept, const std::string& asked) {
+    throw SceneError(scene.path + ": key 'pore_water." + key + "': expected the checkpoint's " +
+                     kept + ", got " + asked + ": a restart continues the checkpoint's pore " +
+                     "water as it was built (a new mesh or partition would act as a drainage " +
+                     "event, docs/physics.md section 3); start from a dry run's checkpoint to build "
+                     "another");
+  };
+  auto same = [&](const std::string& key, double asked, double kept) {
+    if (asked != kept) refuse(key, digits(kept, 6), digits(asked, 6));
+  };
+  same("kw", spec.kw, stored.kw);
+  same("cells_per_part", spec.cells_per_part, stored.cells_per_part);
+  same("seed", spec.seed, stored.seed);
+  const bool layer = stored.layer_reference_volume.has_value();
+  auto word = [](bool b) { return std::string(b ? "true" : "false"); };
+  if (spec.boundary_layer != layer) refuse("boundary_layer", word(layer), word(spec.boundary_layer));
+}
+
+// run.json's "pore_water" for a mesh just built.
+nlohmann::json built_mesh(const pore::MeshReport& r) {
+  return {{"source", "built"}, {"slivers", r.n_slivers},
+          {"min_relative_volume", r.min_relative_volume},
+          {"cells_per_part_mean", r.cells_per_part_mean},
+          {"cells_per_part_std", r.cells_per_part_std},
+          {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
+          {"triangulation_seconds", r.triangulation_seconds},
+          {"partition_seconds", r.partition_seconds},
+          {"seconds", r.triangulation_seconds + r.partition_seconds}};
+}
+
+// Completes run.json's "pore_water" (`info`: where the mesh came from) with the settings and the
+// mesh the state holds, and logs them.
+nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nlohmann::json info,
+                                   std::ostream& log) {
+  const PoreWaterSpec& spec = *scene.pore_water;
+  const PoreWaterTerm& water = *find_pore_water(sim);
+  info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
+               {"build", "start"}, {"boundary_layer", spec.boundary_layer},
+               {"layer_reference_volume", water.constraint().layer_reference_volume()},
+               {"cells", water.constraint().n_cells()},
+               {"parts", water.constraint().n_parts()},
+               {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)}});
+  log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << water.constraint().n_cells()
+      << " cells in " << water.constraint().n_parts() << " parts"
+      << (info["source"] == "checkpoint" ? ", continued from the checkpoint" : "") << "\n";
+  return info;
+}
+
+// The scene's pore water on a restored state: the checkpoint's mesh when it has one (never
+// rebuilt on restart), else one built from the current centres.
+PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterRecord> stored,
+                                 Simulation& sim, std::ostream& log) {
+  PoreWaterSetup out;
+  if (!scene.pore_water) {
+    if (stored) {
+      log << "quicksand: the scene has no [pore_water]: the checkpoint's pore water is dropped "
+             "(drained from here on)\n";
+      out.changed_forces = true;
+    }
+    return out;
+  }
+  nlohmann::json info;
+  if (stored) {
+    check_continuation(scene, *stored);
+    sim.force_terms.push_back(std::make_unique<PoreWaterTerm>(std::move(*stored), sim.grains, sim.box));
+    info["source"] = "checkpoint";
+  } else {
+    pore::MeshReport r;
+    sim.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, &r));
+    log << "quicksand: pore water mesh: " << summary(r) << "\n";
+    info = built_mesh(r);
+    out.changed_forces = true;
+  }
+  out.info = describe_pore_water(scene, sim, std::move(info), log);
+  return out;
+}
+
+// A write that failed stops the run (a blow-up stays the outcome): the message says which and
+// where to resume from.
+void report_output_failure(const RunFiles& files, std::int64_t step, RunResult& result) {
+  const std::string resume = "resume with --restart " + files.checkpoint_path().string();
+  if (result.outcome == RunOutcome::blew_up) {
+    result.message += "; " + files.failure();
+    return;
+  }
+  result.outcome = RunOutcome::output_failed;
+  const auto checkpoint = files.checkpoint_step();
+  result.message = files.failure() + "; the run stopped at step " + std::to_string(step) + ": " +
+                   (checkpoint ? resume + " (its state of step " + std::to_string(*checkpoint) + ")"
+                               : "no checkpoint could be written");
+}
+
+}  // namespace
+
+std::string to_string(RunOutcome o) {
+  switch (o) {
+    case RunOutcome::completed: return "completed";
+    case RunOutcome::equilibrium: return "equilibrium";
+    case RunOutcome::blew_up: return "blew_up";
+    case RunOutcome::interrupted: return "interrupted";
+    case RunOutcome::axial_strain: return "axial_strain";
+    case RunOutcome::not_at_rest: return "not_at_rest";
+    case RunOutcome::output_failed: return "output_failed";
+  }
+  return "?";
+}
+
+bool continues_run(const std::filesystem::path& checkpoint, const std::filesystem::path& run_dir) {
+  namespace fs = std::filesystem;
+  return fs::exists(checkpoint) && fs::exists(run_dir) &&
+         fs::equivalent(fs::absolute(checkpoint).parent_path(), fs::absolute(run_dir));
+}
+
+namespace {
+
+// One stage of a run: set up (fresh or from a checkpoint), stepped to its stop condition under
+// the blow-up guard, its outputs written through RunFiles, and run.json at the end.
+class StageRun {
+ public:
+  StageRun(const Scene& scene, const RunOptions& options, std::ostream& log);
+  RunResult run();
+
+ private:
+  void check_run_directory() const;
+  void set_up_fresh();
+  void restore_checkpoint();
+  void open_outputs();
+  // One step and what follows it; false once the run stops.
+  bool step();
+  bool overlaps_allowed(const StepReport& rep);
+  bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
+  bool reached_strain(std::int64_t k, double eps_z);
+  void write_due_outputs(std::int64_t k);
+  bool stop_requested();
+  void report_progress(double eps_z);
+  void finish();
+  void write_run_json();
+
+  std::int64_t start() const { return origin_.start_step; }
+  bool series_due() const {
+    const std::int64_t n = sim_.step - start();
+    return n % interval_ == 0 || n == scene_.steps;
+  }
+  // Snapshots fall on multiples of the absolute step.
+  bool snapshot_due(std::int64_t step) const {
+    return scene_.snapshot_interval && (step == start() || step % scene_.snapshot_interval == 0);
+  }
+  SavedState checkpoint_state() const {
+    SavedState saved = capture(sim_, rng_.state());
+    saved.stage = origin_;
+    return saved;
+  }
+  void blow_up(const std::string& why);
+
+  const Scene& scene_;
+  const RunOptions& options_;
+  std::ostream& log_;
+  // A run that continues its own directory's checkpoint is the same stage going on: it keeps the
+  // stage's reference box and appends to its series. From any other checkpoint a new stage starts.
+  const bool continuation_;
+  const Clock::time_point started_ = Clock::now();
+  Simulation sim_;
+  Rng rng_;
+  StableStep stable_;
+  PoreWaterSetup pore_;
+  std::optional<StageOrigin> stored_origin_;  // a continuation's, from its checkpoint
+  StageOrigin origin_;
+  std::int64_t interval_ = 1;  // series rows, counted from the stage's start
+  std::optional<RunFiles> files_;
+  std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once
+  SavedState last_good_;
+  RunResult result_;
+  bool warned_ = false;
+  std::int64_t first_ = 0;  // this invocation's first step, for its speed and ETA
+  double eps_z0_ = 0.0;
+  Clock::time_point last_progress_ = Clock::now();
+};
+
+StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& log)
+    : scene_(scene),
+      options_(options),
+      log_(log),
+      continuation_(options.restart && continues_run(*options.restart, options.out_dir)),
+      rng_(scene.seed) {
+  check_run_directory();
+  if (options.restart) restore_checkpoint();
+  else set_up_fresh();
+  origin_ = stored_origin_ ? *stored_origin_ : StageOrigin{sim_.step, energies(sim_).total() - sim_.wall_work};
+  interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
+  open_outputs();
+  inversions_.emplace(sim_);
+  last_good_ = checkpoint_state();
+  first_ = sim_.step;
+  eps_z0_ = axial_strain(sim_.box);
+}
+
+void StageRun::check_run_directory() const {
+  if (!options_.overwrite && std::filesystem::exists(options_.out_dir / "run.json") && !continuation_)
+    throw RunDirectoryError(options_.out_dir.string() + " holds a run already (run.json): expected "
+                            "a new directory, its own checkpoint to continue (--restart " +
+                            (options_.out_dir / "checkpoint.h5").string() + "), or --overwrite");
+}
+
+void StageRun::set_up_fresh() {
+  pore::MeshReport mesh;
+  stable_ = set_up(scene_, rng_, sim_, &mesh);
+  if (scene_.pore_water) {
+    log_ << "quicksand: pore water mesh: " << summary(mesh) << "\n";
+    pore_.info = describe_pore_water(scene_, sim_, built_mesh(mesh), log_);
+  }
+}
+
+void StageRun::restore_checkpoint() {
+  SavedState saved = read_checkpoint(options_.restart->string());
+  restore(sim_, saved);
+  if (continuation_) stored_origin_ = saved.stage;
+  else sim_.box.set_reference();
+  rng_.set_state(saved.rng_state);
+  // The damping stays on where it was (with the scene's rate; see settle()).
+  sim_.damping = saved.damping > 0.0 ? scene_.damping : 0.0;
+  // A continuation with the same material and damping keeps the stored forces, so it is
+  // bit-identical; a new stage (another material) evaluates them anew. (The wall dashpot reads
+  // the grains' motion relative to an affine stretch: a change of method changes the forces too.)
+  const Material& a = saved.material;
+  const Material& b = scene_.material;
+  const bool refresh = !(a.kn == b.kn && a.kt == b.kt && a.mu == b.mu && a.restitution == b.restitution &&
+                         a.rolling_stiffness == b.rolling_stiffness &&
+                         a.rolling_friction == b.rolling_friction && saved.damping == sim_.damping &&
+                         scene_.affine == saved.box.affine);
+  const ServoSettings stored_servo = sim_.box.servo;
+  apply_settings(scene_, sim_);
+  sim_.relist();  // the skin or material may differ from the checkpoint's; springs carry over
+  // Pore water before the time step, whose stability limit includes the pore stiffness.
+  pore_ = attach_pore_water(scene_, std::move(saved.pore_water), sim_, log_);
+  if (refresh || pore_.changed_forces) sim_.refresh_forces();
+  stable_ = apply_time_step(scene_, sim_);
+  // The servo's default speed cap follows the box a run starts with: a continuation keeps it.
+  if (scene_.servo.max_speed == 0.0) sim_.box.servo.max_speed = stored_servo.max_speed;
+}
+
+// A continuation first cuts its outputs back to the checkpoint (a killed run wrote past it).
+void StageRun::open_outputs() {
+  files_.emplace(options_.out_dir, options_.outputs,
+                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt);
+  if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step));
+  else files_->row(sim_);
+}
+
+RunResult StageRun::run() {
+  log_ << "quicksand: " << sim_.grains.size() << " grains, dt = " << sim_.dt << " s ("
+       << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
+       << " s), " << stop_condition(scene_) << "\n";
+  if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
+  while (sim_.step - start() < scene_.steps && !files_->failed() && step()) {
+  }
+  if (options_.progress) log_ << "\n";
+  finish();
+  write_run_json();
+  return result_;
+}
+
+bool StageRun::step() {
+  const StepReport& rep = sim_.advance();
+  const std::int64_t k = sim_.step - start();  // the stage's step count
+  if (!overlaps_allowed(rep)) return false;
+  if ((k % scene_.check_interval == 0 || k == scene_.steps) && !check(k)) return false;
+  if (sim_.step % scene_.check_interval == 0) settle(sim_, scene_, log_);
+  const double eps_z = axial_strain(sim_.box);
+  if (reached_strain(k, eps_z)) return false;
+  write_due_outputs(k);
+  if (stop_requested()) return false;
+  if (files_->failed()) {
+    if (!series_due()) files_->row(sim_);  // the step it stopped at, as an interrupt does
+    return false;
+  }
+  report_progress(eps_z);
+  return true;
+}
+
+void StageRun::blow_up(const std::string& why) {
+  result_.outcome = RunOutcome::blew_up;
+  result_.message = "the run blew up at step " + std::to_string(sim_.step) + ": " + why +
+                    ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
+                    files_->checkpoint_path().string() + "; lower run.dt or run.dt_safety";
+}
+
+bool StageRun::overlaps_allowed(const StepReport& rep) {
+  const double overlap = rep.contacts.max_overlap_ratio;
+  if (!(overlap <= scene_.overlap_stop)) {
+    blow_up("an overlap reached " + digits(overlap) + " of the smaller radius (limits.overlap_stop = " +
+            digits(scene_.overlap_stop) + ")");
+    return false;
+  }
+  if (overlap > scene_.overlap_warn && !warned_) {
+    log_ << "quicksand: warning: at step " << sim_.step << " an overlap reached " << digits(overlap)
+         << " of the smaller radius (limits.overlap_warn = " << scene_.overlap_warn
+         << "), 10 times what the paper's grains reach at 5 kPa (about 1e-4): the stress is high "
+            "for these contacts and the results may depend on their stiffness; check against a run "
+            "with a larger material.kn\n";
+    warned_ = true;
+  }
+  return true;
+}
+
+bool StageRun::check(std::int64_t k) {
+  const Energies e = energies(sim_);
+  const double mechanical = e.total();
+  const double budget = origin_.energy_reference + sim_.wall_work;
+  if (!std::isfinite(mechanical)) {
+    blow_up("the energy is not finite (NaN or infinity)");
+    return false;
+  }
+  if (mechanical > scene_.energy_growth * std::max(budget, 0.0) && mechanical > 0.0) {
+    blow_up("the energy grew to " + digits(mechanical) + " J, over " + digits(scene_.energy_growth) +
+            " times what the start and the walls' work supplied (" + digits(budget) + " J)");
+    return false;
+  }
+  last_good_ = checkpoint_state();
+  log_ << inversions_->check(sim_);
+  if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim_, scene_.equilibrium, e)) {
+    result_.outcome = RunOutcome::equilibrium;
+    result_.message = "at equilibrium (walls within " + digits(100 * scene_.equilibrium.stress_tolerance) +
+                      "% of their targets, at rest) after " + std::to_string(k) + " steps";
+    if (!series_due()) files_->row(sim_);
+    return false;
+  }
+  return true;
+}
+
+bool StageRun::reached_strain(std::int64_t k, double eps_z) {
+  if (!scene_.until.is(StopCondition::Kind::axial_strain) || eps_z < scene_.until.axial_strain) return false;
+  result_.outcome = RunOutcome::axial_strain;
+  result_.message = "reached the axial strain " + digits(scene_.until.axial_strain) + " after " +
+                    std::to_string(k) + " steps";
+  files_->row(sim_);
+  return true;
+}
+
+// The row and the snapshot of a step come before its checkpoint: a run killed in between
+// continues from an earlier checkpoint and writes them again (the continuation keeps only what
+// lies at or before its checkpoint).
+void StageRun::write_due_outputs(std::int64_t k) {
+  if (series_due()) files_->row(sim_);
+  if (snapshot_due(sim_.step)) files_->snapshot(sim_);
+  if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) files_->checkpoint(checkpoint_state());
+}
+
+bool StageRun::stop_requested() {
+  if (!options_.stop || !options_.stop->load()) return false;
+  result_.outcome = RunOutcome::interrupted;
+  result_.message = "interrupted at step " + std::to_string(sim_.step) + "; resume with --restart " +
+                    files_->checkpoint_path().string();
+  if (!series_due()) files_->row(sim_);
+  return true;
+}
+
+// The ETA of a strain-controlled stage follows the strain, not the step cap; both count from
+// where this invocation started.
+void StageRun::report_progress(double eps_z) {
+  if (!options_.progress || Clock::now() - last_progress_ <= std::chrono::seconds(1)) return;
+  last_progress_ = Clock::now();
+  const double elapsed = std::chrono::duration<double>(last_progress_ - started_).count();
+  const double ran = static_cast<double>(sim_.step - first_);
+  const double done = scene_.until.is(StopCondition::Kind::axial_strain)
+                          ? std::max(eps_z - eps_z0_, 1e-12) / (scene_.until.axial_strain - eps_z0_)
+                          : ran / static_cast<double>(scene_.steps - (first_ - start()));
+  log_ << "\r  step " << sim_.step << "  eps_z " << std::scientific << std::setprecision(3) << eps_z
+       << "  " << std::fixed << std::setprecision(0) << ran / elapsed << " steps/s  ETA "
+       << elapsed * (1.0 - done) / done << " s   " << std::defaultfloat << std::flush;
+}
+
+// The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up
+// of the last good state (restored with its own pore water to be looked at).
+void StageRun::finish() {
+  result_.steps = sim_.step - start();
+  result_.seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+  if (result_.outcome == RunOutcome::completed)
+    result_.message = "completed " + std::to_string(result_.steps) + " steps" +
+                      (scene_.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim_, scene_) : "");
+  const bool good = result_.outcome != RunOutcome::blew_up;
+  files_->checkpoint(good ? checkpoint_state() : last_good_);
+  files_->grains(good ? sim_.grains : last_good_.grains);
+  if (good) {
+    files_->snapshot(sim_);
+  } else if (options_.outputs.snapshot) {
+    Simulation kept;
+    restore_with_pore_water(kept, last_good_);
+    files_->snapshot(kept);
+  }
+  if (files_->failed()) report_output_failure(*files_, sim_.step, result_);
+}
+
+// run.json: the final measures are those of the state it stopped at (after a blow-up, the
+// failing one).
+void StageRun::write_run_json() {
+  nlohmann::json info = describe_run(scene_, sim_, stable_);
+  info["outcome"] = {{"status", to_string(result_.outcome)}, {"message", result_.message},
+                     {"steps", result_.steps}, {"final_step", sim_.step}, {"time", sim_.time},
+                     {"restart", options_.restart ? options_.restart->string() : ""}};
+  info["final"] = final_measures(sim_);
+  if (!pore_.info.is_null()) info["pore_water"] = pore_.info;
+  const double ran = static_cast<double>(sim_.step - first_);  // by this invocation, in result.seconds
+  info["timing"] = {{"seconds", result_.seconds},
+                    {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0}};
+  info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};
+  try {
+    write_atomically(options_.out_dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
+  } catch (const std::exception& e) {
+    if (result_.outcome != RunOutcome::blew_up) result_.outcome = RunOutcome::output_failed;
+    result_.message += std::string("; run.json could not be written (") + e.what() + ")";
+  }
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log) {
+  return StageRun(scene, options, log).run();
+}
+
+}  // namespace quicksand

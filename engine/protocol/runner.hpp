@@ -1,0 +1,78 @@
+// Runs a scene to its end: the step loop with its stop condition, the blow-up guard (docs/physics.md
+// section 2), the time series and the files of the run directory that the engine owns.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "engine/scene/scene.hpp"
+#include "engine/io/series.hpp"
+#include "engine/core/simulation.hpp"
+
+namespace quicksand {
+
+// Receives a state to write out (apps write the run's VTK snapshots); its box holds the reference
+// lengths the run's strains are relative to.
+using SnapshotHook = std::function<void(const Simulation& state)>;
+
+// What a caller writes of a stage beside the engine's own files (apps: its VTK snapshots).
+struct StageOutputs {
+  // Called at the start of a fresh run and every `[output] snapshot_interval` steps (when > 0),
+  // and at the end: with the final state, the state it stopped at on interrupt, or the last good
+  // state after a blow-up. Never twice for one step. Empty: no snapshots.
+  SnapshotHook snapshot;
+  // Called once, before the first step, when a run continues its own directory's checkpoint:
+  // with the checkpoint's time and whether the snapshot of that time is one the uninterrupted run
+  // writes too (false: the interrupted run's last, off the interval). The caller drops what it
+  // wrote after that time (a run killed after its last checkpoint), and at it unless kept, and
+  // says whether it holds a snapshot of that time (the run writes it again if not).
+  std::function<bool(double time, bool keep_at_time)> resume;
+};
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  std::optional<std::filesystem::path> restart;  // a checkpoint.h5 to continue from
+  bool progress = false;  // a progress line on the log (for a terminal)
+  // A directory that holds a run already (its run.json) is refused unless this is set, or the run
+  // continues that directory's own checkpoint: a new run must not overwrite results.
+  bool overwrite = false;
+  // Set (from a signal handler) to stop after the current step, writing a checkpoint to resume from.
+  const std::atomic<bool>* stop = nullptr;
+  StageOutputs outputs;
+  StageOutputs compression_outputs;  // a triaxial run's compression stage (its own DIR/compression)
+};
+
+// output_failed: a file of the run could not be written (a full disk, an unwritable folder): the
+// run stops after that step with what can still be written (run_files.hpp), resumable from its
+// last checkpoint.
+enum class RunOutcome { completed, equilibrium, axial_strain, not_at_rest, blew_up, interrupted, output_failed };
+
+std::string to_string(RunOutcome o);
+
+struct RunResult {
+  RunOutcome outcome = RunOutcome::completed;
+  std::string message;  // why it stopped, for the user
+  std::int64_t steps = 0;  // of the stage, counted from its start (a continuation's included)
+  double seconds = 0.0;
+};
+
+class RunDirectoryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Whether `checkpoint` lies in `run_dir` (both existing): a restart from there continues that run
+// (same stage: its reference box, its series and run.pvd appended to) rather than starting one.
+bool continues_run(const std::filesystem::path& checkpoint, const std::filesystem::path& run_dir);
+
+// Throws SceneError / CheckpointError / RunDirectoryError on bad input before anything is
+// computed; a run that blows
+// up returns blew_up with the last good state written to out_dir/checkpoint.h5.
+RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log);
+
+}  // namespace quicksand

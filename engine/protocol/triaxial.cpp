@@ -1,0 +1,155 @@
+#include "engine/protocol/triaxial.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/atomic_file.hpp"
+#include "engine/core/format.hpp"
+#include "engine/scene/resources.hpp"
+
+namespace quicksand {
+namespace fs = std::filesystem;
+namespace {
+
+// Series rows of the shear every this many steps unless [output] says: the loose sample's peak
+// comes within the first 1e-4 of strain, a few hundred steps.
+constexpr std::int64_t kShearInterval = 200;
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw RunDirectoryError(path.string() + ": cannot read it (expected a run's run.json)");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw RunDirectoryError(path.string() + ": not a run.json (" + e.what() + ")");
+  }
+}
+
+}  // namespace
+
+StageScenes stage_scenes(const Scene& scene) {
+  const TriaxialSpec& t = *scene.triaxial;
+  StageScenes out{scene, scene};
+  Scene& c = out.compression;
+  c.triaxial.reset();
+  c.pore_water.reset();  // the water comes in with the shear
+  c.material.mu = t.compression_mu;
+  for (WallSpec& w : c.walls) w = {WallControl::servo, t.stress};
+  c.steps = t.compression_steps;
+  c.until.kind = StopCondition::Kind::equilibrium;
+  c.equilibrium = t.equilibrium;
+  c.damping = t.compression_damping;
+  c.affine = t.affine_compression;
+  if (t.compression_interval) c.output_interval = t.compression_interval;
+
+  Scene& s = out.shear;
+  s.triaxial.reset();
+  for (int w = 0; w < kWalls; ++w) {
+    if (Box::axis(w) != kAxialAxis) {
+      s.walls[w] = {WallControl::servo, t.stress};
+      continue;
+    }
+    WallSpec& z = s.walls[w];
+    z = {WallControl::velocity};
+    z.strain_rate = t.strain_rate;
+    z.inertial_number = t.strain_rate > 0.0 ? 0.0 : t.inertial_number;
+    z.ramp_strain = t.ramp_strain;
+  }
+  s.steps = t.shear_steps ? t.shear_steps : Scene::kNoStepLimit;
+  s.until = {StopCondition::Kind::axial_strain, t.axial_strain};
+  if (!s.output_interval) s.output_interval = kShearInterval;
+  return out;
+}
+
+fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
+  const fs::path dir = fs::exists(run_dir / "compression" / "run.json") ? run_dir / "compression" : run_dir;
+  const nlohmann::json info = read_json(dir / "run.json");
+  const std::string status = info.value("/outcome/status"_json_pointer, std::string());
+  if (status != "equilibrium")
+    throw RunDirectoryError((dir / "run.json").string() + ": expected a compressed sample at rest " +
+                            "(outcome 'equilibrium'), got '" + status + "'");
+  // The sample must be the one the scene describes, or the study would compare different sands.
+  const TriaxialSpec& t = *scene.triaxial;
+  auto same = [&](const std::string& key, double asked, const nlohmann::json::json_pointer& at) {
+    const double kept = info.value(at, std::numeric_limits<double>::quiet_NaN());
+    if (asked == kept) return;
+    throw SceneError(scene.path + ": key '" + key + "': expected the compressed sample's " +
+                     digits(kept, 6) + " (" + (dir / "run.json").string() + "), got " + digits(asked, 6));
+  };
+  same("seed", static_cast<double>(scene.seed), "/seed"_json_pointer);
+  if (scene.grains.kind == GrainSource::Kind::generate)
+    same("grains.count", static_cast<double>(scene.grains.count), "/grains/count"_json_pointer);
+  same("compression.mu", t.compression_mu, "/material/mu"_json_pointer);
+  same("compression.stress", t.stress, "/walls/z_max/target_stress"_json_pointer);
+  return dir / "checkpoint.h5";
+}
+
+RunResult run_triaxial(const Scene& scene, const RunOptions& options,
+                       const std::optional<fs::path>& from, std::ostream& log) {
+  const fs::path dir = options.out_dir, compression_dir = dir / "compression";
+  const bool continues_shear = options.restart && continues_run(*options.restart, dir);
+  const bool continues_compression = options.restart && continues_run(*options.restart, compression_dir);
+  if (options.restart && !continues_shear && !continues_compression)
+    throw RunDirectoryError(options.restart->string() + ": a triaxial run continues its own " +
+                            "checkpoints (" + (dir / "checkpoint.h5").string() + " or " +
+                            (compression_dir / "checkpoint.h5").string() +
+                            "); --from RUN shears another run's compressed sample");
+  if (!options.overwrite && !options.restart &&
+      (fs::exists(dir / "run.json") || fs::exists(compression_dir / "run.json")))
+    throw RunDirectoryError(dir.string() + " holds a run already (run.json): expected a new " +
+                            "directory, its own checkpoint to continue, or --overwrite");
+  check_memory(scene);  // the shear's, with its pore water, before the compression starts
+  const StageScenes stages = stage_scenes(scene);
+  RunOptions stage = options;
+  stage.overwrite = true;  // checked above for the run as a whole
+
+  fs::path sample;
+  if (continues_shear) {
+    sample = *options.restart;
+  } else if (from) {
+    sample = compressed_sample(scene, *from);
+  } else {
+    log << "quicksand: stage 1/2: isotropic compression to " << scene.triaxial->stress
+        << " Pa with mu0 = " << scene.triaxial->compression_mu << " -> " << compression_dir.string() << "\n";
+    stage.out_dir = compression_dir;
+    stage.restart = continues_compression ? options.restart : std::nullopt;
+    // The compression's snapshots, checkpoint and series are in compression/, the shear's in DIR.
+    stage.outputs = options.compression_outputs;
+    const RunResult compressed = run_scene(stages.compression, stage, log);
+    if (compressed.outcome != RunOutcome::equilibrium) {
+      RunResult r = compressed;
+      if (r.outcome == RunOutcome::completed) {
+        r.outcome = RunOutcome::not_at_rest;
+        r.message = "the compression did not come to rest in " + std::to_string(r.steps) +
+                    " steps (compression.steps): " + r.message.substr(std::min(r.message.find("not at rest"), r.message.size())) +
+                    ". Continue it with --restart " + (compression_dir / "checkpoint.h5").string() +
+                    " or raise compression.steps";
+      }
+      return r;
+    }
+    log << "quicksand: " << compressed.message << "\n";
+    sample = compression_dir / "checkpoint.h5";
+  }
+  log << "quicksand: stage 2/2: undrained shear to eps_z = " << scene.triaxial->axial_strain
+      << " from " << sample.string() << " -> " << dir.string() << "\n";
+  stage.out_dir = dir;
+  stage.restart = sample;
+  stage.outputs = options.outputs;
+  const RunResult sheared = run_scene(stages.shear, stage, log);
+  nlohmann::json info = read_json(dir / "run.json");
+  info["triaxial"] = {{"compressed_sample", fs::absolute(sample).lexically_normal().string()},
+                      {"compression_dir", from ? "" : compression_dir.string()},
+                      {"stress", scene.triaxial->stress},
+                      {"compression_mu", scene.triaxial->compression_mu},
+                      {"inertial_number", scene.triaxial->strain_rate > 0 ? 0.0 : scene.triaxial->inertial_number},
+                      {"strain_rate", info["walls"]["z_max"]["velocity"].get<double>() * 2.0 /
+                                          info["box"]["reference_length"][2].get<double>()},
+                      {"axial_strain", scene.triaxial->axial_strain},
+                      {"ramp_strain", scene.triaxial->ramp_strain}};
+  write_atomically(dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
+  return sheared;
+}
+
+}  // namespace quicksand
