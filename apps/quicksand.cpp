@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "Run a scene file (TOML) and write its run directory");
   std::string scene_path, out = "out", restart;
-  run->add_option("scene", scene_path, "scene file (TOML), see scenes/ and the README")->required();
+  run->add_option("scene", scene_path, "scene file (TOML), see scenes/ and docs/scenes.md")->required();
   run->add_option("-o,--output", out, "run directory to write (created if missing)");
   run->add_option("--restart", restart,
                   "continue from a checkpoint.h5 (its grains, contacts and walls; the scene's "

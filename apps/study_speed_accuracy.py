@@ -78,7 +78,7 @@ DEFAULT_VALUES = {
     "skin": [0.02, 0.05, 0.1, 0.3, 1.0],
     "n": [500, 1000, 2000, 4000, 8000],
 }
-# `quicksand run`'s exit code for a run.json outcome status (README, "Exit codes").
+# `quicksand run`'s exit code for a run.json outcome status (docs/commands.md, the exit codes).
 EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
 
 FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",

@@ -1,4 +1,4 @@
-# The run directory's VTK part (README, "Run directory"): datasets built from the engine's state and
+# The run directory's VTK part (docs/run_directory.md): datasets built from the engine's state and
 # written as XML files with a .vtm per snapshot and run.pvd. Engine + VTK IO only; apps link it.
 add_library(quicksand_export STATIC
   datasets.cpp

@@ -1,5 +1,5 @@
-// The VTK datasets of one snapshot, built from the engine's state exactly as the README's "Run
-// directory" lists them: grains (points), contacts (lines), pores (tetrahedra on the grain
+// The VTK datasets of one snapshot, built from the engine's state exactly as docs/run_directory.md
+// lists them: grains (points), contacts (lines), pores (tetrahedra on the grain
 // centres), walls (quads). Each carries the field data TimeValue (s), step, box_size and
 // reference_box_size (m). Every physical array, points included, is Float64: Float32 positions
 // at 3 cm err by ~2e-9 m against overlaps of ~1e-8 m.

@@ -1,4 +1,4 @@
-// Writes the VTK snapshots of a run directory (README, "Run directory"): each snapshot is
+// Writes the VTK snapshots of a run directory (docs/run_directory.md): each snapshot is
 // snapshots/step_NNNNNNNNNN.vtm, a multiblock of the grains, contacts, pores (not in a dry run) and
 // walls files in snapshots/step_NNNNNNNNNN/, and run.pvd at the top lists every snapshot with its
 // time. Inline binary, zlib. Every file is made in memory, written under a temporary name and

@@ -1,4 +1,4 @@
-// Reads what `quicksand run` wrote for VTK (README, "Run directory"): run.pvd and the snapshots it
+// Reads what `quicksand run` wrote for VTK (docs/run_directory.md): run.pvd and the snapshots it
 // lists. Knows the file formats only, not the engine. Bad input throws RunReadError naming the
 // file and what was expected there.
 #pragma once

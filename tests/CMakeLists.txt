@@ -62,8 +62,8 @@ if(QUICKSAND_USES_VTK)
 endif()
 
 # The `quicksand` command end to end. quicksand_cli(NAME EXIT REGEX ARGS...) runs `quicksand ARGS`
-# in tests/data and passes when its output matches REGEX and its exit code is EXIT (README,
-# "Exit codes"): CTest's PASS_REGULAR_EXPRESSION alone would ignore the exit code.
+# in tests/data and passes when its output matches REGEX and its exit code is EXIT
+# (docs/commands.md, the exit codes): CTest's PASS_REGULAR_EXPRESSION alone would ignore the exit code.
 function(quicksand_cli name exit_code regex)
   add_test(NAME ${name} COMMAND sh -c "\"$0\" \"$@\"; echo \"exit code $?\"" $<TARGET_FILE:quicksand> ${ARGN}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data)

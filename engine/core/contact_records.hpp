@@ -1,5 +1,5 @@
 // Every contact of a state as a flat record, grain-grain and wall contacts alike: what the contacts
-// file of a snapshot holds (README, "Run directory"), and enough to recompute the measures of
+// file of a snapshot holds (docs/run_directory.md), and enough to recompute the measures of
 // docs/physics.md section 4 (the Christoffersen stress is sum f b / V over the records).
 #pragma once
 

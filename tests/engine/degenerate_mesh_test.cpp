@@ -110,7 +110,7 @@ TEST(DegenerateMesh, LatticesBuildAndRunFinite) {
         const Energies e = energies(s);
         ASSERT_TRUE(std::isfinite(e.total())) << "step " << k;
         // Damping only takes energy away; velocity Verlet's bounded error at 0.3 dt_crit is below
-        // 1e-3 of it (README, Conservation), asked: within 1% of the start plus the walls' work.
+        // 1e-3 of it (docs/testing.md, Conservation), asked: within 1% of the start plus the walls' work.
         max_ratio = std::max(max_ratio, e.total() / (e0 + s.wall_work));
       }
       for (std::int32_t p = 0; p < water.n_parts(); ++p) {

@@ -1,4 +1,4 @@
-// The VTK files of a run directory (README, "Run directory"): written through the run's snapshot
+// The VTK files of a run directory (docs/run_directory.md): written through the run's snapshot
 // hook, read back with VTK's own readers, they hold the engine's state exactly (Float64
 // everywhere, positions bit for bit), the contacts file gives back the Christoffersen stress, and
 // run.pvd lists every snapshot with its time, a continued run appending to it.

@@ -1,5 +1,5 @@
 // A hand-made snapshot of five grains in a 2 x 2.5 x 2 m box, with the run directory's arrays
-// (README, "Run directory"), small enough that every measured value is worked out by hand in
+// (docs/run_directory.md), small enough that every measured value is worked out by hand in
 // tiny_assembly.cxx's comments and in the tests.
 //
 //   grain  id  centre              radius  contacts

@@ -1,5 +1,5 @@
 // The named arrays a filter reads and writes. Array names are the run directory's public interface
-// (README, "Run directory"), so a missing or mistyped one is reported with its name and where it
+// (docs/run_directory.md), so a missing or mistyped one is reported with its name and where it
 // was looked for: the user can fix a name, not a crash.
 #ifndef quicksandArrays_h
 #define quicksandArrays_h
