@@ -17,12 +17,9 @@ namespace {
 
 static_assert(std::is_same_v<idx_t, std::int32_t>, "Debian's METIS 5.1 has 32-bit idx_t");
 
-// Recursive bisection, not k-way with METIS_OPTION_CONTIG (which k-way alone supports). Measured
-// on the 14000-grain packing (85909 cells, idle 2-core machine): at Nc = 33, k-way + CONTIG took
-// 2.5-2.8 s with no disconnected part, recursive 0.5 s with 38 of 2603 parts disconnected and a 20%
-// smaller edge cut; at Nc = 3, k-way + CONTIG took 3.3-4.1 s and left 1131 of 28636 parts empty,
-// recursive 0.7 s with 885 disconnected and 2 empty. move_fragments() below reconnects the parts in
-// either case, so recursive gives connected parts within the 3 s budget.
+// Recursive bisection, not k-way with METIS_OPTION_CONTIG: about 5 times faster with a smaller edge
+// cut, and move_fragments() below reconnects its few disconnected parts (docs/physics.md section 3
+// item 2 has the measurements).
 std::vector<std::int32_t> metis_recursive(std::span<const Cell> neighbours, std::int32_t n_parts,
                                           int seed) {
   const std::size_t n = neighbours.size();
