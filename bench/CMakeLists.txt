@@ -7,6 +7,10 @@ add_executable(quicksand_micro_benchmarks micro_benchmarks.cpp)
 target_link_libraries(quicksand_micro_benchmarks PRIVATE quicksand_engine benchmark::benchmark quicksand_warnings)
 target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 
+# The pore mesh's build time (Delaunay + METIS) and its per-step forces on a packing file.
+add_executable(quicksand_pore_build_timing pore_build_timing.cpp)
+target_link_libraries(quicksand_pore_build_timing PRIVATE quicksand_engine quicksand_warnings)
+
 # Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
 add_executable(quicksand_stability_sweep stability_sweep.cpp)
 target_link_libraries(quicksand_stability_sweep PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)

@@ -5,7 +5,7 @@ include(GoogleTest)
 function(quicksand_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE quicksand_engine GTest::gtest_main quicksand_warnings)
-  target_compile_definitions(${name} PRIVATE QUICKSAND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(${name} PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endfunction()
 
@@ -47,7 +47,7 @@ target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # r
 quicksand_test(test_degenerate_mesh engine/degenerate_mesh_test.cpp)
 
 # The triaxial protocol end to end on the quick scenes, three seeds each (the issue's acceptance).
-quicksand_test(test_triaxial protocol/triaxial_test.cpp)
+quicksand_test(test_triaxial acceptance/triaxial_test.cpp)
 target_compile_definitions(test_triaxial PRIVATE QUICKSAND_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 
 # The run directory's VTK files (export/) and the rendered frames (render/).

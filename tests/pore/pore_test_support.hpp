@@ -80,7 +80,7 @@ inline std::vector<Vec3> jiggled(std::vector<Vec3> x, double amplitude, unsigned
 inline std::vector<Vec3> packing2000() {
   std::vector<Vec3> x;
   for (const PackedGrain& g :
-       read_packing(std::string(QUICKSAND_TEST_DATA_DIR) + "/packing5k_2000.txt").grains) {
+       read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt").grains) {
     x.push_back(g.position);
   }
   return x;

@@ -1,5 +1,5 @@
 // Times the pore mesh build (Delaunay + METIS) and the per-step forces on a packing file:
-//   pore_build_timing PACKING [Kw]
+//   quicksand_pore_build_timing PACKING [Kw]
 // for Nc = 33 (the paper's default) and Nc = 3 (its sensitivity case).
 #include <omp.h>
 
