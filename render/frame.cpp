@@ -168,7 +168,10 @@ vtkSmartPointer<vtkLookupTable> partition_colours(double max_id) {
 
 vtkSmartPointer<vtkLookupTable> ramp(double lo, double hi, double hue_from, double hue_to) {
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  lut->SetTableRange(lo, hi > lo ? hi : lo + 1.0);
+  // A field of one value (a single force chain, still water) gets a bar 1% either side of it, not
+  // [v, v + 1] in its units, which showed one chain of 6e-4 N on a bar up to 1 N.
+  const double spread = hi > lo ? 0.0 : (lo != 0.0 ? 0.01 * std::abs(lo) : 1e-9);
+  lut->SetTableRange(lo - spread, hi + spread);
   lut->SetHueRange(hue_from, hue_to);
   lut->SetNumberOfTableValues(256);
   lut->Build();
