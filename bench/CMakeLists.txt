@@ -13,8 +13,7 @@ target_link_libraries(quicksand_pore_build_timing PRIVATE quicksand_engine quick
 
 # Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
 add_executable(quicksand_stability_sweep stability_sweep.cpp)
-target_link_libraries(quicksand_stability_sweep PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
-target_compile_definitions(quicksand_stability_sweep PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+target_link_libraries(quicksand_stability_sweep PRIVATE quicksand_test_support CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
 add_executable(quicksand_feature_cost feature_cost.cpp)
 target_link_libraries(quicksand_feature_cost PRIVATE quicksand_engine CLI11::CLI11 quicksand_warnings)
 target_compile_definitions(quicksand_feature_cost PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")

@@ -19,7 +19,7 @@
 
 #include "engine/protocol/runner.hpp"
 #include "engine/scene/scene.hpp"
-#include "tests/engine/stability_scene.hpp"
+#include "stability_scene.hpp"
 
 namespace {
 

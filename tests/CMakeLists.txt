@@ -1,11 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per test file; the data folder (packings, scenes) is passed as a definition.
+# One executable per test file; the shared helpers (tests/support) bring the engine and the data
+# folder (packings, scenes) as a definition.
 function(quicksand_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE quicksand_engine GTest::gtest_main quicksand_warnings)
-  target_compile_definitions(${name} PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+  target_link_libraries(${name} PRIVATE quicksand_test_support GTest::gtest_main quicksand_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endfunction()
 
@@ -55,7 +55,6 @@ target_compile_definitions(test_triaxial PRIVATE QUICKSAND_SCENES="${PROJECT_SOU
 if(QUICKSAND_USES_VTK)
   quicksand_test(test_snapshot_files export/snapshot_files_test.cpp)
   target_link_libraries(test_snapshot_files PRIVATE quicksand_export VTK::IOXML)
-  target_include_directories(test_snapshot_files PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/engine)
   quicksand_test(test_render render/render_test.cpp)
   target_link_libraries(test_render PRIVATE VTK::IOXML VTK::IOImage)
   target_compile_definitions(test_render PRIVATE QUICKSAND_BIN="$<TARGET_FILE:quicksand>")

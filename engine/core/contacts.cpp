@@ -12,14 +12,15 @@
 
 namespace quicksand {
 
-void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Material& m) {
+void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Material& m,
+                      std::size_t threaded_from) {
   // Keep the old pairs' springs to merge: both lists are sorted by (first, second).
   const std::vector<std::int32_t> old_first(list_.first().begin(), list_.first().end());
   const std::vector<std::int32_t> old_second(list_.second().begin(), list_.second().end());
   std::vector<Vec3> old_tangential = std::move(tangential_);
   std::vector<Vec3> old_rolling = std::move(rolling_);
 
-  list_.build(g.position, g.radius, bounds, skin);
+  list_.build(g.position, g.radius, bounds, skin, threaded_from);
   const std::size_t pairs = list_.size();
   const auto first = list_.first();
   const auto second = list_.second();
@@ -55,7 +56,7 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
 // first and stored, and the grains they reach take them, in pair order, before anything else.
 // The sums, and so the whole run, are bitwise the same for any number of threads.
 template <bool Rolling>
-ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
+ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from) {
   const auto first = list_.first();
   const auto second = list_.second();
   const auto own = list_.own_begin();
@@ -67,7 +68,7 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
   double max_ratio = 0.0;
 
   crossing_.resize(std::max<std::size_t>(crossing_.size(), omp_get_max_threads()));
-#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(parallel_threshold))
+#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(threaded_from))
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     auto range_start = [&](int k) {  // grain ranges balanced on pair counts
@@ -183,9 +184,10 @@ ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c) {
   return {touching, max_ratio};
 }
 
-ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rolling) {
+ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rolling,
+                               std::size_t threaded_from) {
   if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
-  return rolling ? evaluate<true>(g, c) : evaluate<false>(g, c);
+  return rolling ? evaluate<true>(g, c, threaded_from) : evaluate<false>(g, c, threaded_from);
 }
 
 std::size_t Contacts::bytes() const {

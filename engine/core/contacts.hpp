@@ -27,12 +27,14 @@ struct ContactStats {
 class Contacts {
  public:
   // Relists the pairs within `skin`, carrying every existing spring over to the new list.
-  void relist(const Grains& g, Bounds bounds, double skin, const Material& m);
+  void relist(const Grains& g, Bounds bounds, double skin, const Material& m,
+              std::size_t threaded_from);
   const NeighbourList& list() const { return list_; }
 
   // Evaluates every listed pair (updating springs; a pair that no longer overlaps loses its
   // history), then overwrites each grain's force and torque with the sum of its contacts.
-  ContactStats compute(Grains& g, const ContactConstants& c, bool rolling);
+  ContactStats compute(Grains& g, const ContactConstants& c, bool rolling,
+                       std::size_t threaded_from);
 
   std::span<const std::int32_t> first() const { return list_.first(); }
   std::span<const std::int32_t> second() const { return list_.second(); }
@@ -50,7 +52,7 @@ class Contacts {
 
  private:
   template <bool Rolling>
-  ContactStats evaluate(Grains& g, const ContactConstants& c);
+  ContactStats evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from);
 
   NeighbourList list_;
   std::vector<Vec3> tangential_, rolling_;

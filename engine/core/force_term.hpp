@@ -16,8 +16,9 @@ class ForceTerm {
   virtual ~ForceTerm() = default;
   virtual const char* name() const = 0;
   // Adds to force[grain] and to the walls' force (and to their elastic_force, for a static push
-  // the servo must balance); reads the walls' positions.
-  virtual void add_forces(const Grains& g, Box& box, std::span<Vec3> force) = 0;
+  // the servo must balance); reads the walls' positions. Threaded from threaded_from grains on.
+  virtual void add_forces(const Grains& g, Box& box, std::span<Vec3> force,
+                          std::size_t threaded_from) = 0;
   // Largest stiffness seen by one grain over that grain's mass, 1/s^2.
   virtual double max_stiffness_over_mass(const Grains& g) const = 0;
   virtual double energy() const = 0;  // J, stored by the term

@@ -43,7 +43,7 @@ template <class T, class Term>
 T pair_sum(const Simulation& s, Term&& term) {
   const auto own = s.contacts().list().own_begin();
   if (own.size() != s.grains.size() + 1) return T{};  // not listed yet
-  return deterministic_sum<T>(s.grains.size(), [&](std::size_t i) {
+  return deterministic_sum<T>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
     T sum{};
     for (auto p = own[i]; p < own[i + 1]; ++p) sum += term(static_cast<std::size_t>(p));
     return sum;
@@ -60,7 +60,8 @@ double kinetic_energy(const Grains& g, std::size_t i) {
 Energies energies(const Simulation& s) {
   const Grains& g = s.grains;
   Energies e;
-  e.kinetic = deterministic_sum<double>(g.size(), [&](std::size_t i) { return kinetic_energy(g, i); });
+  e.kinetic = deterministic_sum<double>(g.size(), s.threaded_from,
+                                        [&](std::size_t i) { return kinetic_energy(g, i); });
   const Material& m = s.material;
   e.contact = pair_sum<double>(s, [&](std::size_t p) {
     const PairContact c = pair_contact(s, p);
@@ -104,7 +105,7 @@ Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
     return c.touching ? Tensor{outer(c.force(), c.branch)} : Tensor{};
   });
   if (with_walls) {
-    sum += deterministic_sum<Tensor>(s.grains.size(), [&](std::size_t i) {
+    sum += deterministic_sum<Tensor>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
       Tensor t;
       for_each_wall_contact(s, i, [&](const WallContact& c) {
         t.m += outer((s.material.kn * c.overlap) * c.normal, c.gap * c.normal);
@@ -140,14 +141,15 @@ Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region) {
 Eigen::Matrix3d boundary_stress(const Simulation& s) {
   const Bounds b = s.box.bounds();
   const Vec3 centre = 0.5 * (b.lo + b.hi);
-  const Tensor sum = deterministic_sum<Tensor>(s.grains.size(), [&](std::size_t i) {
-    Tensor t;
-    for_each_wall_contact(s, i, [&](const WallContact& c) {
-      const Vec3 on_grain = -(s.material.kn * c.overlap) * c.normal;
-      t.m -= outer(s.grains.position[i] + c.gap * c.normal - centre, on_grain);
-    });
-    return t;
-  });
+  const Tensor sum =
+      deterministic_sum<Tensor>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
+        Tensor t;
+        for_each_wall_contact(s, i, [&](const WallContact& c) {
+          const Vec3 on_grain = -(s.material.kn * c.overlap) * c.normal;
+          t.m -= outer(s.grains.position[i] + c.gap * c.normal - centre, on_grain);
+        });
+        return t;
+      });
   const Eigen::Matrix3d sigma = sum.m / s.box.volume();
   return 0.5 * (sigma + sigma.transpose());
 }
@@ -243,7 +245,7 @@ std::vector<bool> rattlers(const ContactCounts& n) {
 
 double skeleton_kinetic_energy(const Simulation& s) {
   const std::vector<bool> rattler = rattlers(contact_counts(s));
-  return deterministic_sum<double>(s.grains.size(), [&](std::size_t i) {
+  return deterministic_sum<double>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
     return rattler[i] ? 0.0 : kinetic_energy(s.grains, i);
   });
 }
@@ -287,7 +289,7 @@ double unbalanced_force_ratio(const Simulation& s) {
       return *this;
     }
   };
-  const Mean resultant = deterministic_sum<Mean>(g.size(), [&](std::size_t i) {
+  const Mean resultant = deterministic_sum<Mean>(g.size(), s.threaded_from, [&](std::size_t i) {
     return g.fixed(i) ? Mean{} : Mean{norm(g.force[i]), 1};
   });
   const Mean contact = pair_sum<Mean>(s, [&](std::size_t p) {

@@ -61,7 +61,7 @@ struct CellGrid {
 }  // namespace
 
 void NeighbourList::build(std::span<const Vec3> position, std::span<const double> radius,
-                          Bounds bounds, double skin) {
+                          Bounds bounds, double skin, std::size_t threaded_from) {
   const std::size_t n = position.size();
   if (n > static_cast<std::size_t>(INT32_MAX)) throw std::length_error("too many grains");
   const double r_max = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
@@ -88,7 +88,7 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
           }
         }
   };
-#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
+#pragma omp parallel for schedule(dynamic, 256) if (n > threaded_from)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t found = 0;
     for_each_neighbour(i, [&](std::int32_t) { ++found; });
@@ -99,7 +99,7 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
   const std::size_t pairs = own_begin_[n];
   first_.resize(pairs);
   second_.resize(pairs);
-#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
+#pragma omp parallel for schedule(dynamic, 256) if (n > threaded_from)
   for (std::size_t i = 0; i < n; ++i) {
     std::int32_t at = own_begin_[i];
     for_each_neighbour(i, [&](std::int32_t j) {

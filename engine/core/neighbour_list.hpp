@@ -19,8 +19,9 @@ class NeighbourList {
  public:
   // Lists the pairs of `position` (radii `radius`) inside `bounds` (grains outside are clamped to
   // the border cells, so a stray grain is still found by its neighbours).
+  // Threaded from threaded_from grains on (reduce.hpp); the list does not depend on it.
   void build(std::span<const Vec3> position, std::span<const double> radius, Bounds bounds,
-             double skin);
+             double skin, std::size_t threaded_from);
   // Positions at the last build: the list is stale once a grain has moved more than half the skin
   // from its reference (the integrator checks that while it moves the grains).
   std::span<const Vec3> reference() const { return reference_; }

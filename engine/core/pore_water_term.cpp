@@ -14,11 +14,12 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       seed_(record.seed),
       stiffness_over_mass_(record.stiffness_over_mass) {
   std::vector<Vec3> discarded(g.size());
-  constraint_.add_forces(g.position, box.volume(), discarded, parallel_threshold);
+  constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
 }
 
-void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force) {
-  constraint_.add_forces(g.position, box.volume(), force, parallel_threshold);
+void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
+                               std::size_t threaded_from) {
+  constraint_.add_forces(g.position, box.volume(), force, threaded_from);
   if (!constraint_.has_boundary_layer()) return;
   // E_L = Kw (V_L - V0_L)^2 / (2 V0_L) with dV_L = A_w per unit outward move of wall w.
   for (int w = 0; w < Box::kWalls; ++w) {

@@ -60,7 +60,8 @@ class PoreWaterTerm final : public ForceTerm {
   const char* name() const override { return "pore_water"; }
   // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
   // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
-  void add_forces(const Grains& g, Box& box, std::span<Vec3> force) override;
+  void add_forces(const Grains& g, Box& box, std::span<Vec3> force,
+                  std::size_t threaded_from) override;
   // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
   // and a restart must choose the same one to continue bit-identically. The bound moves with the
   // strain only as much as the cell volumes do (small, docs/physics.md section 3).

@@ -66,13 +66,14 @@ struct AffineMap {
 // The first half kick and the drift in one pass over the grains (the arrays are read once), the
 // free centres then carried by `map` if given; returns whether a grain has left its neighbour-list
 // reference (NaN counts).
-bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const AffineMap* map) {
+bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const AffineMap* map,
+                    std::size_t threaded_from) {
   const std::int64_t n = static_cast<std::int64_t>(g.size());
   const auto reference = list.reference();
   const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
   bool stale = !listed;
-#pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(parallel_threshold))
+#pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(threaded_from))
   for (std::int64_t i = 0; i < n; ++i) {
     half_kick(g, static_cast<std::size_t>(i), dt);
     g.position[i] += dt * g.velocity[i];
@@ -83,8 +84,8 @@ bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const Affin
 }
 
 // The work the forces of the state resist the map's displacements with: -sum F . d (J).
-double affine_work(const Grains& g, const AffineMap& map) {
-  return deterministic_sum<double>(g.size(), [&](std::size_t i) {
+double affine_work(const Grains& g, const AffineMap& map, std::size_t threaded_from) {
+  return deterministic_sum<double>(g.size(), threaded_from, [&](std::size_t i) {
     return g.fixed(i) ? 0.0 : -dot(g.force[i], map.displacement(g.position[i]));
   });
 }
@@ -108,7 +109,7 @@ SampleResponse sample_response(const Simulation& s) {
   // Grain by grain, each adding its own pairs in list order: blocks of grains, not of listed
   // pairs, so the sums do not depend on which untouching pairs the list holds (its skin, or when
   // a restart relisted), and a continued run follows the same servo speeds bit for bit.
-  const Sums sum = deterministic_sum<Sums>(s.grains.size(), [&](std::size_t i) {
+  const Sums sum = deterministic_sum<Sums>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
     Sums t;
     for (std::int32_t p = own[i]; p < own[i + 1]; ++p) {
       const PairContact c = pair_contact(s, static_cast<std::size_t>(p));
@@ -180,23 +181,23 @@ void Simulation::set_affine(bool on) {
 }
 
 void Simulation::relist() {
-  contacts_.relist(grains, list_bounds(), skin, material);
+  contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
   report_ = {};
 }
 
 ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
-  report_.contacts =
-      contacts_.compute(grains, ContactConstants::of(material, spring_dt), material.rolling());
+  report_.contacts = contacts_.compute(grains, ContactConstants::of(material, spring_dt),
+                                       material.rolling(), threaded_from);
   const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, damping, kick_dt); };
   if (force_terms.empty()) {
     // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
-    box.add_contact_forces(grains, material, finish);
+    box.add_contact_forces(grains, material, threaded_from, finish);
     return report_.contacts;
   }
-  box.add_contact_forces(grains, material);
-  for (auto& term : force_terms) term->add_forces(grains, box, grains.force);
+  box.add_contact_forces(grains, material, threaded_from);
+  for (auto& term : force_terms) term->add_forces(grains, box, grains.force, threaded_from);
   const std::int64_t n = static_cast<std::int64_t>(grains.size());
-#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(parallel_threshold))
+#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(threaded_from))
   for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));
   return report_.contacts;
 }
@@ -209,12 +210,13 @@ StepReport Simulation::advance() {
   const std::array<double, Box::kWalls> moves = box.advance(dt);
   const std::optional<AffineMap> map =
       box.affine ? std::optional<AffineMap>(std::in_place, walls_before, box.bounds()) : std::nullopt;
-  report_.relisted = kick_and_drift(grains, dt, contacts_.list(), map ? &*map : nullptr);
+  report_.relisted =
+      kick_and_drift(grains, dt, contacts_.list(), map ? &*map : nullptr, threaded_from);
   // The map's work by the trapezoid rule, as the walls' below.
-  if (map) wall_work += 0.5 * affine_work(grains, *map);
-  if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material);
+  if (map) wall_work += 0.5 * affine_work(grains, *map, threaded_from);
+  if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
   evaluate_forces(dt, dt);
-  if (map) wall_work += 0.5 * affine_work(grains, *map);
+  if (map) wall_work += 0.5 * affine_work(grains, *map, threaded_from);
   // The walls' work on the grains and the water (they push out, a wall moves in) by the trapezoid
   // rule: the force before the move alone undercounts a stiff push by k dx^2 / 2 every step, and
   // the servo's step-to-step moves on the boundary layer (k = Kw A^2 / V_L) made that several times

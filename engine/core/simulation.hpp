@@ -38,6 +38,8 @@ class Simulation {
   // can stop. It only dissipates. 0 in every physical stage (the runner decides when it acts).
   double damping = 0.0;
   std::vector<std::unique_ptr<ForceTerm>> force_terms;
+  // Loops over fewer grains run on one thread (reduce.hpp); results do not depend on it.
+  std::size_t threaded_from = kThreadedFrom;
 
   // Sorts the grains spatially (once, before any history exists), lists the contacts and
   // evaluates the forces of the initial state, which the first half-kick needs.

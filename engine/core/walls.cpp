@@ -62,8 +62,8 @@ Bounds Box::bounds() const {
   return b;
 }
 
-void Box::add_contact_forces(Grains& g, const Material& m) {
-  add_contact_forces(g, m, [](std::size_t) {});
+void Box::add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from) {
+  add_contact_forces(g, m, threaded_from, [](std::size_t) {});
 }
 
 void Box::record(const WallSums& sums) {

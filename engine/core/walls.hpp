@@ -129,12 +129,13 @@ class Box {
   // in the box's frame (Simulation::set_affine).
   Vec3 stretch_velocity(const Vec3& x) const;
 
-  // Adds every wall's contact force to the grains' forces and records each wall's force and count.
-  void add_contact_forces(Grains& g, const Material& m);
+  // Adds every wall's contact force to the grains' forces and records each wall's force and count
+  // (threaded from threaded_from grains on, reduce.hpp).
+  void add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from);
   // The same, calling then(i) once grain i has its wall forces: the integrator's half kick rides
   // along instead of making another pass over the grains.
   template <class Then>
-  void add_contact_forces(Grains& g, const Material& m, Then&& then);
+  void add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from, Then&& then);
   void set_reference() { for (int a = 0; a < 3; ++a) reference_length[a] = length(a); }
   double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
   // Sets the servo walls' speed from their last elastic stress (the dashpot part of a wall force
@@ -157,31 +158,33 @@ class Box {
 };
 
 template <class Then>
-void Box::add_contact_forces(Grains& g, const Material& m, Then&& then) {
+void Box::add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from, Then&& then) {
   const double factor = m.damping_factor();
   // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
   std::array<double, 3> middle{};
   for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
   // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
   // reduction, so both are independent of the thread count.
-  record(deterministic_block_sum<WallSums>(g.size(), [&](std::size_t begin, std::size_t end) {
-    WallSums s;
-    for (std::size_t i = begin; i < end; ++i) {
-      for (int a = 0; a < 3; ++a) {
-        const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
-        const double overlap = g.radius[i] - gap(w, g.position[i]);
-        if (!(overlap > 0.0)) continue;
-        const double push = m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
-                                                  approach_speed(w, g.velocity[i]);  // on the wall, outward
-        g.force[i][a] -= outward(w) * push;
-        s.force[w] += push;
-        s.elastic[w] += m.kn * overlap;
-        ++s.contacts[w];
-      }
-      then(i);
-    }
-    return s;
-  }));
+  record(deterministic_block_sum<WallSums>(
+      g.size(), threaded_from, [&](std::size_t begin, std::size_t end) {
+        WallSums s;
+        for (std::size_t i = begin; i < end; ++i) {
+          for (int a = 0; a < 3; ++a) {
+            const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
+            const double overlap = g.radius[i] - gap(w, g.position[i]);
+            if (!(overlap > 0.0)) continue;
+            const double push =
+                m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
+                                     approach_speed(w, g.velocity[i]);  // on the wall, outward
+            g.force[i][a] -= outward(w) * push;
+            s.force[w] += push;
+            s.elastic[w] += m.kn * overlap;
+            ++s.contacts[w];
+          }
+          then(i);
+        }
+        return s;
+      }));
 }
 
 }  // namespace quicksand

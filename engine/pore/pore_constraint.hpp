@@ -5,8 +5,7 @@
 // The mesh covers only the convex hull of the grain centres. The water between the hull and the
 // walls (a fifth to a quarter of the box at a few thousand grains) is the optional boundary layer:
 // one more part, index n_parts, of volume V_L = V_box - sum of the cell volumes. Without it that
-// water drains freely and takes all of an undrained compaction (measured on the 2000-grain loose
-// sample: Skempton's B 0.09 instead of about 0.76; on the dense packing 0.025 instead of 0.051).
+// water drains freely and takes most of an undrained compaction (Skempton's B in docs/physics.md).
 #pragma once
 
 #include <cstddef>
@@ -33,8 +32,8 @@ class PoreConstraint {
 
   // Adds the pore forces (N) to forces[grain] from the current positions (m) and box volume (m^3;
   // only the boundary layer reads it). Threaded with OpenMP from `threaded_from` grains on (below,
-  // waking a team every step costs more than it saves; the engine passes its own threshold); the
-  // result is bitwise the same for any number of threads.
+  // waking a team every step costs more than it saves; the engine passes its simulation's
+  // threshold); the result is bitwise the same for any number of threads.
   void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces,
                   std::size_t threaded_from = 4096);
 

@@ -12,8 +12,8 @@ namespace quicksand {
 
 // The peak memory of a run (docs/reliability.md, "Memory"): the libraries, then per grain the
 // grains, their neighbour list and contacts, the snapshot in memory, and with pore water its
-// Delaunay build (CGAL), cells and parts. Measured 0.63 kB dry and 2.3 kB wet per grain on
-// 50000-grain clouds above 74 MB; twice that here, for denser samples' contacts.
+// Delaunay build (CGAL), cells and parts: about twice the measured cost, for denser samples'
+// contacts (the measurement is in that section).
 inline constexpr double kBaseBytes = 100e6;
 inline constexpr double kBytesPerGrainDry = 1.5e3;
 inline constexpr double kBytesPerGrainWet = 4.5e3;

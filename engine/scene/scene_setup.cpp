@@ -71,7 +71,7 @@ void check_overlaps(const Scene& scene, const std::vector<PackedGrain>& grains, 
     r[k] = grains[k].radius;
   }
   NeighbourList list;
-  list.build(x, r, {lo, hi}, 0.0);
+  list.build(x, r, {lo, hi}, 0.0, kThreadedFrom);
   const double tol = scene.grains.max_initial_overlap;
   for (std::size_t p = 0; p < list.size(); ++p) {
     const auto i = list.first()[p], j = list.second()[p];

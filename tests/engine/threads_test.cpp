@@ -1,7 +1,6 @@
 // The run is bitwise the same for any number of threads (contacts.cpp sums every grain's forces in
 // one canonical order; reductions use fixed blocks): docs/physics.md section 2's reproducibility.
 #include <gtest/gtest.h>
-
 #include <omp.h>
 
 #include <cstdio>
@@ -9,7 +8,6 @@
 #include <vector>
 
 #include "engine/core/measure.hpp"
-#include "engine/core/reduce.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine_test_support.hpp"
 
@@ -35,6 +33,7 @@ State run(int threads) {
   }
   EXPECT_EQ(team, threads);  // the team really has that many threads
   Simulation s;
+  s.threaded_from = 0;  // 2000 grains are below the default size where a team starts: thread all
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/0.12), 0.3);
   Wall& top = s.box.walls[kZMax];
   top.control = WallControl::servo;
@@ -65,9 +64,6 @@ bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
   const int saved = omp_get_max_threads();
-  // 2000 grains are below the size where the engine starts a team: thread every loop here.
-  const std::size_t saved_threshold = parallel_threshold;
-  parallel_threshold = 0;
   const State one = run(1);
   for (const int threads : {2, 3}) {
     const State many = run(threads);
@@ -84,7 +80,6 @@ TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
     EXPECT_EQ(many.relists, one.relists);
   }
   omp_set_num_threads(saved);
-  parallel_threshold = saved_threshold;
   // The scene did exercise what it should: contacts relisted, the servo wall moved.
   EXPECT_GT(one.relists, 0);
   EXPECT_NE(one.wall_speed, 0.0);

@@ -33,8 +33,7 @@ quicksand_plugin_test(vtkfilters.paraview_plugin_tiny ${tiny_run} tiny_run)
 # The filters against the engine's own measurements on a state the engine wrote (the snapshot
 # writer of export/), in C++ and in ParaView.
 add_library(quicksand_engine_run STATIC engine_run.cpp)
-target_link_libraries(quicksand_engine_run PUBLIC quicksand_export PRIVATE quicksand_warnings)
-target_compile_definitions(quicksand_engine_run PRIVATE QUICKSAND_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+target_link_libraries(quicksand_engine_run PUBLIC quicksand_export PRIVATE quicksand_test_support quicksand_warnings)
 add_executable(test_vtkfilters_engine engine_crosscheck_test.cxx)
 target_link_libraries(test_vtkfilters_engine PRIVATE
   quicksand_engine_run Quicksand::Filters VTK::IOXML GTest::gtest_main quicksand_warnings)

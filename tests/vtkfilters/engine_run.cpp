@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "../engine/engine_test_support.hpp"
+#include "engine_test_support.hpp"
 #include "engine/io/series.hpp"
 #include "export/snapshot_writer.hpp"
 
