@@ -117,6 +117,12 @@ add_test(NAME reliability.kill_restart
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_restart_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/kill_restart.toml
           ${CMAKE_CURRENT_BINARY_DIR}/reliability/kill_restart)
+# The same across a triaxial run's stage switch (120 grains, eight kills for each of three seeds,
+# a quarter just after the compression's end): both stages' files byte for byte.
+add_test(NAME reliability.kill_triaxial
+  COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_triaxial_test.py
+          $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/kill_triaxial.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/reliability/kill_triaxial)
 add_test(NAME reliability.full_disk
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data
@@ -132,7 +138,7 @@ add_test(NAME reliability.scene_fuzz
 add_test(NAME reliability.key_limits
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/key_limits_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_BINARY_DIR}/reliability/key_limits)
-set_tests_properties(reliability.kill_restart reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
+set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):

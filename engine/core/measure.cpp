@@ -278,6 +278,18 @@ Eigen::Matrix3d wall_stress(const Box& box) {
   return sigma;
 }
 
+double max_overlap_ratio(const Simulation& s) {
+  const Grains& g = s.grains;
+  double largest = 0.0;
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    const PairContact c = pair_contact(s, p);
+    if (!c.touching) continue;
+    const double smaller = std::min(g.radius[s.contacts().first()[p]], g.radius[s.contacts().second()[p]]);
+    largest = std::max(largest, c.overlap / smaller);
+  }
+  return largest;
+}
+
 double unbalanced_force_ratio(const Simulation& s) {
   const Grains& g = s.grains;
   struct Mean {

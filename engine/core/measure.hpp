@@ -97,6 +97,10 @@ double skeleton_kinetic_energy(const Simulation& s);
 // Mean resultant force on the free grains over the mean grain-grain contact force.
 double unbalanced_force_ratio(const Simulation& s);
 
+// The largest overlap of two touching grains over the smaller radius (0 with none), from the
+// state: a restored state, which has not stepped yet, measures what the run measured there.
+double max_overlap_ratio(const Simulation& s);
+
 // Pressure p = tr/3 and deviator q of docs/physics.md Eqs. 1-2 from a stress tensor.
 struct StressInvariants {
   double p, q;

@@ -41,7 +41,7 @@ SeriesRow measure_row(const Simulation& s) {
           1.0 - b.volume() / b.reference_volume(), pore.eps_v_cells, total.p, total.q,
           effective.p, effective.q, pore.u_b, cn.cn, cn.cn_mech,
           static_cast<double>(pore.inverted_cells), e.kinetic, e.contact + e.wall, pore.energy,
-          s.last_report().contacts.max_overlap_ratio, b.stress(0), b.stress(1), b.stress(2),
+          max_overlap_ratio(s), b.stress(0), b.stress(1), b.stress(2),
           b.stress(3), b.stress(4), b.stress(5), b.length(0), b.length(1), b.length(2)};
 }
 

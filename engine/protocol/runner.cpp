@@ -178,6 +178,9 @@ class StageRun {
   // One step and what follows it; false once the run stops.
   bool step();
   bool overlaps_allowed(const StepReport& rep);
+  // Whether the stage stops at its step k: a blow-up, at rest, or the axial strain reached.
+  bool stops_at(std::int64_t k);
+  bool ended_at_checkpoint();
   bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
   bool reached_strain(std::int64_t k, double eps_z);
   void write_due_outputs(std::int64_t k);
@@ -301,7 +304,9 @@ RunResult StageRun::run() {
        << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
        << " s), " << stop_condition(scene_) << "\n";
   if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
-  while (sim_.step - start() < scene_.steps && !files_->failed() && step()) {
+  if (!ended_at_checkpoint()) {
+    while (sim_.step - start() < scene_.steps && !files_->failed() && step()) {
+    }
   }
   if (options_.progress) log_ << "\n";
   finish();
@@ -313,17 +318,33 @@ bool StageRun::step() {
   const StepReport& rep = sim_.advance();
   const std::int64_t k = sim_.step - start();  // the stage's step count
   if (!overlaps_allowed(rep)) return false;
-  if ((k % scene_.check_interval == 0 || k == scene_.steps) && !check(k)) return false;
+  if (stops_at(k)) {
+    if (result_.outcome != RunOutcome::blew_up) files_->row(sim_);  // the state it stopped at
+    return false;
+  }
   if (sim_.step % scene_.check_interval == 0) settle(sim_, scene_, log_);
-  const double eps_z = axial_strain(sim_.box);
-  if (reached_strain(k, eps_z)) return false;
   write_due_outputs(k);
   if (stop_requested()) return false;
   if (files_->failed()) {
     if (!series_due()) files_->row(sim_);  // the step it stopped at, as an interrupt does
     return false;
   }
-  report_progress(eps_z);
+  report_progress(axial_strain(sim_.box));
+  return true;
+}
+
+bool StageRun::stops_at(std::int64_t k) {
+  if ((k % scene_.check_interval == 0 || k == scene_.steps) && !check(k)) return true;
+  return reached_strain(k, axial_strain(sim_.box));
+}
+
+// A run killed after its stage stopped (the final checkpoint written) but before run.json
+// continues from that final state: the stage is over there, without another step. Its row was
+// kept by the series cut when due, so only an off-interval one is written again.
+bool StageRun::ended_at_checkpoint() {
+  const std::int64_t k = sim_.step - start();
+  if (!continuation_ || k == 0 || !stops_at(k)) return false;
+  if (result_.outcome != RunOutcome::blew_up && !series_due()) files_->row(sim_);
   return true;
 }
 
@@ -371,7 +392,6 @@ bool StageRun::check(std::int64_t k) {
     result_.outcome = RunOutcome::equilibrium;
     result_.message = "at equilibrium (walls within " + digits(100 * scene_.equilibrium.stress_tolerance) +
                       "% of their targets, at rest) after " + std::to_string(k) + " steps";
-    if (!series_due()) files_->row(sim_);
     return false;
   }
   return true;
@@ -382,7 +402,6 @@ bool StageRun::reached_strain(std::int64_t k, double eps_z) {
   result_.outcome = RunOutcome::axial_strain;
   result_.message = "reached the axial strain " + digits(scene_.until.axial_strain) + " after " +
                     std::to_string(k) + " steps";
-  files_->row(sim_);
   return true;
 }
 

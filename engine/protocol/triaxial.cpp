@@ -91,6 +91,9 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
   const fs::path dir = options.out_dir, compression_dir = dir / "compression";
   const bool continues_shear = options.restart && continues_run(*options.restart, dir);
   const bool continues_compression = options.restart && continues_run(*options.restart, compression_dir);
+  if (options.restart && !fs::exists(*options.restart))
+    throw RunDirectoryError(options.restart->string() + ": no such checkpoint file (a run killed " +
+                            "before its first checkpoint starts again: run it without --restart)");
   if (options.restart && !continues_shear && !continues_compression)
     throw RunDirectoryError(options.restart->string() + ": a triaxial run continues its own " +
                             "checkpoints (" + (dir / "checkpoint.h5").string() + " or " +
