@@ -123,6 +123,23 @@ add_test(NAME reliability.kill_triaxial
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_triaxial_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/kill_triaxial.toml
           ${CMAKE_CURRENT_BINARY_DIR}/reliability/kill_triaxial)
+# A long wet run's resident memory stays flat (60000 steps of 2000 wet grains, rows, snapshots and
+# checkpoints): the last quarter's median within 2 MB of the second quarter's.
+add_test(NAME reliability.memory_flat
+  COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/memory_flat_test.py
+          $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/memory_flat.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/reliability/memory_flat)
+set_tests_properties(reliability.memory_flat PROPERTIES FIXTURES_SETUP memory_run)
+# The ParaView plugin's memory over that run's 16 snapshots, stepped through three times with
+# the filters and a render: within 5 MB from the first pass to the third.
+if(QUICKSAND_WITH_PARAVIEW)
+  add_test(NAME vtkfilters.plugin_memory
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/run_pvbatch.sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/plugin_memory_test.py $<TARGET_FILE:QuicksandFilters>
+            ${CMAKE_CURRENT_BINARY_DIR}/reliability/memory_flat/run.pvd)
+  set_tests_properties(vtkfilters.plugin_memory PROPERTIES FIXTURES_REQUIRED memory_run TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "plugin memory test passed")
+endif()
 add_test(NAME reliability.full_disk
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data
@@ -138,7 +155,7 @@ add_test(NAME reliability.scene_fuzz
 add_test(NAME reliability.key_limits
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/key_limits_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_BINARY_DIR}/reliability/key_limits)
-set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
+set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.memory_flat reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
