@@ -22,6 +22,9 @@
 #include "apps/study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK
 #include "apps/render_command.hpp"
+#ifdef QUICKSAND_HAS_VIEWER
+#include "apps/view_command.hpp"
+#endif
 #include "export/snapshot_writer.hpp"
 #include "render/run_reader.hpp"
 #endif
@@ -188,6 +191,10 @@ int main(int argc, char** argv) {
   quicksand::apps::RenderArgs render_args;
   auto* render = quicksand::apps::add_render_command(app, render_args);
 #endif
+#ifdef QUICKSAND_HAS_VIEWER
+  quicksand::apps::ViewArgs view_args;
+  auto* view = quicksand::apps::add_view_command(app, view_args);
+#endif
 
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
@@ -206,6 +213,11 @@ int main(int argc, char** argv) {
     }
 #ifdef QUICKSAND_HAS_VTK
     if (render->parsed()) return quicksand::apps::render_command(render_args, argc, argv);
+#endif
+#ifdef QUICKSAND_HAS_VIEWER
+    if (view->parsed()) return quicksand::apps::view_command(view_args, argc, argv);
+#endif
+#ifdef QUICKSAND_HAS_VTK
   } catch (const quicksand::render::RunReadError& e) {
     std::cerr << "quicksand: " << e.what() << "\n";
     return 2;

@@ -59,15 +59,21 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   render->add_option("--clip", args.clip, "cut the sample at the middle of this axis and look "
                                           "along it (none: the whole sample from +y)")
       ->check(CLI::IsMember({"x", "y", "z", "none"}));
-  render->add_option("--size", args.size, "frame size in pixels, WxH")->check([](const std::string& v) {
-    int w = 0, h = 0;
-    char x = 0;
-    std::istringstream in(v);
-    const bool ok = (in >> w >> x >> h) && x == 'x' && in.peek() == EOF && w >= 16 && h >= 16 &&
-                    w <= 8192 && h <= 8192;
-    return ok ? std::string() : "expected WxH with 16 <= W, H <= 8192, e.g. 1024x768, got " + v;
-  });
+  render->add_option("--size", args.size, "frame size in pixels, WxH")->check(check_frame_size);
   return render;
+}
+
+bool parse_frame_size(const std::string& text, int& width, int& height) {
+  char x = 0;
+  std::istringstream in(text);
+  return (in >> width >> x >> height) && x == 'x' && in.peek() == EOF && width >= 16 && height >= 16 &&
+         width <= 8192 && height <= 8192;
+}
+
+std::string check_frame_size(const std::string& text) {
+  int w = 0, h = 0;
+  return parse_frame_size(text, w, h) ? std::string()
+                                      : "expected WxH with 16 <= W, H <= 8192, e.g. 1024x768, got " + text;
 }
 
 int render_command(const RenderArgs& args, int argc, char** argv) {
@@ -76,8 +82,7 @@ int render_command(const RenderArgs& args, int argc, char** argv) {
   const auto chosen = choose(all, args.frames);
   render::FrameOptions options;
   options.clip_axis = args.clip == "none" ? -1 : args.clip[0] - 'x';
-  char x = 0;
-  std::istringstream(args.size) >> options.width >> x >> options.height;
+  parse_frame_size(args.size, options.width, options.height);
   return render::with_display(argc, argv, [&](void* display) {
     const auto window = render::offscreen_window(display);
     fs::create_directories(args.out_dir);

@@ -13,6 +13,10 @@ struct RenderArgs {
 };
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
+// A frame size "WxH" with 16 <= W, H <= 8192; false when it is not one. `check_frame_size` is the
+// option check (CLI11) with its message.
+bool parse_frame_size(const std::string& text, int& width, int& height);
+std::string check_frame_size(const std::string& text);
 // Exit status: 0, 1 (no display, failed write), 2 (bad run directory: RunReadError propagates).
 int render_command(const RenderArgs& args, int argc, char** argv);
 

@@ -166,15 +166,41 @@ vtkSmartPointer<vtkLookupTable> partition_colours(double max_id) {
   return lut;
 }
 
-vtkSmartPointer<vtkLookupTable> ramp(double lo, double hi, double hue_from, double hue_to) {
-  auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  // A field of one value (a single force chain, still water) gets a bar 1% either side of it, not
-  // [v, v + 1] in its units, which showed one chain of 6e-4 N on a bar up to 1 N.
+// A field of one value (a single force chain, still water) gets a bar 1% either side of it, not
+// [v, v + 1] in its units, which showed one chain of 6e-4 N on a bar up to 1 N.
+void set_range(vtkLookupTable* lut, double lo, double hi) {
   const double spread = hi > lo ? 0.0 : (lo != 0.0 ? 0.01 * std::abs(lo) : 1e-9);
   lut->SetTableRange(lo - spread, hi + spread);
+}
+
+// The force chains' yellow-to-red ramp, apart from the fields' colours.
+vtkSmartPointer<vtkLookupTable> ramp(double lo, double hi, double hue_from, double hue_to) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  set_range(lut, lo, hi);
   lut->SetHueRange(hue_from, hue_to);
   lut->SetNumberOfTableValues(256);
   lut->Build();
+  return lut;
+}
+
+// The fields' colours: viridis (matplotlib's), whose lightness rises evenly from dark purple to
+// yellow, so equal steps of the field look equal, unlike a rainbow's bands; sampled at ninths.
+vtkSmartPointer<vtkLookupTable> perceptual(double lo, double hi) {
+  static constexpr double kViridis[9][3] = {
+      {0.267004, 0.004874, 0.329415}, {0.282623, 0.140926, 0.457517}, {0.229739, 0.322361, 0.545706},
+      {0.172719, 0.448791, 0.557885}, {0.127568, 0.566949, 0.550556}, {0.157851, 0.683765, 0.501686},
+      {0.369214, 0.788888, 0.382914}, {0.678489, 0.863742, 0.189503}, {0.993248, 0.906157, 0.143936}};
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  set_range(lut, lo, hi);
+  lut->SetNumberOfTableValues(256);
+  for (int k = 0; k < 256; ++k) {
+    const double x = 8.0 * k / 255.0;
+    const int i = std::min(7, static_cast<int>(x));
+    const double f = x - i;
+    lut->SetTableValue(k, (1 - f) * kViridis[i][0] + f * kViridis[i + 1][0],
+                       (1 - f) * kViridis[i][1] + f * kViridis[i + 1][1],
+                       (1 - f) * kViridis[i][2] + f * kViridis[i + 1][2], 1.0);
+  }
   return lut;
 }
 
@@ -189,20 +215,6 @@ double magnitude_range_max(vtkDataArray* a) {
   return hi;
 }
 
-void write_png(vtkRenderWindow* window, const fs::path& png) {
-  vtkNew<vtkWindowToImageFilter> image;
-  image->SetInput(window);
-  image->ReadFrontBufferOff();
-  image->Update();
-  const fs::path temporary = png.string() + ".partial";
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetInputConnection(image->GetOutputPort());
-  writer->SetFileName(temporary.c_str());
-  writer->Write();
-  if (writer->GetErrorCode() != 0 || !fs::exists(temporary))
-    throw std::runtime_error(temporary.string() + ": cannot write the PNG file");
-  fs::rename(temporary, png);
-}
 
 // Where the frame looks: the box's bounds, the cut (clip_axis, -1 for none), the axis the camera
 // looks along (from its high side), the view's up and horizontal axes.
@@ -254,7 +266,7 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
   } else {
     vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
     const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
-    field_lut = ramp(0.0, hi, 0.667, 0.0);
+    field_lut = perceptual(0.0, hi);
     if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
     mapper->SetLookupTable(field_lut);
     mapper->SetScalarModeToUsePointFieldData();
@@ -275,7 +287,7 @@ vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View&
   const char* cell_field = is_pore_field(field) ? field.c_str() : "partition";
   const auto half = keep_side(slice(snap.pores, v.cut, v.middle(v.cut)), v.across, v.middle(v.across), true);
   const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
-  const auto lut = field == "pore_pressure" ? ramp(range[0], range[1], 0.667, 0.0) : partition_colours(range[1]);
+  const auto lut = field == "pore_pressure" ? perceptual(range[0], range[1]) : partition_colours(range[1]);
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(half);
   mapper->SetLookupTable(lut);
@@ -345,6 +357,21 @@ void place_camera(const View& v, const FrameOptions& options, vtkRenderer* rende
 
 }  // namespace
 
+void write_png(vtkRenderWindow* window, const fs::path& png) {
+  vtkNew<vtkWindowToImageFilter> image;
+  image->SetInput(window);
+  image->ReadFrontBufferOff();
+  image->Update();
+  const fs::path temporary = png.string() + ".partial";
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(image->GetOutputPort());
+  writer->SetFileName(temporary.c_str());
+  writer->Write();
+  if (writer->GetErrorCode() != 0 || !fs::exists(temporary))
+    throw std::runtime_error(temporary.string() + ": cannot write the PNG file");
+  fs::rename(temporary, png);
+}
+
 vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display) {
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
   window->SetDisplayId(display);
@@ -353,8 +380,7 @@ vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display) {
   return window;
 }
 
-void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRenderWindow* window,
-                  const fs::path& png) {
+FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options) {
   require_arrays(snap, options.field);
   const View view = view_of(snap, options);
   // The sample in the left 80% of the frame, over a white backdrop that holds the colour bars
@@ -374,15 +400,28 @@ void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRend
   if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(options.field), false, font));
   add_caption(snap, options, font, overlay);
   place_camera(view, options, renderer);
+  return {renderer, overlay};
+}
 
-  window->SetSize(options.width, options.height);
+void attach(const FrameLayers& layers, vtkRenderWindow* window) {
   window->SetNumberOfLayers(2);
-  window->AddRenderer(renderer);
-  window->AddRenderer(overlay);
+  window->AddRenderer(layers.sample);
+  window->AddRenderer(layers.overlay);
+}
+
+void detach(const FrameLayers& layers, vtkRenderWindow* window) {
+  window->RemoveRenderer(layers.overlay);
+  window->RemoveRenderer(layers.sample);
+}
+
+void render_frame(const SnapshotData& snap, const FrameOptions& options, vtkRenderWindow* window,
+                  const fs::path& png) {
+  const FrameLayers layers = compose_frame(snap, options);
+  window->SetSize(options.width, options.height);
+  attach(layers, window);
   window->Render();
   write_png(window, png);
-  window->RemoveRenderer(overlay);
-  window->RemoveRenderer(renderer);
+  detach(layers, window);
 }
 
 }  // namespace quicksand::render

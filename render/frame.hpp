@@ -11,6 +11,7 @@
 #include "render/run_reader.hpp"
 
 class vtkRenderWindow;
+class vtkRenderer;
 
 namespace quicksand::render {
 
@@ -27,6 +28,21 @@ struct FrameOptions {
 
 // A window for offscreen frames on an open X display (Display*, see x_display.hpp).
 vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display);
+
+// A frame's two layers: the sample (its camera placed) in the left 80% of the window, and the
+// white overlay below it that holds the colour bars and the caption. The viewer shows the same
+// layers in its window. Throws RunReadError naming the file and the array when the snapshot
+// lacks an array the frame needs.
+struct FrameLayers {
+  vtkSmartPointer<vtkRenderer> sample, overlay;
+};
+FrameLayers compose_frame(const SnapshotData& snapshot, const FrameOptions& options);
+// Adds the layers to a window (two layers, the overlay beneath) and takes them out again.
+void attach(const FrameLayers& layers, vtkRenderWindow* window);
+void detach(const FrameLayers& layers, vtkRenderWindow* window);
+
+// The window's picture as a PNG (written under a temporary name and renamed); throws on failure.
+void write_png(vtkRenderWindow* window, const std::filesystem::path& png);
 
 // Renders the frame into `png` (written under a temporary name and renamed). Throws RunReadError
 // naming the file and the array when the snapshot lacks an array the frame needs.

@@ -61,6 +61,24 @@ if(QUICKSAND_USES_VTK)
   add_dependencies(test_render quicksand)
 endif()
 
+# The Qt viewer's window driven by Qt Test (tests/gui/viewer_test.cpp) on a run made here, under
+# its own Xvfb (retried: X connections fail now and then on these machines).
+if(QUICKSAND_BUILDS_VIEWER)
+  add_executable(test_viewer gui/viewer_test.cpp)
+  set_target_properties(test_viewer PROPERTIES AUTOMOC ON)
+  target_link_libraries(test_viewer PRIVATE quicksand_gui Quicksand::Filters Qt5::Test VTK::IOImage
+                                            quicksand_warnings)
+  target_compile_definitions(test_viewer PRIVATE QUICKSAND_VIEWER_RUN="${CMAKE_CURRENT_BINARY_DIR}/gui/run"
+                                                 QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
+  add_dependencies(test_viewer quicksand)
+  add_test(NAME gui.write_run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_pore.toml
+                                      -o ${CMAKE_CURRENT_BINARY_DIR}/gui/run --overwrite)
+  set_tests_properties(gui.write_run PROPERTIES FIXTURES_SETUP viewer_run)
+  add_test(NAME gui.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui/run_under_xvfb.sh $<TARGET_FILE:test_viewer>)
+  set_tests_properties(gui.viewer PROPERTIES FIXTURES_REQUIRED viewer_run TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "Totals: [0-9]+ passed, 0 failed")
+endif()
+
 # The `quicksand` command end to end. quicksand_cli(NAME EXIT REGEX ARGS...) runs `quicksand ARGS`
 # in tests/data and passes when its output matches REGEX and its exit code is EXIT
 # (docs/commands.md, the exit codes): CTest's PASS_REGULAR_EXPRESSION alone would ignore the exit code.
@@ -99,6 +117,15 @@ quicksand_cli(cli.overlap_warning 0
 quicksand_cli(cli.triaxial 0
   "300 grains, dt = [^\n]*until at rest, at most 1000000 steps\n.*at equilibrium.*stage 2/2: undrained shear to eps_z = 0.002.*300 grains, dt = [^\n]*, until eps_z = 0.002\n.*reached the axial strain 0.002"
   run tiny_triaxial.toml -o ${cli_out}/triaxial --overwrite)
+
+# The viewer's bad input, headless: a view state with a bad key, a folder that holds no run.
+if(QUICKSAND_BUILDS_VIEWER)
+  quicksand_cli(cli.view_bad_state 2
+    "bad_view_state.json: key 'camera/parallel_scale': expected half the view's height in m, > 0"
+    view . --state bad_view_state.json --screenshot ${cli_out}/view.png)
+  quicksand_cli(cli.view_not_a_run 2 "no_such_run: not a directory: expected a run directory"
+    view no_such_run --screenshot ${cli_out}/view.png)
+endif()
 
 # Exit code 2 at once (no grain drawn, measured 65 MB and 0.08 s) for a scene that cannot fit in memory.
 quicksand_cli(cli.too_big 2

@@ -4,7 +4,8 @@
 usage: layers_test.py REPO
 
 Each folder may include the project's headers only from the folders listed for it, and none of
-the libraries it must not know (the engine no VTK or Qt; render and the filters no engine). A
+the libraries it must not know (the engine no VTK or Qt; render, the filters and the viewer no
+engine). A
 rule broken prints the file, the line and the rule, and the exit code is 1. The test fails too when
 a folder it checks has no source file (a moved tree must move the rules with it).
 """
@@ -25,6 +26,8 @@ RULES = {
     "export": (["engine/", "export/"], [r"^Q[A-Z]", r"^Qt"]),
     "render": (["render/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
+    # The viewer reads run directories through render/ and measures with the filters' module.
+    "gui": (["gui/", "render/"], [r"^CGAL/", r"^hdf5", r"^toml"]),
 }
 PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "tests/", "bench/")
 SOURCE = re.compile(r"\.(c|cc|cpp|cxx|h|hh|hpp|hxx)$")
@@ -41,7 +44,7 @@ def rule_for(path):
 
 def check(repo):
     broken, seen = [], {folder: 0 for folder in RULES}
-    for top in ("engine", "export", "render", "vtkfilters"):
+    for top in ("engine", "export", "render", "vtkfilters", "gui"):
         for dirpath, _, files in os.walk(os.path.join(repo, top)):
             for name in sorted(files):
                 if not SOURCE.search(name):

@@ -1,0 +1,39 @@
+// What the viewer shows, as a small JSON file (`quicksand view RUN --state FILE` reopens it, and
+// `--screenshot` renders it without a window): the snapshot, the field, the cut, the region and
+// the camera.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "gui/region.hpp"
+
+namespace quicksand::gui {
+
+class ViewStateError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Camera {
+  std::array<double, 3> position{}, focal_point{}, view_up{};
+  double parallel_scale = 0.0;  // m, half the view's height (the frames are parallel projections)
+};
+
+struct ViewState {
+  int snapshot = -1;  // index into run.pvd; -1 the newest
+  std::string field = "pore_pressure";  // one of render::kFields
+  int clip_axis = 1;                    // 0-2, or -1 for no cut
+  std::optional<RegionBox> region;
+  std::optional<Camera> camera;  // unset: the frame of `quicksand render`
+};
+
+// Throws ViewStateError naming the file and the key, with what was expected.
+ViewState read_view_state(const std::filesystem::path& file);
+// Written under a temporary name and renamed; throws ViewStateError when it cannot be.
+void write_view_state(const ViewState& state, const std::filesystem::path& file);
+
+}  // namespace quicksand::gui

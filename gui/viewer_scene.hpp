@@ -1,0 +1,48 @@
+// The run directory the viewer shows and the VTK scene of one of its snapshots: the frame of
+// `quicksand render` (render::compose_frame) with the region's outline and the state's camera, in
+// any render window: the Qt window's and the headless screenshot's are drawn by this one code.
+#pragma once
+
+#include <vtkSmartPointer.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "gui/view_state.hpp"
+#include "render/frame.hpp"
+#include "render/run_reader.hpp"
+
+class vtkRenderWindow;
+
+namespace quicksand::gui {
+
+class ViewerScene {
+ public:
+  // Throws RunReadError naming run.pvd when the folder holds no run with a snapshot.
+  explicit ViewerScene(std::filesystem::path run_dir);
+  // Reads run.pvd again; true when it lists more snapshots than before (a run still writing).
+  bool refresh();
+  std::size_t size() const { return entries_.size(); }
+  const render::SnapshotEntry& entry(std::size_t i) const { return entries_.at(i); }
+  // The snapshot index a state shows: its own, or the newest for -1 (clamped to the run's).
+  std::size_t index_of(const ViewState& state) const;
+
+  // Shows the state in the window (reading its snapshot when it is not the one shown); throws
+  // RunReadError naming the file and the array when the snapshot cannot be shown, leaving the
+  // window as it was.
+  void show(const ViewState& state, vtkRenderWindow* window, int width, int height);
+  // The snapshot last shown (valid after a show).
+  const render::SnapshotData& snapshot() const { return *snapshot_; }
+  // The sample layer's camera as it is now (the user may have turned it); unset before a show.
+  std::optional<Camera> camera() const;
+
+ private:
+  std::filesystem::path run_dir_;
+  std::vector<render::SnapshotEntry> entries_;
+  std::optional<render::SnapshotData> snapshot_;
+  std::optional<render::FrameLayers> layers_;
+};
+
+}  // namespace quicksand::gui
