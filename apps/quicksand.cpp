@@ -196,7 +196,13 @@ int main(int argc, char** argv) {
   auto* view = quicksand::apps::add_view_command(app, view_args);
 #endif
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; a bad command line is bad input, exit 2 as a bad scene (CLI11's
+    // own codes, 105 or 106, are documented nowhere a user looks).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   if (threads > 0) omp_set_num_threads(threads);
   try {
     if (run->parsed()) return run_command(scene_path, out, restart, from, seed, overwrite);

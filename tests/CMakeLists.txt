@@ -90,6 +90,10 @@ endfunction()
 set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli)
 
 quicksand_cli(cli.help 0 "run.*check" --help)
+# A bad command line is bad input (exit 2), with CLI11's message.
+quicksand_cli(cli.bad_option 2 "--frames: expected last, all or a number of frames >= 1, got 0"
+  render . --frames 0)
+quicksand_cli(cli.no_subcommand 2 "A subcommand is required")
 quicksand_cli(cli.check 0 "valid; 60 grains.*dt_crit" check tiny_compress.toml)
 quicksand_cli(cli.bad_scene 2
   "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5"
