@@ -36,6 +36,14 @@ using quicksand::gui::RegionBox;
 namespace {
 
 const fs::path kRun = QUICKSAND_VIEWER_RUN;
+const fs::path kLongRun = QUICKSAND_VIEWER_LONG_RUN;  // reliability.memory_flat's, 16 snapshots
+
+double resident_mb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
 
 double field(vtkAlgorithm* filter, const char* name) {
   return filter->GetOutputDataObject(0)->GetFieldData()->GetArray(name)->GetComponent(0, 0);
@@ -195,6 +203,28 @@ class ViewerTest : public QObject {
     QVERIFY2(w.status_text().isEmpty(), qPrintable(w.status_text()));
     QCOMPARE(w.snapshot_index(), 0);
     fs::remove_all(broken);
+  }
+
+  // Playing through every snapshot of a 16-snapshot wet run three times: the resident memory after
+  // the third pass within 5 MB of the first's (a frame or a snapshot kept per redraw grows it).
+  void memoryStaysFlatOverEverySnapshot() {
+    MainWindow w(kLongRun);
+    w.show();
+    QVERIFY2(w.snapshot_count() >= 10, qPrintable(w.status_text()));
+    w.set_region(quicksand::gui::central_box(quicksand::render::read_snapshot(
+                                                 quicksand::render::read_run_collection(kLongRun)[0].vtm),
+                                             0.5));
+    double after[3];
+    for (double& mb : after) {
+      for (int i = 0; i < w.snapshot_count(); ++i) {
+        w.set_snapshot(i);
+        QCoreApplication::processEvents();
+      }
+      mb = resident_mb();
+    }
+    qInfo("resident memory after each pass: %.1f, %.1f, %.1f MB", after[0], after[1], after[2]);
+    QVERIFY2(w.status_text().isEmpty(), qPrintable(w.status_text()));
+    QVERIFY2(after[2] - after[0] <= 5.0, qPrintable(QString("grew by %1 MB").arg(after[2] - after[0])));
   }
 
   // Save the state, reopen it: the same view; the headless screenshot of it equals the window's.
