@@ -20,7 +20,7 @@ namespace {
 int screenshot(const ViewArgs& args, const gui::ViewState& state, int argc, char** argv) {
   int width = 0, height = 0;
   parse_frame_size(args.size, width, height);
-  gui::ViewerScene scene(args.run_dir);  // a bad run directory is reported before any display
+  gui::ViewerScene scene(gui::stage_directory(args.run_dir, state));  // a bad run directory is reported before any display
   return render::with_display(argc, argv, [&](void* display) {
     const auto window = render::offscreen_window(display);
     window->SetSize(width, height);

@@ -26,3 +26,10 @@ if(QUICKSAND_USES_VTK)
   target_link_libraries(quicksand_snapshot_bench PRIVATE quicksand_export quicksand_render CLI11::CLI11
     nlohmann_json::nlohmann_json quicksand_warnings)
 endif()
+
+if(QUICKSAND_BUILDS_VIEWER)
+  # The viewer's first frame, snapshot change and region move on the 14000-grain run (docs/viewer.md).
+  add_executable(quicksand_viewer_bench viewer_bench.cpp)
+  target_link_libraries(quicksand_viewer_bench PRIVATE quicksand_gui CLI11::CLI11 nlohmann_json::nlohmann_json
+    quicksand_warnings)
+endif()

@@ -3,6 +3,11 @@
 set(CMAKE_AUTOMOC ON)
 add_library(quicksand_gui STATIC
   region.cpp
+  region_series.cpp
+  region_widget.cpp
+  grain_pick.cpp
+  panel_text.cpp
+  series_chart.cpp
   view_state.cpp
   viewer_scene.cpp
   main_window.cpp
@@ -10,7 +15,7 @@ add_library(quicksand_gui STATIC
 target_include_directories(quicksand_gui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_gui
   PUBLIC quicksand_render Qt5::Widgets VTK::GUISupportQt
-  PRIVATE Quicksand::Filters VTK::RenderingOpenGL2 VTK::FiltersSources VTK::CommonDataModel
+  PRIVATE Quicksand::Filters VTK::RenderingOpenGL2 VTK::FiltersSources VTK::CommonDataModel VTK::InteractionWidgets
           nlohmann_json::nlohmann_json quicksand_warnings)
 vtk_module_autoinit(TARGETS quicksand_gui MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
   VTK::RenderingCore VTK::RenderingFreeType)

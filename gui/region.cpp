@@ -6,7 +6,10 @@
 #include <vtkNew.h>
 #include <vtkQuicksandCoordination.h>
 #include <vtkQuicksandStress.h>
+#include <vtkSmartPointer.h>
+#include <vtkSphere.h>
 
+#include <algorithm>
 #include <string>
 
 namespace quicksand::gui {
@@ -20,33 +23,68 @@ double field_value(vtkDataObject* data, const char* name, int component = 0) {
 
 }  // namespace
 
-RegionBox central_box(const render::SnapshotData& snapshot, double fraction) {
-  double b[6];
-  snapshot.grains->GetBounds(b);
-  RegionBox box;
-  for (int a = 0; a < 3; ++a) {
-    const double centre = 0.5 * (b[2 * a] + b[2 * a + 1]), half = 0.5 * fraction * (b[2 * a + 1] - b[2 * a]);
-    box.lo[a] = centre - half;
-    box.hi[a] = centre + half;
-  }
-  return box;
+Region Region::box(std::array<double, 3> lo, std::array<double, 3> hi) {
+  Region r;
+  r.lo = lo;
+  r.hi = hi;
+  return r;
 }
 
-RegionMeasures measure_region(const render::SnapshotData& snapshot, const RegionBox& box) {
+Region Region::sphere(std::array<double, 3> centre, double radius) {
+  Region r;
+  r.shape = Shape::sphere;
+  r.centre = centre;
+  r.radius = radius;
+  return r;
+}
+
+std::array<double, 6> Region::bounds() const {
+  if (shape == Shape::box) return {lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]};
+  return {centre[0] - radius, centre[0] + radius, centre[1] - radius,
+          centre[1] + radius, centre[2] - radius, centre[2] + radius};
+}
+
+vtkSmartPointer<vtkImplicitFunction> Region::function() const {
+  if (shape == Shape::sphere) {
+    auto s = vtkSmartPointer<vtkSphere>::New();
+    s->SetCenter(centre[0], centre[1], centre[2]);
+    s->SetRadius(radius);
+    return s;
+  }
+  auto b = vtkSmartPointer<vtkBox>::New();
+  b->SetBounds(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+  return b;
+}
+
+Region central_region(const render::SnapshotData& snapshot, Region::Shape shape, double fraction) {
+  double b[6];
+  snapshot.grains->GetBounds(b);
+  std::array<double, 3> centre{}, half{};
+  for (int a = 0; a < 3; ++a) {
+    centre[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
+    half[a] = 0.5 * fraction * (b[2 * a + 1] - b[2 * a]);
+  }
+  if (shape == Region::Shape::sphere) return Region::sphere(centre, *std::min_element(half.begin(), half.end()));
+  return Region::box({centre[0] - half[0], centre[1] - half[1], centre[2] - half[2]},
+                     {centre[0] + half[0], centre[1] + half[1], centre[2] + half[2]});
+}
+
+namespace {
+
+// `inside` null: the whole sample.
+RegionMeasures measure(const render::SnapshotData& snapshot, vtkImplicitFunction* inside) {
   for (const char* name : {"contact_point", "branch", "normal_force", "tangential_force", "wall", "id_i", "id_j"})
     render::require_cell_array(snapshot.contacts, name, snapshot.contacts_file);
   render::require_point_array(snapshot.grains, "id", snapshot.grains_file);
-  vtkNew<vtkBox> region;
-  region->SetBounds(box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
 
   vtkNew<vtkQuicksandStress> stress;
   stress->SetInputData(snapshot.contacts);
-  stress->SetImplicitFunction(region);
+  stress->SetImplicitFunction(inside);
   stress->Update();
   vtkNew<vtkQuicksandCoordination> coordination;
   coordination->SetInputData(snapshot.grains);
   coordination->SetContactsData(snapshot.contacts);
-  coordination->SetImplicitFunction(region);
+  coordination->SetImplicitFunction(inside);
   coordination->Update();
 
   RegionMeasures m;
@@ -61,5 +99,13 @@ RegionMeasures measure_region(const render::SnapshotData& snapshot, const Region
   m.grains = field_value(c, "grains_in_region");
   return m;
 }
+
+}  // namespace
+
+RegionMeasures measure_region(const render::SnapshotData& snapshot, const Region& region) {
+  return measure(snapshot, region.function());
+}
+
+RegionMeasures measure_sample(const render::SnapshotData& snapshot) { return measure(snapshot, nullptr); }
 
 }  // namespace quicksand::gui

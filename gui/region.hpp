@@ -1,30 +1,49 @@
-// A box-shaped sub-volume of the sample and what the plugin's filters measure inside it (the
-// viewer's region panel): every number comes from vtkQuicksandStress and vtkQuicksandCoordination,
-// so the panel shows what ParaView with the plugin would.
+// A sub-volume of the sample, a box or a sphere, and what the plugin's filters measure inside it
+// (the viewer's region panel): every number comes from vtkQuicksandStress and
+// vtkQuicksandCoordination, so the panel shows what ParaView with the plugin would.
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "render/run_reader.hpp"
 
+class vtkImplicitFunction;
+template <class T>
+class vtkSmartPointer;
+
 namespace quicksand::gui {
 
-struct RegionBox {
-  std::array<double, 3> lo{}, hi{};  // m
-  bool operator==(const RegionBox&) const = default;
+struct Region {
+  enum class Shape { box, sphere };
+  Shape shape = Shape::box;
+  std::array<double, 3> lo{}, hi{};  // m: the box's corners
+  std::array<double, 3> centre{};    // m: the sphere's
+  double radius = 0.0;               // m
+  bool operator==(const Region&) const = default;
+
+  static Region box(std::array<double, 3> lo, std::array<double, 3> hi);
+  static Region sphere(std::array<double, 3> centre, double radius);
+  // The box, or the box about the sphere.
+  std::array<double, 6> bounds() const;
+  // vtkBox or vtkSphere: the implicit function the filters take.
+  vtkSmartPointer<vtkImplicitFunction> function() const;
 };
 
-// The box of `fraction` of the sample's box size about its centre (the panel's first region).
-RegionBox central_box(const render::SnapshotData& snapshot, double fraction);
+// A region of `fraction` of the sample's size about its centre (the panel's first region): the
+// box of that fraction of each side, or the sphere of that fraction of half the shortest side.
+Region central_region(const render::SnapshotData& snapshot, Region::Shape shape, double fraction);
 
 struct RegionMeasures {
   std::array<double, 9> stress{};  // Christoffersen effective stress, row-major, Pa
   double p_eff = 0.0, q_eff = 0.0;  // Pa
   double cn = 0.0, cn_mech = 0.0;
-  double grains = 0.0, contacts = 0.0;  // inside the box
+  double grains = 0.0, contacts = 0.0;  // inside the region
 };
 
 // Throws RunReadError naming the file when a snapshot lacks an array the filters read.
-RegionMeasures measure_region(const render::SnapshotData& snapshot, const RegionBox& box);
+RegionMeasures measure_region(const render::SnapshotData& snapshot, const Region& region);
+// The same filters over the whole sample (their WholeSample setting).
+RegionMeasures measure_sample(const render::SnapshotData& snapshot);
 
 }  // namespace quicksand::gui

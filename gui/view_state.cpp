@@ -35,10 +35,37 @@ struct Reader {
   }
 };
 
+Region parse_region(const Reader& r) {
+  const json* shape = r.find("region/shape");
+  const std::string name = !shape ? "box" : shape->is_string() ? shape->get<std::string>() : "";
+  if (name == "sphere") {
+    const json* radius = r.find("region/radius");
+    const Region sphere = Region::sphere(r.vector("region/centre"), radius ? r.number(*radius, "region/radius") : 0.0);
+    if (!(sphere.radius > 0.0)) r.fail("region/radius", "the sphere's radius in m, > 0");
+    return sphere;
+  }
+  if (name != "box") r.fail("region/shape", "\"box\" or \"sphere\"");
+  const Region box = Region::box(r.vector("region/lo"), r.vector("region/hi"));
+  for (int a = 0; a < 3; ++a)
+    if (!(box.lo[a] < box.hi[a])) r.fail("region", "lo below hi on every axis");
+  return box;
+}
+
+json region_json(const Region& region) {
+  if (region.shape == Region::Shape::sphere)
+    return {{"shape", "sphere"}, {"centre", region.centre}, {"radius", region.radius}};
+  return {{"shape", "box"}, {"lo", region.lo}, {"hi", region.hi}};
+}
+
 ViewState parse(const std::filesystem::path& file, const json& root) {
   const Reader r{file, root};
   ViewState s;
   if (!root.is_object()) throw ViewStateError(file.string() + ": expected a JSON object");
+  if (const json* v = r.find("stage")) {
+    const std::string stage = v->is_string() ? v->get<std::string>() : "?";
+    if (stage != "shear" && stage != "compression") r.fail("stage", "\"shear\" or \"compression\"");
+    s.stage = stage == "compression" ? stage : "";
+  }
   if (const json* v = r.find("snapshot")) {
     if (!v->is_number_integer() || v->get<int>() < -1) r.fail("snapshot", "an index >= 0, or -1 for the newest");
     s.snapshot = v->get<int>();
@@ -55,11 +82,15 @@ ViewState parse(const std::filesystem::path& file, const json& root) {
       r.fail("clip_axis", "0, 1 or 2 (x, y, z), or -1 for no cut");
     s.clip_axis = v->get<int>();
   }
-  if (r.find("region")) {
-    RegionBox box{r.vector("region/lo"), r.vector("region/hi")};
-    for (int a = 0; a < 3; ++a)
-      if (!(box.lo[a] < box.hi[a])) r.fail("region", "lo below hi on every axis");
-    s.region = box;
+  if (const json* v = r.find("colour_range")) {
+    if (!v->is_array() || v->size() != 2) r.fail("colour_range", "[low, high] in the field's units");
+    s.colour_range = {r.number((*v)[0], "colour_range"), r.number((*v)[1], "colour_range")};
+    if (!((*s.colour_range)[0] < (*s.colour_range)[1])) r.fail("colour_range", "low below high");
+  }
+  if (r.find("region")) s.region = parse_region(r);
+  if (const json* v = r.find("picked")) {
+    if (!v->is_number_integer() || v->get<long long>() < 0) r.fail("picked", "a grain id >= 0");
+    s.picked = v->get<long long>();
   }
   if (r.find("camera")) {
     Camera c{r.vector("camera/position"), r.vector("camera/focal_point"), r.vector("camera/view_up")};
@@ -73,6 +104,10 @@ ViewState parse(const std::filesystem::path& file, const json& root) {
 
 }  // namespace
 
+std::filesystem::path stage_directory(const std::filesystem::path& run_dir, const ViewState& state) {
+  return state.stage.empty() ? run_dir : run_dir / state.stage;
+}
+
 ViewState read_view_state(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ViewStateError(file.string() + ": cannot read the view state");
@@ -84,8 +119,10 @@ ViewState read_view_state(const std::filesystem::path& file) {
 }
 
 void write_view_state(const ViewState& s, const std::filesystem::path& file) {
-  json root = {{"snapshot", s.snapshot}, {"field", s.field}, {"clip_axis", s.clip_axis}};
-  if (s.region) root["region"] = {{"lo", s.region->lo}, {"hi", s.region->hi}};
+  json root = {{"stage", s.stage.empty() ? "shear" : s.stage}, {"snapshot", s.snapshot}, {"field", s.field}, {"clip_axis", s.clip_axis}};
+  if (s.colour_range) root["colour_range"] = *s.colour_range;
+  if (s.region) root["region"] = region_json(*s.region);
+  if (s.picked) root["picked"] = *s.picked;
   if (s.camera)
     root["camera"] = {{"position", s.camera->position}, {"focal_point", s.camera->focal_point},
                       {"view_up", s.camera->view_up}, {"parallel_scale", s.camera->parallel_scale}};

@@ -1,6 +1,6 @@
 // What the viewer shows, as a small JSON file (`quicksand view RUN --state FILE` reopens it, and
-// `--screenshot` renders it without a window): the snapshot, the field, the cut, the region and
-// the camera.
+// `--screenshot` renders it without a window): the snapshot, the field, its colour range, the
+// cut, the region, the picked grain and the camera.
 #pragma once
 
 #include <array>
@@ -24,12 +24,18 @@ struct Camera {
 };
 
 struct ViewState {
-  int snapshot = -1;  // index into run.pvd; -1 the newest
+  std::string stage;  // "" the run's own snapshots (a triaxial run's shear), or "compression"
+  int snapshot = -1;  // index into the stage's run.pvd; -1 the newest
   std::string field = "pore_pressure";  // one of render::kFields
+  std::optional<std::array<double, 2>> colour_range;  // fixed over time; unset: each frame's own
   int clip_axis = 1;                    // 0-2, or -1 for no cut
-  std::optional<RegionBox> region;
+  std::optional<Region> region;
+  std::optional<long long> picked;  // a grain's id, highlighted and described in every snapshot
   std::optional<Camera> camera;  // unset: the frame of `quicksand render`
 };
+
+// The run directory of the state's stage: the run's own, or its compression/.
+std::filesystem::path stage_directory(const std::filesystem::path& run_dir, const ViewState& state);
 
 // Throws ViewStateError naming the file and the key, with what was expected.
 ViewState read_view_state(const std::filesystem::path& file);

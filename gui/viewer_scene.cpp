@@ -1,6 +1,9 @@
 #include "gui/viewer_scene.hpp"
 
 #include <vtkActor.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkSphereSource.h>
 #include <vtkCamera.h>
 #include <vtkNew.h>
 #include <vtkOutlineSource.h>
@@ -12,19 +15,52 @@
 #include <algorithm>
 #include <utility>
 
+#include "gui/grain_pick.hpp"
+
 namespace quicksand::gui {
 namespace {
 
-vtkSmartPointer<vtkActor> outline_actor(const RegionBox& box) {
-  vtkNew<vtkOutlineSource> outline;
-  outline->SetBounds(box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
+vtkSmartPointer<vtkActor> line_actor(vtkAlgorithm* source, double r, double g, double b) {
   vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputConnection(outline->GetOutputPort());
+  mapper->SetInputConnection(source->GetOutputPort());
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(0.85, 0.1, 0.1);
+  actor->GetProperty()->SetColor(r, g, b);
   actor->GetProperty()->SetLineWidth(2.0);
+  actor->GetProperty()->SetRepresentationToWireframe();
+  actor->GetProperty()->LightingOff();
   return actor;
+}
+
+vtkSmartPointer<vtkActor> outline_actor(const Region& region) {
+  if (region.shape == Region::Shape::sphere) {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(region.centre.data());
+    sphere->SetRadius(region.radius);
+    sphere->SetThetaResolution(24);
+    sphere->SetPhiResolution(12);
+    return line_actor(sphere, 0.85, 0.1, 0.1);
+  }
+  vtkNew<vtkOutlineSource> outline;
+  outline->SetBounds(region.bounds().data());
+  return line_actor(outline, 0.85, 0.1, 0.1);
+}
+
+// A cyan cage a little larger than the picked grain, drawn in front of the grains around it.
+vtkSmartPointer<vtkActor> highlight_actor(const render::SnapshotData& snap, long long id) {
+  vtkDataArray* ids = snap.grains->GetPointData()->GetArray("id");
+  vtkDataArray* radius = snap.grains->GetPointData()->GetArray("radius");
+  if (!ids || !radius) return nullptr;
+  for (vtkIdType k = 0; k < ids->GetNumberOfTuples(); ++k) {
+    if (static_cast<long long>(ids->GetTuple1(k)) != id) continue;
+    vtkNew<vtkSphereSource> cage;
+    cage->SetCenter(snap.grains->GetPoint(k));
+    cage->SetRadius(1.15 * radius->GetTuple1(k));
+    cage->SetThetaResolution(16);
+    cage->SetPhiResolution(8);
+    return line_actor(cage, 0.0, 0.85, 0.95);
+  }
+  return nullptr;  // not in this snapshot
 }
 
 void apply(const Camera& c, vtkCamera* camera) {
@@ -62,10 +98,13 @@ void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int widt
   render::FrameOptions options;
   options.field = state.field;
   options.clip_axis = state.clip_axis;
+  options.range = state.colour_range;
   options.width = width;
   options.height = height;
   render::FrameLayers layers = render::compose_frame(data, options);  // throws before any change
   if (state.region) layers.sample->AddActor(outline_actor(*state.region));
+  if (state.picked)
+    if (const auto cage = highlight_actor(data, *state.picked)) layers.sample->AddActor(cage);
   if (state.camera) {
     apply(*state.camera, layers.sample->GetActiveCamera());
     layers.sample->ResetCameraClippingRange();
@@ -74,6 +113,17 @@ void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int widt
   render::attach(layers, window);
   layers_ = layers;
   if (read) snapshot_ = std::move(read);
+}
+
+vtkRenderer* ViewerScene::sample_renderer() const { return layers_ ? layers_->sample.Get() : nullptr; }
+
+std::array<double, 2> ViewerScene::field_range() const {
+  return layers_ ? layers_->field_range : std::array<double, 2>{};
+}
+
+std::optional<long long> ViewerScene::pick(double x, double y) const {
+  if (!layers_) return std::nullopt;
+  return pick_grain(layers_->sample, layers_->grains_shown, x, y);
 }
 
 std::optional<Camera> ViewerScene::camera() const {

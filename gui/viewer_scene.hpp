@@ -1,10 +1,12 @@
 // The run directory the viewer shows and the VTK scene of one of its snapshots: the frame of
-// `quicksand render` (render::compose_frame) with the region's outline and the state's camera, in
-// any render window: the Qt window's and the headless screenshot's are drawn by this one code.
+// `quicksand render` (render::compose_frame) with the region's outline, the picked grain's
+// highlight and the state's camera, in any render window: the Qt window's and the headless
+// screenshot's are drawn by this one code.
 #pragma once
 
 #include <vtkSmartPointer.h>
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -15,6 +17,7 @@
 #include "render/run_reader.hpp"
 
 class vtkRenderWindow;
+class vtkRenderer;
 
 namespace quicksand::gui {
 
@@ -34,9 +37,18 @@ class ViewerScene {
   // window as it was.
   void show(const ViewState& state, vtkRenderWindow* window, int width, int height);
   // The snapshot last shown (valid after a show).
+  bool has_snapshot() const { return snapshot_.has_value(); }
   const render::SnapshotData& snapshot() const { return *snapshot_; }
   // The sample layer's camera as it is now (the user may have turned it); unset before a show.
   std::optional<Camera> camera() const;
+  // The layer the sample is drawn in (null before a show), for the region's 3D widget.
+  vtkRenderer* sample_renderer() const;
+  // The field's colour range in the frame shown.
+  std::array<double, 2> field_range() const;
+  // The grains drawn (null before a show).
+  vtkPolyData* grains_shown() const { return layers_ ? layers_->grains_shown.Get() : nullptr; }
+  // The grain drawn at display pixel (x, y) of the window (VTK's coordinates), if any.
+  std::optional<long long> pick(double x, double y) const;
 
  private:
   std::filesystem::path run_dir_;

@@ -3,6 +3,7 @@
 find_package(X11 REQUIRED)
 add_library(quicksand_render STATIC
   run_reader.cpp
+  series_reader.cpp
   frame.cpp
   x_display.cpp
   headless.cpp

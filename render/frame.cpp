@@ -249,10 +249,12 @@ void require_arrays(const SnapshotData& snap, const std::string& field) {
 
 // Grains as shaded spheres: with a cut, those below the cut plane in one half of the view, so
 // that the cut face shows the inside of the packing. A grain field colours them (its colours go
-// to `field_lut`); with a pore field they stay grey.
+// to `field_lut`); with a pore field they stay grey. The grains drawn go to `grains`.
 vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, const std::string& field,
-                                      vtkSmartPointer<vtkLookupTable>& field_lut) {
-  vtkSmartPointer<vtkPolyData> grains = snap.grains;
+                                      const std::optional<std::array<double, 2>>& range,
+                                      vtkSmartPointer<vtkLookupTable>& field_lut,
+                                      vtkSmartPointer<vtkPolyData>& grains) {
+  grains = snap.grains;
   if (v.cut >= 0)
     grains = keep_side(keep_side(snap.grains, v.cut, v.middle(v.cut), false), v.across, v.middle(v.across), false);
   vtkNew<vtkPointGaussianMapper> mapper;
@@ -266,7 +268,7 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
   } else {
     vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
     const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
-    field_lut = perceptual(0.0, hi);
+    field_lut = range ? perceptual((*range)[0], (*range)[1]) : perceptual(0.0, hi);
     if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
     mapper->SetLookupTable(field_lut);
     mapper->SetScalarModeToUsePointFieldData();
@@ -283,11 +285,14 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
 // The pore cells sliced on the cut plane, in the other half of the view, coloured by the pore
 // field (its colours go to `field_lut`) or else by partition.
 vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View& v, const std::string& field,
+                                           const std::optional<std::array<double, 2>>& fixed,
                                            vtkSmartPointer<vtkLookupTable>& field_lut) {
   const char* cell_field = is_pore_field(field) ? field.c_str() : "partition";
   const auto half = keep_side(slice(snap.pores, v.cut, v.middle(v.cut)), v.across, v.middle(v.across), true);
   const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
-  const auto lut = field == "pore_pressure" ? perceptual(range[0], range[1]) : partition_colours(range[1]);
+  const auto lut = field != "pore_pressure" ? partition_colours(range[1])
+                   : fixed                    ? perceptual((*fixed)[0], (*fixed)[1])
+                                              : perceptual(range[0], range[1]);
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(half);
   mapper->SetLookupTable(lut);
@@ -392,15 +397,21 @@ FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options)
   const int font = std::max(11, options.height / 45);  // pixels
 
   vtkSmartPointer<vtkLookupTable> field_lut;
-  renderer->AddActor(grain_actor(snap, view, options.field, field_lut));
+  vtkSmartPointer<vtkPolyData> grains_shown;
+  renderer->AddActor(grain_actor(snap, view, options.field, options.range, field_lut, grains_shown));
   if (view.cut >= 0) {
-    if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, field_lut));
+    if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, options.range, field_lut));
     add_force_chains(snap, view, options, font, renderer, overlay);
   }
   if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(options.field), false, font));
   add_caption(snap, options, font, overlay);
   place_camera(view, options, renderer);
-  return {renderer, overlay};
+  std::array<double, 2> field_range{};
+  if (field_lut && options.field != "partition") {
+    const double* r = field_lut->GetTableRange();
+    field_range = {r[0], r[1]};
+  }
+  return {renderer, overlay, grains_shown, field_range};
 }
 
 void attach(const FrameLayers& layers, vtkRenderWindow* window) {

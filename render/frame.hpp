@@ -5,11 +5,14 @@
 
 #include <vtkSmartPointer.h>
 
+#include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "render/run_reader.hpp"
 
+class vtkPolyData;
 class vtkRenderWindow;
 class vtkRenderer;
 
@@ -22,6 +25,9 @@ inline constexpr const char* kFields[] = {"pore_pressure", "partition", "coordin
 
 struct FrameOptions {
   std::string field = "pore_pressure";
+  // The field's colour range, the same for every frame of a series; unset: the frame's own range
+  // (from 0 for a grain field). Partitions keep their own colours.
+  std::optional<std::array<double, 2>> range;
   int clip_axis = 1;  // 0-2: cut the sample at the middle of this axis and look along it; -1: no cut
   int width = 1024, height = 768;
 };
@@ -35,6 +41,8 @@ vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display);
 // lacks an array the frame needs.
 struct FrameLayers {
   vtkSmartPointer<vtkRenderer> sample, overlay;
+  vtkSmartPointer<vtkPolyData> grains_shown;  // the grains drawn (the cut leaves some out)
+  std::array<double, 2> field_range{};          // the field's colour range (0, 0 for partition)
 };
 FrameLayers compose_frame(const SnapshotData& snapshot, const FrameOptions& options);
 // Adds the layers to a window (two layers, the overlay beneath) and takes them out again.

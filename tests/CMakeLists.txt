@@ -70,11 +70,14 @@ if(QUICKSAND_BUILDS_VIEWER)
                                             quicksand_warnings)
   target_compile_definitions(test_viewer PRIVATE QUICKSAND_VIEWER_RUN="${CMAKE_CURRENT_BINARY_DIR}/gui/run"
                                                  QUICKSAND_VIEWER_LONG_RUN="${CMAKE_CURRENT_BINARY_DIR}/reliability/memory_flat"
+                                                 QUICKSAND_VIEWER_TRIAXIAL_RUN="${CMAKE_CURRENT_BINARY_DIR}/gui/triaxial"
                                                  QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
   add_dependencies(test_viewer quicksand)
   add_test(NAME gui.write_run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_pore.toml
                                       -o ${CMAKE_CURRENT_BINARY_DIR}/gui/run --overwrite)
-  set_tests_properties(gui.write_run PROPERTIES FIXTURES_SETUP viewer_run)
+  add_test(NAME gui.write_triaxial COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/view_triaxial.toml
+                                           -o ${CMAKE_CURRENT_BINARY_DIR}/gui/triaxial --overwrite)
+  set_tests_properties(gui.write_run gui.write_triaxial PROPERTIES FIXTURES_SETUP viewer_run)
   add_test(NAME gui.viewer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui/run_under_xvfb.sh $<TARGET_FILE:test_viewer>)
   set_tests_properties(gui.viewer PROPERTIES FIXTURES_REQUIRED "viewer_run;memory_run" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "Totals: [0-9]+ passed, 0 failed")

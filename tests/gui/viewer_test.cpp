@@ -1,14 +1,22 @@
 // The viewer's real window driven by Qt Test on a run made from tests/data/tiny_pore.toml (2000
 // grains with pore water, three snapshots): the slider shows a snapshot's time, step and strain;
-// the region panel's numbers are those of the plugin's filters on the same snapshot and box; a
-// run still writing gains snapshots; a folder with no run and a broken snapshot are reported in
-// the status bar and the window stays usable; a saved view state reopens the same view, and the
-// headless screenshot of it matches the window's own.
+// the region panel's numbers are those of the plugin's filters on the same snapshot and box or
+// sphere, also after a drag of the region's widget and over every snapshot; a click picks the
+// grain drawn there; the series chart's cursor sits on the snapshot's row; a fixed colour range
+// stays over time; a triaxial run shows both stages; a run still writing gains snapshots; a
+// folder with no run and a broken snapshot are reported in the status bar and the window stays
+// usable; a saved view state reopens the same view, and the headless screenshot of it matches
+// the window's own.
 #include <QApplication>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest/QtTest>
 #include <vtkBox.h>
+#include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkIdList.h>
+#include <vtkRenderer.h>
+#include <vtkSphere.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
@@ -27,16 +35,39 @@
 #include <string>
 
 #include "gui/main_window.hpp"
+#include "gui/region_widget.hpp"
+#include "gui/series_chart.hpp"
 #include "render/run_reader.hpp"
+#include "render/series_reader.hpp"
 
 namespace fs = std::filesystem;
 using quicksand::gui::MainWindow;
-using quicksand::gui::RegionBox;
+using quicksand::gui::Region;
 
 namespace {
 
 const fs::path kRun = QUICKSAND_VIEWER_RUN;
 const fs::path kLongRun = QUICKSAND_VIEWER_LONG_RUN;  // reliability.memory_flat's, 16 snapshots
+const fs::path kTriaxialRun = QUICKSAND_VIEWER_TRIAXIAL_RUN;  // tests/data/view_triaxial.toml's
+
+quicksand::render::SnapshotData snapshot_of(const fs::path& run, int index) {
+  return quicksand::render::read_snapshot(quicksand::render::read_run_collection(run).at(index).vtm);
+}
+
+// The plugin's filters on a snapshot and an implicit function, as a ParaView user would apply them.
+struct Filtered {
+  vtkNew<vtkQuicksandStress> stress;
+  vtkNew<vtkQuicksandCoordination> cn;
+  Filtered(const quicksand::render::SnapshotData& snap, vtkImplicitFunction* region) {
+    stress->SetInputData(snap.contacts);
+    stress->SetImplicitFunction(region);
+    stress->Update();
+    cn->SetInputData(snap.grains);
+    cn->SetContactsData(snap.contacts);
+    cn->SetImplicitFunction(region);
+    cn->Update();
+  }
+};
 
 double resident_mb() {
   std::ifstream in("/proc/self/status");
@@ -130,7 +161,7 @@ class ViewerTest : public QObject {
     const auto entries = quicksand::render::read_run_collection(kRun);
     const auto snap = quicksand::render::read_snapshot(entries[1].vtm);
     // Off the centre and not cubic, so that a swapped axis or bound would show.
-    RegionBox box = quicksand::gui::central_box(snap, 0.5);
+    Region box = quicksand::gui::central_region(snap, Region::Shape::box, 0.5);
     box.hi[0] += 1e-3;
     box.lo[2] -= 0.5e-3;
     w.set_region(box);
@@ -139,15 +170,9 @@ class ViewerTest : public QObject {
 
     vtkNew<vtkBox> region;
     region->SetBounds(box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
-    vtkNew<vtkQuicksandStress> stress;
-    stress->SetInputData(snap.contacts);
-    stress->SetImplicitFunction(region);
-    stress->Update();
-    vtkNew<vtkQuicksandCoordination> cn;
-    cn->SetInputData(snap.grains);
-    cn->SetContactsData(snap.contacts);
-    cn->SetImplicitFunction(region);
-    cn->Update();
+    Filtered filtered(snap, region);
+    vtkQuicksandStress* stress = filtered.stress;
+    vtkQuicksandCoordination* cn = filtered.cn;
     QVERIFY(close(m.p_eff, field(stress, "p_eff")));
     QVERIFY(close(m.q_eff, field(stress, "q_eff")));
     QVERIFY(close(m.contacts, field(stress, "contacts_in_region")));
@@ -159,6 +184,222 @@ class ViewerTest : public QObject {
     QVERIFY2(w.region_text().contains(QString::number(m.p_eff, 'g', 6)), qPrintable(w.region_text()));
     w.set_region(std::nullopt);
     QVERIFY(!w.region_measures().has_value());
+  }
+
+  // A sphere, and a drag of the region's 3D widget: the panel follows, and its numbers are the
+  // filters' on the region the widget now holds (1e-12), which is where the drag ended.
+  void draggedRegionIsTheFilters() {
+    MainWindow w(kRun);
+    w.show();
+    const auto snap = snapshot_of(kRun, 2);
+    const Region sphere = quicksand::gui::central_region(snap, Region::Shape::sphere, 0.6);
+    w.set_region(sphere);
+    QVERIFY(w.region_widget().region() == sphere);
+    Region moved = sphere;
+    moved.centre[0] += 1e-3;
+    moved.radius *= 0.8;
+    w.region_widget().drag_to(moved);
+    QVERIFY(w.state().region && w.state().region->shape == Region::Shape::sphere);
+    QVERIFY(std::abs(w.state().region->centre[0] - moved.centre[0]) < 1e-12 &&
+            std::abs(w.state().region->radius - moved.radius) < 1e-12);
+    vtkNew<vtkSphere> ball;
+    ball->SetCenter(w.state().region->centre.data());
+    ball->SetRadius(w.state().region->radius);
+    Filtered in_sphere(snap, ball);
+    const auto& m = *w.region_measures();
+    QVERIFY(close(m.p_eff, field(in_sphere.stress, "p_eff")) && close(m.q_eff, field(in_sphere.stress, "q_eff")));
+    QVERIFY(close(m.cn, field(in_sphere.cn, "cn")) && close(m.grains, field(in_sphere.cn, "grains_in_region")));
+    QVERIFY(m.grains > 20 && m.p_eff > 100.0);
+
+    Region box = quicksand::gui::central_region(snap, Region::Shape::box, 0.5);
+    w.set_region(box);
+    box.lo[1] += 1e-3;
+    box.hi[2] += 0.5e-3;
+    w.region_widget().drag_to(box);
+    const Region held = *w.state().region;
+    for (int a = 0; a < 3; ++a) QVERIFY(std::abs(held.lo[a] - box.lo[a]) < 1e-12 && std::abs(held.hi[a] - box.hi[a]) < 1e-12);
+    vtkNew<vtkBox> cuboid;
+    cuboid->SetBounds(held.lo[0], held.hi[0], held.lo[1], held.hi[1], held.lo[2], held.hi[2]);
+    Filtered in_box(snap, cuboid);
+    QVERIFY(close(w.region_measures()->p_eff, field(in_box.stress, "p_eff")));
+    QVERIFY(close(w.region_measures()->cn_mech, field(in_box.cn, "cn_mech")));
+  }
+
+  // A click on a grain picks the grain drawn there: the frontmost drawn grain, clicked at its
+  // centre, is the one nothing drawn can hide. Its panel counts its contacts and pore cells as the
+  // files hold them; the pick stays through time; a drag or a click on the background picks nothing.
+  void clickPicksTheGrainDrawnThere() {
+    MainWindow w(kRun);
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.set_snapshot(2);
+    vtkRenderer* renderer = w.scene()->sample_renderer();
+    vtkPolyData* shown = w.scene()->grains_shown();
+    double eye[3], focus[3];
+    renderer->GetActiveCamera()->GetPosition(eye);
+    renderer->GetActiveCamera()->GetFocalPoint(focus);
+    const double dn = std::sqrt(std::pow(eye[0] - focus[0], 2) + std::pow(eye[1] - focus[1], 2) + std::pow(eye[2] - focus[2], 2));
+    vtkIdType front = -1;
+    double best = -1e300;
+    for (vtkIdType k = 0; k < shown->GetNumberOfPoints(); ++k) {
+      const double* p = shown->GetPoint(k);
+      const double height = ((p[0] - focus[0]) * (eye[0] - focus[0]) + (p[1] - focus[1]) * (eye[1] - focus[1]) +
+                             (p[2] - focus[2]) * (eye[2] - focus[2])) / dn +
+                            shown->GetPointData()->GetArray("radius")->GetTuple1(k);
+      if (height > best) best = height, front = k;
+    }
+    const long long id = static_cast<long long>(shown->GetPointData()->GetArray("id")->GetTuple1(front));
+    const double* centre = shown->GetPoint(front);
+    renderer->SetWorldPoint(centre[0], centre[1], centre[2], 1.0);
+    renderer->WorldToDisplay();
+    const double* d = renderer->GetDisplayPoint();
+    const double ratio = w.view_widget()->devicePixelRatioF();
+    const QPoint at(static_cast<int>(std::lround(d[0] / ratio)), w.view_widget()->height() - 1 - static_cast<int>(std::lround(d[1] / ratio)));
+
+    QTest::mousePress(w.view_widget(), Qt::LeftButton, {}, at);
+    QTest::mouseMove(w.view_widget(), at + QPoint(60, 0));
+    QTest::mouseRelease(w.view_widget(), Qt::LeftButton, {}, at + QPoint(60, 0));
+    QVERIFY(!w.state().picked);  // a drag turns the view
+    w.set_snapshot(2);  // the turned camera is kept; put the frame's back
+    w.set_clip_axis(1);
+    QTest::mouseClick(w.view_widget(), Qt::LeftButton, {}, QPoint(3, 3));
+    QVERIFY(!w.state().picked);  // the background
+    QTest::mouseClick(w.view_widget(), Qt::LeftButton, {}, at);
+    QVERIFY2(w.state().picked == id, qPrintable(QString("picked %1, expected %2").arg(w.state().picked.value_or(-1)).arg(id)));
+    QVERIFY2(w.grain_text().startsWith(QString("grain %1\n").arg(id)), qPrintable(w.grain_text()));
+
+    const auto snap = snapshot_of(kRun, 2);
+    const auto& g = *w.grain_report();
+    int contacts = 0;
+    for (vtkIdType k = 0; k < snap.contacts->GetNumberOfCells(); ++k)
+      contacts += snap.contacts->GetCellData()->GetArray("id_i")->GetTuple1(k) == id ||
+                  snap.contacts->GetCellData()->GetArray("id_j")->GetTuple1(k) == id;
+    QCOMPARE(static_cast<int>(g.contacts.size()), contacts);
+    int cells = 0;
+    for (vtkIdType c = 0; c < snap.pores->GetNumberOfCells(); ++c) {
+      vtkNew<vtkIdList> points;
+      snap.pores->GetCellPoints(c, points);
+      for (vtkIdType p = 0; p < points->GetNumberOfIds(); ++p)
+        cells += snap.grains->GetPointData()->GetArray("id")->GetTuple1(points->GetId(p)) == id;
+    }
+    QVERIFY(cells > 0);
+    QCOMPARE(g.pore_cells, cells);
+    w.set_snapshot(0);  // the pick stays
+    QVERIFY(w.grain_report().has_value() && w.grain_report()->id == id);
+  }
+
+  // The run's series chart: series.csv's columns, the cursor on the row of the snapshot's step.
+  void seriesChartMarksTheSnapshot() {
+    MainWindow w(kRun);
+    w.show();
+    w.set_snapshot(1);
+    const auto series = quicksand::render::read_series(kRun / "series.csv");
+    const auto& curves = w.series_chart().curves();
+    QCOMPARE(curves.size(), std::size_t{2});
+    QVERIFY(curves[0].x == series.column("p_eff") && curves[0].y == series.column("q_eff"));
+    QVERIFY(curves[1].x == series.column("p") && curves[1].y == series.column("q"));
+    QVERIFY(curves[0].cursor >= 0);
+    QCOMPARE(series.column("step")[curves[0].cursor], double(snapshot_of(kRun, 1).step));
+    w.set_series_plot(2);
+    QVERIFY(w.series_chart().curves()[0].y == series.column("u_b"));
+    const QImage image = const_cast<quicksand::gui::SeriesChart&>(w.series_chart()).grab().toImage();
+    int drawn = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) drawn += image.pixelColor(x, y) != Qt::white;
+    QVERIFY2(drawn > 500, qPrintable(QString("%1 pixels drawn").arg(drawn)));
+  }
+
+  // The region over every snapshot: each row the filters' on that snapshot, region and whole
+  // sample; saved as CSV with every digit.
+  void regionOverEverySnapshotIsTheFilters() {
+    MainWindow w(kRun);
+    w.show();
+    const Region box = quicksand::gui::central_region(snapshot_of(kRun, 0), Region::Shape::box, 0.5);
+    w.set_region(box);
+    QVERIFY2(w.compute_region_series(), qPrintable(w.status_text()));
+    const auto& rows = w.region_rows();
+    QCOMPARE(static_cast<int>(rows.size()), w.snapshot_count());
+    vtkNew<vtkBox> cuboid;
+    cuboid->SetBounds(box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
+    for (int i = 0; i < w.snapshot_count(); ++i) {
+      const auto snap = snapshot_of(kRun, i);
+      Filtered in_box(snap, cuboid), whole(snap, nullptr);
+      QCOMPARE(rows[i].step, snap.step);
+      QVERIFY(close(rows[i].region.p_eff, field(in_box.stress, "p_eff")));
+      QVERIFY(close(rows[i].region.cn, field(in_box.cn, "cn")));
+      QVERIFY(close(rows[i].sample.p_eff, field(whole.stress, "p_eff")));
+      QVERIFY(close(rows[i].sample.q_eff, field(whole.stress, "q_eff")));
+    }
+    QCOMPARE(w.region_chart().curves().size(), std::size_t{4});
+    const fs::path csv = fs::temp_directory_path() / ("quicksand-viewer-region-" + std::to_string(QCoreApplication::applicationPid()) + ".csv");
+    QVERIFY(w.save_region_series(QString::fromStdString(csv.string())));
+    const auto saved = quicksand::render::read_series(csv);
+    QCOMPARE(saved.rows(), rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      QCOMPARE(saved.column("p_eff")[i], rows[i].region.p_eff);
+      QCOMPARE(saved.column("sample_q_eff")[i], rows[i].sample.q_eff);
+      QCOMPARE(saved.column("step")[i], double(rows[i].step));
+    }
+    fs::remove(csv);
+  }
+
+  // A fixed colour range holds over every snapshot and is dropped for another field.
+  void colourRangeFixedOverTime() {
+    MainWindow w(kRun);
+    w.show();
+    w.set_snapshot(1);
+    const auto own1 = w.scene()->field_range();
+    w.set_snapshot(2);
+    QVERIFY(w.scene()->field_range() != own1);  // the pore pressure rises: each frame its own
+    w.set_colour_range(std::array{-100.0, 5000.0});
+    for (int i : {0, 1, 2}) {
+      w.set_snapshot(i);
+      QVERIFY(w.scene()->field_range() == (std::array{-100.0, 5000.0}));
+    }
+    w.set_colour_range(std::array{5.0, 1.0});
+    QVERIFY2(w.status_text().contains("low end must be below"), qPrintable(w.status_text()));
+    QVERIFY(w.state().colour_range == (std::array{-100.0, 5000.0}));
+    w.set_field("velocity");
+    QVERIFY(!w.state().colour_range);
+    QCOMPARE(w.scene()->field_range()[0], 0.0);
+  }
+
+  // A triaxial run: the shear's snapshots, and the compression's in the stage box, each with its
+  // own series; a saved state keeps the stage, and the headless screenshot draws it.
+  void triaxialRunShowsBothStages() {
+    MainWindow w(kTriaxialRun);
+    w.show();
+    QCOMPARE(w.stages(), QStringList({"shear", "compression"}));
+    const int shear = static_cast<int>(quicksand::render::read_run_collection(kTriaxialRun).size());
+    const int compression = static_cast<int>(quicksand::render::read_run_collection(kTriaxialRun / "compression").size());
+    QVERIFY(shear >= 2 && compression > shear);
+    QCOMPARE(w.snapshot_count(), shear);
+    w.set_stage("compression");
+    QCOMPARE(w.snapshot_count(), compression);
+    QCOMPARE(w.snapshot_index(), compression - 1);
+    QVERIFY2(w.status_text().isEmpty(), qPrintable(w.status_text()));  // dry: a grain field shown
+    QCOMPARE(QString::fromStdString(w.state().field), QString("coordination"));
+    QCOMPARE(w.series_chart().curves()[0].x.size(),
+             quicksand::render::read_series(kTriaxialRun / "compression" / "series.csv").rows());
+    const fs::path dir = fs::temp_directory_path() / ("quicksand-viewer-stage-" + std::to_string(QCoreApplication::applicationPid()));
+    fs::create_directories(dir);
+    QVERIFY(w.save_state(QString::fromStdString((dir / "view.json").string())));
+    QCOMPARE(MainWindow(kTriaxialRun, quicksand::gui::read_view_state(dir / "view.json")).snapshot_count(), compression);
+    const std::string command = std::string(QUICKSAND_BIN) + " view " + kTriaxialRun.string() + " --state " +
+                                (dir / "view.json").string() + " --screenshot " + (dir / "s.png").string() + " > /dev/null";
+    QCOMPARE(std::system(command.c_str()), 0);
+    QVERIFY(fs::file_size(dir / "s.png") > 1000);
+    std::ofstream(dir / "bad.json") << R"({"stage": "drained"})";
+    try {
+      quicksand::gui::read_view_state(dir / "bad.json");
+      QFAIL("a state of stage 'drained' was read");
+    } catch (const quicksand::gui::ViewStateError& e) {
+      QVERIFY2(std::string(e.what()).find("key 'stage': expected \"shear\" or \"compression\"") != std::string::npos, e.what());
+    }
+    fs::remove_all(dir);
+    MainWindow plain(kRun);
+    QVERIFY(plain.stages().isEmpty());
   }
 
   // A run still writing: run.pvd lists two snapshots, then three; following the newest moves there.
@@ -211,9 +452,7 @@ class ViewerTest : public QObject {
     MainWindow w(kLongRun);
     w.show();
     QVERIFY2(w.snapshot_count() >= 10, qPrintable(w.status_text()));
-    w.set_region(quicksand::gui::central_box(quicksand::render::read_snapshot(
-                                                 quicksand::render::read_run_collection(kLongRun)[0].vtm),
-                                             0.5));
+    w.set_region(quicksand::gui::central_region(snapshot_of(kLongRun, 0), Region::Shape::box, 0.5));
     double after[3];
     for (double& mb : after) {
       for (int i = 0; i < w.snapshot_count(); ++i) {
@@ -233,15 +472,16 @@ class ViewerTest : public QObject {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const QString state = QString::fromStdString((dir / "view.json").string());
-    const RegionBox box = quicksand::gui::central_box(
-        quicksand::render::read_snapshot(quicksand::render::read_run_collection(kRun)[1].vtm), 0.4);
+    const Region sphere = quicksand::gui::central_region(snapshot_of(kRun, 1), Region::Shape::sphere, 0.4);
     {
       MainWindow w(kRun);
       w.resize(900, 700);
       w.show();
       w.set_snapshot(1);
       w.set_field("coordination");
-      w.set_region(box);
+      w.set_colour_range(std::array{1.0, 9.0});
+      w.set_region(sphere);
+      w.set_picked(7);
       QVERIFY(w.save_state(state));
     }
     MainWindow again(kRun, quicksand::gui::read_view_state(state.toStdString()));
@@ -249,7 +489,10 @@ class ViewerTest : public QObject {
     again.show();
     QCOMPARE(again.snapshot_index(), 1);
     QCOMPARE(QString::fromStdString(again.state().field), QString("coordination"));
-    QVERIFY(again.state().region == box);
+    QVERIFY(again.state().region == sphere);
+    QVERIFY(again.state().colour_range == (std::array{1.0, 9.0}));
+    QVERIFY(again.state().picked == 7);
+    QVERIFY(again.grain_report().has_value() && again.grain_report()->id == 7);
     QVERIFY(again.state().camera.has_value());
     QVERIFY(again.region_measures().has_value());
 
