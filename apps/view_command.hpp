@@ -1,5 +1,6 @@
 // `quicksand view RUN`: the Qt viewer's window on a run directory (gui/), or with --screenshot
-// the same view drawn offscreen into a PNG, for scripts and CI.
+// the same view drawn offscreen into a PNG, for scripts and CI (with --window: the whole window,
+// its panels included).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@ namespace quicksand::apps {
 
 struct ViewArgs {
   std::string run_dir, state, screenshot, size = "1200x800";
+  bool window = false;
 };
 
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);

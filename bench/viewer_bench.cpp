@@ -1,7 +1,7 @@
 // The viewer's speed on a run directory (issue 15's targets, on the 14000-grain run of
 // bench/viewer_14000.toml): the window's first frame within 2 s of the command, a snapshot change
-// redrawn within 0.3 s, a region move measured and shown within 0.1 s; and its resident memory
-// while it plays through every snapshot. Run under a display (xvfb-run); prints a summary and
+// redrawn within 0.3 s (playing forward, and a jump to a snapshot not read yet), a region move
+// measured and redrawn within 0.1 s; and its resident memory as it goes through every snapshot. Run under a display (xvfb-run); prints a summary and
 // `RESULT {json}`. Timed on the real window, as a user sees it; never a test.
 #include <QApplication>
 #include <QSurfaceFormat>
@@ -83,24 +83,34 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  std::vector<double> snapshot_s, region_s, memory_mb;
+  // Playing: the next snapshot, a play interval after the last (its read has had time to run in
+  // the background); a jump: a snapshot two back, read on demand; a region move: the box shifted.
+  std::vector<double> play_s, jump_s, region_s, memory_mb;
   const auto region = quicksand::gui::central_region(window.scene()->snapshot(), quicksand::gui::Region::Shape::box, 0.5);
+  const int n = window.snapshot_count();
   for (int r = 0; r < rounds; ++r) {
-    for (int i = 0; i < window.snapshot_count(); ++i) {
-      snapshot_s.push_back(timed([&] { window.set_snapshot(i); }));
+    for (int i = 0; i < n; ++i) {
+      window.set_snapshot(i);
+      const auto wait = Clock::now();
+      while (seconds_since(wait) < 0.3) QApplication::processEvents();
+      play_s.push_back(timed([&] { window.set_snapshot((i + 1) % n); }));
+      jump_s.push_back(timed([&] { window.set_snapshot((i + n - 1) % n); }));
       auto moved = region;
       for (int a = 0; a < 3; ++a) moved.lo[a] += 1e-4 * (i + 1), moved.hi[a] += 1e-4 * (i + 1);
       region_s.push_back(timed([&] { window.set_region(moved); }));
     }
     memory_mb.push_back(resident_mb());
   }
+  const auto max = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
   const nlohmann::json result = {
-      {"run", run}, {"snapshots", window.snapshot_count()}, {"first_frame_s", first_frame},
-      {"snapshot_change_median_s", median(snapshot_s)}, {"snapshot_change_max_s", *std::max_element(snapshot_s.begin(), snapshot_s.end())},
-      {"region_move_median_s", median(region_s)}, {"region_move_max_s", *std::max_element(region_s.begin(), region_s.end())},
+      {"run", run}, {"snapshots", n}, {"first_frame_s", first_frame},
+      {"play_step_median_s", median(play_s)}, {"play_step_max_s", max(play_s)},
+      {"jump_median_s", median(jump_s)}, {"jump_max_s", max(jump_s)},
+      {"region_move_median_s", median(region_s)}, {"region_move_max_s", max(region_s)},
       {"resident_mb_after_each_round", memory_mb}};
-  std::cout << "first frame " << first_frame << " s after the command; snapshot change median "
-            << median(snapshot_s) << " s; region move median " << median(region_s) << " s; resident memory "
-            << memory_mb.front() << " -> " << memory_mb.back() << " MB\nRESULT " << result.dump() << "\n";
+  std::cout << "first frame " << first_frame << " s after the command; next snapshot (playing) median "
+            << median(play_s) << " s; a jump to a snapshot not read median " << median(jump_s)
+            << " s; region move median " << median(region_s) << " s; resident memory " << memory_mb.front()
+            << " -> " << memory_mb.back() << " MB\nRESULT " << result.dump() << "\n";
   return 0;
 }

@@ -8,6 +8,7 @@ add_library(quicksand_gui STATIC
   grain_pick.cpp
   panel_text.cpp
   series_chart.cpp
+  snapshot_prefetch.cpp
   view_state.cpp
   viewer_scene.cpp
   main_window.cpp

@@ -60,6 +60,7 @@ MainWindow::MainWindow(std::filesystem::path run_dir, ViewState state)
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   view_->setRenderWindow(window);
   window_ = window;
+  window_->SetMultiSamples(0);
   view_->installEventFilter(this);
   setCentralWidget(view_);
   region_widget_ = std::make_unique<RegionWidget>(view_->interactor(), [this](const Region& r) { set_region(r); });
@@ -88,7 +89,7 @@ void MainWindow::build_time_bar() {
   time_bar->addWidget(slider_);
   time_bar->addWidget(time_label_);
   time_bar->addWidget(follow_);
-  time_bar->addWidget(stage_);
+  stage_action_ = time_bar->addWidget(stage_);
   addToolBar(Qt::BottomToolBarArea, time_bar);
   connect(slider_, &QSlider::valueChanged, this, [this](int v) { if (!updating_) set_snapshot(v); });
   connect(play_, &QPushButton::toggled, this, [this](bool on) { on ? play_timer_.start(kPlayMs) : play_timer_.stop(); });
@@ -233,7 +234,7 @@ void MainWindow::open_run() {
   updating_ = true;
   stage_->clear();
   stage_->addItems(stages());
-  stage_->setVisible(!stages().isEmpty());
+  stage_action_->setVisible(!stages().isEmpty());
   stage_->setCurrentText(state_.stage.empty() ? "shear" : QString::fromStdString(state_.stage));
   updating_ = false;
   try {
@@ -244,6 +245,7 @@ void MainWindow::open_run() {
     return;
   }
   read_series();
+  update_region_chart();
   redraw();
 }
 
@@ -284,6 +286,7 @@ void MainWindow::set_series_plot(int choice) {
     report(e.what());
     curves.clear();
   }
+  if (curves.empty()) y_label = tr("No rows in %1 yet.").arg(QString::fromStdString((stage_dir() / "series.csv").string()));
   series_chart_->set_curves(std::move(curves), x_label, y_label);
   update_series_cursor();
 }
@@ -360,8 +363,16 @@ bool MainWindow::pick_at(const QPoint& point) {
   return true;
 }
 
+// A resized view is composed again (the caption, the colour bars and the camera fit its size),
+// once the resizing stops for this event loop's turn.
 bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
-  if (watched == view_ && event->type() == QEvent::MouseButtonPress) {
+  if (watched == view_ && event->type() == QEvent::Resize && !redraw_pending_) {
+    redraw_pending_ = true;
+    QTimer::singleShot(0, this, [this] {
+      redraw_pending_ = false;
+      redraw();
+    });
+  } else if (watched == view_ && event->type() == QEvent::MouseButtonPress) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     if (mouse->button() == Qt::LeftButton) press_ = mouse->pos();
   } else if (watched == view_ && event->type() == QEvent::MouseButtonRelease) {
@@ -411,7 +422,8 @@ bool MainWindow::compute_region_series() {
 }
 
 void MainWindow::update_region_chart() {
-  if (region_rows_.empty()) return region_chart_->set_curves({}, tr("eps_z"), tr("the region: press Over every snapshot"));
+  if (region_rows_.empty())
+    return region_chart_->set_curves({}, tr("eps_z"), tr("The region's p' and q' over every snapshot, beside the whole sample's: set a region, then press \"Over every snapshot\"."));
   Curve region_p{"region p'", {}, {}, QColor(31, 119, 180)}, sample_p{"sample p'", {}, {}, QColor(31, 119, 180), true};
   Curve region_q{"region q'", {}, {}, QColor(214, 39, 40)}, sample_q{"sample q'", {}, {}, QColor(214, 39, 40), true};
   for (const RegionSeriesRow& r : region_rows_) {

@@ -24,6 +24,7 @@
 #include "gui/viewer_scene.hpp"
 #include "render/series_reader.hpp"
 
+class QAction;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
@@ -118,6 +119,7 @@ class MainWindow : public QMainWindow {
   QString status_;
   bool updating_ = false;  // widgets set from the state: no feedback into it
   QPoint press_;           // where the left button went down (a click picks, a drag turns)
+  bool redraw_pending_ = false;  // a resize asked for one
 
   QVTKOpenGLNativeWidget* view_ = nullptr;
   vtkGenericOpenGLRenderWindow* window_ = nullptr;
@@ -127,6 +129,7 @@ class MainWindow : public QMainWindow {
   QPushButton* play_ = nullptr;
   QCheckBox* follow_ = nullptr;
   QComboBox* stage_ = nullptr;
+  QAction* stage_action_ = nullptr;  // the stage box's place in the time bar (shown for a triaxial run)
   QComboBox* field_ = nullptr;
   QCheckBox* fix_range_ = nullptr;
   QDoubleSpinBox* range_[2] = {};

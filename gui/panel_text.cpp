@@ -19,6 +19,9 @@ QString describe(const RegionMeasures& m) {
                      .arg(m.grains).arg(m.contacts);
   for (int r = 0; r < 3; ++r)
     text += "\n  " + number(m.stress[3 * r]) + "  " + number(m.stress[3 * r + 1]) + "  " + number(m.stress[3 * r + 2]);
+  if (m.water)
+    text += QObject::tr("\npore water: mean pressure %1 Pa, volumetric strain %2 (%3 cells)")
+                .arg(number(m.water->pore_pressure)).arg(number(m.water->volumetric_strain)).arg(m.water->cells);
   return text;
 }
 

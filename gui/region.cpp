@@ -5,6 +5,7 @@
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkQuicksandCoordination.h>
+#include <vtkQuicksandPoreWater.h>
 #include <vtkQuicksandStress.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphere.h>
@@ -97,6 +98,19 @@ RegionMeasures measure(const render::SnapshotData& snapshot, vtkImplicitFunction
   m.cn = field_value(c, "cn");
   m.cn_mech = field_value(c, "cn_mech");
   m.grains = field_value(c, "grains_in_region");
+  if (snapshot.pores) {
+    for (const char* name : {"pore_pressure", "volume", "reference_volume"})
+      render::require_cell_array(snapshot.pores, name, snapshot.pores_file);
+    vtkNew<vtkQuicksandPoreWater> pores;
+    pores->SetInputData(snapshot.pores);
+    pores->SetImplicitFunction(inside);
+    pores->Update();
+    vtkDataObject* w = pores->GetOutputDataObject(0);
+    m.water = RegionMeasures::Water{field_value(w, "pore_pressure_mean"),
+                                    field_value(w, "volumetric_strain"),
+                                    field_value(w, "water_volume"),
+                                    field_value(w, "cells_in_region")};
+  }
   return m;
 }
 

@@ -1,9 +1,11 @@
 // A sub-volume of the sample, a box or a sphere, and what the plugin's filters measure inside it
-// (the viewer's region panel): every number comes from vtkQuicksandStress and
-// vtkQuicksandCoordination, so the panel shows what ParaView with the plugin would.
+// (the viewer's region panel): every number comes from vtkQuicksandStress,
+// vtkQuicksandCoordination and vtkQuicksandPoreWater, so the panel shows what ParaView with the
+// plugin would.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "render/run_reader.hpp"
@@ -39,6 +41,14 @@ struct RegionMeasures {
   double p_eff = 0.0, q_eff = 0.0;  // Pa
   double cn = 0.0, cn_mech = 0.0;
   double grains = 0.0, contacts = 0.0;  // inside the region
+  // The pore water of the cells whose centroid is inside (vtkQuicksandPoreWater); unset when dry.
+  struct Water {
+    double pore_pressure = 0.0;      // Pa, sum u V / sum V
+    double volumetric_strain = 0.0;  // 1 - sum V / sum V0
+    double volume = 0.0;             // m^3
+    double cells = 0.0;
+  };
+  std::optional<Water> water;
 };
 
 // Throws RunReadError naming the file when a snapshot lacks an array the filters read.

@@ -25,14 +25,15 @@ void write_region_series(const std::vector<RegionSeriesRow>& rows, const std::fi
   {
     std::ofstream out(temporary);
     out << "step,time,eps_z,p_eff,q_eff,sigma_xx,sigma_yy,sigma_zz,cn,cn_mech,grains,contacts,"
-           "sample_p_eff,sample_q_eff,sample_cn,sample_cn_mech\n";
+           "sample_p_eff,sample_q_eff,sample_cn,sample_cn_mech,pore_pressure,sample_pore_pressure\n";
     char line[512];
     for (const RegionSeriesRow& r : rows) {
       const RegionMeasures &m = r.region, &s = r.sample;
       std::snprintf(line, sizeof line,
-                    "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
                     r.step, r.time, r.axial_strain, m.p_eff, m.q_eff, m.stress[0], m.stress[4], m.stress[8], m.cn,
-                    m.cn_mech, m.grains, m.contacts, s.p_eff, s.q_eff, s.cn, s.cn_mech);
+                    m.cn_mech, m.grains, m.contacts, s.p_eff, s.q_eff, s.cn, s.cn_mech,
+                    m.water ? m.water->pore_pressure : 0.0, s.water ? s.water->pore_pressure : 0.0);
       out << line;
     }
     if (!out) throw std::runtime_error(temporary.string() + ": cannot write the region's series");

@@ -25,8 +25,8 @@ std::vector<RegionSeriesRow> region_series(const std::vector<render::SnapshotEnt
                                            const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // One row per snapshot: step, time, eps_z, then the region's p_eff, q_eff, sigma_xx .. sigma_zz,
-// cn, cn_mech, grains, contacts, then the whole sample's p_eff, q_eff, cn, cn_mech; 17 significant
-// digits. Written under a temporary name and renamed; throws std::runtime_error naming the file.
+// cn, cn_mech, grains, contacts, then the whole sample's p_eff, q_eff, cn, cn_mech, then the mean
+// pore pressure of the region's cells and of all cells (0 when dry); 17 significant digits. Written under a temporary name and renamed; throws std::runtime_error naming the file.
 void write_region_series(const std::vector<RegionSeriesRow>& rows, const std::filesystem::path& csv);
 
 }  // namespace quicksand::gui

@@ -33,9 +33,13 @@ RegionWidget::RegionWidget(vtkRenderWindowInteractor* interactor, std::function<
   box_->RotationEnabledOff();  // the filters' vtkBox is axis-aligned
   vtkNew<vtkSphereRepresentation> sphere;
   sphere->SetRepresentationToWireframe();
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(12);
   sphere->HandleVisibilityOn();
-  sphere->RadialLineOn();
+  sphere->HandleTextOff();
+  sphere->RadialLineOff();
   sphere->GetSphereProperty()->SetColor(0.85, 0.1, 0.1);
+  sphere->GetSphereProperty()->SetOpacity(0.35);
   sphere_->SetRepresentation(sphere);
   end_of_drag_->SetClientData(this);
   end_of_drag_->SetCallback(&RegionWidget::on_end_of_drag);

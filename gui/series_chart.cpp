@@ -58,6 +58,11 @@ void SeriesChart::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.setRenderHint(QPainter::Antialiasing);
   painter.fillRect(rect(), Qt::white);
+  if (curves_.empty()) {  // nothing to chart yet: the labels say why
+    painter.setPen(QColor(120, 120, 120));
+    painter.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, y_label_);
+    return;
+  }
   const QFontMetrics fm = painter.fontMetrics();
   const QRectF plot(fm.horizontalAdvance("-0.0000e+00") + 8, fm.height() + 6,
                     width() - fm.horizontalAdvance("-0.0000e+00") - 16, height() - 3 * fm.height() - 14);

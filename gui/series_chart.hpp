@@ -1,6 +1,6 @@
 // A small line chart drawn with QPainter (the viewer's stress path and the region's series): curves
 // of y against x with labelled axes, a legend, and a cursor marking one point of each curve (the
-// snapshot shown).
+// snapshot shown). With no curve it shows its y label as a note (why there is nothing yet).
 #pragma once
 
 #include <QColor>

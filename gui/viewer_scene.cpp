@@ -90,29 +90,54 @@ std::size_t ViewerScene::index_of(const ViewState& state) const {
   return std::min(static_cast<std::size_t>(state.snapshot), entries_.size() - 1);
 }
 
+ViewerScene::~ViewerScene() = default;
+
+render::SnapshotData ViewerScene::take_or_read(const std::filesystem::path& vtm) {
+  if (auto read = prefetch_.take(vtm)) return std::move(*read);
+  return render::read_snapshot(vtm);
+}
+
+void ViewerScene::prefetch(std::size_t index) {
+  if (index < entries_.size() && !(snapshot_ && snapshot_->vtm == entries_[index].vtm))
+    prefetch_.request(entries_[index].vtm);
+}
+
 void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int width, int height) {
-  const render::SnapshotEntry& wanted = entries_.at(index_of(state));
-  std::optional<render::SnapshotData> read;
-  if (!snapshot_ || snapshot_->vtm != wanted.vtm) read = render::read_snapshot(wanted.vtm);
-  const render::SnapshotData& data = read ? *read : *snapshot_;
-  render::FrameOptions options;
-  options.field = state.field;
-  options.clip_axis = state.clip_axis;
-  options.range = state.colour_range;
-  options.width = width;
-  options.height = height;
-  render::FrameLayers layers = render::compose_frame(data, options);  // throws before any change
-  if (state.region) layers.sample->AddActor(outline_actor(*state.region));
-  if (state.picked)
-    if (const auto cage = highlight_actor(data, *state.picked)) layers.sample->AddActor(cage);
-  if (state.camera) {
-    apply(*state.camera, layers.sample->GetActiveCamera());
-    layers.sample->ResetCameraClippingRange();
+  const std::size_t index = index_of(state);
+  const FrameKey key{entries_.at(index).vtm, state.field, state.clip_axis, state.colour_range, width, height};
+  if (!layers_ || !(key == key_)) {
+    std::optional<render::SnapshotData> read;
+    if (!snapshot_ || snapshot_->vtm != key.vtm) read = take_or_read(key.vtm);
+    const render::SnapshotData& data = read ? *read : *snapshot_;
+    render::FrameOptions options;
+    options.field = state.field;
+    options.clip_axis = state.clip_axis;
+    options.range = state.colour_range;
+    options.width = width;
+    options.height = height;
+    render::FrameLayers layers = render::compose_frame(data, options);  // throws before any change
+    if (layers_) render::detach(*layers_, window);
+    render::attach(layers, window);
+    layers_ = layers;
+    key_ = key;
+    decorations_.clear();
+    if (read) snapshot_ = std::move(read);
   }
-  if (layers_) render::detach(*layers_, window);
-  render::attach(layers, window);
-  layers_ = layers;
-  if (read) snapshot_ = std::move(read);
+  decorate(state);
+  if (state.camera) {
+    apply(*state.camera, layers_->sample->GetActiveCamera());
+    layers_->sample->ResetCameraClippingRange();
+  }
+  prefetch(index + 1);
+}
+
+void ViewerScene::decorate(const ViewState& state) {
+  for (const auto& actor : decorations_) layers_->sample->RemoveActor(actor);
+  decorations_.clear();
+  if (state.region) decorations_.push_back(outline_actor(*state.region));
+  if (state.picked)
+    if (auto cage = highlight_actor(*snapshot_, *state.picked)) decorations_.push_back(cage);
+  for (const auto& actor : decorations_) layers_->sample->AddActor(actor);
 }
 
 vtkRenderer* ViewerScene::sample_renderer() const { return layers_ ? layers_->sample.Get() : nullptr; }

@@ -9,13 +9,16 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <string>
 #include <optional>
 #include <vector>
 
+#include "gui/snapshot_prefetch.hpp"
 #include "gui/view_state.hpp"
 #include "render/frame.hpp"
 #include "render/run_reader.hpp"
 
+class vtkActor;
 class vtkRenderWindow;
 class vtkRenderer;
 
@@ -25,6 +28,7 @@ class ViewerScene {
  public:
   // Throws RunReadError naming run.pvd when the folder holds no run with a snapshot.
   explicit ViewerScene(std::filesystem::path run_dir);
+  ~ViewerScene();
   // Reads run.pvd again; true when it lists more snapshots than before (a run still writing).
   bool refresh();
   std::size_t size() const { return entries_.size(); }
@@ -34,7 +38,9 @@ class ViewerScene {
 
   // Shows the state in the window (reading its snapshot when it is not the one shown); throws
   // RunReadError naming the file and the array when the snapshot cannot be shown, leaving the
-  // window as it was.
+  // window as it was. The frame is composed again only when its snapshot, field, colour range,
+  // cut or size changed: a new region or pick only redraws their outlines. The next snapshot is
+  // read in the background meanwhile, so that playing forward does not wait for the disk.
   void show(const ViewState& state, vtkRenderWindow* window, int width, int height);
   // The snapshot last shown (valid after a show).
   bool has_snapshot() const { return snapshot_.has_value(); }
@@ -51,10 +57,26 @@ class ViewerScene {
   std::optional<long long> pick(double x, double y) const;
 
  private:
+  // What the composed frame depends on.
+  struct FrameKey {
+    std::filesystem::path vtm;
+    std::string field;
+    int clip_axis = 0;
+    std::optional<std::array<double, 2>> range;
+    int width = 0, height = 0;
+    bool operator==(const FrameKey&) const = default;
+  };
+  render::SnapshotData take_or_read(const std::filesystem::path& vtm);
+  void prefetch(std::size_t index);
+  void decorate(const ViewState& state);
+
   std::filesystem::path run_dir_;
   std::vector<render::SnapshotEntry> entries_;
   std::optional<render::SnapshotData> snapshot_;
   std::optional<render::FrameLayers> layers_;
+  FrameKey key_;
+  std::vector<vtkSmartPointer<vtkActor>> decorations_;  // the region's outline, the picked grain's cage
+  SnapshotPrefetch prefetch_;
 };
 
 }  // namespace quicksand::gui

@@ -7,13 +7,18 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkSMPTools.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <fstream>
+#include <exception>
+#include <functional>
 #include <regex>
+#include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace quicksand::render {
 namespace {
@@ -81,28 +86,40 @@ std::vector<SnapshotEntry> read_run_collection(const fs::path& run_dir) {
   return out;
 }
 
+// The blocks are read side by side on VTK's thread pool (contacts and pores hold most of a
+// snapshot's bytes; a pool, not a thread per read, keeps the allocator's arenas few); a block that
+// cannot be read is reported in the order the .vtm lists them.
 SnapshotData read_snapshot(const fs::path& vtm) {
   const std::string text = slurp(vtm, "a snapshot (.vtm multiblock)");
   SnapshotData s;
   s.vtm = vtm;
   static const std::regex block(R"re(<DataSet index="\d+" name="(\w+)" file="([^"]+)")re");
+  std::vector<std::function<void()>> reads;
+  std::set<std::string> named;  // a block listed twice is read once
   for (std::sregex_iterator m(text.begin(), text.end(), block), end; m != end; ++m) {
     const std::string name = (*m)[1];
+    if (!named.insert(name).second) continue;
     const fs::path file = vtm.parent_path() / std::string((*m)[2]);
-    if (name == "grains") {
-      s.grains = read_piece<vtkXMLPolyDataReader>(file, "grains (.vtp)");
-      s.grains_file = file;
-    } else if (name == "contacts") {
-      s.contacts = read_piece<vtkXMLPolyDataReader>(file, "contacts (.vtp)");
-      s.contacts_file = file;
-    } else if (name == "walls") {
-      s.walls = read_piece<vtkXMLPolyDataReader>(file, "walls (.vtp)");
-      s.walls_file = file;
-    } else if (name == "pores") {
-      s.pores = read_piece<vtkXMLUnstructuredGridReader>(file, "pores (.vtu)");
-      s.pores_file = file;
-    }
+    const auto read_into = [&reads, file](auto& data, fs::path& data_file, auto reader_tag, const char* what) {
+      using Reader = typename decltype(reader_tag)::type;
+      data_file = file;
+      reads.emplace_back([&data, file, what] { data = read_piece<Reader>(file, what); });
+    };
+    if (name == "grains") read_into(s.grains, s.grains_file, std::type_identity<vtkXMLPolyDataReader>{}, "grains (.vtp)");
+    else if (name == "contacts") read_into(s.contacts, s.contacts_file, std::type_identity<vtkXMLPolyDataReader>{}, "contacts (.vtp)");
+    else if (name == "walls") read_into(s.walls, s.walls_file, std::type_identity<vtkXMLPolyDataReader>{}, "walls (.vtp)");
+    else if (name == "pores") read_into(s.pores, s.pores_file, std::type_identity<vtkXMLUnstructuredGridReader>{}, "pores (.vtu)");
   }
+  std::vector<std::exception_ptr> errors(reads.size());
+  vtkSMPTools::For(0, static_cast<vtkIdType>(reads.size()), 1, [&](vtkIdType begin, vtkIdType end) {
+    for (vtkIdType k = begin; k < end; ++k) try {
+        reads[k]();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+  });
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
   for (const auto& [data, name] : {std::pair{s.grains.Get(), "grains"}, {s.contacts.Get(), "contacts"},
                                    {s.walls.Get(), "walls"}})
     if (!data)

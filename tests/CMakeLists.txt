@@ -133,6 +133,11 @@ if(QUICKSAND_BUILDS_VIEWER)
     view . --state bad_view_state.json --screenshot ${cli_out}/view.png)
   quicksand_cli(cli.view_not_a_run 2 "no_such_run: not a directory: expected a run directory"
     view no_such_run --screenshot ${cli_out}/view.png)
+  quicksand_cli(cli.view_window_needs_screenshot 2 "--window requires --screenshot" view . --window)
+  # The whole window, panels included, of the viewer test's run.
+  quicksand_cli(cli.view_window_screenshot 0 "view_window.png"
+    view ${CMAKE_CURRENT_BINARY_DIR}/gui/run --screenshot ${cli_out}/view_window.png --window --size 1000x700)
+  set_tests_properties(cli.view_window_screenshot PROPERTIES FIXTURES_REQUIRED viewer_run)
 endif()
 
 # Exit code 2 at once (no grain drawn, measured 65 MB and 0.08 s) for a scene that cannot fit in memory.

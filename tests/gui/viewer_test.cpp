@@ -24,6 +24,7 @@
 #include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkQuicksandCoordination.h>
+#include <vtkQuicksandPoreWater.h>
 #include <vtkQuicksandStress.h>
 
 #include <cmath>
@@ -179,6 +180,14 @@ class ViewerTest : public QObject {
     QVERIFY(close(m.cn, field(cn, "cn")));
     QVERIFY(close(m.cn_mech, field(cn, "cn_mech")));
     QVERIFY(close(m.grains, field(cn, "grains_in_region")));
+    vtkNew<vtkQuicksandPoreWater> water;
+    water->SetInputData(snap.pores);
+    water->SetImplicitFunction(region);
+    water->Update();
+    QVERIFY(m.water.has_value());
+    QVERIFY(close(m.water->pore_pressure, field(water, "pore_pressure_mean")));
+    QVERIFY(close(m.water->volumetric_strain, field(water, "volumetric_strain")));
+    QVERIFY(m.water->cells > 100);
     // A region that holds something, and the panel says it.
     QVERIFY(m.grains > 50 && m.contacts > 50 && m.p_eff > 100.0);
     QVERIFY2(w.region_text().contains(QString::number(m.p_eff, 'g', 6)), qPrintable(w.region_text()));
@@ -330,6 +339,18 @@ class ViewerTest : public QObject {
       QVERIFY(close(rows[i].region.cn, field(in_box.cn, "cn")));
       QVERIFY(close(rows[i].sample.p_eff, field(whole.stress, "p_eff")));
       QVERIFY(close(rows[i].sample.q_eff, field(whole.stress, "q_eff")));
+      // The whole sample's water against the engine's bulk pore pressure at that step:
+      // u_b V_box = sum u V over the cells (the filter's mean times its volume) + u_L V_L.
+      const auto series = quicksand::render::read_series(kRun / "series.csv");
+      const std::size_t row = series.row_at_step(snap.step);
+      QCOMPARE(series.column("step")[row], double(snap.step));
+      const double* size = snap.pores->GetFieldData()->GetArray("box_size")->GetTuple3(0);
+      const double* layer = snap.pores->GetFieldData()->GetArray("boundary_layer")->GetTuple3(0);
+      const double bulk = (rows[i].sample.water->pore_pressure * rows[i].sample.water->volume + layer[0] * layer[1]) /
+                          (size[0] * size[1] * size[2]);
+      const double u_b = series.column("u_b")[row];
+      QVERIFY2(std::abs(bulk - u_b) <= 1e-9 * std::max(1.0, std::abs(u_b)),
+               qPrintable(QString("snapshot %1: %2 from the cells, u_b %3").arg(i).arg(bulk, 0, 'g', 17).arg(u_b, 0, 'g', 17)));
     }
     QCOMPARE(w.region_chart().curves().size(), std::size_t{4});
     const fs::path csv = fs::temp_directory_path() / ("quicksand-viewer-region-" + std::to_string(QCoreApplication::applicationPid()) + ".csv");
@@ -446,14 +467,15 @@ class ViewerTest : public QObject {
     fs::remove_all(broken);
   }
 
-  // Playing through every snapshot of a 16-snapshot wet run three times: the resident memory after
-  // the third pass within 5 MB of the first's (a frame or a snapshot kept per redraw grows it).
+  // Playing through every snapshot of a 16-snapshot wet run four times: the resident memory after
+  // the fourth pass within 5 MB of the second's (the first pass warms the allocator's arenas, the
+  // background reads' among them); a frame or a snapshot kept per redraw grows it.
   void memoryStaysFlatOverEverySnapshot() {
     MainWindow w(kLongRun);
     w.show();
     QVERIFY2(w.snapshot_count() >= 10, qPrintable(w.status_text()));
     w.set_region(quicksand::gui::central_region(snapshot_of(kLongRun, 0), Region::Shape::box, 0.5));
-    double after[3];
+    double after[4];
     for (double& mb : after) {
       for (int i = 0; i < w.snapshot_count(); ++i) {
         w.set_snapshot(i);
@@ -461,9 +483,9 @@ class ViewerTest : public QObject {
       }
       mb = resident_mb();
     }
-    qInfo("resident memory after each pass: %.1f, %.1f, %.1f MB", after[0], after[1], after[2]);
+    qInfo("resident memory after each pass: %.1f, %.1f, %.1f, %.1f MB", after[0], after[1], after[2], after[3]);
     QVERIFY2(w.status_text().isEmpty(), qPrintable(w.status_text()));
-    QVERIFY2(after[2] - after[0] <= 5.0, qPrintable(QString("grew by %1 MB").arg(after[2] - after[0])));
+    QVERIFY2(after[3] - after[1] <= 5.0, qPrintable(QString("grew by %1 MB").arg(after[3] - after[1])));
   }
 
   // Save the state, reopen it: the same view; the headless screenshot of it equals the window's.

@@ -3,6 +3,7 @@ add_executable(test_vtkfilters
   tiny_assembly.cxx
   stress_test.cxx
   coordination_test.cxx
+  pore_water_test.cxx
   window_map_test.cxx)
 target_link_libraries(test_vtkfilters PRIVATE
   Quicksand::Filters VTK::CommonDataModel VTK::CommonTransforms GTest::gtest_main quicksand_warnings)

@@ -12,6 +12,7 @@ import os
 import sys
 import traceback
 
+from paraview import servermanager
 from paraview.simple import (LoadPlugin, PVDReader, ExtractBlock, Show, Render, ResetCamera,
                              GetActiveViewOrCreate, GetAnimationScene, ColorBy)
 
@@ -40,12 +41,16 @@ if len(times) < 5:
     raise RuntimeError(f"{run_file}: {len(times)} snapshots, expected at least 5 to step through")
 grains = ExtractBlock(Input=run, Selectors=["/Root/grains"])
 contacts = ExtractBlock(Input=run, Selectors=["/Root/contacts"])
+pores = ExtractBlock(Input=run, Selectors=["/Root/pores"])
 grains.UpdatePipeline(times[0])
 contacts.UpdatePipeline(times[0])
+pores.UpdatePipeline(times[0])
 stress = QuicksandStress(Input=contacts, WholeSample=1)  # noqa: F821 (defined by LoadPlugin)
 coordination = QuicksandCoordination(Input=grains, Contacts=contacts)  # noqa: F821
 coordination.Region = "Box"
 window_map = QuicksandWindowMap(Input=grains, Contacts=contacts, WindowCount=[3, 3, 3])  # noqa: F821
+water = QuicksandPoreWater(Input=pores)  # noqa: F821
+water.Region = "Sphere"
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [320, 240]
 shown = Show(coordination, view)
@@ -58,10 +63,19 @@ after = []
 for _ in range(3):
     for t in times:
         scene.AnimationTime = t
-        for proxy in (stress, window_map):
+        for proxy in (stress, window_map, water):
             proxy.UpdatePipeline(t)
         Render(view)
     after.append(resident_mb())
+water_data = servermanager.Fetch(water)
+if water_data.IsA("vtkCompositeDataSet"):
+    it = water_data.NewIterator()
+    it.InitTraversal()
+    water_data = it.GetCurrentDataObject()
+cells = water_data.GetFieldData().GetArray("cells_in_region")
+if cells is None or not cells.GetValue(0) > 0:
+    print("Quicksand Pore Water found no cell in its sphere", flush=True)
+    os._exit(2)
 print(f"{len(times)} snapshots, resident memory after each pass: "
       + ", ".join(f"{mb:.1f} MB" for mb in after), flush=True)
 if after[2] - after[0] > limit:

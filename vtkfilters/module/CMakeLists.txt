@@ -1,6 +1,7 @@
 vtk_module_add_module(Quicksand::Filters
   CLASSES
     vtkQuicksandCoordination
+    vtkQuicksandPoreWater
     vtkQuicksandStress
     vtkQuicksandWindowMap
   SOURCES

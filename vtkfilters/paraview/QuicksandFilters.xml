@@ -186,6 +186,72 @@
       </Hints>
     </SourceProxy>
 
+    <SourceProxy name="QuicksandPoreWater" class="vtkQuicksandPoreWater"
+                 label="Quicksand Pore Water">
+      <Documentation short_help="Mean pore pressure, volumetric strain and water volume in a sub-volume."
+                     long_help="The pore water of the cells whose centroid lies in a sub-volume.">
+        Over the pore cells whose centroid lies in the region: pore_pressure_mean (Pa, sum u V /
+        sum V), volumetric_strain (1 - sum V / sum V0, compression positive), water_volume (m^3)
+        and cells_in_region, as field data; cell data of the output: in_region. The boundary
+        layer next to the walls is no cell and is not counted.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataSet" />
+        </DataTypeDomain>
+        <InputArrayDomain name="cell_scalars" attribute_type="cell" number_of_components="1" />
+        <Documentation>The pore cells of a snapshot (pores.vtu).</Documentation>
+      </InputProperty>
+      <ProxyProperty name="Region" command="SetImplicitFunction">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="implicit_functions" name="Box" />
+          <Proxy group="implicit_functions" name="Sphere" />
+          <Proxy group="implicit_functions" name="Plane" />
+        </ProxyListDomain>
+        <Documentation>The sub-volume: a box, a sphere or a plane (the half space behind it). The
+        3D widget places it; it starts on the input's bounds.</Documentation>
+      </ProxyProperty>
+      <IntVectorProperty name="WholeSample" command="SetWholeSample" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Ignore the region and take every cell.</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="PressureArray" command="SetPressureArrayName" number_of_elements="1"
+                            default_values="pore_pressure" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="cell_scalars">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>A cell's pore pressure (Pa).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="VolumeArray" command="SetVolumeArrayName" number_of_elements="1"
+                            default_values="volume" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="cell_scalars">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>A cell's volume now (m^3).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="ReferenceVolumeArray" command="SetReferenceVolumeArrayName" number_of_elements="1"
+                            default_values="reference_volume" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="cell_scalars">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>A cell's volume at the mesh's build (m^3).</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="Quicksand" />
+      </Hints>
+    </SourceProxy>
+
     <SourceProxy name="QuicksandWindowMap" class="vtkQuicksandWindowMap"
                  label="Quicksand Window Map">
       <Documentation short_help="p', q, stress and Cn on a grid of windows."
