@@ -2,7 +2,9 @@
 
 #include <vtkRenderWindow.h>
 
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -59,6 +61,20 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   render->add_option("--clip", args.clip, "cut the sample at the middle of this axis and look "
                                           "along it (none: the whole sample from +y)")
       ->check(CLI::IsMember({"x", "y", "z", "none"}));
+  render->add_option("--cut-at", args.cut_at, "where the cut is, a fraction of the box along its axis "
+                                              "(default 0.5: the middle)")
+      ->check(CLI::Range(0.0, 1.0));
+  render->add_option("--range", args.range, "LO HI: the same colour range for every frame (the field's units); "
+                                            "default: each frame its own")
+      ->expected(2)
+      ->check([](const std::string& v) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        return !v.empty() && *end == '\0' && std::isfinite(x) ? std::string() : "expected a finite number, got " + v;
+      });
+  render->add_option("--chains-above", args.chains_above, "draw the force chains of |force| above this (N); "
+                                                          "default: the mean contact force")
+      ->check(CLI::NonNegativeNumber);
   render->add_option("--size", args.size, "frame size in pixels, WxH")->check(check_frame_size);
   return render;
 }
@@ -82,6 +98,15 @@ int render_command(const RenderArgs& args, int argc, char** argv) {
   const auto chosen = choose(all, args.frames);
   render::FrameOptions options;
   options.clip_axis = args.clip == "none" ? -1 : args.clip[0] - 'x';
+  options.cut_at = args.cut_at;
+  if (args.chains_above >= 0.0) options.chain_threshold = args.chains_above;
+  if (args.range.size() == 2) {
+    if (!(args.range[0] < args.range[1])) {
+      std::cerr << "quicksand: --range " << args.range[0] << " " << args.range[1] << ": expected LO below HI\n";
+      return 2;
+    }
+    options.range = std::array{args.range[0], args.range[1]};
+  }
   parse_frame_size(args.size, options.width, options.height);
   return render::with_display(argc, argv, [&](void* display) {
     const auto window = render::offscreen_window(display);

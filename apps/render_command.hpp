@@ -10,6 +10,9 @@ namespace quicksand::apps {
 struct RenderArgs {
   std::string run_dir, out_dir = "frames", frames = "last", clip = "y", size = "1024x768";
   std::vector<std::string> fields;
+  std::vector<double> range;        // LO HI: the colour range of every frame; empty: each its own
+  double cut_at = 0.5;              // where the cut is, a fraction of the box along its axis
+  double chains_above = -1.0;       // N; < 0: the mean |force|
 };
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);

@@ -22,6 +22,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -114,10 +115,23 @@ QWidget* MainWindow::build_view_panel(QWidget* parent) {
   }
   clip_ = new QComboBox(group);
   for (const char* c : kClipNames) clip_->addItem(c);
+  cut_at_ = new QSlider(Qt::Horizontal, group);
+  cut_at_->setRange(0, 1000);
+  chains_ = new QDoubleSpinBox(group);
+  chains_->setDecimals(6);
+  chains_->setRange(-1.0, 1e6);
+  chains_->setSingleStep(1e-4);
+  chains_->setSpecialValueText(tr("the mean |force|"));
   form->addRow(tr("colour by"), field_);
   form->addRow(tr("colour range"), fix_range_);
   form->addRow(range);
   form->addRow(tr("view"), clip_);
+  form->addRow(tr("cut at"), cut_at_);
+  form->addRow(tr("chains above (N)"), chains_);
+  connect(cut_at_, &QSlider::valueChanged, this, [this](int v) { if (!updating_) set_cut_at(v / 1000.0); });
+  connect(chains_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    if (!updating_) set_chain_threshold(v < 0.0 ? std::nullopt : std::optional(v));
+  });
   connect(field_, &QComboBox::currentTextChanged, this, [this](const QString& f) { if (!updating_) set_field(f); });
   connect(fix_range_, &QCheckBox::toggled, this, [this](bool on) {
     if (updating_) return;
@@ -323,6 +337,17 @@ void MainWindow::set_clip_axis(int axis) {
   redraw();
 }
 
+void MainWindow::set_cut_at(double fraction) {
+  state_.cut_at = std::clamp(fraction, 0.0, 1.0);
+  redraw();
+}
+
+void MainWindow::set_chain_threshold(const std::optional<double>& newtons) {
+  if (newtons && !(*newtons >= 0.0)) return report(tr("the force chains' threshold must be 0 N or more"));
+  state_.chain_threshold = newtons;
+  redraw();
+}
+
 void MainWindow::set_stage(const QString& stage) {
   const std::string wanted = stage == "compression" ? "compression" : "";
   if (wanted == state_.stage && scene_) return;
@@ -517,6 +542,10 @@ void MainWindow::update_time_controls() {
     range_[k]->setEnabled(state_.colour_range.has_value());
   }
   clip_->setCurrentIndex(state_.clip_axis < 0 ? 3 : state_.clip_axis);
+  cut_at_->setValue(static_cast<int>(std::lround(1000.0 * state_.cut_at)));
+  cut_at_->setEnabled(state_.clip_axis >= 0);
+  chains_->setValue(state_.chain_threshold ? *state_.chain_threshold : -1.0);
+  chains_->setToolTip(tr("drawn now: |force| >= %1 N").arg(scene_->chain_threshold()));
   time_label_->setText(time_text());
   updating_ = false;
 }

@@ -72,6 +72,8 @@ class MainWindow : public QMainWindow {
   void set_field(const QString& field);
   void set_colour_range(const std::optional<std::array<double, 2>>& range);
   void set_clip_axis(int axis);  // 0-2, -1 for no cut
+  void set_cut_at(double fraction);  // the cut's place along its axis, 0-1
+  void set_chain_threshold(const std::optional<double>& newtons);  // unset: the mean |force|
   void set_stage(const QString& stage);  // "shear" (the run's own snapshots) or "compression"
   void set_region(const std::optional<quicksand::gui::Region>& region);
   void set_picked(const std::optional<long long>& id);
@@ -134,6 +136,8 @@ class MainWindow : public QMainWindow {
   QCheckBox* fix_range_ = nullptr;
   QDoubleSpinBox* range_[2] = {};
   QComboBox* clip_ = nullptr;
+  QSlider* cut_at_ = nullptr;          // per mille of the box
+  QDoubleSpinBox* chains_ = nullptr;   // N; its minimum reads "the mean"
   QGroupBox* region_group_ = nullptr;
   QComboBox* shape_ = nullptr;
   QStackedWidget* shape_pages_ = nullptr;

@@ -35,6 +35,12 @@ struct Reader {
   }
 };
 
+std::string field_names() {
+  std::string names;
+  for (const char* f : render::kFields) names += (names.empty() ? "" : ", ") + std::string(f);
+  return names;
+}
+
 Region parse_region(const Reader& r) {
   const json* shape = r.find("region/shape");
   const std::string name = !shape ? "box" : shape->is_string() ? shape->get<std::string>() : "";
@@ -74,13 +80,21 @@ ViewState parse(const std::filesystem::path& file, const json& root) {
     const auto known = std::find(std::begin(render::kFields), std::end(render::kFields),
                                  v->is_string() ? v->get<std::string>() : std::string());
     if (known == std::end(render::kFields))
-      r.fail("field", "one of pore_pressure, partition, coordination, velocity, force");
+      r.fail("field", "one of " + field_names());
     s.field = *known;
   }
   if (const json* v = r.find("clip_axis")) {
     if (!v->is_number_integer() || v->get<int>() < -1 || v->get<int>() > 2)
       r.fail("clip_axis", "0, 1 or 2 (x, y, z), or -1 for no cut");
     s.clip_axis = v->get<int>();
+  }
+  if (const json* v = r.find("cut_at")) {
+    s.cut_at = r.number(*v, "cut_at");
+    if (!(s.cut_at >= 0.0 && s.cut_at <= 1.0)) r.fail("cut_at", "a fraction of the box in [0, 1]");
+  }
+  if (const json* v = r.find("chain_threshold")) {
+    s.chain_threshold = r.number(*v, "chain_threshold");
+    if (!(*s.chain_threshold >= 0.0)) r.fail("chain_threshold", "a force in N, >= 0");
   }
   if (const json* v = r.find("colour_range")) {
     if (!v->is_array() || v->size() != 2) r.fail("colour_range", "[low, high] in the field's units");
@@ -119,10 +133,11 @@ ViewState read_view_state(const std::filesystem::path& file) {
 }
 
 void write_view_state(const ViewState& s, const std::filesystem::path& file) {
-  json root = {{"stage", s.stage.empty() ? "shear" : s.stage}, {"snapshot", s.snapshot}, {"field", s.field}, {"clip_axis", s.clip_axis}};
+  json root = {{"stage", s.stage.empty() ? "shear" : s.stage}, {"snapshot", s.snapshot}, {"cut_at", s.cut_at}, {"field", s.field}, {"clip_axis", s.clip_axis}};
   if (s.colour_range) root["colour_range"] = *s.colour_range;
   if (s.region) root["region"] = region_json(*s.region);
   if (s.picked) root["picked"] = *s.picked;
+  if (s.chain_threshold) root["chain_threshold"] = *s.chain_threshold;
   if (s.camera)
     root["camera"] = {{"position", s.camera->position}, {"focal_point", s.camera->focal_point},
                       {"view_up", s.camera->view_up}, {"parallel_scale", s.camera->parallel_scale}};

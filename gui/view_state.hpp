@@ -29,6 +29,8 @@ struct ViewState {
   std::string field = "pore_pressure";  // one of render::kFields
   std::optional<std::array<double, 2>> colour_range;  // fixed over time; unset: each frame's own
   int clip_axis = 1;                    // 0-2, or -1 for no cut
+  double cut_at = 0.5;                  // the cut's place, a fraction of the box along its axis
+  std::optional<double> chain_threshold;  // N, force chains drawn above it; unset: the mean |force|
   std::optional<Region> region;
   std::optional<long long> picked;  // a grain's id, highlighted and described in every snapshot
   std::optional<Camera> camera;  // unset: the frame of `quicksand render`

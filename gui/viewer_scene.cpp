@@ -104,7 +104,8 @@ void ViewerScene::prefetch(std::size_t index) {
 
 void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int width, int height) {
   const std::size_t index = index_of(state);
-  const FrameKey key{entries_.at(index).vtm, state.field, state.clip_axis, state.colour_range, width, height};
+  const FrameKey key{entries_.at(index).vtm, state.field,     state.clip_axis, state.cut_at,
+                     state.colour_range,      state.chain_threshold, width,   height};
   if (!layers_ || !(key == key_)) {
     std::optional<render::SnapshotData> read;
     if (!snapshot_ || snapshot_->vtm != key.vtm) read = take_or_read(key.vtm);
@@ -112,7 +113,9 @@ void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int widt
     render::FrameOptions options;
     options.field = state.field;
     options.clip_axis = state.clip_axis;
+    options.cut_at = state.cut_at;
     options.range = state.colour_range;
+    options.chain_threshold = state.chain_threshold;
     options.width = width;
     options.height = height;
     render::FrameLayers layers = render::compose_frame(data, options);  // throws before any change

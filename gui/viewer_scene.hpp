@@ -39,7 +39,7 @@ class ViewerScene {
   // Shows the state in the window (reading its snapshot when it is not the one shown); throws
   // RunReadError naming the file and the array when the snapshot cannot be shown, leaving the
   // window as it was. The frame is composed again only when its snapshot, field, colour range,
-  // cut or size changed: a new region or pick only redraws their outlines. The next snapshot is
+  // cut, chains or size changed: a new region or pick only redraws their outlines. The next snapshot is
   // read in the background meanwhile, so that playing forward does not wait for the disk.
   void show(const ViewState& state, vtkRenderWindow* window, int width, int height);
   // The snapshot last shown (valid after a show).
@@ -49,8 +49,9 @@ class ViewerScene {
   std::optional<Camera> camera() const;
   // The layer the sample is drawn in (null before a show), for the region's 3D widget.
   vtkRenderer* sample_renderer() const;
-  // The field's colour range in the frame shown.
+  // The field's colour range and the force chains' threshold (N) in the frame shown.
   std::array<double, 2> field_range() const;
+  double chain_threshold() const { return layers_ ? layers_->chain_threshold : 0.0; }
   // The grains drawn (null before a show).
   vtkPolyData* grains_shown() const { return layers_ ? layers_->grains_shown.Get() : nullptr; }
   // The grain drawn at display pixel (x, y) of the window (VTK's coordinates), if any.
@@ -62,7 +63,9 @@ class ViewerScene {
     std::filesystem::path vtm;
     std::string field;
     int clip_axis = 0;
+    double cut_at = 0.5;
     std::optional<std::array<double, 2>> range;
+    std::optional<double> chain_threshold;
     int width = 0, height = 0;
     bool operator==(const FrameKey&) const = default;
   };

@@ -38,13 +38,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_pore_field(std::string_view field) { return field == "pore_pressure" || field == "partition"; }
+bool is_pore_field(std::string_view field) {
+  return field == "pore_pressure" || field == "partition" || field == "volumetric_strain";
+}
 
 std::string title_of(std::string_view field) {
   if (field == "pore_pressure") return "pore pressure (Pa)";
   if (field == "partition") return "partition (id)";
+  if (field == "volumetric_strain") return "cell volumetric strain (1)";
   if (field == "coordination") return "coordination (contacts)";
   if (field == "velocity") return "|velocity| (m/s)";
+  if (field == "radius") return "radius (m)";
+  if (field == "angular_velocity") return "|angular velocity| (rad/s)";
+  if (field == "torque") return "|torque| (N m)";
+  if (field == "wall_contacts") return "wall contacts";
   return "|force| (N)";
 }
 
@@ -90,9 +97,10 @@ vtkSmartPointer<vtkPolyData> slice(vtkUnstructuredGrid* pores, int axis, double 
 }
 
 // The strong force network in a slab: contacts whose contact point lies in `lo` <= x[axis] <= `hi`
-// and x[across] >= `from`, with |force| at least the mean of all contacts; a `magnitude` array.
+// and x[across] >= `from`, with |force| at least `threshold` (unset: the mean of all contacts,
+// which it is set to); a `magnitude` array.
 vtkSmartPointer<vtkPolyData> force_chains(vtkPolyData* contacts, int axis, double lo, double hi,
-                                          int across, double from) {
+                                          int across, double from, std::optional<double>& threshold) {
   vtkDataArray* force = contacts->GetCellData()->GetArray("force");
   vtkDataArray* point = contacts->GetCellData()->GetArray("contact_point");
   const vtkIdType n = contacts->GetNumberOfCells();
@@ -103,6 +111,7 @@ vtkSmartPointer<vtkPolyData> force_chains(vtkPolyData* contacts, int axis, doubl
     magnitude[k] = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
     mean += magnitude[k] / static_cast<double>(n);
   }
+  if (!threshold) threshold = mean;
   vtkNew<vtkPoints> ends;
   ends->SetDataTypeToDouble();
   vtkNew<vtkCellArray> lines;
@@ -110,7 +119,7 @@ vtkSmartPointer<vtkPolyData> force_chains(vtkPolyData* contacts, int axis, doubl
   kept->SetName("magnitude");
   for (vtkIdType k = 0; k < n; ++k) {
     const double* c = point->GetTuple3(k);
-    if (magnitude[k] < mean || c[axis] < lo || c[axis] > hi || c[across] < from) continue;
+    if (magnitude[k] < *threshold || c[axis] < lo || c[axis] > hi || c[across] < from) continue;
     vtkIdType line[2];
     const vtkIdType* ids = nullptr;
     vtkIdType count = 0;
@@ -222,13 +231,16 @@ double magnitude_range_max(vtkDataArray* a) {
 struct View {
   double bounds[6];
   int cut, look, up, across;
+  double cut_at;  // fraction of the box along the cut axis
   double middle(int a) const { return 0.5 * (bounds[2 * a] + bounds[2 * a + 1]); }
+  double cut_plane() const { return bounds[2 * cut] + cut_at * (bounds[2 * cut + 1] - bounds[2 * cut]); }
 };
 
 View view_of(const SnapshotData& snap, const FrameOptions& options) {
   View v;
   snap.walls->GetBounds(v.bounds);
   v.cut = options.clip_axis;
+  v.cut_at = options.cut_at;
   v.look = v.cut >= 0 ? v.cut : 1;
   v.up = v.look == 2 ? 1 : 2;
   v.across = 3 - v.look - v.up;
@@ -257,7 +269,7 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
                                       vtkSmartPointer<vtkPolyData>& grains) {
   grains = snap.grains;
   if (v.cut >= 0)
-    grains = keep_side(keep_side(snap.grains, v.cut, v.middle(v.cut), false), v.across, v.middle(v.across), false);
+    grains = keep_side(keep_side(snap.grains, v.cut, v.cut_plane(), false), v.across, v.middle(v.across), false);
   vtkNew<vtkPointGaussianMapper> mapper;
   mapper->SetInputData(grains);
   mapper->SetScaleArray("radius");
@@ -290,9 +302,9 @@ vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View&
                                            const std::optional<std::array<double, 2>>& fixed,
                                            vtkSmartPointer<vtkLookupTable>& field_lut) {
   const char* cell_field = is_pore_field(field) ? field.c_str() : "partition";
-  const auto half = keep_side(slice(snap.pores, v.cut, v.middle(v.cut)), v.across, v.middle(v.across), true);
+  const auto half = keep_side(slice(snap.pores, v.cut, v.cut_plane()), v.across, v.middle(v.across), true);
   const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
-  const auto lut = field != "pore_pressure" ? partition_colours(range[1])
+  const auto lut = field == "partition" || !is_pore_field(field) ? partition_colours(range[1])
                    : fixed                    ? perceptual((*fixed)[0], (*fixed)[1])
                                               : perceptual(range[0], range[1]);
   vtkNew<vtkPolyDataMapper> mapper;
@@ -309,13 +321,14 @@ vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View&
 }
 
 // In front of the slice, the strong force chains of a slab two grain diameters deep, with their
-// colour bar on the overlay; nothing when the slab holds no chain.
-void add_force_chains(const SnapshotData& snap, const View& v, const FrameOptions& options, int font,
-                      vtkRenderer* renderer, vtkRenderer* overlay) {
+// colour bar on the overlay; nothing when the slab holds no chain. Returns the threshold used.
+double add_force_chains(const SnapshotData& snap, const View& v, const FrameOptions& options, int font,
+                        vtkRenderer* renderer, vtkRenderer* overlay) {
+  std::optional<double> threshold = options.chain_threshold;
   const double r_max = snap.grains->GetPointData()->GetArray("radius")->GetRange(0)[1];
-  const auto chains = force_chains(snap.contacts, v.cut, v.middle(v.cut), v.middle(v.cut) + 4.0 * r_max,
-                                   v.across, v.middle(v.across));
-  if (chains->GetNumberOfCells() == 0) return;
+  const auto chains = force_chains(snap.contacts, v.cut, v.cut_plane(), v.cut_plane() + 4.0 * r_max,
+                                   v.across, v.middle(v.across), threshold);
+  if (chains->GetNumberOfCells() == 0) return *threshold;
   const double* range = chains->GetCellData()->GetScalars()->GetRange(0);
   auto lut = ramp(range[0], range[1], 0.15, 0.0);
   lut->SetSaturationRange(0.3, 1.0);
@@ -330,6 +343,7 @@ void add_force_chains(const SnapshotData& snap, const View& v, const FrameOption
   actor->GetProperty()->SetLineWidth(std::max(2.0, options.height / 250.0));
   renderer->AddActor(actor);
   overlay->AddActor2D(colour_bar(lut, "force chains: contact |force| (N)", true, font));
+  return *threshold;
 }
 
 // The time, axial strain and step in the top left corner.
@@ -400,10 +414,11 @@ FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options)
 
   vtkSmartPointer<vtkLookupTable> field_lut;
   vtkSmartPointer<vtkPolyData> grains_shown;
+  double chain_threshold = 0.0;
   renderer->AddActor(grain_actor(snap, view, options.field, options.range, field_lut, grains_shown));
   if (view.cut >= 0) {
     if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, options.range, field_lut));
-    add_force_chains(snap, view, options, font, renderer, overlay);
+    chain_threshold = add_force_chains(snap, view, options, font, renderer, overlay);
   }
   if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(options.field), false, font));
   add_caption(snap, options, font, overlay);
@@ -413,7 +428,7 @@ FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options)
     const double* r = field_lut->GetTableRange();
     field_range = {r[0], r[1]};
   }
-  return {renderer, overlay, grains_shown, field_range};
+  return {renderer, overlay, grains_shown, field_range, chain_threshold};
 }
 
 void attach(const FrameLayers& layers, vtkRenderWindow* window) {

@@ -19,16 +19,21 @@ class vtkRenderer;
 namespace quicksand::render {
 
 // Fields a frame can be coloured by: pore fields colour the pore slice (the grains stay grey),
-// grain fields colour the grains (the slice is then coloured by partition).
-inline constexpr const char* kFields[] = {"pore_pressure", "partition", "coordination", "velocity",
-                                          "force"};
+// grain fields colour the grains (the slice is then coloured by partition); a vector by its
+// magnitude.
+inline constexpr const char* kFields[] = {"pore_pressure", "partition", "volumetric_strain", "coordination",
+                                          "velocity", "force", "radius", "angular_velocity", "torque",
+                                          "wall_contacts"};
 
 struct FrameOptions {
   std::string field = "pore_pressure";
   // The field's colour range, the same for every frame of a series; unset: the frame's own range
   // (from 0 for a grain field). Partitions keep their own colours.
   std::optional<std::array<double, 2>> range;
-  int clip_axis = 1;  // 0-2: cut the sample at the middle of this axis and look along it; -1: no cut
+  int clip_axis = 1;  // 0-2: cut the sample across this axis and look along it; -1: no cut
+  double cut_at = 0.5;  // where along that axis, as a fraction of the box (0.5: the middle)
+  // The force chains drawn: contacts with |force| at least this (N); unset: the mean |force|.
+  std::optional<double> chain_threshold;
   int width = 1024, height = 768;
 };
 
@@ -43,6 +48,7 @@ struct FrameLayers {
   vtkSmartPointer<vtkRenderer> sample, overlay;
   vtkSmartPointer<vtkPolyData> grains_shown;  // the grains drawn (the cut leaves some out)
   std::array<double, 2> field_range{};          // the field's colour range (0, 0 for partition)
+  double chain_threshold = 0.0;                 // N, the force chains' threshold used
 };
 FrameLayers compose_frame(const SnapshotData& snapshot, const FrameOptions& options);
 // Adds the layers to a window (two layers, the overlay beneath) and takes them out again.

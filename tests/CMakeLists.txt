@@ -71,6 +71,7 @@ if(QUICKSAND_BUILDS_VIEWER)
   target_compile_definitions(test_viewer PRIVATE QUICKSAND_VIEWER_RUN="${CMAKE_CURRENT_BINARY_DIR}/gui/run"
                                                  QUICKSAND_VIEWER_LONG_RUN="${CMAKE_CURRENT_BINARY_DIR}/reliability/memory_flat"
                                                  QUICKSAND_VIEWER_TRIAXIAL_RUN="${CMAKE_CURRENT_BINARY_DIR}/gui/triaxial"
+                                                 QUICKSAND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                  QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
   add_dependencies(test_viewer quicksand)
   add_test(NAME gui.write_run COMMAND quicksand run ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_pore.toml
@@ -133,6 +134,16 @@ if(QUICKSAND_BUILDS_VIEWER)
     view . --state bad_view_state.json --screenshot ${cli_out}/view.png)
   quicksand_cli(cli.view_not_a_run 2 "no_such_run: not a directory: expected a run directory"
     view no_such_run --screenshot ${cli_out}/view.png)
+  quicksand_cli(cli.render_range_inverted 2 "--range 5 1: expected LO below HI"
+    render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --range 5 1 -o ${cli_out}/frames_range)
+  quicksand_cli(cli.render_cut_at_outside 2 "--cut-at: Value 1.5 not in range 0.000000 to 1.000000"
+    render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --cut-at 1.5 -o ${cli_out}/frames_cut)
+  # A film's frames: the same colour range, the cut and the chains' threshold set.
+  quicksand_cli(cli.render_fixed_range 0 "pore_pressure_step_0000000000.png.*pore_pressure_step_0000000200.png"
+    render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --frames all --range -10 10 --cut-at 0.3 --chains-above 0.02
+    --size 320x240 -o ${cli_out}/frames_film)
+  set_tests_properties(cli.render_range_inverted cli.render_cut_at_outside cli.render_fixed_range
+    PROPERTIES FIXTURES_REQUIRED viewer_run)
   quicksand_cli(cli.view_window_needs_screenshot 2 "--window requires --screenshot" view . --window)
   # The whole window, panels included, of the viewer test's run.
   quicksand_cli(cli.view_window_screenshot 0 "view_window.png"
