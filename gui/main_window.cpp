@@ -55,7 +55,7 @@ QDoubleSpinBox* millimetres(QWidget* parent) {
 }  // namespace
 
 MainWindow::MainWindow(std::filesystem::path run_dir, ViewState state)
-    : run_dir_(std::move(run_dir)), state_(std::move(state)) {
+    : run_dir_(std::move(run_dir)), state_(std::move(state)), camera_touched_(state_.camera.has_value()) {
   setWindowTitle(QString::fromStdString("Quicksand: " + run_dir_.string()));
   view_ = new QVTKOpenGLNativeWidget(this);
   vtkNew<vtkGenericOpenGLRenderWindow> window;
@@ -354,6 +354,7 @@ void MainWindow::set_stage(const QString& stage) {
   state_.stage = wanted;
   state_.snapshot = -1;
   state_.camera.reset();
+  camera_touched_ = false;
   region_rows_.clear();
   open_run();
   // A triaxial run's compression is dry: a pore field there shows a grain field instead.
@@ -398,8 +399,11 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
       redraw();
     });
   } else if (watched == view_ && event->type() == QEvent::MouseButtonPress) {
+    camera_touched_ = true;
     const auto* mouse = static_cast<QMouseEvent*>(event);
     if (mouse->button() == Qt::LeftButton) press_ = mouse->pos();
+  } else if (watched == view_ && event->type() == QEvent::Wheel) {
+    camera_touched_ = true;
   } else if (watched == view_ && event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     if (mouse->button() == Qt::LeftButton && (mouse->pos() - press_).manhattanLength() <= kClickPixels)
@@ -508,7 +512,8 @@ void MainWindow::step_play() {
 // Keeps the user's camera from one snapshot to the next; a failure keeps the last good view.
 void MainWindow::redraw() {
   if (!scene_) return;
-  if (const auto camera = scene_->camera()) state_.camera = camera;
+  if (camera_touched_)
+    if (const auto camera = scene_->camera()) state_.camera = camera;
   try {
     scene_->show(state_, window_, std::max(view_->width(), 320), std::max(view_->height(), 240));
     measures_ = state_.region ? std::optional(measure_region(scene_->snapshot(), *state_.region)) : std::nullopt;
@@ -604,12 +609,13 @@ bool MainWindow::save_screenshot(const QString& png) {
   return true;
 }
 
+// The camera as it is now goes into the file (it reopens this very view).
 bool MainWindow::save_state(const QString& file) {
-  if (scene_) {
-    if (const auto camera = scene_->camera()) state_.camera = camera;
-  }
+  ViewState saved = state_;
+  if (scene_)
+    if (const auto camera = scene_->camera()) saved.camera = camera;
   try {
-    write_view_state(state_, file.toStdString());
+    write_view_state(saved, file.toStdString());
   } catch (const std::exception& e) {
     report(e.what());
     return false;

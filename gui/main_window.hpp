@@ -122,6 +122,9 @@ class MainWindow : public QMainWindow {
   bool updating_ = false;  // widgets set from the state: no feedback into it
   QPoint press_;           // where the left button went down (a click picks, a drag turns)
   bool redraw_pending_ = false;  // a resize asked for one
+  // The camera is the user's (turned, zoomed, or from the state) and is kept from frame to frame;
+  // until then each frame's own fits the view as it is sized now.
+  bool camera_touched_ = false;
 
   QVTKOpenGLNativeWidget* view_ = nullptr;
   vtkGenericOpenGLRenderWindow* window_ = nullptr;

@@ -346,6 +346,19 @@ double add_force_chains(const SnapshotData& snap, const View& v, const FrameOpti
   return *threshold;
 }
 
+// The six walls' edges in grey: the box the grains are held in (a loose cloud stands off them).
+vtkSmartPointer<vtkActor> wall_actor(const SnapshotData& snap) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(snap.walls);
+  mapper->ScalarVisibilityOff();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetRepresentationToWireframe();
+  actor->GetProperty()->SetColor(0.35, 0.35, 0.35);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
 // The time, axial strain and step in the top left corner.
 void add_caption(const SnapshotData& snap, const FrameOptions& options, int font, vtkRenderer* overlay) {
   char corner[160];
@@ -416,6 +429,7 @@ FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options)
   vtkSmartPointer<vtkPolyData> grains_shown;
   double chain_threshold = 0.0;
   renderer->AddActor(grain_actor(snap, view, options.field, options.range, field_lut, grains_shown));
+  renderer->AddActor(wall_actor(snap));
   if (view.cut >= 0) {
     if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, options.range, field_lut));
     chain_threshold = add_force_chains(snap, view, options, font, renderer, overlay);

@@ -1,6 +1,6 @@
 // One PNG frame of a snapshot: grains as spheres (vtkPointGaussianMapper with the radius array),
-// the pore cells sliced so the inside shows, the strong contact force chains, a colour bar with
-// units, and the time and axial strain in a corner.
+// the pore cells sliced so the inside shows, the strong contact force chains, the walls' edges, a
+// colour bar with units, and the time and axial strain in a corner.
 #pragma once
 
 #include <vtkSmartPointer.h>
