@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <utility>
 
 #include "gui/panel_text.hpp"
@@ -468,14 +469,7 @@ void MainWindow::update_region_chart() {
 
 bool MainWindow::save_region_series(const QString& csv) {
   if (region_rows_.empty() && !compute_region_series()) return false;
-  try {
-    write_region_series(region_rows_, csv.toStdString());
-  } catch (const std::exception& e) {
-    report(e.what());
-    return false;
-  }
-  statusBar()->showMessage(tr("saved %1").arg(csv), 5000);
-  return true;
+  return save(csv, [&] { write_region_series(region_rows_, csv.toStdString()); });
 }
 
 bool MainWindow::refresh_run() {
@@ -594,19 +588,14 @@ QWidget* MainWindow::view_widget() const { return view_; }
 
 // The widget's handles stay out of the picture: a screenshot is the headless view's.
 bool MainWindow::save_screenshot(const QString& png) {
-  try {
-    region_widget_->hide();
+  region_widget_->hide();
+  const bool saved = save(png, [&] {
     window_->Render();
     render::write_png(window_, png.toStdString());
-  } catch (const std::exception& e) {
-    report(e.what());
-    region_widget_->show(state_.region, scene_ ? scene_->sample_renderer() : nullptr);
-    return false;
-  }
+  });
   region_widget_->show(state_.region, scene_ ? scene_->sample_renderer() : nullptr);
   window_->Render();
-  statusBar()->showMessage(tr("saved %1").arg(png), 5000);
-  return true;
+  return saved;
 }
 
 // The camera as it is now goes into the file (it reopens this very view).
@@ -614,8 +603,13 @@ bool MainWindow::save_state(const QString& file) {
   ViewState saved = state_;
   if (scene_)
     if (const auto camera = scene_->camera()) saved.camera = camera;
+  return save(file, [&] { write_view_state(saved, file.toStdString()); });
+}
+
+// A failed write is reported naming the file; a good one says so for a while.
+bool MainWindow::save(const QString& file, const std::function<void()>& write) {
   try {
-    write_view_state(saved, file.toStdString());
+    write();
   } catch (const std::exception& e) {
     report(e.what());
     return false;

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -108,6 +109,7 @@ class MainWindow : public QMainWindow {
   void update_region_chart();
   void region_from_spin_boxes();
   void report(const QString& message);
+  bool save(const QString& file, const std::function<void()>& write);
   void step_play();
   std::filesystem::path stage_dir() const;
 

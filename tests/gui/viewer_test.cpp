@@ -338,6 +338,7 @@ class ViewerTest : public QObject {
     QCOMPARE(static_cast<int>(rows.size()), w.snapshot_count());
     vtkNew<vtkBox> cuboid;
     cuboid->SetBounds(box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
+    const auto series = quicksand::render::read_series(kRun / "series.csv");
     for (int i = 0; i < w.snapshot_count(); ++i) {
       const auto snap = snapshot_of(kRun, i);
       Filtered in_box(snap, cuboid), whole(snap, nullptr);
@@ -348,7 +349,6 @@ class ViewerTest : public QObject {
       QVERIFY(close(rows[i].sample.q_eff, field(whole.stress, "q_eff")));
       // The whole sample's water against the engine's bulk pore pressure at that step:
       // u_b V_box = sum u V over the cells (the filter's mean times its volume) + u_L V_L.
-      const auto series = quicksand::render::read_series(kRun / "series.csv");
       const std::size_t row = series.row_at_step(snap.step);
       QCOMPARE(series.column("step")[row], double(snap.step));
       const double* size = snap.pores->GetFieldData()->GetArray("box_size")->GetTuple3(0);
