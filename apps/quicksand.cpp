@@ -5,9 +5,12 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <string>
 
 #include "engine/io/checkpoint.hpp"
 #include "engine/core/measure.hpp"
@@ -113,6 +116,24 @@ int check_command(const std::string& scene_path) {
   return 0;
 }
 
+// A ratio, or why it has no value (a state without contacts has no stress to compare).
+std::string ratio_text(double ratio, const char* undefined_because) {
+  if (std::isfinite(ratio)) return (std::ostringstream() << ratio).str();
+  return std::string("undefined (") + undefined_because + ")";
+}
+
+std::string homogeneity_text(const quicksand::Homogeneity& h) {
+  if (!(h.whole > 0.0)) return "undefined (the sample carries no effective stress)";
+  std::ostringstream text;
+  text << "p' of the central cube (half the box's side) " << h.centre << " Pa = " << h.centre_ratio()
+       << " of the whole sample's; over 3x3x3 windows (inset one grain diameter from the walls) p' "
+       << "spreads " << ratio_text(h.window_spread(), "no stress in the windows") << " (std / mean), "
+       << ratio_text(h.window_min() / h.window_mean(), "no stress in the windows") << " to "
+       << ratio_text(h.window_max() / h.window_mean(), "no stress in the windows") << " of the mean "
+       << h.window_mean() << " Pa";
+  return text.str();
+}
+
 // The measurements of docs/physics.md section 4 of a checkpoint's state, for a look without ParaView.
 int measure_command(const std::string& checkpoint) {
   const quicksand::SavedState saved = quicksand::read_checkpoint(checkpoint);
@@ -132,15 +153,10 @@ int measure_command(const std::string& checkpoint) {
             << "  Cn = " << cn.cn << ", mechanical Cn = " << cn.cn_mech << " (" << cn.rattlers << " rattlers)\n"
             << "  E_kin = " << e.kinetic << " J (skeleton " << quicksand::skeleton_kinetic_energy(s)
             << " J), E_elastic = " << e.contact + e.wall << " J, unbalanced force ratio "
-            << quicksand::unbalanced_force_ratio(s) << "\n";
-  const quicksand::Homogeneity h = quicksand::homogeneity(s);
+            << ratio_text(quicksand::unbalanced_force_ratio(s), "no contact force") << "\n";
   std::cout << "  stress from the walls' contact forces and where they act (average-stress theorem), Pa:\n"
             << quicksand::boundary_stress(s).format(rows) << "\n"
-            << "  homogeneity: p' of the central cube (half the box's side) " << h.centre << " Pa = "
-            << h.centre_ratio() << " of the whole sample's; over 3x3x3 windows (inset one grain "
-            << "diameter from the walls) p' spreads " << h.window_spread() << " (std / mean), "
-            << h.window_min() / h.window_mean() << " to " << h.window_max() / h.window_mean()
-            << " of the mean " << h.window_mean() << " Pa\n";
+            << "  homogeneity: " << homogeneity_text(quicksand::homogeneity(s)) << "\n";
   return 0;
 }
 
@@ -151,6 +167,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int threads = 0;
   app.add_option("-j,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  app.fallthrough();  // -j also after the subcommand: `quicksand run SCENE -j 2`
 
   auto* run = app.add_subcommand("run", "Run a scene file (TOML) and write its run directory");
   std::string scene_path, out = "out", restart;
@@ -186,6 +203,7 @@ int main(int argc, char** argv) {
       "study", "Run a study of a triaxial scene: `study speed-accuracy --help` (cost against error, "
                "one knob at a time: dt, N, Nc, Kw, skin)");
   study->prefix_command();  // the study's own options (and --help) go to its script
+  study->fallthrough(false);  // and so do options it shares with the command (-o)
 
 #ifdef QUICKSAND_HAS_VTK
   quicksand::apps::RenderArgs render_args;

@@ -84,6 +84,9 @@ if(QUICKSAND_BUILDS_VIEWER)
     PASS_REGULAR_EXPRESSION "Totals: [0-9]+ passed, 0 failed")
 endif()
 
+find_program(QUICKSAND_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(QUICKSAND_PYTHON3 python3)
+
 # The `quicksand` command end to end. quicksand_cli(NAME EXIT REGEX ARGS...) runs `quicksand ARGS`
 # in tests/data and passes when its output matches REGEX and its exit code is EXIT
 # (docs/commands.md, the exit codes): CTest's PASS_REGULAR_EXPRESSION alone would ignore the exit code.
@@ -100,6 +103,8 @@ quicksand_cli(cli.bad_option 2 "--frames: expected last, all or a number of fram
   render . --frames 0)
 quicksand_cli(cli.no_subcommand 2 "A subcommand is required")
 quicksand_cli(cli.check 0 "valid; 60 grains.*dt_crit" check tiny_compress.toml)
+# The global -j also after the subcommand (docs/commands.md writes it there).
+quicksand_cli(cli.threads_after_subcommand 0 "valid; 60 grains" check tiny_compress.toml -j 1)
 quicksand_cli(cli.bad_scene 2
   "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5"
   check bad_scene.toml)
@@ -126,6 +131,13 @@ quicksand_cli(cli.overlap_warning 0
 quicksand_cli(cli.triaxial 0
   "300 grains, dt = [^\n]*until at rest, at most 1000000 steps\n.*at equilibrium.*stage 2/2: undrained shear to eps_z = 0.002.*300 grains, dt = [^\n]*, until eps_z = 0.002\n.*reached the axial strain 0.002"
   run tiny_triaxial.toml -o ${cli_out}/triaxial --overwrite)
+set_tests_properties(cli.triaxial PROPERTIES FIXTURES_SETUP triaxial_run)
+# `quicksand measure` on that run's two checkpoints against sums it does not make itself (the
+# average-stress theorem at rest, p' + u_b = p undrained, E_kin from grains.csv), and bad input.
+add_test(NAME cli.measure COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli/measure_test.py
+  $<TARGET_FILE:quicksand> ${cli_out}/triaxial ${cli_out}/measure)
+set_tests_properties(cli.measure PROPERTIES FIXTURES_REQUIRED triaxial_run
+  PASS_REGULAR_EXPRESSION "measure_test: passed" FAIL_REGULAR_EXPRESSION "FAIL")
 
 # The viewer's bad input, headless: a view state with a bad key, a folder that holds no run.
 if(QUICKSAND_BUILDS_VIEWER)
@@ -157,8 +169,6 @@ quicksand_cli(cli.too_big 2
   check too_big.toml)
 set_tests_properties(cli.too_big PROPERTIES TIMEOUT 20)
 
-find_program(QUICKSAND_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(QUICKSAND_PYTHON3 python3)
 
 # Nothing lost, nothing silently wrong (docs/reliability.md): SIGKILL at random moments then
 # --restart, three seeds of up to ten kills, and SIGINT; a disk that fills while series.csv or a
@@ -210,8 +220,9 @@ set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliabil
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
-# a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, bad input.
-foreach(study_case dt skin n bad_input)
+# a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, kw and nc
+# take effect, bad input.
+foreach(study_case dt skin n kw nc bad_input)
   add_test(NAME study.${study_case}
     COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
             $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${study_case})

@@ -1,6 +1,6 @@
 """`quicksand study speed-accuracy` end to end on a 300-grain sample (tests/data/tiny_triaxial.toml).
 
-usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | bad_input)
+usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | kw | nc | bad_input)
 
 - dt: dt_safety 0.3 (the reference) runs, 10 (far above the real limit, stability_study set by
   the study; 3 ran through the affine sample's 0.2% shear unharmed) blows up: its row says
@@ -10,10 +10,17 @@ usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | bad_input
 - n: knob n compresses a sample per N and seed (150 and 300 grains here); the largest N is the
   reference (distance 0), the other has a distance > 0 and the cost adds the compression's.
 The dt case also checks the chart and `quicksand plot`'s q_p.png and summary.csv of the variants.
+- kw: the water's stiffness takes effect, against what the effective stress principle bounds: Kw = 0
+  leaves u_b = 0 on every row and p' within 2% of p (drained); for Kw > 0 the cells' compaction
+  stays below 1.5 max(p) / Kw (the water cannot carry more than the total stress, u = -Kw eps_v)
+  and falls as Kw grows (1e7 -> 1e8: below a fifth).
+- nc: the partition follows the knob (the parts' mean cells within 5% of Nc, parts = cells / mean)
+  and the path moves with it (distance > 0 for Nc = 10 and 100, 0 for the scene's 33).
 - bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
 Each case works in its own temporary directory, so CTest may run them in parallel.
 """
 import csv
+import json
 import os
 import shutil
 import subprocess
@@ -45,7 +52,7 @@ def main():
     sample = os.path.join(work, "sample")
     study = [quicksand, "-j", "1", "study", "speed-accuracy", "--scene", scene, "-o",
              os.path.join(work, "out")]
-    if case in ("dt", "skin"):
+    if case in ("dt", "skin", "kw", "nc"):
         run([quicksand, "-j", "1", "run", scene, "-o", sample], 0)
     if case == "dt":
         run(study + ["--knob", "dt", "--sample", sample, "--values", "0.3", "10"], 0)
@@ -76,6 +83,33 @@ def main():
         check(int(r["150"]["grains"]) == 150, f"grains of N = 150: {r['150']['grains']}")
         shear = float(dig_seconds(os.path.join(r["300"]["run_dir"], "run.json")))
         check(float(r["300"]["wall_s"]) > shear, "knob n's cost must add the compression's")
+    elif case == "kw":
+        run(study + ["--knob", "kw", "--sample", sample, "--values", "0", "1e8"], 0)
+        r = {float(row["value"]): row for row in rows(os.path.join(work, "out", "kw.csv"))}
+        check(sorted(r) == [0.0, 1e7, 1e8] and all(x["status"] == "ok" for x in r.values()), f"{r}")
+        for kw, row in r.items():
+            series = rows(os.path.join(row["run_dir"], "series.csv"))
+            p_max = max(float(x["p"]) for x in series)
+            eps = max(abs(float(x["eps_v_cells"])) for x in series)
+            if kw == 0.0:
+                check(all(float(x["u_b"]) == 0.0 for x in series), "Kw = 0: u_b must stay 0")
+                check(all(abs(float(x["p_eff"]) - float(x["p"])) < 0.02 * float(x["p"]) for x in series),
+                      "Kw = 0: p' must follow the walls' p (drained)")
+            else:
+                check(eps < 1.5 * p_max / kw, f"Kw = {kw}: the cells' compaction {eps} exceeds 1.5 p / Kw")
+        check(float(r[1e8]["max_eps_v_cells"]) < 0.2 * float(r[1e7]["max_eps_v_cells"]),
+              f"Kw 1e7 -> 1e8 must cut the compaction: {r[1e7]['max_eps_v_cells']}, {r[1e8]['max_eps_v_cells']}")
+    elif case == "nc":
+        run(study + ["--knob", "nc", "--sample", sample, "--values", "10", "100"], 0)
+        r = {float(row["value"]): row for row in rows(os.path.join(work, "out", "nc.csv"))}
+        check(sorted(r) == [10.0, 33.0, 100.0] and all(x["status"] == "ok" for x in r.values()), f"{r}")
+        for nc, row in r.items():
+            with open(os.path.join(row["run_dir"], "run.json")) as f:
+                water = json.load(f)["pore_water"]
+            check(abs(water["cells_per_part_mean"] - nc) < 0.05 * nc, f"Nc = {nc}: {water}")
+            check(abs(water["parts"] * water["cells_per_part_mean"] - water["cells"]) < 1e-6 * water["cells"],
+                  f"Nc = {nc}: parts x mean cells against the cells: {water}")
+            check((float(row["path_error"]) == 0.0) == (nc == 33.0), f"Nc = {nc}: path distance {row['path_error']}")
     elif case == "bad_input":
         missing = os.path.join(work, "no-such-run")
         out = run(study + ["--knob", "dt", "--sample", missing], 2)
@@ -94,7 +128,6 @@ def main():
 
 
 def dig_seconds(path):
-    import json
     with open(path) as f:
         return json.load(f)["timing"]["seconds"]
 
