@@ -20,7 +20,7 @@ struct PairResponse {
   Vec3 force;     // total force on i
   Vec3 elastic;   // -kn delta n, on i
   Vec3 viscous;   // -m_e gamma_n v_n, on i
-  Vec3 friction;  // spring-slider force on i (-kt xi once capped)
+  Vec3 friction;  // the tangential part of force: the spring-slider's pull on i
   Vec3 torque_i, torque_j;
   double overlap = 0.0;  // delta, m
   double lever_i = 0.0;  // distance of the contact point from x_i along n, m
@@ -46,7 +46,8 @@ inline bool evaluate_pair(const ContactConstants& c, const Vec3& xi, const Vec3&
   out.lever_i = b.lever[0];
   out.elastic = (-c.kn * out.overlap) * out.normal;
   out.viscous = b.viscous_n[0] * out.normal;
-  out.friction = (-c.kt) * tangential;
+  // From the force the kernel applied, not from the spring: tests compare it with -kt xi.
+  out.friction = out.force - dot(out.force, out.normal) * out.normal;
   out.torque_i = b.torque_i(0);
   out.torque_j = b.torque_j(0);
   out.sliding = b.sliding[0] > 0.0;

@@ -62,7 +62,7 @@ PoreMeasures pore_measures(const Simulation& s) {
   if (!water) return {};
   const pore::PoreConstraint& c = water->constraint();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
-  return {0.0 - c.volumetric_strain(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
+  return {-c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
           c.energy()};
 }
 

@@ -242,7 +242,7 @@ double PoreConstraint::energy() const {
   return layer_v0_ ? e + stored(layer_v_, *layer_v0_) : e;
 }
 
-double PoreConstraint::volumetric_strain() const {
+double PoreConstraint::relative_volume_change() const {
   const double v = std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
   const double v0 = std::accumulate(v0_part_.begin(), v0_part_.end(), 0.0);
   return v / v0 - 1.0;
@@ -250,10 +250,6 @@ double PoreConstraint::volumetric_strain() const {
 
 double PoreConstraint::pressure_volume_sum() const {
   return cells_pressure_volume_sum() + layer_pressure() * layer_v_;
-}
-
-double PoreConstraint::mean_pressure() const {
-  return cells_pressure_volume_sum() / std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
 }
 
 double PoreConstraint::cells_pressure_volume_sum() const {

@@ -66,8 +66,8 @@ class PoreConstraint {
   std::size_t inverted_cells() const;  // cells with V <= 0
   // sum_P Kw (V_P - V0_P)^2 / (2 V0_P), J, the boundary layer included.
   double energy() const;
-  double volumetric_strain() const;  // of the cells: sum V / sum V0 - 1
-  double mean_pressure() const;      // of the cells: sum_P u_P V_P / sum_P V_P, Pa
+  // sum V / sum V0 - 1 of the cells, expansion positive (the volumetric strain is its negative).
+  double relative_volume_change() const;
   // sum over cells of u V, plus u_L V_L: the whole water's, Pa m^3.
   double pressure_volume_sum() const;
 

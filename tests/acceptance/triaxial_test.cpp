@@ -16,6 +16,7 @@
 #include "engine/io/series.hpp"
 #include "engine/core/saved_state.hpp"
 #include "engine/protocol/triaxial.hpp"
+#include "tetra_volume.hpp"
 
 namespace quicksand {
 namespace {
@@ -88,21 +89,27 @@ void expect_homogeneous(const fs::path& checkpoint) {
               h.centre_ratio(), h.window_spread());
 }
 
-// The cells' volumetric strain is exactly minus the V0-weighted mean pore pressure over Kw
-// (u_P = -Kw (V_P - V0_P) / V0_P summed with weights V0_P), to rounding (1e-9 relative).
+// The cells' volumetric strain the run reports, 1 - sum V / sum V0, against the cells' volumes
+// computed here from the checkpoint's grain centres (Eigen determinants), and against minus the
+// V0-weighted mean pore pressure over Kw (u_P = -Kw (V_P - V0_P) / V0_P; a guard: the model's
+// definition). Both to rounding, 1e-9 relative.
 void expect_cells_follow_the_water(const fs::path& checkpoint, double kw) {
   const SavedState saved = read_checkpoint(checkpoint.string());
   ASSERT_TRUE(saved.pore_water.has_value());
   Simulation s;
   restore_with_pore_water(s, saved);
   const pore::PoreConstraint& water = find_pore_water(s)->constraint();
-  double weighted = 0.0, v0 = 0.0;
-  for (std::int32_t p = 0; p < water.n_parts(); ++p) {
-    weighted += water.part_pressure(p) * water.part_reference_volume(p);
-    v0 += water.part_reference_volume(p);
+  double volume = 0.0, reference = 0.0;
+  for (std::size_t c = 0; c < water.mesh().cells.size(); ++c) {
+    volume += test::det_volume(s.grains.position, water.mesh().cells[c]);
+    reference += water.mesh().reference_volume[c];
   }
   const double eps_cells = pore_measures(s).eps_v_cells;  // compression positive
-  EXPECT_NEAR(eps_cells, weighted / v0 / kw, 1e-9 * std::abs(eps_cells) + 1e-15);
+  EXPECT_NEAR(eps_cells, 1.0 - volume / reference, 1e-9 * std::abs(eps_cells) + 1e-15);
+  double weighted = 0.0;
+  for (std::int32_t p = 0; p < water.n_parts(); ++p)
+    weighted += water.part_pressure(p) * water.part_reference_volume(p);
+  EXPECT_NEAR(eps_cells, weighted / reference / kw, 1e-9 * std::abs(eps_cells) + 1e-15);
 }
 
 // The shear starts from the compressed sample's state: each wall's stress in its first row within

@@ -157,6 +157,7 @@ TEST(Affine, BoxShiftsWhereAnAxisWallsDiffer) {
   }
   const SampleResponse sample = sample_response(s);
   s.box.update_speeds(s.material.kn, s.dt, &sample);
+  // Guard: the shift's formula (walls.cpp); its effect is checked at the end of the test.
   const double expected = s.box.servo.gain * s.box.area(1) / (s.material.kn * s.dt) * 0.5 * sigma;
   EXPECT_NEAR(s.box.walls[kXMin].inward_speed, expected, 1e-9 * expected);   // x_min moves in: +x
   EXPECT_NEAR(s.box.walls[kXMax].inward_speed, -expected, 1e-9 * expected);  // x_max moves out: +x
@@ -164,6 +165,14 @@ TEST(Affine, BoxShiftsWhereAnAxisWallsDiffer) {
   s.box.update_speeds(s.material.kn, s.dt, &sample);
   EXPECT_EQ(s.box.walls[kXMin].inward_speed, 1.0);
   EXPECT_EQ(s.box.walls[kXMax].inward_speed, -1.0);
+  // What the shift does: in one step the pressed wall backs off by gain x half the difference, so
+  // its elastic stress (the servo's measure; the dashpot pulls as the wall backs off at 2.5 m/s)
+  // falls from sigma to sigma (1 - gain / 2). The grain moves 3e-5 of the overlap: tolerance 1e-3.
+  s.box.servo.max_speed = 1000.0;
+  s.box.update_speeds(s.material.kn, s.dt, &sample);
+  s.advance();
+  EXPECT_NEAR(s.box.walls[kXMax].elastic_force / s.box.area(kXMax), sigma * (1.0 - 0.5 * s.box.servo.gain),
+              1e-3 * sigma);
 }
 
 // Under a symmetric stretch a grain at rest against a wall does not approach it: the stretch

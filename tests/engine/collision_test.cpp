@@ -78,5 +78,40 @@ TEST(Collision, UnequalGrainsReboundWithRestitution) {
               c.restitution, c.restitution / e - 1.0, static_cast<long long>(c.contact_steps));
 }
 
+
+// A grain thrown at a fixed wall: the wall's contact is a spring-dashpot with the grain's own mass
+// as m_e (the wall does not move), so it rebounds with e times its speed. A wall dashpot with the
+// pair's m_e = m/2 gives 0.62 at e = 0.5 (measured). Tolerance 0.5% of e at dt = dt_crit / 200
+// (measured 0.1%; at dt_crit / 50 the error is 0.56% at e = 0.2, first order in dt).
+double wall_rebound(double r, double e) {
+  const test::SingleThread serial;
+  Simulation s;
+  s.material = test::paper_material(/*mu=*/0.0, e);
+  const double gap = 0.02 * r, far = 20.0 * r;
+  s.box = Box::around({0.0, -far, -far}, {far, far, far});
+  s.grains.add(0, {r + gap, 0.0, 0.0}, r, test::kDensity);
+  s.dt = stable_step(s.grains, s.material).dt_crit / 200.0;
+  s.skin = 0.1 * r;
+  s.prepare(false);
+  const double v = 0.1;
+  s.grains.velocity[0] = {-v, 0.0, 0.0};
+  s.refresh_forces();
+  for (int step = 0; step < 200000; ++step) {
+    s.advance();
+    const bool away = s.grains.velocity[0].x > 0.0 && s.grains.position[0].x > r;
+    if (away) return s.grains.velocity[0].x / v;
+  }
+  ADD_FAILURE() << "the grain never left the wall";
+  return 0.0;
+}
+
+TEST(Collision, GrainReboundsFromAFixedWallWithRestitution) {
+  for (const double e : {0.2, 0.5, 0.9}) {
+    const double measured = wall_rebound(0.6e-3, e);
+    EXPECT_NEAR(measured, e, 5e-3 * e) << "e = " << e;
+    std::printf("fixed wall, e = %.2f: measured %.6f\n", e, measured);
+  }
+}
+
 }  // namespace
 }  // namespace quicksand

@@ -51,13 +51,15 @@ TEST(ContactRecords, GrainPairFields) {
   EXPECT_EQ(c.id_i, 0);
   EXPECT_EQ(c.id_j, 1);
   expect_near(c.branch, {d, 0, 0}, 1e-12);
-  // The contact point on the plane of the intersection circle, not half way.
-  expect_near(c.contact_point, {(ri * ri - rj * rj + d * d) / (2 * d), 0, 0}, 1e-12);
+  // The contact point on the plane of the intersection circle (the radical plane, 0.99966677785 mm
+  // from x_i for these radii: measure_test.cpp), not half way.
+  expect_near(c.contact_point, {0.99966677785190e-3, 0, 0}, 1e-12);
   EXPECT_NEAR(c.overlap, kDelta, 1e-9 * kDelta);
   // Force on j: elastic kn delta along +x (i pushes j away), no friction at rest.
   expect_near(c.normal_force, {kKn * kDelta, 0, 0}, 1e-9);
   EXPECT_EQ(c.tangential_force, Vec3{});
-  // Dashpot on j: m_e gamma_n times the approach speed, pushing j away from i (Eqs. 4-5).
+  // Guard: the dashpot as contacts.cpp writes it, m_e gamma_n times the approach speed, pushing j
+  // away from i (Eqs. 4-5). Verified by Collision.*ReboundWithRestitution.
   const double me = mass(ri) * mass(rj) / (mass(ri) + mass(rj));
   const double expected = s.material.damping_factor() * std::sqrt(kKn * me) * speed;
   expect_near(c.viscous_force, {expected, 0, 0}, 1e-12);
@@ -102,6 +104,8 @@ TEST(ContactRecords, WallContactFields) {
   EXPECT_NEAR(c.overlap, kDelta, 1e-9 * kDelta);
   expect_near(c.normal_force, {-kKn * kDelta, 0, 0}, 1e-9);
   EXPECT_EQ(c.tangential_force, Vec3{});
+  // Guard: the wall dashpot with the grain's mass as m_e (walls.hpp). Verified by
+  // Collision.GrainReboundsFromAFixedWallWithRestitution.
   const double expected = s.material.damping_factor() * std::sqrt(kKn * mass(kR)) * 0.01;
   expect_near(c.viscous_force, {-expected, 0, 0}, 1e-12);
   // Its total is what the wall law put on the wall.
@@ -112,7 +116,9 @@ TEST(ContactRecords, RecordsGiveMeasuresStress) {
   // The dense packing in its walls after 200 steps of random motion (friction springs set, some
   // sliding): sum over the records of f (x) b / V, symmetrised, equals contact_stress with wall
   // contacts, and the counts equal contact_counts. Tolerance 1e-12 relative (the two sums differ
-  // only in their order).
+  // only in their order). Guard: both come from the same pair and wall contact code; the stress
+  // and the counts are verified by Measure.BoundaryStressOfAGrainBetweenTwoWalls and
+  // Measure.CoordinationWithAndWithoutRattlers (hand values).
   const test::SingleThread serial;
   Simulation s;
   test::load_packing(s, test::paper_material(0.2, 0.2), 0.3);
@@ -146,7 +152,9 @@ TEST(ContactRecords, RecordsGiveMeasuresStress) {
 TEST(ContactRecords, PoreCells) {
   // The packing with pore water, squeezed by moving the x_max wall in for 200 steps: each cell
   // record carries its part's pressure and its own volumes, and the records add up to the
-  // constraint's sums.
+  // constraint's sums. Guards (the records are copies of the constraint's values); the volumes
+  // are verified by PoreConstraint.EachPartsPressureIsMinusKwTimesItsStrain (Eigen determinants),
+  // the strain's sign here: the squeezed cells' strain is positive (compression positive).
   const test::SingleThread serial;
   Simulation s;
   test::load_packing(s, test::paper_material(0.2, 0.2), 0.3);
@@ -160,7 +168,7 @@ TEST(ContactRecords, PoreCells) {
   const pore::PoreConstraint& c = find_pore_water(s)->constraint();
   const std::vector<PoreCellRecord> cells = pore_records(s);
   ASSERT_EQ(cells.size(), c.n_cells());
-  double uv = 0.0;
+  double uv = 0.0, volume = 0.0, reference = 0.0;
   std::size_t inverted = 0;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const PoreCellRecord& r = cells[k];
@@ -172,6 +180,8 @@ TEST(ContactRecords, PoreCells) {
     EXPECT_DOUBLE_EQ(r.volumetric_strain, 1.0 - r.volume / r.reference_volume);
     EXPECT_EQ(r.inverted, r.volume <= 0.0);
     uv += r.pore_pressure * r.volume;
+    volume += r.volume;
+    reference += r.reference_volume;
     inverted += r.inverted;
   }
   // The boundary layer's water is no cell: the cells and the layer make the whole.
@@ -179,6 +189,11 @@ TEST(ContactRecords, PoreCells) {
               1e-12 * std::abs(c.pressure_volume_sum()));
   EXPECT_GT(c.pressure_volume_sum(), 0.0);  // compressed: the water pushes back
   EXPECT_EQ(inverted, c.inverted_cells());
+  ASSERT_LT(volume, reference);  // the wall moved in
+  double weighted_strain = 0.0;
+  for (const PoreCellRecord& r : cells) weighted_strain += r.volumetric_strain * r.reference_volume / reference;
+  EXPECT_NEAR(weighted_strain, 1.0 - volume / reference, 1e-12);
+  EXPECT_GT(weighted_strain, 0.0);
 }
 
 }  // namespace

@@ -26,11 +26,18 @@ Vec3 rotate_z(const Vec3& v, double angle) {
   return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
 }
 
-// Contact point of the spec (on the plane of the intersection circle), computed independently.
-Vec3 contact_point(const Vec3& xi, const Vec3& xj, double ri, double rj) {
-  const Vec3 b = xj - xi;
-  const double d = norm(b);
-  return xi + ((ri * ri - rj * rj + d * d) / (2.0 * d * d)) * b;
+// The contact point lies on the plane of the two spheres' intersection circle: the radical plane,
+// where the power |x - x_i|^2 - r_i^2 equals |x - x_j|^2 - r_j^2 (a property, not the kernel's
+// formula for the lever arm). Tolerance: round-off of the squares, relative to r_i^2.
+void expect_on_radical_plane(const Vec3& cp, const Vec3& xi, const Vec3& xj, double ri, double rj) {
+  const Vec3 a = cp - xi, b = cp - xj;
+  EXPECT_NEAR(dot(a, a) - ri * ri, dot(b, b) - rj * rj, 1e-10 * ri * ri);
+  EXPECT_LT(dot(a, a), ri * ri);  // inside both spheres: in the lens
+}
+
+// |a - b| within kRel of |b| (the applied force's parts carry round-off of the force's size).
+void expect_vec_near(const Vec3& a, const Vec3& b, double scale) {
+  EXPECT_NEAR(norm(a - b), 0.0, kRel * scale);
 }
 
 TEST(Friction, KernelSticksThenSlidesAtCoulombLimit) {
@@ -53,7 +60,7 @@ TEST(Friction, KernelSticksThenSlidesAtCoulombLimit) {
       // Stick: F_f = -kt xi exactly, xi the accumulated displacement.
       ++stick_steps;
       EXPECT_FALSE(r.sliding);
-      EXPECT_EQ(r.friction, (-m.kt) * spring);
+      expect_vec_near(r.friction, (-m.kt) * spring, fn);
       EXPECT_NEAR(spring.y, k * dt * v.y, kRel * k * dt * v.y);
     } else if (trial > (1.0 + 1e-9) * m.mu * fn) {
       // Slide: |F_f| = mu Fn opposing the motion, the spring shortened to mu Fn / kt.
@@ -92,7 +99,7 @@ TEST(Friction, SpringKeepsItsLengthWhenTheNormalRotates) {
     EXPECT_NEAR(spring.y, n.x * length, kRel * length);
     EXPECT_EQ(spring.z, 0.0);
     EXPECT_FALSE(r.sliding);
-    EXPECT_EQ(r.friction, (-m.kt) * spring);
+    expect_vec_near(r.friction, (-m.kt) * spring, m.kt * length);
   }
 }
 
@@ -109,12 +116,12 @@ TEST(Friction, TorqueIsLeverArmCrossFrictionForce) {
   for (int k = 0; k < 50; ++k) {  // build up some spring, sticking then sliding
     PairResponse r;
     ASSERT_TRUE(evaluate_pair<false>(c, xi, xj, vi, vj, wi, wj, kRi, kRj, 0.0, spring, rolling, r));
-    const Vec3 cp = contact_point(xi, xj, kRi, kRj);
+    const Vec3 cp = xi + r.lever_i * r.normal;
+    expect_on_radical_plane(cp, xi, xj, kRi, kRj);
     const Vec3 ti = cross(cp - xi, r.friction), tj = cross(cp - xj, -r.friction);
     const double scale = kRi * norm(r.friction);
     EXPECT_NEAR(norm(r.torque_i - ti), 0.0, kRel * scale) << "step " << k;
     EXPECT_NEAR(norm(r.torque_j - tj), 0.0, kRel * scale) << "step " << k;
-    EXPECT_NEAR(r.lever_i, norm(cp - xi), kRel * kRi);
     EXPECT_NEAR(dot(r.friction, r.normal), 0.0, kRel * norm(r.friction));  // tangential
   }
 }

@@ -65,9 +65,10 @@ TEST(Measure, SubVolumeStressOfOneContact) {
 }
 
 TEST(Measure, ContactPointLiesOnTheIntersectionPlane) {
-  // Unequal radii: the point is a = (ri^2 - rj^2 + d^2) / (2 d) from x_i, not half way.
-  const double ri = kR, rj = 0.5 * kR, d = ri + rj - kDelta;
-  const double a = (ri * ri - rj * rj + d * d) / (2 * d);
+  // Unequal radii (1 and 0.5 mm, d = 1.499 mm): the radical plane, where |x - x_i|^2 - r_i^2 =
+  // |x - x_j|^2 - r_j^2, lies 0.99966677785 mm from x_i (worked out by hand), not half way.
+  const double ri = kR, rj = 0.5 * kR;
+  const double a = 0.99966677785190e-3;
   const Simulation s = pair(ri, rj);
   const double eps = 1e-9;
   EXPECT_GT(contact_stress(s, Region::box({a - eps, -kR, -kR}, {a + eps, kR, kR}))(0, 0), 0.0);
@@ -75,6 +76,8 @@ TEST(Measure, ContactPointLiesOnTheIntersectionPlane) {
   EXPECT_EQ(contact_stress(s, Region::box({a - 3 * eps, -kR, -kR}, {a - eps, kR, kR}))(0, 0), 0.0);
 }
 
+// Guard: both sides are the same contact sum (the region's test only). The stress itself: the hand
+// values of SubVolumeStressOfOneContact and BoundaryStressOfAGrainBetweenTwoWalls.
 TEST(Measure, WholeBoxRegionEqualsTheSampleStressWithoutWalls) {
   const Simulation s = assembly({{{0, 0, 0}, kR}, {{2 * kR - kDelta, 0, 0}, kR},
                                  {{kR, 1.7 * kR, 0}, kR}, {{kR, 0.8 * kR, 1.6 * kR}, kR}});

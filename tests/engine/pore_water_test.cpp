@@ -5,7 +5,6 @@
 // pore_water_scene_test.cpp, runs and checkpoints in pore_water_run_test.cpp.
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -17,6 +16,7 @@
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
+#include "tetra_volume.hpp"
 
 namespace quicksand {
 namespace {
@@ -148,7 +148,7 @@ Squeeze squeeze(Simulation& s, double speed, double lateral, int steps) {
     out.finite = std::isfinite(e);
     out.max_energy_ratio = std::max(out.max_energy_ratio, e / (e0 + s.wall_work));
   }
-  out.eps_cells = -find_pore_water(s)->constraint().volumetric_strain();
+  out.eps_cells = -find_pore_water(s)->constraint().relative_volume_change();
   return out;
 }
 
@@ -162,14 +162,6 @@ void loosened_packing(Simulation& s) {
   for (Vec3& x : s.grains.position) x = spread(x);
   s.box = Box::around(spread(b.lo), spread(b.hi));
   s.prepare();
-}
-
-double det_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  Eigen::Matrix3d m;
-  m << b.x - a.x, c.x - a.x, d.x - a.x,  //
-      b.y - a.y, c.y - a.y, d.y - a.y,   //
-      b.z - a.z, c.z - a.z, d.z - a.z;
-  return m.determinant() / 6.0;
 }
 
 // (b) The constraint works. The loosened packing squeezed by z_max at 0.03 m/s (strain rate 1.8/s,
@@ -205,7 +197,7 @@ TEST(PoreWater, WaterKeepsTheVolumeOfASqueezedPacking) {
   const auto& x = wet.grains.position;
   for (std::size_t k = 0; k < mesh.cells.size(); ++k) {
     const pore::Cell& cell = mesh.cells[k];
-    v[mesh.part[k]] += det_volume(x[cell[0]], x[cell[1]], x[cell[2]], x[cell[3]]);
+    v[mesh.part[k]] += test::det_volume(x, cell);
     v0[mesh.part[k]] += mesh.reference_volume[k];
   }
   double max_u = 0.0, max_error = 0.0;

@@ -65,8 +65,10 @@ TEST(Protocol, InertialNumberGivesTheStrainRate) {
   std::string text = kOneGrain;
   text.replace(text.find("strain_rate = 2.0"), 17, "inertial_number = 1.0e-3");
   const Simulation s = set_up(parse_scene(text, "one-grain.toml"));
-  const double rate = 1e-3 / (0.5e-3 * std::sqrt(3000.0 / 5e3));
-  EXPECT_NEAR(s.box.walls[kZMax].velocity, rate * 0.01 / 2.0, 1e-12 * rate);
+  // I = 1e-3 for a grain of radius 0.5 mm, density 3000 kg/m^3 at 5 kPa: 2.5819889 /s by hand (the
+  // mean radius, not the diameter, in I = rate R sqrt(rho / p)); each z wall moves at half the
+  // rate times the 1 cm box.
+  EXPECT_NEAR(s.box.walls[kZMax].velocity, 2.5819889 * 0.01 / 2.0, 1e-8);
 }
 
 // The run stops at the first step whose axial strain reaches the target, and says so.

@@ -25,7 +25,9 @@ TEST(Rolling, KernelSpringThenCapAtEtaMuRFn) {
   const double ri = 0.8e-3, rj = 0.5e-3, overlap = 1e-3 * rj;
   const Vec3 xi{0.0, 0.0, 0.0}, xj{ri + rj - overlap, 0.0, 0.0};
   const double d = norm(xj - xi), fn = m.kn * overlap, re = ri * rj / (ri + rj);
-  const double a = 0.5 * (ri * ri - rj * rj + d * d) / d;  // contact point from x_i
+  // The radical plane's distance from x_i (the kernel's lever arm is checked against the plane's
+  // property by Friction.TorqueIsLeverArmCrossFrictionForce).
+  const double a = 0.5 * (ri * ri - rj * rj + d * d) / d;
   // Counter-rotation about z with no slip at the contact point (a w_i + (d - a) w_j = 0): the
   // relative rotation drives the rolling spring alone, friction stays (to round-off) zero.
   const Vec3 wi{0.0, 0.0, 120.0};
@@ -49,7 +51,10 @@ TEST(Rolling, KernelSpringThenCapAtEtaMuRFn) {
     EXPECT_NEAR(norm(roll_j + (rj / ri) * roll_i), 0.0, kRel * norm(roll_i));
     const double trial = m.rolling_stiffness * m.kt * k * dt * rate;
     if (trial < (1.0 - 1e-9) * cap) {
-      ++below;  // spring: |M| = R_i beta kt |xi_r|, xi_r the accumulated R_e (w_i - w_j) x n dt
+      // Guard: the spring's law as the kernel writes it, |M| = R_i beta kt |xi_r|, xi_r the
+      // accumulated R_e (w_i - w_j) x n dt. Verified by SpinningGrainBrakedByFrictionAndRolling-
+      // Moments and StickingSpinOscillatesWithFrictionAndRollingStiffness (equal radii).
+      ++below;
       EXPECT_NEAR(norm(rolling), k * dt * rate, kRel * k * dt * rate);
       EXPECT_NEAR(norm(roll_i), ri * m.rolling_stiffness * m.kt * norm(rolling),
                   kRel * norm(roll_i));

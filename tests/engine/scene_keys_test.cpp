@@ -111,3 +111,35 @@ TEST(SceneKeys, TriaxialKeysReachTheirStages) {
   }
   EXPECT_EQ(st.shear.damping, 0.0);  // the shear is never damped
 }
+
+// What the gain means: one fixed grain pressed into a servo wall (the others far away) and the
+// stress excess shrinks by (1 - gain) every step, the wall closing gain x the excess through the
+// contact's spring (a factor or a sign in the servo law fails it). The cap is out of reach.
+// Tolerance 1e-6 of the ratio (round-off of the overlap's differences, about 1e-9).
+TEST(SceneKeys, ServoGainClosesThatShareOfTheExcessEachStep) {
+  for (const double gain : {0.3, 0.6}) {
+    const test::SingleThread serial;
+    Simulation s;
+    s.material = test::paper_material(/*mu=*/0.0, /*e=*/0.2);
+    const double r = 0.6e-3, far = 20.0 * r;
+    s.box = Box::around({0.0, -far, -far}, {far, far, far});
+    s.grains.add(0, {r - 1e-3 * r, 0.0, 0.0}, r, test::kDensity, /*fixed=*/true);
+    s.box.walls[kXMin].control = WallControl::servo;
+    s.box.walls[kXMin].target_stress = 0.2 * s.material.kn * 1e-3 * r / s.box.area(kXMin);
+    s.box.servo = {gain, /*max_speed=*/100.0};  // m/s; the law asks for 1.4 m/s at most
+    s.dt = 1e-7;
+    s.skin = 0.1 * r;
+    s.prepare(false);
+    s.refresh_forces();
+    auto excess = [&] { return s.box.stress(kXMin) - s.box.walls[kXMin].target_stress; };
+    s.advance();  // the speed is set from a step's forces and moves the wall in the next step
+    double before = excess();
+    ASSERT_GT(before, 0.0);
+    for (int k = 0; k < 5; ++k) {
+      s.advance();
+      const double now = excess();
+      EXPECT_NEAR(now / before, 1.0 - gain, 1e-6) << "gain " << gain << ", step " << k;
+      before = now;
+    }
+  }
+}

@@ -139,7 +139,8 @@ TEST(Scene, GeneratorIsSeededAndLoose) {
   build_state(s, rb, b);
   ASSERT_EQ(a.grains.size(), 50u);
   EXPECT_EQ(a.grains.position, b.grains.position);  // same seed, same cloud, bit for bit
-  // Loose: the grains fill the scene's solid fraction of the cubic box, to rounding.
+  // Loose: the grains fill the scene's solid fraction of the cubic box, to rounding (a guard: the
+  // box is sized from that fraction; the cloud is checked free of deep overlaps below).
   double solid = 0.0;
   for (double r : a.grains.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   EXPECT_NEAR(solid / a.box.volume(), 0.2, 1e-12);

@@ -39,7 +39,8 @@ TEST(Stability, CriticalStepOfThePapersGrains) {
     const double ratio = stable_step(g, m).dt_crit / std::sqrt(m_min / m.kn);
     EXPECT_GT(ratio, 0.4);
     EXPECT_LT(ratio, 0.5);
-    // The estimate of stability.hpp: 6 tangential springs through the lever R, 2 / sqrt(21).
+    // Guard: the estimate of stability.hpp worked out by hand, 6 tangential springs through the
+    // lever R, 2 / sqrt(21). Verified by EstimateIsSafeAndWithinThreeTimesOfTheRealLimit (runs).
     EXPECT_NEAR(ratio, 2.0 / std::sqrt(21.0), 1e-12);
     std::printf("beta %.2f: dt_crit = %.4f sqrt(m_min / kn) = %.4e s\n", beta, ratio,
                 stable_step(g, m).dt_crit);

@@ -161,7 +161,8 @@ class ViewerTest : public QObject {
     QCOMPARE(QString::fromStdString(w.state().field), QString("partition"));
   }
 
-  // The panel against vtkQuicksandStress / vtkQuicksandCoordination on the same snapshot and box.
+  // The panel against vtkQuicksandStress / vtkQuicksandCoordination on the same snapshot and box
+  // (a guard of the plumbing: the panel runs those filters; their sums are verified by hand).
   void regionPanelIsTheFilters() {
     MainWindow w(kRun);
     w.show();

@@ -1,5 +1,4 @@
-// Point sets and reference computations shared by the pore tests. The reference volume here is an
-// Eigen determinant, independent of the engine's tet_volume.
+// Point sets and reference computations shared by the pore tests (volumes: tetra_volume.hpp).
 #pragma once
 
 #include <Eigen/Dense>
@@ -11,20 +10,11 @@
 #include "engine/scene/packing_file.hpp"
 #include "engine/pore/pore_mesh.hpp"
 #include "engine/core/vec3.hpp"
+#include "tetra_volume.hpp"
 
 namespace quicksand::pore::test {
 
-inline double det_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  Eigen::Matrix3d m;
-  m << b.x - a.x, c.x - a.x, d.x - a.x,  //
-      b.y - a.y, c.y - a.y, d.y - a.y,   //
-      b.z - a.z, c.z - a.z, d.z - a.z;
-  return m.determinant() / 6.0;
-}
-
-inline double det_volume(const std::vector<Vec3>& x, const Cell& c) {
-  return det_volume(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
-}
+using quicksand::test::det_volume;
 
 // V_P of every part at positions x.
 inline std::vector<double> part_volumes(const PoreMesh& mesh, const std::vector<Vec3>& x) {

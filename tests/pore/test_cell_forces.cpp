@@ -40,7 +40,8 @@ TEST(PoreCell, ForceIsPressureTimesVolumeGradient) {
   const double v0 = det_volume(x0[0], x0[1], x0[2], x0[3]);
   const double v = det_volume(x[0], x[1], x[2], x[3]);
   const double u = pc.part_pressure(0);
-  // u = -Kw (V - V0) / V0 to rounding (1e-12 relative).
+  // u = -Kw (V - V0) / V0 to rounding (1e-12 relative): a guard of the definition, the volumes from
+  // Eigen determinants; CompressionRaisesPressureAndPushesNodesApart checks a hand case.
   EXPECT_NEAR(u, -kKw * (v - v0) / v0, 1e-12 * kKw);
   ASSERT_GT(std::abs(u), 1e3);
   // V is affine in each coordinate, so a central difference is exact up to rounding: h = 1e-4
@@ -115,6 +116,8 @@ TEST(PoreCell, StiffnessOfOneFreeNodeIsKwNSquaredOver36V) {
   const std::vector<double> inv_mass = {0.5, 0.0, 0.0, 0.0};
   const Vec3 n0 = cross(x[2] - x[1], x[3] - x[1]);
   const double v0 = det_volume(x[0], x[1], x[2], x[3]);
+  // Guard: the Gram entry's algebra; the bound on the whole assembly is verified against a dense
+  // eigen-solve of finite differences by StiffnessBoundCoversLargestEigenvalue.
   const double expected = kKw * norm2(n0) / (36.0 * v0) * inv_mass[0];
   EXPECT_NEAR(pc.max_stiffness_over_mass(x, inv_mass), expected, 1e-12 * expected);
 }

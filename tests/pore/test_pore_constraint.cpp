@@ -141,6 +141,10 @@ TEST(PoreConstraint, UniformSqueezeWithTheLayerMovesNoGrain) {
   for (const Vec3& f : pore_forces(layer, x, box)) largest_layer = std::max(largest_layer, norm(f));
   EXPECT_NEAR(layer.layer_pressure(), 0.01 * kw, 1e-9 * kw);
   EXPECT_NEAR(layer.part_pressure(0), 0.01 * kw, 1e-9 * kw);
+  // Every cell shrinks by 0.99: the cells' volume change is -1% exactly, the water's u V sum is
+  // 0.01 Kw times the squeezed volume (hand values: a sign or a factor in either sum fails).
+  EXPECT_NEAR(hull_only.relative_volume_change(), -0.01, 1e-12);
+  EXPECT_NEAR(layer.pressure_volume_sum(), 0.01 * kw * box, 1e-9 * kw * box);
   EXPECT_GT(largest_hull, 0.0);
   EXPECT_LT(largest_layer, 1e-9 * largest_hull);
 }
@@ -168,7 +172,9 @@ TEST(PoreConstraint, EachPartsPressureIsMinusKwTimesItsStrain) {
   for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
     const double eps = (v[p] - v0[p]) / v0[p];
     largest_strain = std::max(largest_strain, std::abs(eps));
-    // u_P = -Kw eps_v; the two volume sums differ by rounding, ~1e-15 in eps: 1e-12 in eps.
+    // u_P = -Kw eps_v (a guard: the model's definition; the forces that follow from it are
+    // verified by the gradient tests); the volumes are the independent part, Eigen determinants.
+    // The two volume sums differ by rounding, ~1e-15 in eps: 1e-12 in eps.
     EXPECT_NEAR(pc.part_pressure(p), -kw * eps, 1e-12 * kw) << "part " << p;
     EXPECT_NEAR(pc.part_volume(p), v[p], 1e-12 * v0[p]);
     EXPECT_DOUBLE_EQ(pc.part_reference_volume(p), v0[p]);
@@ -181,8 +187,7 @@ TEST(PoreConstraint, EachPartsPressureIsMinusKwTimesItsStrain) {
   // Aggregates against the same sums done here: 1e-9 relative (rounding of 1e-13 per strain).
   EXPECT_NEAR(pc.energy(), energy, 1e-9 * energy);
   EXPECT_NEAR(pc.pressure_volume_sum(), uv, 1e-9 * kw * largest_strain * volume);
-  EXPECT_NEAR(pc.mean_pressure(), uv / volume, 1e-9 * kw * largest_strain);
-  EXPECT_NEAR(pc.volumetric_strain(), volume / reference - 1.0, 1e-12);
+  EXPECT_NEAR(pc.relative_volume_change(), volume / reference - 1.0, 1e-12);
   for (std::size_t c = 0; c < mesh.cells.size(); c += 13) {
     EXPECT_NEAR(pc.cell_volume(c), det_volume(x, mesh.cells[c]), 1e-12 * v0[mesh.part[c]]);
     EXPECT_EQ(pc.part_of_cell(c), mesh.part[c]);

@@ -109,7 +109,8 @@ void expect_no_tiny_part(const PoreMesh& mesh) {
   EXPECT_GE(*std::min_element(v0.begin(), v0.end()), kSliverFraction * mean);
 }
 
-// The report's sliver count and smallest |V0| against the mesh itself.
+// The report's sliver count and smallest |V0| against the mesh itself (a guard: the same counts
+// as pore_mesh.cpp; the volumes themselves are checked against Eigen determinants below).
 void expect_report_matches(const MeshReport& r, const PoreMesh& mesh) {
   const double mean = total_reference_volume(mesh) / double(mesh.cells.size());
   std::size_t slivers = 0;

@@ -128,6 +128,8 @@ TEST_F(EngineCrossCheck, WholeSampleStressWithWallContacts) {
   expect_stress(out, contact_stress(*state_, /*with_walls=*/true), "whole sample");
 }
 
+// Guard: the filter and the engine count the same touching pairs; the count's definition is
+// verified by hand values (Coordination.WholeSampleAsTheEngineDefinesIt).
 TEST_F(EngineCrossCheck, CoordinationOfTheWholeSample) {
   vtkNew<vtkQuicksandCoordination> filter;
   filter->SetInputData(snapshot_->grains);

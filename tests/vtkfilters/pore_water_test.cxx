@@ -1,6 +1,7 @@
 // vtkQuicksandPoreWater against hand sums on two tetrahedra: cell 0 at (0,0,0)-(1,0,0)-(0,1,0)-
-// (0,0,1) mm, cell 1 the same shifted 2 mm along x, pressures 1000 and 3000 Pa, reference
-// volumes 1.1 and 0.9 times their volumes (cell 0 compressed, cell 1 stretched).
+// (0,0,1) mm, cell 1 the same shifted 2 mm along x, pressures 1000 and 3000 Pa; their "volume"
+// arrays V and 2V (V = 1/6 mm^3: unequal, so that an unweighted mean or strain is wrong), their
+// reference volumes 1.1 V and 1.8 V (cell 0 compressed, cell 1 stretched).
 #include "filter_test_support.h"
 #include "vtkBox.h"
 #include "vtkCellData.h"
@@ -40,8 +41,8 @@ vtkSmartPointer<vtkUnstructuredGrid> TwoCells(bool with_reference = true) {
     grid->InsertNextCell(VTK_TETRA, 4, ids);
   }
   AddCellArray(grid, "pore_pressure", 1000.0, 3000.0);
-  AddCellArray(grid, "volume", V, V);
-  if (with_reference) AddCellArray(grid, "reference_volume", 1.1 * V, 0.9 * V);
+  AddCellArray(grid, "volume", V, 2.0 * V);
+  if (with_reference) AddCellArray(grid, "reference_volume", 1.1 * V, 1.8 * V);
   return grid;
 }
 }  // namespace
@@ -51,9 +52,10 @@ TEST(PoreWaterFilter, WholeSampleIsTheVolumeWeightedMean) {
   water->SetInputData(TwoCells());
   water->Update();
   vtkDataObject* out = water->GetOutputDataObject(0);
-  EXPECT_NEAR(FieldValue(out, "pore_pressure_mean"), 2000.0, 2000.0 * tolerance);
-  EXPECT_NEAR(FieldValue(out, "volumetric_strain"), 1.0 - 2.0 / 2.0, tolerance);
-  EXPECT_NEAR(FieldValue(out, "water_volume"), 2.0 * V, 2.0 * V * tolerance);
+  // (1000 V + 3000 2V) / 3V; 1 - 3V / 2.9V (the unweighted answers: 2000 Pa, 0.0017).
+  EXPECT_NEAR(FieldValue(out, "pore_pressure_mean"), 7000.0 / 3.0, 2000.0 * tolerance);
+  EXPECT_NEAR(FieldValue(out, "volumetric_strain"), 1.0 - 3.0 / 2.9, tolerance);
+  EXPECT_NEAR(FieldValue(out, "water_volume"), 3.0 * V, 3.0 * V * tolerance);
   EXPECT_EQ(FieldValue(out, "cells_in_region"), 2.0);
 }
 
@@ -80,7 +82,7 @@ TEST(PoreWaterFilter, ARegionTakesTheCellsWhoseCentroidIsInside) {
   water->SetImplicitFunction(sphere);
   water->Update();
   EXPECT_NEAR(FieldValue(water->GetOutputDataObject(0), "pore_pressure_mean"), 3000.0, 3000.0 * tolerance);
-  EXPECT_NEAR(FieldValue(water->GetOutputDataObject(0), "volumetric_strain"), 1.0 - 1.0 / 0.9, tolerance);
+  EXPECT_NEAR(FieldValue(water->GetOutputDataObject(0), "volumetric_strain"), 1.0 - 2.0 / 1.8, tolerance);
   water->WholeSampleOn();
   water->Update();
   EXPECT_EQ(FieldValue(water->GetOutputDataObject(0), "cells_in_region"), 2.0);

@@ -18,7 +18,8 @@ double CellValue(vtkImageData* image, const char* name, vtkIdType window, int co
   return array ? array->GetComponent(window, component) : 0.0;
 }
 
-// The box filters on one window's box, to compare with the map's cell.
+// The box filters on one window's box, to compare with the map's cell (a guard: they share the
+// contact sums; this checks the windows' layout, the hand values below check the sums).
 void ExpectSameAsBoxFilters(const TinyAssembly& a, vtkImageData* map, vtkIdType window,
                             const double bounds[6]) {
   vtkNew<vtkBox> box;
