@@ -72,17 +72,28 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
                             "(outcome 'equilibrium'), got '" + status + "'");
   // The sample must be the one the scene describes, or the study would compare different sands.
   const TriaxialSpec& t = *scene.triaxial;
+  auto differs = [&](const std::string& key, const std::string& kept, const std::string& asked) {
+    throw SceneError(scene.path + ": key '" + key + "': expected the compressed sample's " + kept +
+                     " (" + (dir / "run.json").string() + "), got " + asked);
+  };
   auto same = [&](const std::string& key, double asked, const nlohmann::json::json_pointer& at) {
     const double kept = info.value(at, std::numeric_limits<double>::quiet_NaN());
-    if (asked == kept) return;
-    throw SceneError(scene.path + ": key '" + key + "': expected the compressed sample's " +
-                     digits(kept, 6) + " (" + (dir / "run.json").string() + "), got " + digits(asked, 6));
+    if (asked != kept) differs(key, digits(kept, 6), digits(asked, 6));
   };
   same("seed", static_cast<double>(scene.seed), "/seed"_json_pointer);
-  if (scene.grains.kind == GrainSource::Kind::generate)
+  if (scene.grains.kind == GrainSource::Kind::generate) {
     same("grains.count", static_cast<double>(scene.grains.count), "/grains/count"_json_pointer);
+    same("grains.radius (smallest)", scene.grains.radius_min, "/grains/radius/0"_json_pointer);
+    same("grains.radius (largest)", scene.grains.radius_max, "/grains/radius/1"_json_pointer);
+    same("grains.solid_fraction", scene.grains.solid_fraction, "/grains/solid_fraction"_json_pointer);
+  }
+  same("grains.density", scene.grains.density, "/grains/density"_json_pointer);
   same("compression.mu", t.compression_mu, "/material/mu"_json_pointer);
   same("compression.stress", t.stress, "/walls/z_max/target_stress"_json_pointer);
+  same("compression.damping", t.compression_damping, "/run/damping"_json_pointer);
+  const bool affine = info.value("/walls/affine"_json_pointer, false);
+  if (affine != t.affine_compression)
+    differs("walls.affine", affine ? "true" : "false", t.affine_compression ? "true" : "false");
   return dir / "checkpoint.h5";
 }
 

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -160,25 +162,51 @@ TEST(Protocol, OnlyTheCompressionIsDamped) {
   EXPECT_EQ(parse_scene(plain, "p.toml").damping, 20.0);
 }
 
-// --from must shear the sample the scene describes: another mu0 is named with both values.
+// --from must shear the sample the scene describes: each property of the sample that differs
+// (seed, grains, mu0, stress, damping, the affine compression) is named with both values.
 TEST(Protocol, CompressedSampleMustMatchTheScene) {
   const fs::path dir = fs::temp_directory_path() / "quicksand-protocol-from";
   fs::create_directories(dir);
-  auto write = [&](const std::string& status) {
-    std::ofstream(dir / "run.json") << R"({"outcome": {"status": ")" << status
-                                    << R"("}, "seed": 1, "grains": {"count": 10}, "material": {"mu": 0.1},
-                                          "walls": {"z_max": {"target_stress": 5000.0}}})";
-  };
+  const nlohmann::json matching = nlohmann::json::parse(R"({"outcome": {"status": "equilibrium"},
+      "seed": 1, "grains": {"count": 10, "radius": [0.00045, 0.0009], "solid_fraction": 0.3,
+      "density": 3000.0}, "material": {"mu": 0.2}, "walls": {"z_max": {"target_stress": 5000.0},
+      "affine": true}, "run": {"damping": 0.0}})");
   const Scene scene = parse_scene(kTriaxial, "s.toml");
-  write("equilibrium");
+  std::ofstream(dir / "run.json") << matching;
+  EXPECT_EQ(compressed_sample(scene, dir), dir / "checkpoint.h5");
+  const std::pair<const char*, std::string> changes[] = {
+      {"/seed", "key 'seed': expected the compressed sample's 2"},
+      {"/grains/count", "key 'grains.count': expected the compressed sample's 2"},
+      {"/grains/radius/1", "key 'grains.radius (largest)': expected the compressed sample's 2"},
+      {"/grains/solid_fraction", "key 'grains.solid_fraction': expected the compressed sample's 2"},
+      {"/grains/density", "key 'grains.density': expected the compressed sample's 2"},
+      {"/material/mu", "key 'compression.mu': expected the compressed sample's 2"},
+      {"/walls/z_max/target_stress", "key 'compression.stress': expected the compressed sample's 2"},
+      {"/run/damping", "key 'compression.damping': expected the compressed sample's 2"}};
+  for (const auto& [pointer, message] : changes) {
+    nlohmann::json changed = matching;
+    changed[nlohmann::json::json_pointer(pointer)] = 2.0;
+    std::ofstream(dir / "run.json") << changed;
+    try {
+      compressed_sample(scene, dir);
+      ADD_FAILURE() << "a sample with " << pointer << " = 2 was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json walls_method = matching;
+  walls_method["walls"]["affine"] = false;
+  std::ofstream(dir / "run.json") << walls_method;
   try {
     compressed_sample(scene, dir);
-    ADD_FAILURE() << "a sample compressed with mu0 = 0.1 was accepted for mu0 = 0.2";
+    ADD_FAILURE() << "a sample compressed by the walls was accepted for an affine compression";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'compression.mu': expected the compressed sample's 0.1"),
+    EXPECT_NE(std::string(e.what()).find("key 'walls.affine': expected the compressed sample's false"),
               std::string::npos) << e.what();
   }
-  write("completed");
+  nlohmann::json unfinished = matching;
+  unfinished["outcome"]["status"] = "completed";
+  std::ofstream(dir / "run.json") << unfinished;
   EXPECT_THROW(compressed_sample(scene, dir), RunDirectoryError);
 }
 
