@@ -37,7 +37,7 @@ target_link_libraries(test_checkpoint_integrity PRIVATE quicksand_hdf5)  # edits
 quicksand_test(test_snapshot_hook engine/snapshot_hook_test.cpp)
 quicksand_test(test_measure engine/measure_test.cpp)
 quicksand_test(test_protocol engine/protocol_test.cpp)
-target_link_libraries(test_protocol PRIVATE quicksand_hdf5)  # reads series.h5
+target_link_libraries(test_protocol PRIVATE quicksand_hdf5 nlohmann_json::nlohmann_json)  # reads series.h5, writes run.json
 quicksand_test(test_contact_records engine/contact_records_test.cpp)
 
 # The pore-water stage in the engine (docs/physics.md section 3): energy, squeeze, dt, scenes, restarts.
@@ -248,3 +248,31 @@ foreach(scene ${shipped_scenes})
   add_test(NAME scenes.${scene} COMMAND quicksand check ${PROJECT_SOURCE_DIR}/scenes/${scene})
   set_tests_properties(scenes.${scene} PROPERTIES PASS_REGULAR_EXPRESSION "valid; [0-9]+ grains")
 endforeach()
+
+# Every shipped quick scene run with `quicksand run` and its outcome asserted (liquefies, hardens,
+# locks, comes to rest: tests/scenes/quick_scene_test.py), one thread each; locked.toml shears the
+# loose run's sample. The acceptance test (test_triaxial) runs loose, dense and drained on seeds
+# 1-3; a quick scene in neither list stops the configure, so a new one gets an outcome.
+set(quick_scenes_run compress loose locked mu0_0.15 mu0_0.1 mu0_0.05)
+set(quick_scenes_in_acceptance dense drained loose)
+file(GLOB quick_scene_files RELATIVE ${PROJECT_SOURCE_DIR}/scenes/quick ${PROJECT_SOURCE_DIR}/scenes/quick/*.toml)
+foreach(file ${quick_scene_files})
+  string(REGEX REPLACE "\\.toml$" "" name ${file})
+  if(NOT name IN_LIST quick_scenes_run AND NOT name IN_LIST quick_scenes_in_acceptance)
+    message(FATAL_ERROR "scenes/quick/${file} is run by no test: add its outcome to tests/scenes/quick_scene_test.py")
+  endif()
+endforeach()
+set(quick_runs ${CMAKE_CURRENT_BINARY_DIR}/quick_scenes)
+foreach(name ${quick_scenes_run})
+  set(from "")
+  if(name STREQUAL "locked")
+    set(from ${quick_runs}/loose)
+  endif()
+  add_test(NAME quick_scene.${name}
+    COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/quick_scene_test.py
+            $<TARGET_FILE:quicksand> ${PROJECT_SOURCE_DIR}/scenes ${name} ${quick_runs} ${from})
+  set_tests_properties(quick_scene.${name} PROPERTIES PASS_REGULAR_EXPRESSION "quick scene ${name}: passed"
+    FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 2400 PROCESSORS 1)
+endforeach()
+set_tests_properties(quick_scene.loose PROPERTIES FIXTURES_SETUP quick_loose)
+set_tests_properties(quick_scene.locked PROPERTIES FIXTURES_REQUIRED quick_loose)

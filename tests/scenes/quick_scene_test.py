@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""A shipped quick scene run end to end with `quicksand run`, its outcome asserted: what
+docs/results.md reports for it (seed 1), with margins a wrong model would miss.
+
+usage: quick_scene_test.py QUICKSAND SCENES_DIR NAME WORKDIR [FROM_RUN]
+
+NAME is a scene of scenes/quick/ (without .toml); FROM_RUN a run directory whose compressed
+sample the scene shares (`--from`, for the scenes that say so). The run goes to WORKDIR/NAME.
+
+Expected (p'_0 the effective stress at the shear's start, 5 kPa; measured values of seed 1 in
+brackets):
+- compress (500 grains, mu0 = 0, plain servo run): at equilibrium, every wall within 1% of 5 kPa.
+- loose (mu0 = 0.2): liquefies, p' after its peak below 1% of it [0.00], u_b above 0.95 p [1.02],
+  Cn below a fifth of its start [3.68 -> 0.09].
+- mu0_0.15: liquefies as the loose sample [p' 0.00 kPa, u_b 1.02 p].
+- mu0_0.1: hardens, p' at eps_z = 1% above 1.5 p'_0 [12.6 kPa], never below 0.9 p'_0, u_b below
+  0.5 p [0.15].
+- mu0_0.05: hardens more, p' at 1% above 4 p'_0 [40.4 kPa], u_b below 0.1 p [0.03].
+- locked (Nc = 1, the loose sample's): volumetric locking, q at 1% above 10 p'_0 [119 kPa] where
+  the loose sample liquefies.
+Every triaxial scene: the compression at equilibrium with its central cube's p' within 15% of the
+whole sample's (the homogeneity target, set for mu0 = 0.2 and 0), within 20% for the intermediate
+mu0 (0.05 gives 1.157 on seed 1, docs/results.md), the shear to eps_z = 1%. Exit 0 when all hold.
+"""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+
+
+def rows(path):
+    with open(path) as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def record(run_dir):
+    with open(os.path.join(run_dir, "run.json")) as f:
+        return json.load(f)
+
+
+def liquefied(series):
+    """p' after its peak falls below 1% of the peak, and the water carries the total stress."""
+    peak = max(range(len(series)), key=lambda k: series[k]["p_eff"])
+    after = min(r["p_eff"] for r in series[peak:])
+    check(after < 0.01 * series[peak]["p_eff"], f"p' after its peak {series[peak]['p_eff']:.1f} Pa fell only to {after:.1f} Pa")
+    ratio = max(r["u_b"] / r["p"] for r in series)
+    check(ratio > 0.95, f"u_b reached only {ratio:.3f} p")
+
+
+def hardened(series, p_end_over_start, max_u_over_p):
+    start, end = series[0]["p_eff"], series[-1]["p_eff"]
+    check(end > p_end_over_start * start, f"p' at the end {end:.0f} Pa is not above {p_end_over_start} x {start:.0f} Pa")
+    lowest = min(r["p_eff"] for r in series)
+    check(lowest > 0.9 * start, f"p' fell to {lowest:.0f} Pa from {start:.0f} Pa")
+    ratio = max(r["u_b"] / r["p"] for r in series)
+    check(ratio < max_u_over_p, f"u_b reached {ratio:.3f} p (at most {max_u_over_p} p expected)")
+
+
+def triaxial_common(run_dir, centre_tolerance):
+    shear = record(run_dir)
+    compression = record(os.path.dirname(shear["triaxial"]["compressed_sample"]))  # own or --from
+    check(compression["outcome"]["status"] == "equilibrium", f"compression: {compression['outcome']['message']}")
+    centre = compression["final"]["homogeneity"]["centre_ratio"]
+    check(centre is not None and abs(centre - 1.0) <= centre_tolerance,
+          f"the central cube carries {centre} of the whole sample's p' (tolerance {centre_tolerance})")
+    check(shear["outcome"]["status"] == "axial_strain", f"shear: {shear['outcome']['message']}")
+    series = rows(os.path.join(run_dir, "series.csv"))
+    check(series[-1]["eps_z"] >= 0.01, f"the shear ended at eps_z = {series[-1]['eps_z']}")
+    return series
+
+
+def expect(name, run_dir):
+    if name == "compress":
+        r = record(run_dir)
+        check(r["outcome"]["status"] == "equilibrium", f"compress: {r['outcome']['message']}")
+        for w, sigma in enumerate(r["final"]["wall_stress"]):
+            check(abs(sigma - 5e3) <= 0.01 * 5e3, f"wall {w} at {sigma:.0f} Pa, not within 1% of 5 kPa")
+        return
+    series = triaxial_common(run_dir, 0.15 if name in ("loose", "locked") else 0.20)
+    if name in ("loose", "mu0_0.15"):
+        liquefied(series)
+        if name == "loose":
+            check(series[-1]["cn"] < 0.2 * series[0]["cn"], f"Cn went from {series[0]['cn']} to {series[-1]['cn']} only")
+    elif name == "mu0_0.1":
+        hardened(series, 1.5, 0.5)
+    elif name == "mu0_0.05":
+        hardened(series, 4.0, 0.1)
+    elif name == "locked":
+        q_end, start = series[-1]["q"], series[0]["p_eff"]
+        check(q_end > 10.0 * start, f"Nc = 1: q at the end {q_end:.0f} Pa is not above 10 x {start:.0f} Pa (no locking)")
+    else:
+        failures.append(f"no expected outcome for the scene '{name}': add one here")
+
+
+def main():
+    exe, scenes, name, work = sys.argv[1:5]
+    sample = sys.argv[5] if len(sys.argv) > 5 else None
+    run_dir = os.path.join(work, name)
+    shutil.rmtree(run_dir, ignore_errors=True)
+    cmd = [exe, "-j", "1", "run", os.path.join(scenes, "quick", name + ".toml"), "-o", run_dir]
+    if sample:
+        cmd += ["--from", sample]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    check(run.returncode == 0, f"{' '.join(cmd)}: exit {run.returncode}\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
+    if run.returncode == 0:
+        expect(name, run_dir)
+    for f in failures:
+        print(f"FAIL: {name}: {f}")
+    print("FAIL" if failures else f"quick scene {name}: passed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
