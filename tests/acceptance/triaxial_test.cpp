@@ -165,8 +165,14 @@ TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
 
   const Series drained = shear("drained", seed, run_dir("drained", seed), loose_dir);
   const auto d_p_eff = drained.column(kPEff), d_p = drained.column(kP), d_u = drained.column(kUB);
-  EXPECT_GT(*std::min_element(d_p_eff.begin(), d_p_eff.end()), 0.5 * d_p_eff.front());
-  for (std::size_t k = 0; k < d_p.size(); ++k) EXPECT_LT(std::abs(d_u[k]), 0.05 * d_p[k]);
+  // Drained (Kw = 0) the water carries nothing, so the skeleton carries the walls' stress: u_b is
+  // exactly 0 and p' within 5% of p on every row (measured at most 2.8-3.0% on seeds 1-3, the
+  // shear's dynamics), and p' never falls below its start (the lateral walls hold 5 kPa).
+  EXPECT_GT(*std::min_element(d_p_eff.begin(), d_p_eff.end()), 0.98 * d_p_eff.front());
+  for (std::size_t k = 0; k < d_p.size(); ++k) {
+    EXPECT_EQ(d_u[k], 0.0) << "row " << k;
+    EXPECT_NEAR(d_p_eff[k], d_p[k], 0.05 * d_p[k]) << "row " << k;
+  }
   // Drained, the loose sample contracts (the paper's Fig. 8 at Kw = 0) and carries a frictional
   // q/p': by eps_z = 1% the box's eps_v above 2e-3 (measured 6.9e-3 to 1.0e-2 on seeds 1-3) and
   // q/p between 0.2 and 1 (0.35-0.55). A sample still held by the water would lose q, one that
