@@ -10,6 +10,9 @@ target_compile_definitions(quicksand_micro_benchmarks PRIVATE QUICKSAND_TEST_DAT
 # The pore mesh's build time (Delaunay + METIS) and its per-step forces on a packing file.
 add_executable(quicksand_pore_build_timing pore_build_timing.cpp)
 target_link_libraries(quicksand_pore_build_timing PRIVATE quicksand_engine quicksand_warnings)
+# Where the stiffest pore mode lives (the wet dt): bound, power iteration, the stiffest parts.
+add_executable(quicksand_pore_stiffness_profile pore_stiffness_profile.cpp)
+target_link_libraries(quicksand_pore_stiffness_profile PRIVATE quicksand_engine quicksand_warnings)
 
 # Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
 add_executable(quicksand_stability_sweep stability_sweep.cpp)

@@ -1,6 +1,8 @@
 #include "engine/core/pore_water_term.hpp"
 
+#include <cstdint>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -36,10 +38,27 @@ PoreWaterRecord PoreWaterTerm::record() const {
   return r;
 }
 
+namespace {
+
+// Per grain, bit w set where it touches wall w: its centre within 1.05 of its radius from the
+// wall (a grain at rest against a wall overlaps it a little; the margin takes the ones a hair away).
+std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box) {
+  std::vector<std::uint8_t> bits(g.size(), 0);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (int w = 0; w < Box::kWalls; ++w)
+      if (box.gap(w, g.position[i]) < 1.05 * g.radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << w);
+  return bits;
+}
+
+}  // namespace
+
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
                                             const Box& box, pore::MeshReport* report) {
+  if (spec.wall_cells_in_layer && !spec.boundary_layer)
+    throw std::invalid_argument("the wall cells' water needs the boundary layer");
   PoreWaterRecord r;
-  r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report);
+  const std::vector<std::uint8_t> walls = spec.wall_cells_in_layer ? wall_grains(g, box) : std::vector<std::uint8_t>{};
+  r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, walls);
   if (spec.boundary_layer)
     r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
   r.kw = spec.kw;
@@ -111,6 +130,7 @@ std::string summary(const pore::MeshReport& r) {
     << r.cells_per_part_std << " cells, built in " << r.triangulation_seconds + r.partition_seconds
     << " s (triangulation " << r.triangulation_seconds << " s, partition " << r.partition_seconds
     << " s)";
+  if (r.wall_cells > 0) s << "; " << r.wall_cells << " wall cells left to the boundary layer";
   return s.str();
 }
 

@@ -28,6 +28,10 @@ struct PoreWaterSpec {
   // The water between the mesh's hull and the walls as one more part (pore/pore_constraint.hpp);
   // false: the paper's hull-only mesh, whose boundary layer drains freely.
   bool boundary_layer = true;
+  // The cells with three corners on grains touching the same wall (centre within 1.05 of its
+  // radius from it) left out of the parts, their water in the boundary layer: the flat cells
+  // along the walls whose stiffness sets the wet time step (docs/stability.md). Needs the layer.
+  bool wall_cells_in_layer = false;
 };
 
 // The term as plain data: the mesh with its partition and reference volumes (a restart must reuse

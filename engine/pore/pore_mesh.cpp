@@ -76,6 +76,46 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// Whether three or more of the cell's corners are grains of the same wall.
+bool is_wall_cell(const Cell& c, std::span<const std::uint8_t> wall_grains) {
+  for (int w = 0; w < 8; ++w) {
+    int corners = 0;
+    for (const std::int32_t g : c) corners += (wall_grains[static_cast<std::size_t>(g)] >> w) & 1;
+    if (corners >= 3) return true;
+  }
+  return false;
+}
+
+// The cells of the largest face-connected piece: leaving the wall cells out may cut a corner off,
+// and a piece with no neighbour could join no part.
+std::vector<Cell> largest_piece(std::vector<Cell> cells) {
+  const std::vector<Cell> neighbours = face_neighbours(cells);
+  std::vector<std::int32_t> piece(cells.size(), -1), sizes;
+  for (std::size_t start = 0; start < cells.size(); ++start) {
+    if (piece[start] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(sizes.size());
+    std::vector<std::int32_t> stack{static_cast<std::int32_t>(start)};
+    piece[start] = id;
+    std::int32_t size = 0;
+    while (!stack.empty()) {
+      const std::int32_t c = stack.back();
+      stack.pop_back();
+      ++size;
+      for (const std::int32_t d : neighbours[static_cast<std::size_t>(c)])
+        if (d != kHull && piece[static_cast<std::size_t>(d)] < 0) {
+          piece[static_cast<std::size_t>(d)] = id;
+          stack.push_back(d);
+        }
+    }
+    sizes.push_back(size);
+  }
+  const auto largest = static_cast<std::int32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  std::vector<Cell> kept;
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    if (piece[c] == largest) kept.push_back(cells[c]);
+  return kept;
+}
+
 }  // namespace
 
 void validate(const PoreMesh& mesh, std::size_t n_grains) {
@@ -134,7 +174,7 @@ PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
 }
 
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
-                         MeshReport* report) {
+                         MeshReport* report, std::span<const std::uint8_t> wall_grains) {
   if (!(cells_per_part >= 1.0) || !std::isfinite(cells_per_part)) {
     fail("cells per part (Nc) must be a finite number >= 1, got " + std::to_string(cells_per_part));
   }
@@ -143,7 +183,16 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
   const auto t0 = std::chrono::steady_clock::now();
   PoreMesh mesh;
   meshes_built.fetch_add(1, std::memory_order_relaxed);
+  if (!wall_grains.empty() && wall_grains.size() != centres.size())
+    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
+         std::to_string(centres.size()));
   mesh.cells = delaunay_cells(centres);
+  const std::size_t all_cells = mesh.cells.size();
+  if (!wall_grains.empty()) {
+    std::erase_if(mesh.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
+    if (mesh.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
+    mesh.cells = largest_piece(std::move(mesh.cells));
+  }
   for (Cell& c : mesh.cells) c = canonical(c);
   // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
   auto sorted_key = [](const Cell& c) {
@@ -188,6 +237,7 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
     r.cells_per_part_std = std::sqrt(square_sum / mesh.n_parts);
     r.fragments_moved = partition.fragments_moved;
     r.tiny_parts_merged = partition.tiny_parts_merged;
+    r.wall_cells = all_cells - n;
     r.triangulation_seconds = triangulation_seconds;
     r.partition_seconds = partition_seconds;
     *report = r;

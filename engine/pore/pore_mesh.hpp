@@ -38,6 +38,7 @@ struct MeshReport {
   double cells_per_part_std = 0.0;
   std::size_t fragments_moved = 0;     // disconnected pieces of METIS parts given to a neighbour
   std::size_t tiny_parts_merged = 0;   // parts with V0_P < kSliverFraction * mean cell V0
+  std::size_t wall_cells = 0;          // cells left to the boundary layer (wall_grains given)
   double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0
   double partition_seconds = 0.0;      // cell graph + METIS + repairs
 };
@@ -58,8 +59,13 @@ PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
 // cells_per_part = 1: one cell per part, no METIS, slivers merged into a neighbour's part. Throws
 // std::invalid_argument for fewer than 4 centres, a non-finite or duplicate centre, all centres
 // coplanar, or cells_per_part < 1. `report` may be null.
+// wall_grains (empty, or one per centre): bit w set where the grain touches wall w. A cell with
+// three or more corners on the grains of one wall is left out of the mesh before the partition:
+// those cells are the flat ones between a wall's first layer of grains, whose stiffness sets the
+// wet time step (docs/stability.md), and their water joins the boundary layer (V_L = V_box minus
+// the cells kept). Throws if no cell is left.
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
-                         MeshReport* report);
+                         MeshReport* report, std::span<const std::uint8_t> wall_grains = {});
 
 // How many meshes build_pore_mesh has triangulated in this process (any thread). A dry scene must
 // leave it unchanged: a stage the scene does not enable costs nothing (issue 6). Read by a test and

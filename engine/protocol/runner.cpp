@@ -73,6 +73,7 @@ nlohmann::json built_mesh(const pore::MeshReport& r) {
           {"cells_per_part_mean", r.cells_per_part_mean},
           {"cells_per_part_std", r.cells_per_part_std},
           {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
+          {"wall_cells_in_layer", r.wall_cells},
           {"triangulation_seconds", r.triangulation_seconds},
           {"partition_seconds", r.partition_seconds},
           {"seconds", r.triangulation_seconds + r.partition_seconds}};
@@ -86,6 +87,7 @@ nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nl
   const PoreWaterTerm& water = *find_pore_water(sim);
   info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
                {"build", "start"}, {"boundary_layer", spec.boundary_layer},
+               {"wall_cells", spec.wall_cells_in_layer ? "layer" : "parts"},
                {"layer_reference_volume", water.constraint().layer_reference_volume()},
                {"cells", water.constraint().n_cells()},
                {"parts", water.constraint().n_parts()},

@@ -348,6 +348,9 @@ void read_pore_water(Section s, Scene& scene) {
   if (seed > std::numeric_limits<int>::max()) s.fail("seed", "a METIS seed in [0, 2147483647]");
   w.seed = static_cast<int>(seed);
   w.boundary_layer = s.boolean("boundary_layer", w.boundary_layer);
+  w.wall_cells_in_layer = s.text("wall_cells", "parts", {"parts", "layer"}) == "layer";
+  if (w.wall_cells_in_layer && !w.boundary_layer)
+    s.fail("wall_cells", "'parts' with boundary_layer = false (the wall cells' water goes to the layer)");
   // The one policy: build at the start of the run (see PoreWaterSpec for why there is no rebuild).
   s.text("build", "start", {"start"});
   s.finish();

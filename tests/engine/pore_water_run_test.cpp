@@ -220,34 +220,42 @@ double static_identity_error(const Simulation& s) {
 // Kw / (Kw + K) of the step as u_b, asked within 20%. The hull-only mesh (the paper's) lets the
 // water between the hull and the walls drain: its u_b must fall short by more than 20%. Measured:
 // K = 1.85e8 Pa (this dense skeleton is stiffer than the water), B expected 0.051; with the layer
-// 0.051, hull-only 0.025. The final wet states at rest also check the static identity of
+// 0.051, hull-only 0.025, the wall cells' water in the layer (wall_cells = "layer") within 20% as
+// well. The final wet states at rest also check the static identity of
 // docs/physics.md section 4, asked within 1.5e-3 of p (measured 5.4e-4 with the layer, 8.7e-4 hull-only,
 // the water's term being 4.6e-3 of p).
 TEST(PoreWater, SkemptonsBWithTheBoundaryLayer) {
   const test::SingleThread serial;
   const fs::path rest = scratch("rest"), drained = scratch("drained-step"),
-                 layer = scratch("layer-step"), hull = scratch("hull-step");
+                 layer = scratch("layer-step"), hull = scratch("hull-step"), walls = scratch("walls-step");
   ASSERT_EQ(run(servo_scene(5e3, ""), rest).outcome, RunOutcome::equilibrium);
   const fs::path sample = rest / "checkpoint.h5";
   ASSERT_EQ(run(servo_scene(5.5e3, ""), drained, sample).outcome, RunOutcome::equilibrium);
   ASSERT_EQ(run(servo_scene(5.5e3, "kw = 10e6"), layer, sample).outcome, RunOutcome::equilibrium);
   ASSERT_EQ(run(servo_scene(5.5e3, "kw = 10e6\nboundary_layer = false"), hull, sample).outcome,
             RunOutcome::equilibrium);
+  ASSERT_EQ(run(servo_scene(5.5e3, "kw = 10e6\nwall_cells = \"layer\""), walls, sample).outcome,
+            RunOutcome::equilibrium);
   const double v0 = box_volume(rest);
   const double k_skeleton = 500.0 / (1.0 - box_volume(drained) / v0);
   const double expected = kKw / (kKw + k_skeleton);
   const double b_layer = run_json(layer)["final"]["pore_water"]["u_b"].get<double>() / 500.0;
   const double b_hull = run_json(hull)["final"]["pore_water"]["u_b"].get<double>() / 500.0;
+  const double b_walls = run_json(walls)["final"]["pore_water"]["u_b"].get<double>() / 500.0;
   EXPECT_NEAR(b_layer, expected, 0.2 * expected);
+  EXPECT_NEAR(b_walls, expected, 0.2 * expected);  // the wall cells' water in the layer holds too
   EXPECT_LT(b_hull, 0.8 * expected);  // the hull-only mesh fails it
   const double identity_layer = static_identity_error(restored(layer));
   const double identity_hull = static_identity_error(restored(hull));
+  const double identity_walls = static_identity_error(restored(walls));
   EXPECT_LT(identity_layer, 1.5e-3);
   EXPECT_LT(identity_hull, 1.5e-3);
+  EXPECT_LT(identity_walls, 2e-3);  // measured 1.45e-3: the unbalanced-force criterion (1e-3) bounds it
   std::printf(
-      "Skempton: K_skeleton %.3e Pa, B expected %.3f; with the layer %.3f, hull-only %.3f; static "
-      "identity error %.2e (layer), %.2e (hull-only) of p\n",
-      k_skeleton, expected, b_layer, b_hull, identity_layer, identity_hull);
+      "Skempton: K_skeleton %.3e Pa, B expected %.3f; with the layer %.3f, hull-only %.3f, wall "
+      "cells in the layer %.3f; static identity error %.2e (layer), %.2e (hull-only), %.2e (wall "
+      "cells) of p\n",
+      k_skeleton, expected, b_layer, b_hull, b_walls, identity_layer, identity_hull, identity_walls);
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ TEST(PoreWater, SceneKeys) {
   EXPECT_EQ(defaults.pore_water->cells_per_part, 33.0);
   EXPECT_EQ(defaults.pore_water->seed, 1);
   EXPECT_TRUE(defaults.pore_water->boundary_layer);
+  EXPECT_FALSE(defaults.pore_water->wall_cells_in_layer);
+  EXPECT_TRUE(parse_scene(kTwoGrains + "[pore_water]\nwall_cells = \"layer\"\n", "wet.toml")
+                  .pore_water->wall_cells_in_layer);
   const Scene set = parse_scene(kTwoGrains +
                                     "[pore_water]\nkw = 2e7\ncells_per_part = 3\nseed = 5\nbuild = "
                                     "\"start\"\nboundary_layer = false\n",
@@ -60,6 +63,9 @@ TEST(PoreWater, SceneKeys) {
   expect_error("[pore_water]\nbuild = \"always\"\n", {"key 'pore_water.build'", "'start'"});
   expect_error("[pore_water]\nboundary_layer = 1\n",
                {"bad.toml:8:", "key 'pore_water.boundary_layer'", "true or false"});
+  expect_error("[pore_water]\nwall_cells = \"walls\"\n", {"key 'pore_water.wall_cells'", "'parts'", "'layer'"});
+  expect_error("[pore_water]\nboundary_layer = false\nwall_cells = \"layer\"\n",
+               {"key 'pore_water.wall_cells'", "'parts' with boundary_layer = false"});
   expect_error("[pore_water]\nkww = 1e7\n", {"bad.toml:8:", "unknown key 'pore_water.kww'", "kw"});
   const std::string not_a_table = error_of("pore_water = 1e7\n" + kTwoGrains);
   EXPECT_NE(not_a_table.find("bad.toml:1:"), std::string::npos) << not_a_table;

@@ -25,8 +25,9 @@ constexpr double kKw = 10e6;  // Pa, Table I
 
 // Builds the pore-water term on the prepared grains and evaluates the forces with it.
 const PoreWaterTerm& add_pore_water(Simulation& s, double kw, double cells_per_part,
-                                bool layer = true) {
-  s.force_terms.push_back(PoreWaterTerm::build({kw, cells_per_part, 1, layer}, s.grains, s.box, nullptr));
+                                bool layer = true, bool wall_cells_in_layer = false) {
+  s.force_terms.push_back(
+      PoreWaterTerm::build({kw, cells_per_part, 1, layer, wall_cells_in_layer}, s.grains, s.box, nullptr));
   s.refresh_forces();
   return *find_pore_water(s);
 }
@@ -50,13 +51,16 @@ double total_mass(const Grains& g) {
 // packing in conservation_test. Measured: max error 3.3e-5 over 1e4 steps (8.2e-5 with the walls'
 // work from the force before each move alone), E_w reaching 5.6% of E(0), the walls' work 1.5 E(0),
 // u_L up to 380 Pa.
+// The same with the wall cells' water in the layer (wall_cells = "layer"): measured 5.2e-5.
 TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
+  for (const bool wall_cells_in_layer : {false, true}) {
+  SCOPED_TRACE(wall_cells_in_layer ? "wall cells in the layer" : "wall cells in parts");
   const test::SingleThread serial;
   Simulation s;
   test::load_packing(s, test::paper_material(/*mu=*/0.0, /*e=*/1.0), 1.0);
   s.prepare();
   const Energies at_rest = energies(s);
-  const PoreWaterTerm& water = add_pore_water(s, kKw, 33);
+  const PoreWaterTerm& water = add_pore_water(s, kKw, 33, true, wall_cells_in_layer);
   s.dt = 0.08 * dt_crit(s);
   const double elastic = at_rest.contact + at_rest.wall;
   test::randomise_velocities(s.grains, std::sqrt(2.0 * elastic / (3.0 * total_mass(s.grains))), 0.0,
@@ -81,6 +85,7 @@ TEST(PoreWater, UndampedPackingConservesEnergyWithTheWallsWork) {
       "energy error (walls' work included) over 1e4 steps at 0.08 dt_crit (with pore water): max "
       "%.3e; max E_w %.3e of E(0); walls' work %.3e of E(0); max |u_L| %.3e Pa\n",
       max_error, max_pore / e0, s.wall_work / e0, max_layer);
+  }
 }
 
 // (a') The layer's push on each wall, u_L A_w, is minus the derivative of E_w along the wall's
@@ -240,6 +245,47 @@ TEST(PoreWater, StableStepIncludesThePoreStiffness) {
         "Nc = %.0f: dt_crit %.4e s with pore water, %.4e s dry (ratio %.3f); squeeze at "
         "0.3 of it: max overlap %.2e R, max E / (E0 + wall work) %.3f\n",
         nc, wet, dry, wet / dry, r.max_overlap, r.max_energy_ratio);
+  }
+}
+
+// The wet step's stiffest modes are the flat cells between the grains on a wall (docs/stability.md,
+// bench/pore_stiffness_profile): with them left to the boundary layer (wall_cells = "layer"),
+// dt_crit with pore water is within 5% of the dry one for Nc = 33 and 10 (measured 0.999 and 0.998;
+// with them in parts 0.80 and 0.42), every wall cell has three corners on one wall's grains, and
+// the squeezed packing stays stable at the new limit itself (1.0 dt_crit, not 0.3).
+TEST(PoreWater, WallCellsInTheLayerLiftTheWetStep) {
+  const test::SingleThread serial;
+  for (const double nc : {33.0, 10.0}) {
+    SCOPED_TRACE(nc);
+    Simulation s, in_parts;
+    for (Simulation* each : {&s, &in_parts}) {
+      test::load_packing(*each, test::paper_material(/*mu=*/0.2, /*e=*/0.2), 1.0);
+      each->prepare();
+    }
+    const double dry = dt_crit(s);
+    double stress = 0.0;
+    for (int w = 0; w < Box::kWalls; ++w) stress += s.box.stress(w) / Box::kWalls;
+    const PoreWaterTerm& water = add_pore_water(s, kKw, nc, true, true);
+    add_pore_water(in_parts, kKw, nc, true, false);
+    const double wet = dt_crit(s), wet_in_parts = dt_crit(in_parts);
+    EXPECT_GT(wet, 0.95 * dry);
+    EXPECT_LT(wet_in_parts, 0.9 * dry);
+    const std::size_t left_out = find_pore_water(in_parts)->constraint().n_cells() - water.constraint().n_cells();
+    EXPECT_GT(left_out, 0u);
+    for (const pore::Cell& c : water.constraint().mesh().cells)
+      for (int w = 0; w < Box::kWalls; ++w) {
+        int on_wall = 0;
+        for (const std::int32_t g : c) on_wall += s.box.gap(w, s.grains.position[g]) < 1.05 * s.grains.radius[g];
+        EXPECT_LT(on_wall, 3) << "a kept cell with three corners on wall " << Box::name(w);
+      }
+    s.dt = wet;
+    const Squeeze r = squeeze(s, 0.03, stress, 4000);
+    EXPECT_TRUE(r.finite);
+    EXPECT_LT(r.max_overlap, 1e-2);
+    EXPECT_LT(r.max_energy_ratio, 2.0);
+    std::printf("Nc = %.0f, wall cells in the layer: %zu cells left out, dt_crit %.4e s (%.3f of the dry "
+                "one; %.3f with them in parts); squeeze at 1.0 dt_crit: max overlap %.2e R\n",
+                nc, left_out, wet, wet / dry, wet_in_parts / dry, r.max_overlap);
   }
 }
 

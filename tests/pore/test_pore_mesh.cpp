@@ -166,6 +166,48 @@ TEST(PoreMesh, PartitionIntoConnectedPartsOfAboutNcCells) {
   }
 }
 
+// With the grains on each wall of the 2000-grain packing's box flagged (centre within 1.05 of its
+// radius), every cell with three corners on one wall's grains is left out before the partition:
+// no kept cell has them, the rest is partitioned as before (connected parts of about Nc cells),
+// the report counts the left-out cells, and a set where every cell would go is refused.
+TEST(PoreMesh, WallCellsAreLeftOutBeforeThePartition) {
+  const PackingFile packing = read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt");
+  ASSERT_TRUE(packing.box.has_value());
+  std::vector<Vec3> x;
+  std::vector<std::uint8_t> walls;
+  for (const PackedGrain& g : packing.grains) {
+    x.push_back(g.position);
+    std::uint8_t bits = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (g.position[a] < 1.05 * g.radius) bits |= static_cast<std::uint8_t>(1u << (2 * a));
+      if ((*packing.box)[a] - g.position[a] < 1.05 * g.radius) bits |= static_cast<std::uint8_t>(1u << (2 * a + 1));
+    }
+    walls.push_back(bits);
+  }
+  MeshReport all, r;
+  build_pore_mesh(x, 33, 1, &all);
+  const PoreMesh mesh = build_pore_mesh(x, 33, 1, &r, walls);
+  for (const Cell& c : mesh.cells)
+    for (int w = 0; w < 6; ++w) {
+      int corners = 0;
+      for (const std::int32_t g : c) corners += (walls[static_cast<std::size_t>(g)] >> w) & 1;
+      ASSERT_LT(corners, 3) << "a kept cell with three corners on wall " << w;
+    }
+  EXPECT_GT(r.wall_cells, all.n_cells / 10);  // measured 3272 of 12032
+  EXPECT_EQ(r.wall_cells + mesh.cells.size(), all.n_cells);
+  expect_canonical_cells(mesh, x);
+  expect_report_matches(r, mesh);
+  EXPECT_EQ(disconnected_parts(mesh), 0);
+  EXPECT_NEAR(r.cells_per_part_mean, 33.0, 0.2 * 33.0);
+  const std::vector<std::uint8_t> all_on_one_wall(x.size(), 1);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { build_pore_mesh(x, 33, 1, nullptr, all_on_one_wall); })
+                .find("no cell is left"),
+            std::string::npos);
+  EXPECT_NE(test::message_of<std::invalid_argument>([&] { build_pore_mesh(x, 33, 1, nullptr, std::vector<std::uint8_t>(3, 0)); })
+                .find("wall_grains holds 3 grains"),
+            std::string::npos);
+}
+
 TEST(PoreMesh, OneCellPerPartMergesSlivers) {
   const std::vector<Vec3> x = cubic_lattice(6, 1e-12);
   MeshReport r;
