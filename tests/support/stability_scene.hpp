@@ -15,14 +15,19 @@ struct StabilityCase {
   const char* name;
   double kw;              // Pa; < 0: dry
   double cells_per_part;  // Nc
+  bool wall_cells_in_layer = false;  // [pore_water] wall_cells = "layer"
 };
 
-// Dry, and Kw = 10 and 100 MPa with the paper's two Nc.
+// Dry, and Kw = 10 and 100 MPa with the paper's two Nc; the wall cells in the boundary layer at
+// Nc = 10, 33 and 100 (their step is the dry one's).
 inline constexpr StabilityCase kStabilityCases[] = {{"dry", -1.0, 0.0},
                                                     {"kw10MPa_nc33", 10e6, 33.0},
                                                     {"kw100MPa_nc33", 100e6, 33.0},
                                                     {"kw10MPa_nc3", 10e6, 3.0},
-                                                    {"kw100MPa_nc3", 100e6, 3.0}};
+                                                    {"kw100MPa_nc3", 100e6, 3.0},
+                                                    {"kw10MPa_nc10_wall_layer", 10e6, 10.0, true},
+                                                    {"kw10MPa_nc33_wall_layer", 10e6, 33.0, true},
+                                                    {"kw10MPa_nc100_wall_layer", 10e6, 100.0, true}};
 
 inline std::string stability_scene(const std::string& packing, const StabilityCase& c,
                                    double fraction, std::int64_t steps) {
@@ -33,7 +38,8 @@ inline std::string stability_scene(const std::string& packing, const StabilityCa
     << "[run]\nsteps = " << steps << "\ndt_safety = " << fraction << "\nstability_study = true\n"
     << "[output]\ninterval = " << steps << "\n";
   if (c.kw >= 0.0)
-    s << "[pore_water]\nkw = " << c.kw << "\ncells_per_part = " << c.cells_per_part << "\n";
+    s << "[pore_water]\nkw = " << c.kw << "\ncells_per_part = " << c.cells_per_part << "\nwall_cells = \""
+      << (c.wall_cells_in_layer ? "layer" : "parts") << "\"\n";
   return s.str();
 }
 
