@@ -53,7 +53,8 @@ TEST(Rolling, KernelSpringThenCapAtEtaMuRFn) {
     if (trial < (1.0 - 1e-9) * cap) {
       // Guard: the spring's law as the kernel writes it, |M| = R_i beta kt |xi_r|, xi_r the
       // accumulated R_e (w_i - w_j) x n dt. Verified by SpinningGrainBrakedByFrictionAndRolling-
-      // Moments and StickingSpinOscillatesWithFrictionAndRollingStiffness (equal radii).
+      // Moments, StickingSpinOscillatesWithFrictionAndRollingStiffness (equal radii) and
+      // SmallGrainBrakedWithItsOwnRadius.
       ++below;
       EXPECT_NEAR(norm(rolling), k * dt * rate, kRel * k * dt * rate);
       EXPECT_NEAR(norm(roll_i), ri * m.rolling_stiffness * m.kt * norm(rolling),
@@ -69,17 +70,19 @@ TEST(Rolling, KernelSpringThenCapAtEtaMuRFn) {
   EXPECT_GT(capped, 100);
 }
 
-// A free grain squeezed between two fixed grains along x (overlap kDelta each), spinning about z.
+// A free grain of radius r (default kR) squeezed between two fixed grains of radius r_fixed along x
+// (overlap kDelta each), spinning about z.
 constexpr double kR = 1.0e-3, kDelta = 2.0e-3 * kR;
 
 struct Spinner {
   Simulation s;
   double inertia;
-  Spinner(const Material& m, double w0, double dt_fraction) {
+  Spinner(const Material& m, double w0, double dt_fraction, double r = kR, double r_fixed = kR) {
     s.material = m;
-    s.grains.add(0, {0.0, 0.0, 0.0}, kR, test::kDensity);
-    s.grains.add(1, {2.0 * kR - kDelta, 0.0, 0.0}, kR, test::kDensity, /*fixed=*/true);
-    s.grains.add(2, {-(2.0 * kR - kDelta), 0.0, 0.0}, kR, test::kDensity, /*fixed=*/true);
+    const double d = r + r_fixed - kDelta;
+    s.grains.add(0, {0.0, 0.0, 0.0}, r, test::kDensity);
+    s.grains.add(1, {d, 0.0, 0.0}, r_fixed, test::kDensity, /*fixed=*/true);
+    s.grains.add(2, {-d, 0.0, 0.0}, r_fixed, test::kDensity, /*fixed=*/true);
     s.box = Box::around({-10 * kR, -10 * kR, -10 * kR}, {10 * kR, 10 * kR, 10 * kR});
     s.dt = dt_fraction * stable_step(s.grains, s.material).dt_crit;
     s.skin = 0.1 * kR;
@@ -96,11 +99,11 @@ struct Spinner {
 // w falls linearly and stops at t = I w0 / (2 mu Fn (a + eta R)). Tolerance 0.2% (the springs
 // load to their caps in 1-2 steps of the ~2700; the stop is interpolated between steps; measured
 // 1e-4 and 2.3e-4).
-double stop_time(double beta, double* torque_mid) {
+double stop_time(double beta, double* torque_mid, double r = kR, double r_fixed = kR) {
   const test::SingleThread serial;
   const Material m = test::paper_material(/*mu=*/0.3, /*e=*/0.2, beta, /*eta=*/1.0);
   const double w0 = 1.0e5;  // rad/s
-  Spinner sp(m, w0, 0.05);
+  Spinner sp(m, w0, 0.05, r, r_fixed);
   double previous = sp.w(), t_stop = -1.0;
   for (int k = 0; k < 20000 && t_stop < 0.0; ++k) {
     sp.s.advance();
@@ -131,6 +134,31 @@ TEST(Rolling, SpinningGrainBrakedByFrictionAndRollingMoments) {
     std::printf("beta %.2f: stop after %.5e s (expected %.5e), braking moment %.5e N m\n", beta, t,
                 inertia * w0 / moment, -torque_mid);
   }
+}
+
+// Unequal radii: a grain of 0.5 mm spinning between fixed grains of 1 mm. Each contact brakes it by
+// mu Fn a_i through the lever a_i = 0.498666 mm (its centre to the radical plane, by hand) plus the
+// rolling moment eta mu Fn R_i with its own radius R_i = 0.5 mm (Eq. 9): a moment with the other
+// grain's radius (1 mm) or R_e (0.333 mm) would stop it 1.5x sooner or 1.2x later. The springs
+// load to their caps first, the rolling one over eta mu Fn / (beta kt R_e w0) = 0.15 us of the 13 us
+// (R_e = 1/3 mm), the friction one over mu Fn / (kt a w0): each ramp delays the stop by half its
+// time times its share of the moment (0.3%, added). Tolerance 0.2%.
+TEST(Rolling, SmallGrainBrakedWithItsOwnRadius) {
+  const Material m = test::paper_material(/*mu=*/0.3, /*e=*/0.2, /*beta=*/0.12, /*eta=*/1.0);  // stop_time's
+  const double r = 0.5 * kR, fn = m.kn * kDelta, a = 0.49866622e-3, r_e = kR / 3.0;
+  const double mass = test::kDensity * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double inertia = 0.4 * mass * r * r, w0 = 1.0e5;
+  const double moment = 2.0 * m.mu * fn * (a + r);
+  const double ramp_rolling = m.rolling_friction * m.mu * fn / (m.rolling_stiffness * m.kt * r_e * w0);
+  const double ramp_friction = m.mu * fn / (m.kt * a * w0);
+  const double expected = inertia * w0 / moment + 0.5 * ramp_rolling * r / (a + r) + 0.5 * ramp_friction * a / (a + r);
+  ASSERT_TRUE(std::isfinite(expected));
+  double torque_mid = 0.0;
+  const double t = stop_time(m.rolling_stiffness, &torque_mid, r, kR);
+  EXPECT_NEAR(t, expected, 2e-3 * expected);
+  EXPECT_NEAR(torque_mid, -moment, 1e-6 * moment);
+  std::printf("R 0.5 mm between 1 mm grains: stop after %.5e s (expected %.5e), braking moment %.5e N m\n",
+              t, expected, -torque_mid);
 }
 
 // Sticking (e = 1, mu = 0.5, small spin): a torsional oscillator about z whose stiffness is
