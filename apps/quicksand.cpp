@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
       "study", "Run a study of a triaxial scene: `study speed-accuracy --help` (cost against error, "
                "one knob at a time: dt, N, Nc, Kw, skin)");
   study->prefix_command();  // the study's own options (and --help) go to its script
-  study->fallthrough(false);  // and so do options it shares with the command (-o)
+  study->fallthrough(false);  // and so does -j after it: everything after `study` is the script's
 
 #ifdef QUICKSAND_HAS_VTK
   quicksand::apps::RenderArgs render_args;

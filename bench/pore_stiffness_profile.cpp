@@ -26,6 +26,7 @@
 
 #include "engine/core/grains.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/pore_water_term.hpp"
 #include "engine/core/stability.hpp"
 #include "engine/pore/pore_constraint.hpp"
 #include "engine/scene/packing_file.hpp"
@@ -122,26 +123,17 @@ std::vector<char> hull_grains(const pore::PoreMesh& mesh, std::size_t n) {
   return hull;
 }
 
-// Per grain, bit w set where it touches wall w of the packing's box (centre within 1.05 of its
-// radius, the engine's rule for wall_cells = "layer").
-std::vector<std::uint8_t> wall_grains(const Problem& p, const std::vector<double>& radius) {
-  std::vector<std::uint8_t> bits(p.x0.size(), 0);
-  for (std::size_t i = 0; i < p.x0.size(); ++i)
-    for (int a = 0; a < 3; ++a) {
-      if (p.x0[i][a] - p.box_lo[a] < 1.05 * radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << (2 * a));
-      if (p.box_hi[a] - p.x0[i][a] < 1.05 * radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << (2 * a + 1));
-    }
-  return bits;
-}
-
 void profile(const Problem& p, const std::vector<double>& radius, double nc, double kw, bool wall_cells_in_layer) {
-  pore::MeshReport report;
-  const pore::PoreMesh mesh = pore::build_pore_mesh(
-      p.x0, nc, 1, &report, wall_cells_in_layer ? wall_grains(p, radius) : std::vector<std::uint8_t>{});
-  if (wall_cells_in_layer) std::printf("  (%zu wall cells left to the boundary layer)\n", report.wall_cells);
-  pore::PoreConstraint pc(mesh, kw, p.x0.size(), pore::PoreConstraint::boundary_layer_volume(mesh, p.box_volume));
   quicksand::Grains g;
   for (std::size_t i = 0; i < p.x0.size(); ++i) g.add(static_cast<std::int64_t>(i), p.x0[i], radius[i], 3000.0);
+  const quicksand::Box box = quicksand::Box::around(p.box_lo, p.box_hi);
+  pore::MeshReport report;
+  const pore::PoreMesh mesh = pore::build_pore_mesh(
+      p.x0, nc, 1, &report, wall_cells_in_layer ? quicksand::wall_grains(g, box) : std::vector<std::uint8_t>{});
+  if (wall_cells_in_layer)
+    std::printf("  (%zu wall cells and %zu cut off by them left to the boundary layer)\n", report.wall_cells_left_out,
+                report.cut_off_cells_left_out);
+  pore::PoreConstraint pc(mesh, kw, p.x0.size(), pore::PoreConstraint::boundary_layer_volume(mesh, p.box_volume));
   quicksand::Material m;  // Table I: kn = kt = 1e6, beta 0.12 set below
   m.kn = m.kt = 1e6;
   m.rolling_stiffness = 0.12;

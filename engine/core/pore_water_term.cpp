@@ -14,7 +14,8 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
     : constraint_(std::move(record.mesh), record.kw, g.size(), record.layer_reference_volume),
       cells_per_part_(record.cells_per_part),
       seed_(record.seed),
-      stiffness_over_mass_(record.stiffness_over_mass) {
+      stiffness_over_mass_(record.stiffness_over_mass),
+      wall_cells_in_layer_(record.wall_cells_in_layer) {
   std::vector<Vec3> discarded(g.size());
   constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
 }
@@ -33,24 +34,19 @@ void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
 
 PoreWaterRecord PoreWaterTerm::record() const {
   PoreWaterRecord r{constraint_.mesh(), std::nullopt, constraint_.kw(), cells_per_part_, seed_,
-                    stiffness_over_mass_};
+                    stiffness_over_mass_, wall_cells_in_layer_};
   if (constraint_.has_boundary_layer()) r.layer_reference_volume = constraint_.layer_reference_volume();
   return r;
 }
 
-namespace {
-
-// Per grain, bit w set where it touches wall w: its centre within 1.05 of its radius from the
-// wall (a grain at rest against a wall overlaps it a little; the margin takes the ones a hair away).
 std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box) {
+  static_assert(Box::kWalls == pore::kWallBits);
   std::vector<std::uint8_t> bits(g.size(), 0);
   for (std::size_t i = 0; i < g.size(); ++i)
     for (int w = 0; w < Box::kWalls; ++w)
-      if (box.gap(w, g.position[i]) < 1.05 * g.radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << w);
+      if (box.gap(w, g.position[i]) < kWallTouch * g.radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << w);
   return bits;
 }
-
-}  // namespace
 
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
                                             const Box& box, pore::MeshReport* report) {
@@ -64,6 +60,7 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   r.kw = spec.kw;
   r.cells_per_part = spec.cells_per_part;
   r.seed = spec.seed;
+  r.wall_cells_in_layer = spec.wall_cells_in_layer;
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
   term->stiffness_over_mass_ = term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
@@ -81,7 +78,7 @@ PoreMeasures pore_measures(const Simulation& s) {
   if (!water) return {};
   const pore::PoreConstraint& c = water->constraint();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
-  return {-c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
+  return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
           c.energy()};
 }
 
@@ -130,7 +127,9 @@ std::string summary(const pore::MeshReport& r) {
     << r.cells_per_part_std << " cells, built in " << r.triangulation_seconds + r.partition_seconds
     << " s (triangulation " << r.triangulation_seconds << " s, partition " << r.partition_seconds
     << " s)";
-  if (r.wall_cells > 0) s << "; " << r.wall_cells << " wall cells left to the boundary layer";
+  if (r.wall_cells_left_out + r.cut_off_cells_left_out > 0)
+    s << "; " << r.wall_cells_left_out << " wall cells and " << r.cut_off_cells_left_out
+      << " cells cut off by them left to the boundary layer";
   return s.str();
 }
 

@@ -45,7 +45,14 @@ struct PoreWaterRecord {
   double cells_per_part = 0.0;       // Nc asked for (the mesh has its own achieved mean)
   int seed = 0;                      // METIS seed
   double stiffness_over_mass = 0.0;  // 1/s^2
+  bool wall_cells_in_layer = false;  // built with wall_cells = "layer" (a restart must ask the same)
 };
+
+// A grain touches a wall when its centre lies within kWallTouch times its radius of it (a grain at
+// rest against a wall overlaps it a little; the margin takes the ones a hair away).
+inline constexpr double kWallTouch = 1.05;
+// Per grain, bit w set where it touches wall w of the box (for build_pore_mesh's wall_grains).
+std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box);
 
 class PoreWaterTerm final : public ForceTerm {
  public:
@@ -75,6 +82,7 @@ class PoreWaterTerm final : public ForceTerm {
   const pore::PoreConstraint& constraint() const { return constraint_; }
   double cells_per_part() const { return cells_per_part_; }
   int seed() const { return seed_; }
+  bool wall_cells_in_layer() const { return wall_cells_in_layer_; }
   PoreWaterRecord record() const;
 
  private:
@@ -82,6 +90,7 @@ class PoreWaterTerm final : public ForceTerm {
   double cells_per_part_;
   int seed_;
   double stiffness_over_mass_;
+  bool wall_cells_in_layer_;
 };
 
 // The simulation's pore-water term, or null for a dry run.
@@ -91,7 +100,7 @@ const PoreWaterTerm* find_pore_water(const Simulation& s);
 // dry run (series.csv has no blanks).
 struct PoreMeasures {
   // Volumetric strain of the pore network, 1 - sum V / sum V0: compression positive like the
-  // sample's eps_v (PoreConstraint::volumetric_strain is the opposite, the sign of Eq. 20).
+  // sample's eps_v (PoreConstraint::relative_volume_change is the opposite, the sign of Eq. 20).
   double eps_v_cells = 0.0;
   // Pa, bulk pore pressure: (sum over cells of u V + u_L V_L) / V_box, the whole water's mean (the
   // layer's term is 0 without one: the paper's u_b)

@@ -101,6 +101,7 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
       w.attribute("pore_water/stiffness_over_mass", pw.stiffness_over_mass);
       w.attribute("pore_water/boundary_layer", std::int64_t{pw.layer_reference_volume.has_value()});
       w.attribute("pore_water/layer_reference_volume", pw.layer_reference_volume.value_or(0.0));
+      w.attribute("pore_water/wall_cells_in_layer", std::int64_t{pw.wall_cells_in_layer});
     }
   });
 }
@@ -202,6 +203,12 @@ SavedState read_verified(const std::string& path) {
       pw.layer_reference_volume = r.number("pore_water/layer_reference_volume");
       if (!(*pw.layer_reference_volume > 0.0) || !std::isfinite(*pw.layer_reference_volume))
         r.fail("pore_water/layer_reference_volume", "a finite boundary-layer volume > 0 (m^3)");
+    }
+    // Absent in the checkpoints written before the option: their wall cells are in parts.
+    if (r.has_attribute("pore_water/wall_cells_in_layer")) {
+      const std::int64_t walls = r.integer("pore_water/wall_cells_in_layer");
+      if (walls != 0 && walls != 1) r.fail("pore_water/wall_cells_in_layer", "0 (in parts) or 1 (in the layer)");
+      pw.wall_cells_in_layer = walls == 1;
     }
     pw.kw = r.number("pore_water/kw");
     pw.cells_per_part = r.number("pore_water/cells_per_part");

@@ -2,8 +2,9 @@
 // bulk modulus Kw, at pressure u_P = -Kw (V_P - V0_P) / V0_P, which pushes on the grains at its
 // cells' corners with F_k = u_P dV_P/dx_k.
 //
-// The mesh covers only the convex hull of the grain centres. The water between the hull and the
-// walls (a fifth to a quarter of the box at a few thousand grains) is the optional boundary layer:
+// The mesh covers at most the convex hull of the grain centres (less where wall_cells = "layer"
+// left the cells along the walls out). The water between the mesh and the walls (a fifth to a
+// quarter of the box at a few thousand grains with every cell kept) is the optional boundary layer:
 // one more part, index n_parts, of volume V_L = V_box - sum of the cell volumes. Without it that
 // water drains freely and takes most of an undrained compaction (Skempton's B in docs/physics.md).
 #pragma once

@@ -78,7 +78,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 // Whether three or more of the cell's corners are grains of the same wall.
 bool is_wall_cell(const Cell& c, std::span<const std::uint8_t> wall_grains) {
-  for (int w = 0; w < 8; ++w) {
+  for (int w = 0; w < kWallBits; ++w) {
     int corners = 0;
     for (const std::int32_t g : c) corners += (wall_grains[static_cast<std::size_t>(g)] >> w) & 1;
     if (corners >= 3) return true;
@@ -86,8 +86,8 @@ bool is_wall_cell(const Cell& c, std::span<const std::uint8_t> wall_grains) {
   return false;
 }
 
-// The cells of the largest face-connected piece: leaving the wall cells out may cut a corner off,
-// and a piece with no neighbour could join no part.
+// The cells of the largest face-connected piece (the first in cell order among equals): leaving the
+// wall cells out may cut a corner off, and a piece with no neighbour could join no part.
 std::vector<Cell> largest_piece(std::vector<Cell> cells) {
   const std::vector<Cell> neighbours = face_neighbours(cells);
   std::vector<std::int32_t> piece(cells.size(), -1), sizes;
@@ -187,12 +187,6 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
     fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
          std::to_string(centres.size()));
   mesh.cells = delaunay_cells(centres);
-  const std::size_t all_cells = mesh.cells.size();
-  if (!wall_grains.empty()) {
-    std::erase_if(mesh.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
-    if (mesh.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
-    mesh.cells = largest_piece(std::move(mesh.cells));
-  }
   for (Cell& c : mesh.cells) c = canonical(c);
   // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
   auto sorted_key = [](const Cell& c) {
@@ -200,6 +194,16 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
   };
   std::sort(mesh.cells.begin(), mesh.cells.end(),
             [&](const Cell& a, const Cell& b) { return sorted_key(a) < sorted_key(b); });
+  std::size_t wall_cells = 0, cut_off_cells = 0;
+  if (!wall_grains.empty()) {
+    const std::size_t all_cells = mesh.cells.size();
+    std::erase_if(mesh.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
+    wall_cells = all_cells - mesh.cells.size();
+    if (mesh.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
+    const std::size_t kept = mesh.cells.size();
+    mesh.cells = largest_piece(std::move(mesh.cells));
+    cut_off_cells = kept - mesh.cells.size();
+  }
   mesh.reference_volume.resize(mesh.cells.size());
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
     const Cell& v = mesh.cells[c];
@@ -237,7 +241,8 @@ PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, i
     r.cells_per_part_std = std::sqrt(square_sum / mesh.n_parts);
     r.fragments_moved = partition.fragments_moved;
     r.tiny_parts_merged = partition.tiny_parts_merged;
-    r.wall_cells = all_cells - n;
+    r.wall_cells_left_out = wall_cells;
+    r.cut_off_cells_left_out = cut_off_cells;
     r.triangulation_seconds = triangulation_seconds;
     r.partition_seconds = partition_seconds;
     *report = r;

@@ -38,8 +38,9 @@ struct MeshReport {
   double cells_per_part_std = 0.0;
   std::size_t fragments_moved = 0;     // disconnected pieces of METIS parts given to a neighbour
   std::size_t tiny_parts_merged = 0;   // parts with V0_P < kSliverFraction * mean cell V0
-  std::size_t wall_cells = 0;          // cells left to the boundary layer (wall_grains given)
-  double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0
+  std::size_t wall_cells_left_out = 0;     // cells with three corners on one wall's grains
+  std::size_t cut_off_cells_left_out = 0;  // cells cut off from the rest by leaving those out
+  double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0 (+ the wall cells' removal)
   double partition_seconds = 0.0;      // cell graph + METIS + repairs
 };
 
@@ -59,11 +60,15 @@ PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
 // cells_per_part = 1: one cell per part, no METIS, slivers merged into a neighbour's part. Throws
 // std::invalid_argument for fewer than 4 centres, a non-finite or duplicate centre, all centres
 // coplanar, or cells_per_part < 1. `report` may be null.
+// The bits of wall_grains: one per wall of a box (bit w for wall w).
+inline constexpr int kWallBits = 6;
+
 // wall_grains (empty, or one per centre): bit w set where the grain touches wall w. A cell with
 // three or more corners on the grains of one wall is left out of the mesh before the partition:
 // those cells are the flat ones between a wall's first layer of grains, whose stiffness sets the
 // wet time step (docs/stability.md), and their water joins the boundary layer (V_L = V_box minus
-// the cells kept). Throws if no cell is left.
+// the cells kept); so does any piece of cells that this cuts off from the largest. Throws if no cell
+// is left.
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
                          MeshReport* report, std::span<const std::uint8_t> wall_grains = {});
 

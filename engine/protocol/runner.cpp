@@ -64,6 +64,9 @@ void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   const bool layer = stored.layer_reference_volume.has_value();
   auto word = [](bool b) { return std::string(b ? "true" : "false"); };
   if (spec.boundary_layer != layer) refuse("boundary_layer", word(layer), word(spec.boundary_layer));
+  auto cells = [](bool in_layer) { return std::string(in_layer ? "\"layer\"" : "\"parts\""); };
+  if (spec.wall_cells_in_layer != stored.wall_cells_in_layer)
+    refuse("wall_cells", cells(stored.wall_cells_in_layer), cells(spec.wall_cells_in_layer));
 }
 
 // run.json's "pore_water" for a mesh just built.
@@ -73,7 +76,7 @@ nlohmann::json built_mesh(const pore::MeshReport& r) {
           {"cells_per_part_mean", r.cells_per_part_mean},
           {"cells_per_part_std", r.cells_per_part_std},
           {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
-          {"wall_cells_in_layer", r.wall_cells},
+          {"wall_cells_left_out", r.wall_cells_left_out}, {"cut_off_cells_left_out", r.cut_off_cells_left_out},
           {"triangulation_seconds", r.triangulation_seconds},
           {"partition_seconds", r.partition_seconds},
           {"seconds", r.triangulation_seconds + r.partition_seconds}};
@@ -87,7 +90,7 @@ nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nl
   const PoreWaterTerm& water = *find_pore_water(sim);
   info.update({{"kw", spec.kw}, {"cells_per_part", spec.cells_per_part}, {"seed", spec.seed},
                {"build", "start"}, {"boundary_layer", spec.boundary_layer},
-               {"wall_cells", spec.wall_cells_in_layer ? "layer" : "parts"},
+               {"wall_cells", water.wall_cells_in_layer() ? "layer" : "parts"},
                {"layer_reference_volume", water.constraint().layer_reference_volume()},
                {"cells", water.constraint().n_cells()},
                {"parts", water.constraint().n_parts()},

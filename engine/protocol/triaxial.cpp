@@ -77,10 +77,17 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
                      " (" + (dir / "run.json").string() + "), got " + asked);
   };
   auto same = [&](const std::string& key, double asked, const nlohmann::json::json_pointer& at) {
-    const double kept = info.value(at, std::numeric_limits<double>::quiet_NaN());
+    if (!info.contains(at)) differs(key, "(absent)", digits(asked, 6));
+    const double kept = info.at(at).get<double>();
     if (asked != kept) differs(key, digits(kept, 6), digits(asked, 6));
   };
   same("seed", static_cast<double>(scene.seed), "/seed"_json_pointer);
+  if (scene.grains.kind == GrainSource::Kind::file) {
+    const std::string kept = info.value("/grains/file"_json_pointer, std::string());
+    std::error_code ignored;  // a file gone since: compare the names as written
+    if (fs::weakly_canonical(kept, ignored) != fs::weakly_canonical(scene.grains.file, ignored))
+      differs("grains.file", kept.empty() ? "(none)" : kept, scene.grains.file);
+  }
   if (scene.grains.kind == GrainSource::Kind::generate) {
     same("grains.count", static_cast<double>(scene.grains.count), "/grains/count"_json_pointer);
     same("grains.radius (smallest)", scene.grains.radius_min, "/grains/radius/0"_json_pointer);
@@ -93,7 +100,7 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
   same("compression.damping", t.compression_damping, "/run/damping"_json_pointer);
   const bool affine = info.value("/walls/affine"_json_pointer, false);
   if (affine != t.affine_compression)
-    differs("walls.affine", affine ? "true" : "false", t.affine_compression ? "true" : "false");
+    differs("compression.method", affine ? "affine" : "walls", t.affine_compression ? "affine" : "walls");
   return dir / "checkpoint.h5";
 }
 

@@ -167,7 +167,8 @@ TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
   const auto d_p_eff = drained.column(kPEff), d_p = drained.column(kP), d_u = drained.column(kUB);
   // Drained (Kw = 0) the water carries nothing, so the skeleton carries the walls' stress: u_b is
   // exactly 0 and p' within 5% of p on every row (measured at most 2.8-3.0% on seeds 1-3, the
-  // shear's dynamics), and p' never falls below its start (the lateral walls hold 5 kPa).
+  // shear's dynamics), and p' never falls more than 2% below its start (the lateral walls hold
+  // 5 kPa; measured: never below it).
   EXPECT_GT(*std::min_element(d_p_eff.begin(), d_p_eff.end()), 0.98 * d_p_eff.front());
   for (std::size_t k = 0; k < d_p.size(); ++k) {
     EXPECT_EQ(d_u[k], 0.0) << "row " << k;

@@ -7,9 +7,10 @@ usage: measure_test.py QUICKSAND TRIAXIAL_RUN_DIR WORKDIR
 
 Independent checks (a different computation of the same quantity):
 - the dry sample at rest: the walls' p within 1% of the scene's 5 kPa (the equilibrium test's
-  stress tolerance); the contacts' Christoffersen p' within 2% of the walls' p, and every
-  component of the Christoffersen tensor within 1% of p of the tensor from the walls' contact
-  forces and where they act (the average-stress theorem: grain-grain sums against wall sums);
+  stress tolerance); the contacts' Christoffersen p' within 2% of the walls' p (the walls' forces
+  over their areas), and every component of the Christoffersen tensor (every contact, wall
+  contacts included, f (x) b over the box volume) within 1% of p of the tensor from the walls'
+  contact forces and where they act (the average-stress theorem: two different sums);
 - the sheared undrained sample: p' + u_b within 1% of p (Terzaghi's effective stress: the
   contacts, the pore water and the walls are three separate sums);
 - E_kin from grains.csv (the same state written as text), with masses from the radii and the
@@ -154,6 +155,7 @@ def check_no_contacts(exe, work):
     out = measure(exe, os.path.join(work, "cloud", "checkpoint.h5"))
     check(not re.search(r"\bnan\b|\binf\b", out), f"a state without contacts prints nan or inf:\n{out}")
     check("homogeneity: undefined (the sample carries no effective stress)" in out, f"no reason given:\n{out}")
+    check("unbalanced force ratio undefined (no contact force)" in out, f"no reason for the force ratio:\n{out}")
 
 
 def main():

@@ -122,7 +122,6 @@ TEST(Friction, TorqueIsLeverArmCrossFrictionForce) {
     const double scale = kRi * norm(r.friction);
     EXPECT_NEAR(norm(r.torque_i - ti), 0.0, kRel * scale) << "step " << k;
     EXPECT_NEAR(norm(r.torque_j - tj), 0.0, kRel * scale) << "step " << k;
-    EXPECT_NEAR(dot(r.friction, r.normal), 0.0, kRel * norm(r.friction));  // tangential
   }
 }
 

@@ -83,13 +83,14 @@ double column(const std::vector<std::vector<std::string>>& ends, const std::stri
 
 // (e) 400 steps straight and 200 + 200 from the checkpoint end bit for bit the same: the checkpoint
 // carries the mesh, its partition, V0 and the pore stiffness bound (so the restart picks the same
-// dt), and the restart rebuilds the constraint from them rather than re-triangulating.
-TEST(PoreWater, CheckpointRestartIsBitIdentical) {
+// dt), and the restart rebuilds the constraint from them rather than re-triangulating. The same
+// with the wall cells' water in the layer (the checkpoint records it: a restart asks the same).
+void expect_restart_is_bit_identical(const std::string& pore) {
   const fs::path straight = scratch("straight"), first = scratch("first"),
                  second = scratch("second");
-  ASSERT_EQ(run(pore_scene("400"), straight).outcome, RunOutcome::completed);
-  ASSERT_EQ(run(pore_scene("200"), first).outcome, RunOutcome::completed);
-  ASSERT_EQ(run(pore_scene("200"), second, first / "checkpoint.h5").outcome, RunOutcome::completed);
+  ASSERT_EQ(run(pore_scene("400", pore), straight).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(pore_scene("200", pore), first).outcome, RunOutcome::completed);
+  ASSERT_EQ(run(pore_scene("200", pore), second, first / "checkpoint.h5").outcome, RunOutcome::completed);
   const SavedState a = read_checkpoint((straight / "checkpoint.h5").string());
   const SavedState b = read_checkpoint((second / "checkpoint.h5").string());
   EXPECT_EQ(b.step, 400);
@@ -113,7 +114,7 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
   EXPECT_EQ(run_json(second)["pore_water"]["source"], "checkpoint");
   EXPECT_EQ(run_json(second)["pore_water"]["boundary_layer"], true);
   EXPECT_GT(run_json(second)["pore_water"]["layer_reference_volume"].get<double>(), 0.0);
-  EXPECT_GT(run_json(first)["pore_water"]["cells"].get<int>(), 10000);
+  EXPECT_GT(run_json(first)["pore_water"]["cells"].get<int>(), 8000);  // 12032, or 8759 without the wall cells
   // The series: the water is pressed by the walls, every pore column filled.
   const auto ends = series_ends(second);
   std::string header;
@@ -122,6 +123,14 @@ TEST(PoreWater, CheckpointRestartIsBitIdentical) {
   EXPECT_GT(column(ends, "e_pore"), 0.0);
   EXPECT_NE(column(ends, "u_b"), 0.0);
   EXPECT_NE(column(ends, "eps_v_cells"), 0.0);
+}
+
+TEST(PoreWater, CheckpointRestartIsBitIdentical) {
+  expect_restart_is_bit_identical("kw = 10e6");
+  expect_restart_is_bit_identical("kw = 10e6\nwall_cells = \"layer\"");
+  const fs::path second = fs::temp_directory_path() / "quicksand-pore-test-second";  // the last one's
+  EXPECT_TRUE(read_checkpoint((second / "checkpoint.h5").string()).pore_water->wall_cells_in_layer);
+  EXPECT_EQ(run_json(second)["pore_water"]["wall_cells"], "layer");
 }
 
 // A dry run's checkpoint gets its mesh at the start of the pore-water run that continues it; a
@@ -161,6 +170,16 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("key 'pore_water.boundary_layer': expected the "
                                          "checkpoint's true, got false"),
+              std::string::npos)
+        << e.what();
+  }
+
+  try {
+    run(pore_scene("50", "wall_cells = \"layer\""), changed, wet / "checkpoint.h5");
+    ADD_FAILURE() << "the wall cells moved to the layer were accepted on restart";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'pore_water.wall_cells': expected the checkpoint's "
+                                         "\"parts\", got \"layer\""),
               std::string::npos)
         << e.what();
   }

@@ -272,20 +272,22 @@ TEST(PoreWater, WallCellsInTheLayerLiftTheWetStep) {
     EXPECT_LT(wet_in_parts, 0.9 * dry);
     const std::size_t left_out = find_pore_water(in_parts)->constraint().n_cells() - water.constraint().n_cells();
     EXPECT_GT(left_out, 0u);
+    // Guard: the kept cells against the rule that chose them (the dt above is the independent part).
     for (const pore::Cell& c : water.constraint().mesh().cells)
       for (int w = 0; w < Box::kWalls; ++w) {
         int on_wall = 0;
-        for (const std::int32_t g : c) on_wall += s.box.gap(w, s.grains.position[g]) < 1.05 * s.grains.radius[g];
+        for (const std::int32_t g : c) on_wall += s.box.gap(w, s.grains.position[g]) < kWallTouch * s.grains.radius[g];
         EXPECT_LT(on_wall, 3) << "a kept cell with three corners on wall " << Box::name(w);
       }
     s.dt = wet;
     const Squeeze r = squeeze(s, 0.03, stress, 4000);
     EXPECT_TRUE(r.finite);
     EXPECT_LT(r.max_overlap, 1e-2);
-    EXPECT_LT(r.max_energy_ratio, 2.0);
+    EXPECT_LT(r.max_energy_ratio, 1.05);  // measured 0.918: damped, the energy stays below what came in
     std::printf("Nc = %.0f, wall cells in the layer: %zu cells left out, dt_crit %.4e s (%.3f of the dry "
-                "one; %.3f with them in parts); squeeze at 1.0 dt_crit: max overlap %.2e R\n",
-                nc, left_out, wet, wet / dry, wet_in_parts / dry, r.max_overlap);
+                "one; %.3f with them in parts); squeeze at 1.0 dt_crit: max overlap %.2e R, max E / (E0 + "
+                "wall work) %.4f\n",
+                nc, left_out, wet, wet / dry, wet_in_parts / dry, r.max_overlap, r.max_energy_ratio);
   }
 }
 

@@ -194,6 +194,16 @@ TEST(Protocol, CompressedSampleMustMatchTheScene) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
   }
+  nlohmann::json absent = matching;
+  absent["grains"].erase("density");
+  std::ofstream(dir / "run.json") << absent;
+  try {
+    compressed_sample(scene, dir);
+    ADD_FAILURE() << "a sample whose run.json has no grains.density was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'grains.density': expected the compressed sample's (absent)"),
+              std::string::npos) << e.what();
+  }
   nlohmann::json walls_method = matching;
   walls_method["walls"]["affine"] = false;
   std::ofstream(dir / "run.json") << walls_method;
@@ -201,7 +211,7 @@ TEST(Protocol, CompressedSampleMustMatchTheScene) {
     compressed_sample(scene, dir);
     ADD_FAILURE() << "a sample compressed by the walls was accepted for an affine compression";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'walls.affine': expected the compressed sample's false"),
+    EXPECT_NE(std::string(e.what()).find("key 'compression.method': expected the compressed sample's walls"),
               std::string::npos) << e.what();
   }
   nlohmann::json unfinished = matching;

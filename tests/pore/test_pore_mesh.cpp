@@ -193,8 +193,21 @@ TEST(PoreMesh, WallCellsAreLeftOutBeforeThePartition) {
       for (const std::int32_t g : c) corners += (walls[static_cast<std::size_t>(g)] >> w) & 1;
       ASSERT_LT(corners, 3) << "a kept cell with three corners on wall " << w;
     }
-  EXPECT_GT(r.wall_cells, all.n_cells / 10);  // measured 3272 of 12032
-  EXPECT_EQ(r.wall_cells + mesh.cells.size(), all.n_cells);
+  // The wall cells counted here on the whole mesh, apart from the build's own count.
+  std::size_t wall_cells = 0;
+  for (const Cell& c : build_pore_mesh(x, 33, 1, nullptr).cells) {
+    bool on_one_wall = false;
+    for (int w = 0; w < 6; ++w) {
+      int corners = 0;
+      for (const std::int32_t g : c) corners += (walls[static_cast<std::size_t>(g)] >> w) & 1;
+      on_one_wall |= corners >= 3;
+    }
+    wall_cells += on_one_wall;
+  }
+  EXPECT_GT(wall_cells, all.n_cells / 10);  // measured 3273 of 12032
+  EXPECT_EQ(r.wall_cells_left_out, wall_cells);
+  EXPECT_EQ(r.wall_cells_left_out + r.cut_off_cells_left_out + mesh.cells.size(), all.n_cells);
+  EXPECT_GT(r.cut_off_cells_left_out, 0u);  // measured 2: a corner cut off, so largest_piece acts
   expect_canonical_cells(mesh, x);
   expect_report_matches(r, mesh);
   EXPECT_EQ(disconnected_parts(mesh), 0);

@@ -14,7 +14,7 @@ The dt case also checks the chart and `quicksand plot`'s q_p.png and summary.csv
   leaves u_b = 0 on every row and p' within 2% of p (drained); for Kw > 0 the cells' compaction
   stays below 1.5 max(p) / Kw (the water cannot carry more than the total stress, u = -Kw eps_v)
   and falls as Kw grows (1e7 -> 1e8: below a fifth).
-- nc: the partition follows the knob (the parts' mean cells within 5% of Nc, parts = cells / mean)
+- nc: the partition follows the knob (the parts' mean cells within 5% of Nc)
   and the path moves with it (distance > 0 for Nc = 10 and 100, 0 for the scene's 33).
 - bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
 Each case works in its own temporary directory, so CTest may run them in parallel.
@@ -107,8 +107,6 @@ def main():
             with open(os.path.join(row["run_dir"], "run.json")) as f:
                 water = json.load(f)["pore_water"]
             check(abs(water["cells_per_part_mean"] - nc) < 0.05 * nc, f"Nc = {nc}: {water}")
-            check(abs(water["parts"] * water["cells_per_part_mean"] - water["cells"]) < 1e-6 * water["cells"],
-                  f"Nc = {nc}: parts x mean cells against the cells: {water}")
             check((float(row["path_error"]) == 0.0) == (nc == 33.0), f"Nc = {nc}: path distance {row['path_error']}")
     elif case == "bad_input":
         missing = os.path.join(work, "no-such-run")
