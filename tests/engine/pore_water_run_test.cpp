@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/measure.hpp"
@@ -22,6 +23,7 @@
 #include "engine/protocol/runner.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine_test_support.hpp"
+#include "exception_message.hpp"
 
 namespace quicksand {
 namespace {
@@ -164,24 +166,14 @@ TEST(PoreWater, RestartBuildsKeepsOrDropsTheMesh) {
     EXPECT_NE(std::string(e.what()).find("drainage"), std::string::npos) << e.what();
   }
 
-  try {
-    run(pore_scene("50", "boundary_layer = false"), changed, wet / "checkpoint.h5");
-    ADD_FAILURE() << "dropping the boundary layer was accepted on restart";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'pore_water.boundary_layer': expected the "
-                                         "checkpoint's true, got false"),
-              std::string::npos)
-        << e.what();
-  }
-
-  try {
-    run(pore_scene("50", "wall_cells = \"layer\""), changed, wet / "checkpoint.h5");
-    ADD_FAILURE() << "the wall cells moved to the layer were accepted on restart";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'pore_water.wall_cells': expected the checkpoint's "
-                                         "\"parts\", got \"layer\""),
-              std::string::npos)
-        << e.what();
+  // Dropping the boundary layer or moving the wall cells to it: refused, naming both settings.
+  const std::pair<const char*, const char*> changes[] = {
+      {"boundary_layer = false", "key 'pore_water.boundary_layer': expected the checkpoint's true, got false"},
+      {"wall_cells = \"layer\"", "key 'pore_water.wall_cells': expected the checkpoint's \"parts\", got \"layer\""}};
+  for (const auto& [keys, message] : changes) {
+    const std::string error =
+        test::message_of<SceneError>([&] { run(pore_scene("50", keys), changed, wet / "checkpoint.h5"); });
+    EXPECT_NE(error.find(message), std::string::npos) << keys << ": " << error;
   }
 
   ASSERT_EQ(run(pore_scene("50", ""), drained, wet / "checkpoint.h5").outcome,

@@ -19,6 +19,7 @@
 #include "engine/io/series.hpp"
 #include "engine/protocol/triaxial.hpp"
 #include "engine_test_support.hpp"
+#include "exception_message.hpp"
 #include "scene_error.hpp"
 
 namespace quicksand {
@@ -187,33 +188,21 @@ TEST(Protocol, CompressedSampleMustMatchTheScene) {
     nlohmann::json changed = matching;
     changed[nlohmann::json::json_pointer(pointer)] = 2.0;
     std::ofstream(dir / "run.json") << changed;
-    try {
-      compressed_sample(scene, dir);
-      ADD_FAILURE() << "a sample with " << pointer << " = 2 was accepted";
-    } catch (const SceneError& e) {
-      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-    }
+    const std::string error = test::message_of<SceneError>([&] { compressed_sample(scene, dir); });
+    EXPECT_NE(error.find(message), std::string::npos) << pointer << ": " << error;
   }
   nlohmann::json absent = matching;
   absent["grains"].erase("density");
   std::ofstream(dir / "run.json") << absent;
-  try {
-    compressed_sample(scene, dir);
-    ADD_FAILURE() << "a sample whose run.json has no grains.density was accepted";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'grains.density': expected the compressed sample's (absent)"),
-              std::string::npos) << e.what();
-  }
+  const std::string no_density = test::message_of<SceneError>([&] { compressed_sample(scene, dir); });
+  EXPECT_NE(no_density.find("key 'grains.density': expected the compressed sample's (absent)"), std::string::npos)
+      << no_density;
   nlohmann::json walls_method = matching;
   walls_method["walls"]["affine"] = false;
   std::ofstream(dir / "run.json") << walls_method;
-  try {
-    compressed_sample(scene, dir);
-    ADD_FAILURE() << "a sample compressed by the walls was accepted for an affine compression";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'compression.method': expected the compressed sample's walls"),
-              std::string::npos) << e.what();
-  }
+  const std::string method = test::message_of<SceneError>([&] { compressed_sample(scene, dir); });
+  EXPECT_NE(method.find("key 'compression.method': expected the compressed sample's walls"), std::string::npos)
+      << method;
   nlohmann::json unfinished = matching;
   unfinished["outcome"]["status"] = "completed";
   std::ofstream(dir / "run.json") << unfinished;

@@ -10,6 +10,7 @@
 #include "engine/scene/packing_file.hpp"
 #include "engine/pore/pore_mesh.hpp"
 #include "engine/core/vec3.hpp"
+#include "exception_message.hpp"
 #include "tetra_volume.hpp"
 
 namespace quicksand::pore::test {
@@ -76,15 +77,6 @@ inline std::vector<Vec3> packing2000() {
   return x;
 }
 
-// Runs f and returns the message of the exception of type E it throws ("" if none).
-template <class E, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  return "";
-}
+using quicksand::test::message_of;
 
 }  // namespace quicksand::pore::test
