@@ -168,6 +168,10 @@ quicksand_cli(cli.too_big 2
   "too_big.toml: key 'grains.count': 1000000000 grains need about [0-9.]+ TB of memory \\(4.5 kB per grain with pore water\\), and [0-9.]+ [kMGT]B is available: expected at most about [0-9]+ grains on this machine"
   check too_big.toml)
 set_tests_properties(cli.too_big PROPERTIES TIMEOUT 20)
+# Exit code 2 for grains that give no pore mesh (every cell a wall cell), naming the scene.
+quicksand_cli(cli.no_pore_mesh 2
+  "no_pore_mesh.toml: \\[pore_water\\]: the grains give no pore mesh: .*no cell is left: expected at least 4 grains"
+  check no_pore_mesh.toml)
 
 
 # Nothing lost, nothing silently wrong (docs/reliability.md): SIGKILL at random moments then

@@ -121,7 +121,7 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
     info["source"] = "checkpoint";
   } else {
     pore::MeshReport r;
-    sim.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, sim.grains, sim.box, &r));
+    sim.force_terms.push_back(build_pore_water(scene, sim.grains, sim.box, &r));
     log << "quicksand: pore water mesh: " << summary(r) << "\n";
     info = built_mesh(r);
     out.changed_forces = true;

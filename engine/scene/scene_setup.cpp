@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "engine/core/format.hpp"
 #include "engine/scene/generator.hpp"
@@ -207,12 +208,23 @@ StableStep apply_time_step(const Scene& scene, Simulation& s) {
   return stable;
 }
 
+std::unique_ptr<PoreWaterTerm> build_pore_water(const Scene& scene, const Grains& g, const Box& box,
+                                                pore::MeshReport* report) {
+  try {
+    return PoreWaterTerm::build(*scene.pore_water, g, box, report);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(scene.path + ": [pore_water]: the grains give no pore mesh: " + e.what() +
+                     ": expected at least 4 grains not all in one plane, with cells away from the walls "
+                     "when wall_cells = \"layer\"");
+  }
+}
+
 StableStep set_up(const Scene& scene, Rng& rng, Simulation& s, pore::MeshReport* mesh) {
   build_state(scene, rng, s);
   apply_settings(scene, s);
   s.prepare();
   if (scene.pore_water) {
-    s.force_terms.push_back(PoreWaterTerm::build(*scene.pore_water, s.grains, s.box, mesh));
+    s.force_terms.push_back(build_pore_water(scene, s.grains, s.box, mesh));
     s.refresh_forces();
   }
   return apply_time_step(scene, s);
