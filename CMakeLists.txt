@@ -12,7 +12,7 @@ endif()
 
 option(QUICKSAND_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUICKSAND_BUILD_BENCH "Build the Google Benchmark and whole-run benchmarks" ON)
-option(QUICKSAND_NATIVE "Tune for the building machine's CPU (-march=native): the contact batch loop runs 2x faster with AVX-512 than with SSE2" ON)
+option(QUICKSAND_NATIVE "Compile the engine for the building machine's CPU only (-march=native); off, the contact kernel is compiled for several x86-64 levels and picked at run time" OFF)
 # Parts that depend on VTK, ParaView or Qt (docs/architecture.md, "Build routes"). The project's
 # build (scripts/setup.sh, CI) is route 1 of BUILD-NOTES: one tree on ParaView 5.11's SDK, whose
 # VTK 9.2 every VTK target uses. Without either option nothing uses VTK.
@@ -30,8 +30,15 @@ endif()
 
 add_library(quicksand_warnings INTERFACE)
 target_compile_options(quicksand_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# The engine's instruction sets (engine/core/kernel_targets.hpp). Only the engine's own code gets
+# them: the plugin, the viewer and the tests stay portable whatever the option.
+add_library(quicksand_cpu INTERFACE)
+# Without fused multiply-add the x86-64 levels compute the same bits (one result on every machine).
+target_compile_options(quicksand_cpu INTERFACE -ffp-contract=off)
 if(QUICKSAND_NATIVE)
-  add_compile_options(-march=native)
+  target_compile_options(quicksand_cpu INTERFACE -march=native)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  target_compile_definitions(quicksand_cpu INTERFACE QUICKSAND_DISPATCH)
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)

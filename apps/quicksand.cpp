@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "engine/io/checkpoint.hpp"
+#include "engine/core/kernel_level.hpp"
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/random.hpp"
@@ -39,6 +41,12 @@ extern "C" void request_stop(int) { stop_requested = true; }
 
 int run_command(const std::string& scene_path, const std::string& out, const std::string& restart,
                 const std::string& from, std::optional<std::uint64_t> seed, bool overwrite) {
+  try {  // a bad QUICKSAND_KERNEL is bad input, said before anything is read or written
+    quicksand::default_kernel_level();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "quicksand: " << e.what() << "\n";
+    return 2;
+  }
   quicksand::Scene scene = quicksand::load_scene(scene_path);
   if (seed) scene.seed = *seed;
   if (!from.empty() && !scene.triaxial)

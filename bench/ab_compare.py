@@ -10,6 +10,10 @@ medians on different levels, while the fastest runs of each are the same level.
 
   bench/ab_compare.py BASELINE_BIN CHANGE_BIN [--N 2000,14000] [--steps 2000] [--runs 5]
                       [--threads 1] [--pore-water KW] [--out FILE.json]
+                      [--baseline-env NAME=VALUE] [--change-env NAME=VALUE]
+
+The -env options set a variable for one side only: one binary at two kernel levels is
+  bench/ab_compare.py B B --baseline-env QUICKSAND_KERNEL=x86-64
 
 Build the baseline from a worktree of the commit before the change, e.g.
   git worktree add /tmp/base COMMIT && cmake -S /tmp/base -B /tmp/base/build -G Ninja \\
@@ -24,11 +28,11 @@ PACKINGS = {2000: os.path.join(REPO, 'tests', 'data', 'packing5k_2000.txt'),
             14000: os.path.join(REPO, 'bench', 'peers', 'packing5k_14000.txt')}
 
 
-def run_once(binary, packing, args):
+def run_once(binary, packing, args, env=None):
     command = [binary, '--packing', packing, '--steps', str(args.steps), '--threads', str(args.threads)]
     if args.pore_water is not None:
         command += ['--pore-water', str(args.pore_water)]
-    done = subprocess.run(command, capture_output=True, text=True)
+    done = subprocess.run(command, capture_output=True, text=True, env=dict(os.environ, **(env or {})))
     if done.returncode != 0:
         sys.exit(f'ab_compare: {" ".join(command)} exited {done.returncode}:\n{done.stderr}')
     lines = [l for l in done.stdout.splitlines() if l.startswith('RESULT ')]
@@ -47,7 +51,15 @@ def main():
     parser.add_argument('--threads', type=int, default=1)
     parser.add_argument('--pore-water', type=float, default=None, help='Kw (Pa); default: dry')
     parser.add_argument('--out', help='the times and medians as JSON')
+    parser.add_argument('--baseline-env', action='append', default=[], metavar='NAME=VALUE')
+    parser.add_argument('--change-env', action='append', default=[], metavar='NAME=VALUE')
     args = parser.parse_args()
+    envs = {}
+    for which in ('baseline', 'change'):
+        pairs = getattr(args, which + '_env')
+        if any('=' not in p for p in pairs):
+            sys.exit(f'ab_compare: --{which}-env {pairs}: expected NAME=VALUE')
+        envs[which] = dict(p.split('=', 1) for p in pairs)
     for b in (args.baseline, args.change):
         if not os.access(b, os.X_OK):
             sys.exit(f'ab_compare: {b}: not an executable (expected a quicksand_bench_run)')
@@ -59,7 +71,7 @@ def main():
         for r in range(args.runs):
             order = ['baseline', 'change'] if r % 2 == 0 else ['change', 'baseline']
             for which in order:
-                times[which].append(run_once(getattr(args, which), PACKINGS[n], args))
+                times[which].append(run_once(getattr(args, which), PACKINGS[n], args, envs[which]))
         base, change = statistics.median(times['baseline']), statistics.median(times['change'])
         fastest = min(times['change']) / min(times['baseline'])
         report[n] = {'times': times, 'median_baseline_s': base, 'median_change_s': change, 'ratio': change / base,

@@ -78,6 +78,9 @@ MUTATIONS = [
     ("series-not-cut", "engine/io/series.cpp",
      "    cut_series_csv(path, *resume);\n", "\n",
      "a continuation keeps the rows a killed run wrote past its checkpoint"),
+    ("fused-multiply-add", "CMakeLists.txt",
+     "INTERFACE -ffp-contract=off)", "INTERFACE -ffp-contract=fast)",
+     "the engine compiled with fused multiply-add: the AVX2 and AVX-512 kernels round differently"),
 ]
 
 DEFAULT_EXCLUDE = "Triaxial|study|scenes|paraview|reliability.scene_fuzz"

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "engine/scene/packing_file.hpp"
@@ -34,6 +35,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 1e9));
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
+  try {
+    quicksand::default_kernel_level();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const quicksand::PackingFile file = quicksand::read_packing(packing);
@@ -78,6 +85,7 @@ int main(int argc, char** argv) {
   r["N"] = sim.grains.size();
   r["steps"] = steps;
   r["threads"] = threads;
+  r["kernel"] = quicksand::name(sim.contacts().kernel_level());
   r["rolling"] = rolling;
   r["skin_m"] = sim.skin;
   r["loop_s"] = loop;

@@ -5,6 +5,7 @@
 # (checkpoints, series, run.json), protocol (the run loop and the triaxial protocol).
 add_library(quicksand_engine STATIC
   core/neighbour_list.cpp
+  core/kernel_level.cpp
   core/contacts.cpp
   core/walls.cpp
   core/stability.cpp
@@ -31,7 +32,7 @@ target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus quicksand_hdf5 nlohmann_json::nlohmann_json
-  PRIVATE quicksand_warnings)
+  PRIVATE quicksand_warnings quicksand_cpu)
 
 # The pore-water constraint is a library of its own (it includes only engine/core/vec3.hpp, so the
 # dependency runs one way: engine -> pore); core/pore_water_term.cpp wires it in as a force term.

@@ -65,8 +65,9 @@ struct ContactBatch {
   Vec3 rolling(int k) const { return Rolling ? Vec3{rsx[k], rsy[k], rsz[k]} : Vec3{}; }
   bool touching(int k) const { return overlap[k] > 0.0; }
 
-  // Evaluates every lane; lanes beyond `size` are padded with a pair far apart.
-  void evaluate(const ContactConstants& c) {
+  // Evaluates every lane; lanes beyond `size` are padded with a pair far apart. Always inlined:
+  // it is compiled at the instruction-set level of its caller (kernel_level.hpp).
+  [[gnu::always_inline]] inline void evaluate(const ContactConstants& c) {
     for (int k = size; k < kLanes; ++k) {
       bx[k] = 1.0, by[k] = bz[k] = 0.0;
       dvx[k] = dvy[k] = dvz[k] = wix[k] = wiy[k] = wiz[k] = wjx[k] = wjy[k] = wjz[k] = 0.0;

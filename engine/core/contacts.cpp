@@ -55,132 +55,195 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
 // ranges (second beyond the range: a thin layer, the grains being sorted spatially) are evaluated
 // first and stored, and the grains they reach take them, in pair order, before anything else.
 // The sums, and so the whole run, are bitwise the same for any number of threads.
+// The lambdas of share() are inlined too, so that all of it is compiled at the caller's level.
+#define QUICKSAND_INLINE __attribute__((always_inline))
+
+struct ContactKernel {
+  // One thread's share of compute() (every thread of the team runs it: it holds barriers).
+  // Always inlined into one function per instruction-set level (below), with the batch kernel and
+  // the gathering and scattering around it, which take more of a step than the kernel itself.
+  template <bool Rolling>
+  [[gnu::always_inline]] static inline ContactStats share(Contacts& self, Grains& g,
+                                                          const ContactConstants& c, int threads,
+                                                          int t);
+};
+
+namespace {
+
+template <bool Rolling>
+using ShareFunction = ContactStats (*)(Contacts&, Grains&, const ContactConstants&, int, int);
+
+template <bool Rolling>
+ContactStats share_here(Contacts& self, Grains& g, const ContactConstants& c, int threads, int t) {
+  return ContactKernel::share<Rolling>(self, g, c, threads, t);
+}
+
+#if defined(QUICKSAND_DISPATCH)
+template <bool Rolling>
+[[gnu::target("arch=x86-64-v3")]] ContactStats share_x86_64_v3(Contacts& self, Grains& g,
+                                                               const ContactConstants& c,
+                                                               int threads, int t) {
+  return ContactKernel::share<Rolling>(self, g, c, threads, t);
+}
+
+template <bool Rolling>
+[[gnu::target("arch=x86-64-v4")]] ContactStats share_x86_64_v4(Contacts& self, Grains& g,
+                                                               const ContactConstants& c,
+                                                               int threads, int t) {
+  return ContactKernel::share<Rolling>(self, g, c, threads, t);
+}
+#endif
+
+// The plain compilation serves the native build and the portable build's x86-64 baseline.
+template <bool Rolling>
+ShareFunction<Rolling> share_at(KernelLevel level) {
+#if defined(QUICKSAND_DISPATCH)
+  if (level == KernelLevel::x86_64_v4) return share_x86_64_v4<Rolling>;
+  if (level == KernelLevel::x86_64_v3) return share_x86_64_v3<Rolling>;
+#endif
+  (void)level;
+  return share_here<Rolling>;
+}
+
+}  // namespace
+
 template <bool Rolling>
 ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from) {
-  const auto first = list_.first();
-  const auto second = list_.second();
-  const auto own = list_.own_begin();
-  const auto partner_begin = list_.partner_begin();
-  const auto partner = list_.partner_pairs();
   const std::int64_t n = static_cast<std::int64_t>(g.size());
-  const std::int64_t pairs = static_cast<std::int64_t>(list_.size());
+  const ShareFunction<Rolling> share = share_at<Rolling>(level_);
   std::int64_t touching = 0;
   double max_ratio = 0.0;
-
   crossing_.resize(std::max<std::size_t>(crossing_.size(), omp_get_max_threads()));
 #pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(threaded_from))
   {
-    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-    auto range_start = [&](int k) {  // grain ranges balanced on pair counts
-      if (k >= threads) return n;
-      return static_cast<std::int64_t>(
-          std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin());
-    };
-    const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
-
-    // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
-    // evaluated again but still take their place in the order of the sums.
-    ContactBatch<Rolling> batch;
-    std::int64_t queue[ContactBatch<Rolling>::kLanes * 2];
-    bool stored[ContactBatch<Rolling>::kLanes * 2];
-    int queued = 0;
-    // Raw pointers held locally: through the lambdas' references the compiler would reload them.
-    const Vec3* const x = g.position.data();
-    const Vec3* const v = g.velocity.data();
-    const Vec3* const w = g.angular_velocity.data();
-    const double* const r = g.radius.data();
-    const double* const dash = dashpot_.data();
-    Vec3* const spring_t = tangential_.data();
-    Vec3* const spring_r = rolling_.data();
-    const std::int32_t* const pf = first.data();
-    const std::int32_t* const ps = second.data();
-    auto enqueue = [&, x, v, w, r, dash, spring_t, spring_r, pf, ps](std::int64_t p, bool is_stored) {
-      queue[queued] = p;
-      stored[queued++] = is_stored;
-      if (is_stored) return;
-      const std::int32_t i = pf[p], j = ps[p];
-      batch.add(x[i], x[j], v[i], v[j], w[i], w[j], r[i], r[j], dash[p], spring_t[p],
-                Rolling ? spring_r[p] : Vec3{});
-    };
-    // Evaluates the batch and hands each queued pair, in order, to `use(p, lane or -1)`.
-    auto flush = [&, spring_t, spring_r](auto&& use) {
-      batch.evaluate(c);
-      for (int q = 0, lane = 0; q < queued; ++q) {
-        const std::int64_t p = queue[q];
-        if (stored[q]) {
-          use(p, -1);
-          continue;
-        }
-        spring_t[p] = batch.tangential(lane);
-        if constexpr (Rolling) spring_r[p] = batch.rolling(lane);
-        touching += batch.touching(lane);
-        max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
-        use(p, lane++);
-      }
-      batch.size = 0;
-      queued = 0;
-    };
-
-    // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
-    // Only the earlier ranges have them, so all threads share their evaluation evenly.
-    auto store = [&](std::int64_t p, int lane) {
-      if (lane < 0) return;  // (phase 1 queues no stored pair)
-      force_i_[p] = batch.force(lane);
-      torque_i_[p] = batch.torque_i(lane);
-      torque_j_[p] = batch.torque_j(lane);
-    };
-    std::vector<std::int64_t>& mine = crossing_[t];
-    mine.clear();
-    for (std::int64_t i = begin; i < end; ++i)
-      for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
-#pragma omp barrier
-    std::size_t total = 0;
-    for (int k = 0; k < threads; ++k) total += crossing_[k].size();
-    const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
-    for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
-      const auto& list = crossing_[k];
-      for (std::size_t q = 0; q < list.size(); ++q, ++at) {
-        if (at < from || at >= to) continue;
-        enqueue(list[q], false);
-        if (batch.full()) flush(store);
-      }
-    }
-    flush(store);
-#pragma omp barrier
-    // 2. Each grain first takes the crossing pairs of earlier ranges where it is second.
-    for (std::int64_t i = begin; i < end; ++i) {
-      Vec3 f, tq;
-      for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
-        const std::int32_t p = partner[k];
-        if (first[p] >= begin) break;
-        f -= force_i_[p];
-        tq += torque_j_[p];
-      }
-      g.force[i] = f;
-      g.torque[i] = tq;
-    }
-    // 3. Then every pair of the range in pair order: added to first, subtracted from second.
-    Vec3* const force = g.force.data();
-    Vec3* const torque = g.torque.data();
-    auto scatter = [&, pf, ps, force, torque](std::int64_t p, int lane) {
-      const std::int32_t i = pf[p], j = ps[p];
-      if (lane < 0) {
-        force[i] += force_i_[p];
-        torque[i] += torque_i_[p];
-        return;
-      }
-      const Vec3 f = batch.force(lane);
-      force[i] += f;
-      torque[i] += batch.torque_i(lane);
-      force[j] -= f;
-      torque[j] += batch.torque_j(lane);
-    };
-    for (std::int64_t p = own[begin]; p < own[end]; ++p) {
-      enqueue(p, second[p] >= end);
-      if (batch.full() || queued == 2 * ContactBatch<Rolling>::kLanes) flush(scatter);
-    }
-    flush(scatter);
+    const ContactStats mine = share(*this, g, c, omp_get_num_threads(), omp_get_thread_num());
+    touching += mine.touching;
+    max_ratio = std::max(max_ratio, mine.max_overlap_ratio);
   }
+  return {touching, max_ratio};
+}
+
+template <bool Rolling>
+ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConstants& c,
+                                  int threads, int t) {
+  const auto first = self.list_.first();
+  const auto second = self.list_.second();
+  const auto own = self.list_.own_begin();
+  const auto partner_begin = self.list_.partner_begin();
+  const auto partner = self.list_.partner_pairs();
+  const std::int64_t n = static_cast<std::int64_t>(g.size());
+  const std::int64_t pairs = static_cast<std::int64_t>(self.list_.size());
+  std::int64_t touching = 0;
+  double max_ratio = 0.0;
+  auto range_start = [&](int k) {  // grain ranges balanced on pair counts
+    if (k >= threads) return n;
+    return static_cast<std::int64_t>(
+        std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin());
+  };
+  const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
+
+  // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
+  // evaluated again but still take their place in the order of the sums.
+  ContactBatch<Rolling> batch;
+  std::int64_t queue[ContactBatch<Rolling>::kLanes * 2];
+  bool stored[ContactBatch<Rolling>::kLanes * 2];
+  int queued = 0;
+  // Raw pointers held locally: through the lambdas' references the compiler would reload them.
+  const Vec3* const x = g.position.data();
+  const Vec3* const v = g.velocity.data();
+  const Vec3* const w = g.angular_velocity.data();
+  const double* const r = g.radius.data();
+  const double* const dash = self.dashpot_.data();
+  Vec3* const spring_t = self.tangential_.data();
+  Vec3* const spring_r = self.rolling_.data();
+  const std::int32_t* const pf = first.data();
+  const std::int32_t* const ps = second.data();
+  auto enqueue = [&, x, v, w, r, dash, spring_t, spring_r, pf, ps](std::int64_t p, bool is_stored) QUICKSAND_INLINE {
+    queue[queued] = p;
+    stored[queued++] = is_stored;
+    if (is_stored) return;
+    const std::int32_t i = pf[p], j = ps[p];
+    batch.add(x[i], x[j], v[i], v[j], w[i], w[j], r[i], r[j], dash[p], spring_t[p],
+              Rolling ? spring_r[p] : Vec3{});
+  };
+  // Evaluates the batch and hands each queued pair, in order, to `use(p, lane or -1)`.
+  auto flush = [&, spring_t, spring_r](auto&& use) QUICKSAND_INLINE {
+    batch.evaluate(c);
+    for (int q = 0, lane = 0; q < queued; ++q) {
+      const std::int64_t p = queue[q];
+      if (stored[q]) {
+        use(p, -1);
+        continue;
+      }
+      spring_t[p] = batch.tangential(lane);
+      if constexpr (Rolling) spring_r[p] = batch.rolling(lane);
+      touching += batch.touching(lane);
+      max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
+      use(p, lane++);
+    }
+    batch.size = 0;
+    queued = 0;
+  };
+
+  // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
+  // Only the earlier ranges have them, so all threads share their evaluation evenly.
+  auto store = [&](std::int64_t p, int lane) QUICKSAND_INLINE {
+    if (lane < 0) return;  // (phase 1 queues no stored pair)
+    self.force_i_[p] = batch.force(lane);
+    self.torque_i_[p] = batch.torque_i(lane);
+    self.torque_j_[p] = batch.torque_j(lane);
+  };
+  std::vector<std::int64_t>& mine = self.crossing_[t];
+  mine.clear();
+  for (std::int64_t i = begin; i < end; ++i)
+    for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
+#pragma omp barrier
+  std::size_t total = 0;
+  for (int k = 0; k < threads; ++k) total += self.crossing_[k].size();
+  const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
+  for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
+    const auto& list = self.crossing_[k];
+    for (std::size_t q = 0; q < list.size(); ++q, ++at) {
+      if (at < from || at >= to) continue;
+      enqueue(list[q], false);
+      if (batch.full()) flush(store);
+    }
+  }
+  flush(store);
+#pragma omp barrier
+  // 2. Each grain first takes the crossing pairs of earlier ranges where it is second.
+  for (std::int64_t i = begin; i < end; ++i) {
+    Vec3 f, tq;
+    for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
+      const std::int32_t p = partner[k];
+      if (first[p] >= begin) break;
+      f -= self.force_i_[p];
+      tq += self.torque_j_[p];
+    }
+    g.force[i] = f;
+    g.torque[i] = tq;
+  }
+  // 3. Then every pair of the range in pair order: added to first, subtracted from second.
+  Vec3* const force = g.force.data();
+  Vec3* const torque = g.torque.data();
+  auto scatter = [&, pf, ps, force, torque](std::int64_t p, int lane) QUICKSAND_INLINE {
+    const std::int32_t i = pf[p], j = ps[p];
+    if (lane < 0) {
+      force[i] += self.force_i_[p];
+      torque[i] += self.torque_i_[p];
+      return;
+    }
+    const Vec3 f = batch.force(lane);
+    force[i] += f;
+    torque[i] += batch.torque_i(lane);
+    force[j] -= f;
+    torque[j] += batch.torque_j(lane);
+  };
+  for (std::int64_t p = own[begin]; p < own[end]; ++p) {
+    enqueue(p, second[p] >= end);
+    if (batch.full() || queued == 2 * ContactBatch<Rolling>::kLanes) flush(scatter);
+  }
+  flush(scatter);
   return {touching, max_ratio};
 }
 
@@ -188,6 +251,14 @@ ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rollin
                                std::size_t threaded_from) {
   if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
   return rolling ? evaluate<true>(g, c, threaded_from) : evaluate<false>(g, c, threaded_from);
+}
+
+void Contacts::use_kernel_level(KernelLevel level) {
+  const std::vector<KernelLevel> levels = runnable_kernel_levels();
+  if (std::find(levels.begin(), levels.end(), level) == levels.end())
+    throw std::invalid_argument("contacts: kernel level " + std::string(name(level)) +
+                                " is not one this build and CPU run");
+  level_ = level;
 }
 
 std::size_t Contacts::bytes() const {

@@ -9,6 +9,7 @@
 
 #include "engine/core/contact_law.hpp"
 #include "engine/core/grains.hpp"
+#include "engine/core/kernel_level.hpp"
 #include "engine/core/neighbour_list.hpp"
 
 namespace quicksand {
@@ -44,6 +45,9 @@ class Contacts {
   // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
   std::span<const double> dashpots() const { return dashpot_; }
   std::size_t listed() const { return list_.size(); }
+  // The instruction-set level compute() runs at (kernel_level.hpp); every level gives the same bits.
+  KernelLevel kernel_level() const { return level_; }
+  void use_kernel_level(KernelLevel level);  // std::invalid_argument if this CPU cannot run it
   std::size_t bytes() const;
 
   // History of the touching pairs, for checkpoints; restore() needs relist() to have been called.
@@ -51,8 +55,11 @@ class Contacts {
   void restore(const Grains& g, std::span<const SpringRecord> records);
 
  private:
+  friend struct ContactKernel;  // contacts.cpp: one thread's share of compute(), at each level
   template <bool Rolling>
   ContactStats evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from);
+
+  KernelLevel level_ = default_kernel_level();
 
   NeighbourList list_;
   std::vector<Vec3> tangential_, rolling_;

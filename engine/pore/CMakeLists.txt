@@ -20,4 +20,4 @@ target_include_directories(quicksand_pore PRIVATE ${METIS_INCLUDE_DIR})
 # Linking the object library adds its objects and CGAL's libraries (GMP, MPFR), not its flags.
 target_link_libraries(quicksand_pore
   PUBLIC OpenMP::OpenMP_CXX
-  PRIVATE quicksand_pore_triangulation ${METIS_LIBRARY} quicksand_warnings)
+  PRIVATE quicksand_pore_triangulation ${METIS_LIBRARY} quicksand_warnings quicksand_cpu)

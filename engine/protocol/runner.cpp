@@ -1,5 +1,7 @@
 #include "engine/protocol/runner.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -475,7 +477,9 @@ void StageRun::write_run_json() {
   if (!pore_.info.is_null()) info["pore_water"] = pore_.info;
   const double ran = static_cast<double>(sim_.step - first_);  // by this invocation, in result.seconds
   info["timing"] = {{"seconds", result_.seconds},
-                    {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0}};
+                    {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0},
+                    {"threads", omp_get_max_threads()},
+                    {"kernel", name(sim_.contacts().kernel_level())}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};
   try {
     write_atomically(options_.out_dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });

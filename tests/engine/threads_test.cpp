@@ -1,15 +1,22 @@
 // The run is bitwise the same for any number of threads (contacts.cpp sums every grain's forces in
-// one canonical order; reductions use fixed blocks): docs/physics.md section 2's reproducibility.
+// one canonical order; reductions use fixed blocks) and at every instruction-set level of the contact
+// kernel (kernel_level.hpp: no fused multiply-add): docs/physics.md section 2's reproducibility.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cstdio>
+#include <optional>
 #include <cstring>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "engine/core/measure.hpp"
+#include "engine/core/kernel_level.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine_test_support.hpp"
+#include "exception_message.hpp"
 
 namespace quicksand {
 namespace {
@@ -22,8 +29,9 @@ struct State {
 };
 
 // The dense packing with random velocities and spins (enough to relist the contacts), friction,
-// damping and rolling resistance, the z_max wall servo-controlled at 5 kPa; 1000 steps.
-State run(int threads) {
+// damping and rolling resistance (unless `rolling` is false), the z_max wall servo-controlled at
+// 5 kPa; 1000 steps, the contacts at `level` (default: the build's best).
+State run(int threads, bool rolling = true, std::optional<KernelLevel> level = std::nullopt) {
   omp_set_num_threads(threads);
   int team = 0;
 #pragma omp parallel
@@ -33,8 +41,9 @@ State run(int threads) {
   }
   EXPECT_EQ(team, threads);  // the team really has that many threads
   Simulation s;
+  if (level) s.contacts().use_kernel_level(*level);
   s.threaded_from = 0;  // 2000 grains are below the default size where a team starts: thread all
-  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/0.12), 0.3);
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/rolling ? 0.12 : 0.0), 0.3);
   Wall& top = s.box.walls[kZMax];
   top.control = WallControl::servo;
   top.target_stress = 5.0e3;
@@ -62,28 +71,61 @@ bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
+void expect_same_bits(const State& a, const State& b, const std::string& what) {
+  EXPECT_EQ(a.id, b.id) << what;
+  EXPECT_TRUE(bitwise_equal(a.position, b.position)) << what;
+  EXPECT_TRUE(bitwise_equal(a.velocity, b.velocity)) << what;
+  EXPECT_TRUE(bitwise_equal(a.angular_velocity, b.angular_velocity)) << what;
+  EXPECT_TRUE(bitwise_equal(a.force, b.force)) << what;
+  EXPECT_TRUE(bitwise_equal(a.torque, b.torque)) << what;
+  EXPECT_EQ(std::memcmp(&a.wall_position, &b.wall_position, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.wall_speed, &b.wall_speed, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.wall_work, &b.wall_work, sizeof(double)), 0) << what;
+  EXPECT_EQ(std::memcmp(&a.kinetic, &b.kinetic, sizeof(double)), 0) << what;
+  EXPECT_EQ(a.relists, b.relists) << what;
+}
+
 TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
   const int saved = omp_get_max_threads();
   const State one = run(1);
-  for (const int threads : {2, 3}) {
-    const State many = run(threads);
-    EXPECT_EQ(many.id, one.id);
-    EXPECT_TRUE(bitwise_equal(many.position, one.position)) << threads << " threads";
-    EXPECT_TRUE(bitwise_equal(many.velocity, one.velocity)) << threads << " threads";
-    EXPECT_TRUE(bitwise_equal(many.angular_velocity, one.angular_velocity)) << threads << " threads";
-    EXPECT_TRUE(bitwise_equal(many.force, one.force)) << threads << " threads";
-    EXPECT_TRUE(bitwise_equal(many.torque, one.torque)) << threads << " threads";
-    EXPECT_EQ(std::memcmp(&many.wall_position, &one.wall_position, sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(&many.wall_speed, &one.wall_speed, sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(&many.wall_work, &one.wall_work, sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(&many.kinetic, &one.kinetic, sizeof(double)), 0);
-    EXPECT_EQ(many.relists, one.relists);
-  }
+  for (const int threads : {2, 3}) expect_same_bits(run(threads), one, std::to_string(threads) + " threads");
   omp_set_num_threads(saved);
   // The scene did exercise what it should: contacts relisted, the servo wall moved.
   EXPECT_GT(one.relists, 0);
   EXPECT_NE(one.wall_speed, 0.0);
   std::printf("1000 steps, %d relists, servo wall speed %.3e m/s\n", one.relists, one.wall_speed);
+}
+
+// Every level this build has and this CPU runs gives the bits of the lowest, with rolling resistance
+// and without (two kernels). Fused multiply-add in the x86-64-v3/v4 code (no -ffp-contract=off)
+// fails this test.
+TEST(KernelLevels, RunIsBitwiseIndependentOfKernelLevel) {
+  const std::vector<KernelLevel> levels = runnable_kernel_levels();
+  if (levels.size() < 2)
+    GTEST_SKIP() << "this build or CPU has one kernel level only (" << name(levels.front()) << ")";
+  for (const bool rolling : {true, false}) {
+    const State lowest = run(1, rolling, levels.front());
+    for (std::size_t k = 1; k < levels.size(); ++k)
+      expect_same_bits(run(1, rolling, levels[k]), lowest,
+                       std::string(name(levels[k])) + (rolling ? ", rolling" : ", no rolling"));
+  }
+}
+
+TEST(KernelLevels, EnvironmentChoosesTheLevel) {
+  const std::vector<KernelLevel> levels = runnable_kernel_levels();
+  ASSERT_FALSE(levels.empty());
+  const char* saved = std::getenv("QUICKSAND_KERNEL");
+  const std::string before = saved ? saved : "";
+  unsetenv("QUICKSAND_KERNEL");
+  EXPECT_EQ(default_kernel_level(), levels.back());  // the best
+  setenv("QUICKSAND_KERNEL", std::string(name(levels.front())).c_str(), 1);
+  EXPECT_EQ(default_kernel_level(), levels.front());
+  EXPECT_EQ(Simulation().contacts().kernel_level(), levels.front());
+  setenv("QUICKSAND_KERNEL", "x86-64-v9", 1);
+  const std::string message = test::message_of<std::invalid_argument>([] { default_kernel_level(); });
+  EXPECT_NE(message.find("QUICKSAND_KERNEL=x86-64-v9"), std::string::npos) << message;
+  EXPECT_NE(message.find(std::string(name(levels.back()))), std::string::npos) << message;
+  if (saved) setenv("QUICKSAND_KERNEL", before.c_str(), 1); else unsetenv("QUICKSAND_KERNEL");
 }
 
 }  // namespace
