@@ -4,7 +4,8 @@ import sys
 
 from study_scene import fmt_value
 
-LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min", "n": "N"}
+LABEL = {"dt": "dt_safety", "kw": "Kw (Pa)", "nc": "Nc", "skin": "skin / R_min", "n": "N",
+         "volume": "undrained by"}
 
 
 def point_label(knob, row):
@@ -44,8 +45,8 @@ def chart(knob, rows, path):
         axes[0].set_ylim(bottom=0, top=top * 3)
     else:
         axes[0].set_ylim(bottom=0, top=top * 1.1)
-    what = {"dt": "the finest dt_safety", "n": "the largest N"}.get(
-        knob, "the scene's value (sensitivity)")
+    what = {"dt": "the finest dt_safety", "n": "the largest N",
+            "volume": "the pore-water constraint"}.get(knob, "the scene's value (sensitivity)")
     axes[0].set_ylabel("q-p' path distance / confining stress")
     fig.suptitle(f"{LABEL[knob]}: error against {what}")
     axes[0].legend(fontsize="small")

@@ -10,9 +10,11 @@ import tomlkit
 
 # Where each knob lives in the scene ([section], key; section None: top level), and the default a
 # scene without the key gets. skin is in units of R_min here, in metres in the scene.
+# volume is 0 for the pore-water constraint, 1 for the constant-volume shortcut ([shear] lateral).
 KNOB_KEY = {"dt": ("run", "dt_safety", 0.3), "kw": ("pore_water", "kw", 10e6),
             "nc": ("pore_water", "cells_per_part", 33), "skin": ("run", "skin", 0.1),
-            "n": ("grains", "count", None)}
+            "n": ("grains", "count", None), "volume": ("shear", "lateral", 0)}
+VOLUME_METHODS = ["pore_water", "constant_volume"]
 
 
 def fail(message):
@@ -21,6 +23,8 @@ def fail(message):
 
 
 def fmt_value(knob, v):
+    if knob == "volume":
+        return VOLUME_METHODS[int(v)]
     if knob in ("nc", "n"):
         return str(int(v))
     if knob == "kw":
@@ -30,9 +34,13 @@ def fmt_value(knob, v):
 
 def with_keys(text, edits):
     """The scene text with each (section, key, value) of `edits` set (section None: the top
-    level): replaced where the key is, added where it is not, the section appended if missing."""
+    level): replaced where the key is, added where it is not, the section appended if missing;
+    (section, None, None) removes the section."""
     doc = tomlkit.parse(text)
     for section, key, value in edits:
+        if key is None:
+            doc.pop(section, None)
+            continue
         if section is None:
             doc[key] = value
             continue

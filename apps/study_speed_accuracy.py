@@ -5,7 +5,7 @@ seconds, grain-steps) against its error. Run by `quicksand study speed-accuracy`
 file and passes --quicksand itself). docs/speed-accuracy.md states the metrics and the findings.
 
 usage:
-  quicksand study speed-accuracy --knob dt|kw|nc|skin --sample RUN_DIR -o OUT_DIR
+  quicksand study speed-accuracy --knob dt|kw|nc|skin|volume --sample RUN_DIR -o OUT_DIR
                                  [--scene SCENE] [--values V ...] [--rerun] [--timeout S]
                                  [--repeats K]
   quicksand study speed-accuracy --knob n -o OUT_DIR [--reference RUN_DIR] [--seeds S ...]
@@ -23,6 +23,9 @@ usage:
   --knob skin       [run] skin = 0.02 0.05 0.1 0.3 1 x R_min (the smaller radius of [grains]
                     radius); reference: the scene's (default 0.1 R_min). Cost only: the result
                     should not move
+  --knob volume     [shear] lateral = "servo" with the scene's [pore_water] (0, the reference) or
+                    "constant_volume" without water (1): the undrained shortcut against the pore
+                    constraint (docs/speed-accuracy.md, "Constant volume")
   --knob n          [grains] count = 500 1000 2000 4000 8000, each seed of --seeds (default 1;
                     the top-level `seed`), each compressed and sheared afresh (no --sample); cost:
                     compression + shear. Reference: --reference RUN_DIR, a finished run of the
@@ -77,6 +80,7 @@ DEFAULT_VALUES = {
     "nc": [3, 10, 33, 100],
     "skin": [0.02, 0.05, 0.1, 0.3, 1.0],
     "n": [500, 1000, 2000, 4000, 8000],
+    "volume": [0, 1],
 }
 # `quicksand run`'s exit code for a run.json outcome status (docs/commands.md, the exit codes).
 EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
@@ -102,6 +106,8 @@ class Study:
             self.scene_value = float(v) / self.r_min if v else default
         elif self.knob == "n":
             self.scene_value = float(v) if v is not None else None
+        elif self.knob == "volume":
+            self.scene_value = float(v == "constant_volume")
         else:
             self.scene_value = float(v) if v is not None else default
         self.out = os.path.abspath(args.out)
@@ -114,6 +120,9 @@ class Study:
         section, key, _ = KNOB_KEY[self.knob]
         if self.knob == "skin":
             edits = [(section, key, value * self.r_min)]
+        elif self.knob == "volume":   # the shortcut has no water; the constraint needs [pore_water]
+            edits = ([("pore_water", None, None), (section, key, "constant_volume")] if value
+                     else [(section, key, "servo")])
         elif self.knob in ("nc", "n"):
             edits = [(section, key, int(value))]
         else:

@@ -224,9 +224,9 @@ set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliabil
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
-# a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, kw and nc
-# take effect, bad input.
-foreach(study_case dt skin n kw nc bad_input)
+# a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, kw, nc and
+# the constant-volume shortcut take effect, bad input.
+foreach(study_case dt skin n kw nc volume bad_input)
   add_test(NAME study.${study_case}
     COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
             $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${study_case})
@@ -258,7 +258,7 @@ endforeach()
 # loose run's sample. The acceptance test (test_triaxial) runs loose, dense and drained on seeds
 # 1-3; a quick scene in neither list stops the configure, so a new one gets an outcome.
 set(quick_scenes_run compress loose locked mu0_0.15 mu0_0.1 mu0_0.05)
-set(quick_scenes_in_acceptance dense drained loose)
+set(quick_scenes_in_acceptance constant_volume dense drained loose)
 file(GLOB quick_scene_files RELATIVE ${PROJECT_SOURCE_DIR}/scenes/quick ${PROJECT_SOURCE_DIR}/scenes/quick/*.toml)
 foreach(file ${quick_scene_files})
   string(REGEX REPLACE "\\.toml$" "" name ${file})

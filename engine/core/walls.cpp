@@ -20,6 +20,7 @@ std::string to_string(WallControl c) {
     case WallControl::fixed: return "fixed";
     case WallControl::velocity: return "velocity";
     case WallControl::servo: return "servo";
+    case WallControl::constant_volume: return "constant_volume";
   }
   return "?";
 }
@@ -84,15 +85,39 @@ void Box::update_speeds(double kn, double dt, const SampleResponse* sample) {
   }
   if (sample) {
     hold_sample_stress(*sample, kn, dt);
-    return;
+  } else {
+    for (int w = 0; w < kWalls; ++w) {
+      Wall& wall = walls[w];
+      if (wall.control != WallControl::servo) continue;
+      const double excess = wall.elastic_force / area(w) - wall.target_stress;  // > 0: move out
+      const double gain =
+          servo.gain * area(w) / (kn * static_cast<double>(std::max<std::int64_t>(wall.contacts, 1)) * dt);
+      wall.inward_speed = std::clamp(-gain * excess, -servo.max_speed, servo.max_speed);
+    }
   }
-  for (int w = 0; w < kWalls; ++w) {
-    Wall& wall = walls[w];
-    if (wall.control != WallControl::servo) continue;
-    const double excess = wall.elastic_force / area(w) - wall.target_stress;  // > 0: move out
-    const double gain =
-        servo.gain * area(w) / (kn * static_cast<double>(std::max<std::int64_t>(wall.contacts, 1)) * dt);
-    wall.inward_speed = std::clamp(-gain * excess, -servo.max_speed, servo.max_speed);
+  hold_volume(dt);
+}
+
+void Box::hold_volume(double dt) {
+  double moved = 1.0, held = 1.0;  // the other axes' lengths after dt; the held axes' now
+  int axes = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (walls[2 * a].control == WallControl::constant_volume) {
+      held *= length(a);
+      ++axes;
+      continue;
+    }
+    double next = length(a);
+    for (int w : {2 * a, 2 * a + 1})
+      if (walls[w].control != WallControl::fixed) next -= walls[w].inward_speed * dt;
+    moved *= next;
+  }
+  if (axes == 0) return;
+  const double stretch = std::pow(reference_volume() / (moved * held), 1.0 / axes);
+  for (int a = 0; a < 3; ++a) {
+    if (walls[2 * a].control != WallControl::constant_volume) continue;
+    const double inward = 0.5 * length(a) * (1.0 - stretch) / dt;
+    walls[2 * a].inward_speed = walls[2 * a + 1].inward_speed = inward;
   }
 }
 

@@ -22,7 +22,9 @@ inline constexpr int kWalls = 6;
 inline constexpr int kXMin = 0, kXMax = 1, kYMin = 2, kYMax = 3, kZMin = 4, kZMax = 5;
 inline constexpr int kAxialAxis = 2;
 
-enum class WallControl { fixed, velocity, servo };
+// constant_volume: both walls of the axis move so that the box keeps its reference volume while the
+// other walls move (the usual DEM shortcut for an undrained test; Box::hold_volume).
+enum class WallControl { fixed, velocity, servo, constant_volume };
 std::string to_string(WallControl c);
 
 struct Wall {
@@ -140,8 +142,13 @@ class Box {
   double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
   // Sets the servo walls' speed from their last elastic stress (the dashpot part of a wall force
   // follows the wall's own speed and, fed back, would make the servo ring), or from the sample's
-  // when given, and moves the velocity walls' speed along their ramp.
+  // when given, moves the velocity walls' speed along their ramp, and then the constant-volume
+  // walls' (hold_volume).
   void update_speeds(double kn, double dt, const SampleResponse* sample = nullptr);
+  // The constant-volume axes' walls' speeds for the next dt: every such axis stretched by one factor
+  // so that the box, after every wall's move over dt, has its reference volume again (a target,
+  // not a rate: round-off does not accumulate). Both walls of an axis move alike.
+  void hold_volume(double dt);
   // The servo walls' speeds for an affine step: they hold the sample's stress (SampleResponse) at
   // their targets, every servo axis at one strain rate until the mean is near its target, and
   // shift together where an axis' two walls carry different stresses.

@@ -171,7 +171,8 @@ SavedState read_verified(const std::string& path) {
   const auto elastic = r.doubles("walls/elastic_force", kWalls);
   const auto servo = r.doubles("walls/servo", 2);
   for (int w = 0; w < kWalls; ++w) {
-    if (control[w] < 0 || control[w] > 2) r.fail("walls/control", "0 (fixed), 1 (velocity) or 2 (servo)");
+    if (control[w] < 0 || control[w] > 3)
+      r.fail("walls/control", "0 (fixed), 1 (velocity), 2 (servo) or 3 (constant_volume)");
     s.box.walls[w] = {static_cast<WallControl>(control[w]), position[w], speed[w], target[w],
                       force[w], elastic[w], contacts[w]};
   }

@@ -48,7 +48,9 @@ StageScenes stage_scenes(const Scene& scene) {
   s.triaxial.reset();
   for (int w = 0; w < kWalls; ++w) {
     if (Box::axis(w) != kAxialAxis) {
-      s.walls[w] = {WallControl::servo, t.stress};
+      // A constant-volume wall keeps the confining stress as its target only to scale the inertial
+      // number's strain rate (scene_setup.cpp); it does not hold it.
+      s.walls[w] = {t.constant_volume ? WallControl::constant_volume : WallControl::servo, t.stress};
       continue;
     }
     WallSpec& z = s.walls[w];
@@ -153,7 +155,8 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
     log << "quicksand: " << compressed.message << "\n";
     sample = compression_dir / "checkpoint.h5";
   }
-  log << "quicksand: stage 2/2: undrained shear to eps_z = " << scene.triaxial->axial_strain
+  log << "quicksand: stage 2/2: " << (scene.triaxial->constant_volume ? "constant-volume" : "undrained")
+      << " shear to eps_z = " << scene.triaxial->axial_strain
       << " from " << sample.string() << " -> " << dir.string() << "\n";
   stage.out_dir = dir;
   stage.restart = sample;
@@ -168,7 +171,8 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
                       {"strain_rate", info["walls"]["z_max"]["velocity"].get<double>() * 2.0 /
                                           info["box"]["reference_length"][2].get<double>()},
                       {"axial_strain", scene.triaxial->axial_strain},
-                      {"ramp_strain", scene.triaxial->ramp_strain}};
+                      {"ramp_strain", scene.triaxial->ramp_strain},
+                      {"lateral", scene.triaxial->constant_volume ? "constant_volume" : "servo"}};
   write_atomically(dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
   return sheared;
 }

@@ -204,7 +204,9 @@ void read_material(Section s, Material& m) {
 
 WallSpec read_wall(Section s) {
   WallSpec w;
-  const std::string control = s.text("control", "fixed", {"fixed", "servo", "velocity"});
+  const std::string control =
+      s.text("control", "fixed", {"fixed", "servo", "velocity", "constant_volume"});
+  if (control == "constant_volume") w.control = WallControl::constant_volume;
   if (control == "servo") {
     w.control = WallControl::servo;
     if (!s.has("stress")) s.fail("stress", "a target stress for a servo wall (Pa)");
@@ -238,6 +240,13 @@ void read_walls(Section s, Scene& scene) {
   apply("all", 0, 5);
   for (int a = 0; a < 3; ++a) apply(std::string(1, "xyz"[a]), 2 * a, 2 * a + 1);
   for (int k = 0; k < kWalls; ++k) apply(Box::name(k), k, k);
+  for (int a = 0; a < 3; ++a) {
+    const bool low = scene.walls[2 * a].control == WallControl::constant_volume;
+    if (low != (scene.walls[2 * a + 1].control == WallControl::constant_volume))
+      s.fail(Box::name(low ? 2 * a + 1 : 2 * a),
+             std::string("control = \"constant_volume\" here too: it moves both walls of an axis (") +
+                 "xyz"[a] + " has it on one wall only)");
+  }
   scene.servo.gain = s.number("servo_gain", scene.servo.gain, [](double v) { return v > 0 && v < 2; },
                               "a servo gain in (0, 2) (0.5 is critically safe)");
   scene.servo.max_speed = s.number("servo_max_speed", 0.0, non_negative,
@@ -317,6 +326,7 @@ void read_shear(Section s, TriaxialSpec& t) {
                             "an axial strain in (0, 1) to shear to");
   t.ramp_strain = s.number("ramp_strain", t.ramp_strain, non_negative, "a strain >= 0 (0: no ramp)");
   t.shear_steps = s.integer("steps", 0, 1, "a number of steps >= 1 (the most)");
+  t.constant_volume = s.text("lateral", "servo", {"servo", "constant_volume"}) == "constant_volume";
   s.finish();
 }
 
@@ -425,6 +435,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_output(top.sub("output"), scene);
   read_limits(top.sub("limits"), scene);
   read_pore_water(top.sub("pore_water"), scene);
+  if (scene.triaxial && scene.triaxial->constant_volume && scene.pore_water)
+    throw SceneError(path + ": [shear] lateral = \"constant_volume\" keeps the sample's volume "
+                     "itself (the undrained shortcut, no water): expected no [pore_water] table, or "
+                     "lateral = \"servo\" with it");
   top.finish();
   return scene;
 }

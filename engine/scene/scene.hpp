@@ -43,7 +43,7 @@ struct GrainSource {
 
 struct WallSpec {
   WallControl control = WallControl::fixed;
-  double stress = 0.0;        // Pa, servo target, compression positive
+  double stress = 0.0;        // Pa, servo target, compression positive (constant_volume: the p0 of I)
   // Velocity control: one of a speed, a strain rate of the wall's axis, or the inertial number
   // I = rate R_mean sqrt(rho / p0) that gives the rate (docs/physics.md section 5; p0 the largest
   // servo target). Both walls of an axis share its rate.
@@ -81,6 +81,9 @@ struct TriaxialSpec {
   double axial_strain = 0.01;     // shear until eps_z reaches this
   double ramp_strain = 1e-4;
   std::int64_t shear_steps = 0;   // the most (0: no limit but the strain)
+  // lateral = "constant_volume": the x and y walls keep the box's volume instead of the confining
+  // stress (no pore water: the usual DEM shortcut for an undrained test); "servo" (the default).
+  bool constant_volume = false;
 };
 
 // What ends a run before its step limit ([run] until).

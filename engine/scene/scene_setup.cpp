@@ -105,10 +105,13 @@ GrainScale grain_scale(const Grains& g) {
   return out;
 }
 
+// The stress the sample is held at: the largest servo target, or a constant-volume shear's
+// confining stress at its start (the target its walls carry, which they do not hold).
 double largest_servo_target(const Box& box) {
   double target = 0.0;
   for (const Wall& w : box.walls)
-    if (w.control == WallControl::servo) target = std::max(target, w.target_stress);
+    if (w.control == WallControl::servo || w.control == WallControl::constant_volume)
+      target = std::max(target, w.target_stress);
   return target;
 }
 

@@ -1,11 +1,13 @@
 // The acceptance of the triaxial protocol (docs/physics.md section 5) on the quick scenes of
 // scenes/quick/ (2000 grains), for three seeds each: the paper's results must not hang on one lucky
-// sample. Each seed's loose sample is compressed once and sheared twice (undrained Kw = 10 MPa and
-// Kw = 0), as the studies do with `--from`. Thresholds are the where it gives one; the values
-// measured on this machine are in the comments and in docs/results.md.
+// sample. Each seed's loose sample is compressed once and sheared three times (undrained Kw = 10 MPa,
+// Kw = 0, and at constant volume without water), as the studies do with `--from`. Thresholds are
+// the where it gives one; the values measured on this machine are in the comments and in
+// docs/results.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -189,6 +191,22 @@ TEST_P(Seeded, LooseSampleLiquefiesUndrainedButNotDrained) {
   EXPECT_GT(d_end[kQ], 0.2 * d_end[kP]);
   EXPECT_LT(d_end[kQ], 1.0 * d_end[kP]);
 
+  // At constant volume (no water, the lateral walls keeping the box's volume: the undrained
+  // shortcut) the same sample liquefies too: p' below 1% of its peak (measured 0.003-0.004% by
+  // eps_z = 0.012-0.017%), Cn below a fifth of its start (0.022-0.033 from 3.6-3.8), the lateral
+  // walls' stress below 1% of the 5 kPa (0), while the box keeps its volume on every row to 1e-12
+  // (6.7e-16) and no water pressure exists (u_b exactly 0).
+  const Series cv = shear("constant_volume", seed, run_dir("constant_volume", seed), loose_dir);
+  const auto cv_p_eff = cv.column(kPEff), cv_cn = cv.column(kCn);
+  EXPECT_LT(*std::min_element(cv_p_eff.begin(), cv_p_eff.end()),
+            0.01 * *std::max_element(cv_p_eff.begin(), cv_p_eff.end()));
+  EXPECT_LT(*std::min_element(cv_cn.begin(), cv_cn.end()), 0.2 * cv_cn.front());
+  for (std::size_t k = 0; k < cv.rows.size(); ++k) {
+    EXPECT_LT(std::abs(cv.rows[k][kEpsV]), 1e-12) << "row " << k;
+    EXPECT_EQ(cv.rows[k][kUB], 0.0) << "row " << k;
+  }
+  EXPECT_LT(cv.rows.back()[kSigmaXMin], 0.01 * 5e3);
+  EXPECT_GE(cv.rows.back()[kEpsZ], 0.01);
 }
 
 // Dense (mu0 = 0), Kw = 10 MPa: the sample dilates against the water, whose suction pulls the

@@ -147,6 +147,60 @@ TEST(Protocol, TriaxialSceneIsChecked) {
   EXPECT_NE(error_of(wall).find("exactly one of 'velocity'"), std::string::npos);
 }
 
+// Constant-volume walls keep the box's reference volume while z is strained: on every step to
+// round-off (1e-13 relative; a rate-based update would drift by its truncation error, 1e-7 here),
+// both lateral axes stretched alike, the x walls moving out as z closes.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(Protocol, ConstantVolumeWallsKeepTheBoxVolume) {
+  std::string text = replaced(kOneGrain, "x = { control = \"servo\", stress = 5.0e3 }", "x = { control = \"constant_volume\" }");
+  text = replaced(text, "y = { control = \"servo\", stress = 5.0e3 }", "y = { control = \"constant_volume\" }");
+  Simulation s = set_up(parse_scene(text, "one-grain.toml"));
+  const double v0 = s.box.volume();
+  ASSERT_EQ(v0, s.box.reference_volume());
+  double worst = 0.0;
+  while (axial_strain(s.box) < 0.002) {
+    s.advance();
+    worst = std::max(worst, std::abs(s.box.volume() / v0 - 1.0));
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_NEAR(s.box.length(0), s.box.length(1), 1e-15 * s.box.length(0));
+  // l_x = l_y = l0 / sqrt(l_z / l0): the lateral strain is half the axial one, of opposite sign.
+  EXPECT_NEAR(s.box.length(0), 0.01 / std::sqrt(s.box.length(2) / 0.01), 1e-13);
+  EXPECT_LT(s.box.walls[kXMax].inward_speed, 0.0);
+  EXPECT_EQ(s.box.walls[kXMin].inward_speed, s.box.walls[kXMax].inward_speed);
+}
+
+// [shear] lateral = "constant_volume" puts the lateral walls under it, keeping the confining stress
+// as the inertial number's p0 (the same strain rate as the servo shear's); one such wall alone, a
+// bad value, or pore water beside it are refused by name.
+TEST(Protocol, ConstantVolumeShearIsChecked) {
+  std::string cv = kTriaxial + "lateral = \"constant_volume\"\n";
+  const StageScenes stages = stage_scenes(parse_scene(cv, "s.toml"));
+  for (int w : {kXMin, kXMax, kYMin, kYMax}) {
+    EXPECT_EQ(stages.shear.walls[w].control, WallControl::constant_volume) << w;
+    EXPECT_EQ(stages.shear.walls[w].stress, 5e3);
+  }
+  EXPECT_EQ(stages.shear.walls[kZMax].control, WallControl::velocity);
+  const Simulation servo = set_up(stage_scenes(parse_scene(kTriaxial, "s.toml")).shear);
+  const Simulation held = set_up(stages.shear);
+  EXPECT_GT(held.box.walls[kZMax].velocity, 0.0);
+  EXPECT_EQ(held.box.walls[kZMax].velocity, servo.box.walls[kZMax].velocity);
+  EXPECT_NE(error_of(kTriaxial + "lateral = \"volume\"\n").find("key 'shear.lateral': expected one of 'constant_volume', 'servo'"),
+            std::string::npos) << error_of(kTriaxial + "lateral = \"volume\"\n");
+  const std::string wet = cv + "[pore_water]\nkw = 1.0e7\n";
+  EXPECT_NE(error_of(wet).find("expected no [pore_water] table"), std::string::npos) << error_of(wet);
+  const std::string one_wall =
+      replaced(kOneGrain, "x = { control = \"servo\", stress = 5.0e3 }",
+               "x_min = { control = \"constant_volume\" }\nx_max = { control = \"servo\", stress = 5.0e3 }");
+  EXPECT_NE(error_of(one_wall).find("key 'walls.x_max': expected control = \"constant_volume\" here too"),
+            std::string::npos) << error_of(one_wall);
+}
+
 // [compression] damping settles the compressed sample; the shear is never damped, so a triaxial
 // [run] refuses it.
 TEST(Protocol, OnlyTheCompressionIsDamped) {

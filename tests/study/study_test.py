@@ -1,6 +1,6 @@
 """`quicksand study speed-accuracy` end to end on a 300-grain sample (tests/data/tiny_triaxial.toml).
 
-usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | kw | nc | bad_input)
+usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | kw | nc | volume | bad_input)
 
 - dt: dt_safety 0.3 (the reference) runs, 10 (far above the real limit, stability_study set by
   the study; 3 ran through the affine sample's 0.2% shear unharmed) blows up: its row says
@@ -16,6 +16,9 @@ The dt case also checks the chart and `quicksand plot`'s q_p.png and summary.csv
   and falls as Kw grows (1e7 -> 1e8: below a fifth).
 - nc: the partition follows the knob (the parts' mean cells within 5% of Nc)
   and the path moves with it (distance > 0 for Nc = 10 and 100, 0 for the scene's 33).
+- volume: the constant-volume variant has no pore water (no pore_water in its run.json, u_b = 0 on
+  every row) and keeps the box's volume (|eps_v| < 1e-12 on every row), its path lies off the pore
+  constraint's (distance > 0) and the reference's is 0.
 - bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
 Each case works in its own temporary directory, so CTest may run them in parallel.
 """
@@ -52,7 +55,7 @@ def main():
     sample = os.path.join(work, "sample")
     study = [quicksand, "-j", "1", "study", "speed-accuracy", "--scene", scene, "-o",
              os.path.join(work, "out")]
-    if case in ("dt", "skin", "kw", "nc"):
+    if case in ("dt", "skin", "kw", "nc", "volume"):
         run([quicksand, "-j", "1", "run", scene, "-o", sample], 0)
     if case == "dt":
         run(study + ["--knob", "dt", "--sample", sample, "--values", "0.3", "10"], 0)
@@ -108,6 +111,19 @@ def main():
                 water = json.load(f)["pore_water"]
             check(abs(water["cells_per_part_mean"] - nc) < 0.05 * nc, f"Nc = {nc}: {water}")
             check((float(row["path_error"]) == 0.0) == (nc == 33.0), f"Nc = {nc}: path distance {row['path_error']}")
+    elif case == "volume":
+        run(study + ["--knob", "volume", "--sample", sample], 0)
+        r = {float(row["value"]): row for row in rows(os.path.join(work, "out", "volume.csv"))}
+        check(sorted(r) == [0.0, 1.0] and all(x["status"] == "ok" for x in r.values()), f"{r}")
+        check(float(r[0.0]["path_error"]) == 0.0 and float(r[1.0]["path_error"]) > 0.0,
+              f"path distances {r[0.0]['path_error']}, {r[1.0]['path_error']}")
+        with open(os.path.join(r[1.0]["run_dir"], "run.json")) as f:
+            info = json.load(f)
+        check("pore_water" not in info and info["triaxial"]["lateral"] == "constant_volume",
+              f"the constant-volume variant: {info.get('pore_water')}, {info['triaxial']}")
+        series = rows(os.path.join(r[1.0]["run_dir"], "series.csv"))
+        check(all(float(x["u_b"]) == 0.0 and abs(float(x["eps_v"])) < 1e-12 for x in series),
+              "constant volume: u_b must stay 0 and the box keep its volume")
     elif case == "bad_input":
         missing = os.path.join(work, "no-such-run")
         out = run(study + ["--knob", "dt", "--sample", missing], 2)
