@@ -4,7 +4,19 @@
 #include "engine/core/pore_water_term.hpp"
 
 namespace quicksand {
+
+nlohmann::json describe(const Grading& g) { return {{"diameter", g.diameter}, {"passing", g.passing}}; }
+
 namespace {
+
+// The grains' grading by mass (m): D10, D30, D50, D60, and Cu = D60 / D10, Cc = D30^2 / (D10 D60).
+nlohmann::json describe_grading(const std::vector<double>& radii) {
+  if (radii.empty()) return nullptr;
+  const double d10 = diameter_passing(radii, 0.1), d30 = diameter_passing(radii, 0.3),
+               d50 = diameter_passing(radii, 0.5), d60 = diameter_passing(radii, 0.6);
+  return {{"d10", d10}, {"d30", d30}, {"d50", d50}, {"d60", d60}, {"cu", d60 / d10},
+          {"cc", d30 * d30 / (d10 * d60)}};
+}
 
 nlohmann::json describe(const Homogeneity& h) {
   return {{"p_eff", h.whole}, {"p_eff_centre", h.centre}, {"centre_ratio", h.centre_ratio()},
@@ -25,7 +37,9 @@ nlohmann::json describe_run(const Scene& sc, const Simulation& s, const StableSt
                                                                   : "list"},
                  {"count", s.grains.size()}, {"density", g.density},
                  {"radius", {g.radius_min, g.radius_max}}, {"solid_fraction", g.solid_fraction},
-                 {"file", g.file}, {"fixed", g.fixed}, {"max_initial_overlap", g.max_initial_overlap}};
+                 {"file", g.file}, {"fixed", g.fixed}, {"max_initial_overlap", g.max_initial_overlap},
+                 {"measured", describe_grading(s.grains.radius)}};
+  if (g.grading) j["grains"]["grading"] = describe(*g.grading);
   const Material& m = s.material;
   j["material"] = {{"kn", m.kn}, {"kt", m.kt}, {"mu", m.mu}, {"restitution", m.restitution},
                    {"rolling_stiffness", m.rolling_stiffness}, {"rolling_friction", m.rolling_friction}};

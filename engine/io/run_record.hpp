@@ -15,5 +15,7 @@ nlohmann::json describe_run(const Scene& scene, const Simulation& s, const Stabl
 // run.json's "final": energies, unbalanced force, Cn, wall stresses, box, homogeneity, and the pore
 // water's measures when the state has pore water.
 nlohmann::json final_measures(const Simulation& s);
+// A grading curve as run.json holds it: {"diameter": [m...], "passing": [fraction...]}.
+nlohmann::json describe(const Grading& g);
 
 }  // namespace quicksand

@@ -7,6 +7,7 @@
 
 #include "engine/io/atomic_file.hpp"
 #include "engine/core/format.hpp"
+#include "engine/io/run_record.hpp"
 #include "engine/scene/resources.hpp"
 
 namespace quicksand {
@@ -91,6 +92,11 @@ fs::path compressed_sample(const Scene& scene, const fs::path& run_dir) {
       differs("grains.file", kept.empty() ? "(none)" : kept, scene.grains.file);
   }
   if (scene.grains.kind == GrainSource::Kind::generate) {
+    const nlohmann::json grading = scene.grains.grading ? describe(*scene.grains.grading) : nlohmann::json();
+    const nlohmann::json kept = info.value("/grains/grading"_json_pointer, nlohmann::json());
+    if (grading != kept)
+      differs("grains.sieve or grains.lognormal", kept.is_null() ? "(none: radius)" : "grading " + kept.dump(),
+              grading.is_null() ? "(none: radius)" : "grading " + grading.dump());
     same("grains.count", static_cast<double>(scene.grains.count), "/grains/count"_json_pointer);
     same("grains.radius (smallest)", scene.grains.radius_min, "/grains/radius/0"_json_pointer);
     same("grains.radius (largest)", scene.grains.radius_max, "/grains/radius/1"_json_pointer);

@@ -14,6 +14,90 @@ std::vector<double> draw_radii(std::int64_t count, double r_min, double r_max, R
   return r;
 }
 
+namespace {
+
+double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+double normal_quantile(double p) {  // by bisection: 60 halvings of [-10, 10] reach round-off
+  double lo = -10.0, hi = 10.0;
+  for (int k = 0; k < 60; ++k) (normal_cdf(0.5 * (lo + hi)) < p ? lo : hi) = 0.5 * (lo + hi);
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+Grading Grading::lognormal(double d50, double cu) {
+  constexpr double kTail = 0.01;  // the mass left out below D1 and above D99
+  auto kept = [&](double f) { return normal_quantile(kTail + (1.0 - 2.0 * kTail) * f); };
+  const double sigma = std::log(cu) / (kept(0.6) - kept(0.1));  // of ln d, by mass
+  const double z_lo = normal_quantile(kTail);
+  Grading g;
+  constexpr int kPoints = 49;
+  for (int k = 0; k < kPoints; ++k) {
+    const double z = z_lo + (-2.0 * z_lo) * k / (kPoints - 1);
+    g.diameter.push_back(d50 * std::exp(sigma * z));
+    g.passing.push_back(k == 0 ? 0.0 : k == kPoints - 1 ? 1.0 : (normal_cdf(z) - kTail) / (1.0 - 2.0 * kTail));
+  }
+  return g;
+}
+
+double Grading::diameter_passing(double fraction) const {
+  const auto at = std::lower_bound(passing.begin(), passing.end(), fraction);
+  if (at == passing.begin()) return diameter.front();
+  if (at == passing.end()) return diameter.back();
+  const std::size_t k = static_cast<std::size_t>(at - passing.begin());
+  const double t = (fraction - passing[k - 1]) / (passing[k] - passing[k - 1]);
+  return std::exp(std::log(diameter[k - 1]) + t * (std::log(diameter[k]) - std::log(diameter[k - 1])));
+}
+
+std::vector<double> draw_radii(std::int64_t count, const Grading& grading, Rng& rng) {
+  // Segment k holds mass dF_k spread evenly over ln d; its number weight is the integral of
+  // (dF_k / dl_k) e^(-3 l) over it (a grain's mass goes as d^3).
+  const std::size_t segments = grading.diameter.size() - 1;
+  std::vector<double> cumulative(segments), low(segments), high(segments);
+  double total = 0.0;
+  for (std::size_t k = 0; k < segments; ++k) {
+    low[k] = std::pow(grading.diameter[k], -3.0);
+    high[k] = std::pow(grading.diameter[k + 1], -3.0);
+    const double density = (grading.passing[k + 1] - grading.passing[k]) /
+                           std::log(grading.diameter[k + 1] / grading.diameter[k]);
+    total += density * (low[k] - high[k]) / 3.0;
+    cumulative[k] = total;
+  }
+  std::vector<double> r(static_cast<std::size_t>(count));
+  for (double& x : r) {
+    const double pick = rng.uniform() * total;
+    const std::size_t k = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()),
+        segments - 1);
+    const double inverse_cube = low[k] - rng.uniform() * (low[k] - high[k]);  // d^-3, uniform
+    x = 0.5 * std::cbrt(1.0 / inverse_cube);
+  }
+  return r;
+}
+
+double mass_passing(const std::vector<double>& radii, double diameter) {
+  double below = 0.0, all = 0.0;
+  for (double r : radii) {
+    all += r * r * r;
+    if (2.0 * r <= diameter) below += r * r * r;
+  }
+  return all > 0.0 ? below / all : 0.0;
+}
+
+double diameter_passing(const std::vector<double>& radii, double fraction) {
+  std::vector<double> sorted = radii;
+  std::sort(sorted.begin(), sorted.end());
+  double all = 0.0;
+  for (double r : sorted) all += r * r * r;
+  double below = 0.0;
+  for (double r : sorted) {
+    below += r * r * r;
+    if (below >= fraction * all) return 2.0 * r;
+  }
+  return sorted.empty() ? 0.0 : 2.0 * sorted.back();
+}
+
 std::vector<PackedGrain> place_at_random(const std::vector<double>& radii, Vec3 lo, Vec3 hi,
                                          Rng& rng) {
   const double r_max = radii.empty() ? 0.0 : *std::max_element(radii.begin(), radii.end());

@@ -122,6 +122,58 @@ class Section {
 const auto positive = [](double v) { return v > 0.0; };
 const auto non_negative = [](double v) { return v >= 0.0; };
 
+// sieve = [[d, percent passing], ...]: diameters increasing, percentages non-decreasing from 0 to 100.
+Grading read_sieve(Section& s) {
+  const std::string expected = "[[d, percent passing], ...] by mass: at least two rows, diameters "
+                               "(m) > 0 increasing, percentages from 0 to 100, never decreasing";
+  const toml::node* n = s.node("sieve");
+  const toml::array* rows = n ? n->as_array() : nullptr;
+  if (!rows || rows->size() < 2) s.fail("sieve", expected);
+  Grading g;
+  for (const toml::node& e : *rows) {
+    const toml::array* row = e.as_array();
+    if (!row || row->size() != 2) s.fail("sieve", expected);
+    const auto d = (*row)[0].value<double>(), pct = (*row)[1].value<double>();
+    if (!d || !pct || !std::isfinite(*d) || !std::isfinite(*pct) || !(*d > 0.0) ||
+        (!g.diameter.empty() && !(*d > g.diameter.back())) ||
+        (!g.passing.empty() && *pct < 100.0 * g.passing.back()) || *pct < 0.0 || *pct > 100.0)
+      s.fail("sieve", expected);
+    g.diameter.push_back(*d);
+    g.passing.push_back(*pct / 100.0);
+  }
+  if (g.passing.front() != 0.0 || g.passing.back() != 1.0) s.fail("sieve", expected);
+  return g;
+}
+
+// The generator's sizes: exactly one of radius (uniform by number), sieve or lognormal (by mass).
+void read_sizes(Section& s, GrainSource& g) {
+  const int given = s.has("radius") + s.has("sieve") + s.has("lognormal");
+  if (given != 1)
+    s.fail("radius", "exactly one of 'radius' ([r_min, r_max], uniform by number), 'sieve' or "
+                     "'lognormal' (a grading by mass), found " + std::to_string(given));
+  if (s.has("radius")) {
+    const auto r = s.numbers("radius", 2, "[r_min, r_max] with 0 < r_min <= r_max (m)");
+    if (!(r[0] > 0.0 && r[0] <= r[1])) s.fail("radius", "[r_min, r_max] with 0 < r_min <= r_max (m)");
+    g.radius_min = r[0];
+    g.radius_max = r[1];
+    return;
+  }
+  if (s.has("sieve")) {
+    g.grading = read_sieve(s);
+  } else {
+    Section l = s.sub("lognormal");
+    const double d50 = l.number("d50", 0.0, positive, "the median diameter by mass > 0 (m)");
+    const double cu = l.number("cu", 0.0, [](double v) { return v > 1.0 && v <= 20.0; },
+                               "a coefficient of uniformity D60 / D10 in (1, 20]");
+    if (!(d50 > 0.0)) l.fail("d50", "the median diameter by mass > 0 (m)");
+    if (!(cu > 1.0)) l.fail("cu", "a coefficient of uniformity D60 / D10 in (1, 20]");
+    l.finish();
+    g.grading = Grading::lognormal(d50, cu);
+  }
+  g.radius_min = 0.5 * g.grading->diameter.front();
+  g.radius_max = 0.5 * g.grading->diameter.back();
+}
+
 void read_grains(Section s, Scene& scene) {
   GrainSource& g = scene.grains;
   if (!s.present()) throw SceneError(scene.path + ": missing table [grains]");
@@ -135,10 +187,7 @@ void read_grains(Section s, Scene& scene) {
   if (s.has("count")) {
     g.kind = GrainSource::Kind::generate;
     g.count = s.integer("count", 0, 1, "a grain count >= 1");
-    const auto r = s.numbers("radius", 2, "[r_min, r_max] with 0 < r_min <= r_max (m)");
-    if (!(r[0] > 0.0 && r[0] <= r[1])) s.fail("radius", "[r_min, r_max] with 0 < r_min <= r_max (m)");
-    g.radius_min = r[0];
-    g.radius_max = r[1];
+    read_sizes(s, g);
     if (s.has("solid_fraction"))
       g.solid_fraction = s.number("solid_fraction", 0.0, [](double v) { return v > 0 && v <= kMaxCloudFraction; },
                                   "a solid fraction in (0, 0.45] (a random cloud: placing grains at "

@@ -14,6 +14,7 @@
 #include "engine/scene/packing_file.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/walls.hpp"
+#include "engine/scene/generator.hpp"
 
 namespace quicksand {
 
@@ -32,6 +33,9 @@ struct GrainSource {
   // overlap in the box (given, or a cube sized for `solid_fraction`).
   std::int64_t count = 0;
   double radius_min = 0.0, radius_max = 0.0;
+  // Or radii drawn to a grading curve by mass (`sieve` or `lognormal`); radius_min and radius_max
+  // are then its ends.
+  std::optional<Grading> grading;
   double solid_fraction = 0.0;
   // file / list
   std::string file;

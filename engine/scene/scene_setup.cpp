@@ -21,7 +21,8 @@ std::vector<PackedGrain> scene_grains(const Scene& scene, Rng& rng, Vec3& lo, Ve
     hi = *scene.box_max;
     return src.listed;
   }
-  const std::vector<double> radii = draw_radii(src.count, src.radius_min, src.radius_max, rng);
+  const std::vector<double> radii = src.grading ? draw_radii(src.count, *src.grading, rng)
+                                                : draw_radii(src.count, src.radius_min, src.radius_max, rng);
   double solid = 0.0;
   for (double r : radii) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   if (scene.box_min) {
