@@ -105,6 +105,10 @@ quicksand_cli(cli.no_subcommand 2 "A subcommand is required")
 quicksand_cli(cli.check 0 "valid; 60 grains.*dt_crit" check tiny_compress.toml)
 # The global -j also after the subcommand (docs/commands.md writes it there).
 quicksand_cli(cli.threads_after_subcommand 0 "valid; 60 grains" check tiny_compress.toml -j 1)
+# A kernel level this build or CPU does not run is bad input, said before the run starts.
+quicksand_cli(cli.bad_kernel 2 "QUICKSAND_KERNEL=x86-64-v9: expected one of the kernel levels this build and CPU run: "
+  run tiny_compress.toml -o ${cli_out}/bad_kernel)
+set_tests_properties(cli.bad_kernel PROPERTIES ENVIRONMENT QUICKSAND_KERNEL=x86-64-v9)
 quicksand_cli(cli.bad_scene 2
   "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5"
   check bad_scene.toml)
