@@ -115,8 +115,12 @@ quicksand_cli(cli.bad_scene 2
 quicksand_cli(cli.run 0 "completed 2000 steps.*checkpoint.h5" run tiny_compress.toml -o ${cli_out}/run --overwrite)
 set_tests_properties(cli.run PROPERTIES FAIL_REGULAR_EXPRESSION "warning")  # 5 kPa: no overlap warning
 # Exit code 3: a blow-up (dt 10 times the stability limit) keeps the last good state.
-quicksand_cli(cli.blow_up 3 "the run blew up at step [0-9]+: .*The last good state \\(step [0-9]+\\) is in .*checkpoint.h5"
+quicksand_cli(cli.blow_up 3 "the run blew up at step [0-9]+: .*The last good state \\(step [0-9]+\\) is in .*checkpoint.h5; lower run.dt or run.dt_safety"
   run blow_up.toml -o ${cli_out}/blow-up --overwrite)
+# Overlaps that grow over many steps past the warning to the stop are a stress the contacts are not
+# meant for, not an unstable step: the message says so instead of "lower run.dt".
+quicksand_cli(cli.overlap_locked 3 "an overlap reached 0.01[0-9]* of the smaller radius \\(limits.overlap_stop = 0.01\\), [0-9]+ steps after the overlap warning.*not through an unstable step.*a larger material.kn"
+  run overlap_locked.toml -o ${cli_out}/overlap-locked --overwrite)
 # Exit code 4: a compression that does not come to rest says which criterion it misses.
 quicksand_cli(cli.not_at_rest 4
   "did not come to rest in 20000 steps \\(compression.steps\\): not at rest: walls within [0-9.e+]+% of their targets \\(limit 1%\\), unbalanced force ratio .* of the elastic \\(limit 0.01\\); .*settling damping.*--restart "

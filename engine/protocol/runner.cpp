@@ -210,7 +210,8 @@ class StageRun {
     saved.stage = origin_;
     return saved;
   }
-  void blow_up(const std::string& why);
+  // `remedy` ends the message: what to change (by default, the step).
+  void blow_up(const std::string& why, const std::string& remedy = "lower run.dt or run.dt_safety");
 
   const Scene& scene_;
   const RunOptions& options_;
@@ -231,6 +232,7 @@ class StageRun {
   SavedState last_good_;
   RunResult result_;
   bool warned_ = false;
+  std::int64_t warned_at_ = 0;  // the step of the overlap warning
   std::int64_t first_ = 0;  // this invocation's first step, for its speed and ETA
   double eps_z0_ = 0.0;
   Clock::time_point last_progress_ = Clock::now();
@@ -355,18 +357,28 @@ bool StageRun::ended_at_checkpoint() {
   return true;
 }
 
-void StageRun::blow_up(const std::string& why) {
+void StageRun::blow_up(const std::string& why, const std::string& remedy) {
   result_.outcome = RunOutcome::blew_up;
   result_.message = "the run blew up at step " + std::to_string(sim_.step) + ": " + why +
                     ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
-                    files_->checkpoint_path().string() + "; lower run.dt or run.dt_safety";
+                    files_->checkpoint_path().string() + "; " + remedy;
 }
 
 bool StageRun::overlaps_allowed(const StepReport& rep) {
   const double overlap = rep.contacts.max_overlap_ratio;
   if (!(overlap <= scene_.overlap_stop)) {
-    blow_up("an overlap reached " + digits(overlap) + " of the smaller radius (limits.overlap_stop = " +
-            digits(scene_.overlap_stop) + ")");
+    const std::string why = "an overlap reached " + digits(overlap) +
+                            " of the smaller radius (limits.overlap_stop = " + digits(scene_.overlap_stop) + ")";
+    // An unstable step overshoots within a few steps; overlaps that grew over many steps since the
+    // warning are a stress the linear contacts were not meant for.
+    if (warned_ && sim_.step - warned_at_ >= scene_.check_interval)
+      blow_up(why + ", " + std::to_string(sim_.step - warned_at_) + " steps after the overlap warning",
+              "the stress grew past the small overlaps the contact law is meant for, not through an "
+              "unstable step (a sample locked by its water or its volume, as at Nc = 1 or at "
+              "constant volume, or squeezed far beyond its walls' targets); a larger material.kn "
+              "keeps the overlaps small");
+    else
+      blow_up(why);
     return false;
   }
   if (overlap > scene_.overlap_warn && !warned_) {
@@ -376,6 +388,7 @@ bool StageRun::overlaps_allowed(const StepReport& rep) {
             "for these contacts and the results may depend on their stiffness; check against a run "
             "with a larger material.kn\n";
     warned_ = true;
+    warned_at_ = sim_.step;
   }
   return true;
 }
