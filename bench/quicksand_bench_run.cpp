@@ -22,12 +22,14 @@ int main(int argc, char** argv) {
   std::string packing;
   int steps = 3000, threads = 1;
   bool rolling = false;
-  double skin = 0.0;
+  double skin = 0.0, dt = 1e-7;
   double kw = -1.0, cells_per_part = 33.0;
   app.add_option("--packing", packing, "packing file (x y z r, header Lx= Ly= Lz=)")->required();
   app.add_option("--steps", steps, "timed steps")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   app.add_flag("--rolling", rolling, "rolling resistance on (beta 0.12, eta 1)");
+  app.add_option("--dt", dt, "time step, s (default 1e-7, the peers'; it must be below the scene's limit)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--skin", skin, "neighbour-list skin, m (default: the engine's, 0.1 R_min)");
   app.add_option("--pore-water", kw, "pore-water constraint with this Kw (Pa); default: dry")
       ->check(CLI::NonNegativeNumber);
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
     r_min = std::min(r_min, file.grains[k].radius);
   }
   sim.box = quicksand::Box::around({0, 0, 0}, *file.box);
-  sim.dt = 1e-7;
+  sim.dt = dt;
   sim.skin = skin > 0 ? skin : 0.1 * r_min;
   sim.prepare();
   // After prepare(): the mesh holds the sorted grains' local indices.
