@@ -2,6 +2,7 @@
 
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -21,11 +22,15 @@ namespace {
 // Set in the run under xvfb-run, so that it never starts another one.
 constexpr const char* kUnderXvfb = "QUICKSAND_UNDER_XVFB";
 
-// Runs argv[1..] again under xvfb-run; the status of that run, or -1 with errno set.
-int rerun_under_xvfb(int argc, char** argv) {
+// Runs argv[1..] again under xvfb-run; the status of that run, or -1 with errno set. The search for
+// a free display starts at a number of this process's own: from xvfb-run's usual 99, programs
+// started together picked the same display, and one of them reached the other's server without
+// its cookie.
+int rerun_under_xvfb(int argc, char** argv, int attempt) {
   // This program's own path (xvfb-run is a shell script: /proc/self/exe would be its shell there).
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  std::vector<std::string> args = {"xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", self};
+  const std::string first = std::to_string(100 + (static_cast<long>(getpid()) + 997L * attempt) % 30000);
+  std::vector<std::string> args = {"xvfb-run", "-a", "-n", first, "-s", "-screen 0 1280x1024x24", self};
   for (int k = 1; k < argc; ++k) args.emplace_back(argv[k]);
   std::vector<char*> raw;
   for (std::string& a : args) raw.push_back(a.data());
@@ -61,7 +66,7 @@ int with_display(int argc, char** argv, const std::function<int(void* display)>&
   }
   // Xvfb itself can fail to come up, and a connection to it can fail: a few whole tries.
   for (int attempt = 0; attempt < 4; ++attempt) {
-    const int status = rerun_under_xvfb(argc, argv);
+    const int status = rerun_under_xvfb(argc, argv, attempt);
     if (status < 0) {
       std::cerr << "quicksand: no X display (DISPLAY is unset) and xvfb-run cannot be started ("
                 << std::strerror(errno) << "): install xvfb and xauth (apt-get install xvfb xauth) "
