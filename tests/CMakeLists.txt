@@ -210,7 +210,7 @@ if(QUICKSAND_WITH_PARAVIEW)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/run_pvbatch.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/plugin_memory_test.py $<TARGET_FILE:QuicksandFilters>
             ${CMAKE_CURRENT_BINARY_DIR}/reliability/memory_flat/run.pvd)
-  set_tests_properties(vtkfilters.plugin_memory PROPERTIES FIXTURES_REQUIRED memory_run TIMEOUT 300
+  set_tests_properties(vtkfilters.plugin_memory PROPERTIES RUN_SERIAL TRUE FIXTURES_REQUIRED memory_run TIMEOUT 300
     PASS_REGULAR_EXPRESSION "plugin memory test passed")
 endif()
 add_test(NAME reliability.full_disk

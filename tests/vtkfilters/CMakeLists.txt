@@ -18,8 +18,10 @@ function(quicksand_plugin_test name run_dir fixture)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_pvbatch.sh ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.py
       $<TARGET_FILE:QuicksandFilters> ${run_dir}/run.pvd ${run_dir}/expected.json
       ${run_dir}/plugin.png)
+  # RUN_SERIAL: beside another test's load, pvbatch's X connections failed on every try in two CI
+  # runs in a row ("bad X server connection"), while alone they passed every time.
   set_tests_properties(${name} PROPERTIES
-    FIXTURES_REQUIRED ${fixture} TIMEOUT 120 PASS_REGULAR_EXPRESSION "plugin test passed")
+    FIXTURES_REQUIRED ${fixture} TIMEOUT 120 PASS_REGULAR_EXPRESSION "plugin test passed" RUN_SERIAL TRUE)
 endfunction()
 
 # The tiny assembly as a run directory, with its hand-computed values.

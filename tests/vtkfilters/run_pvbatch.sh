@@ -1,5 +1,5 @@
 #!/bin/sh
-# Runs pvbatch under its own Xvfb, up to 3 times: about 4% of X connections fail on these
+# Runs pvbatch under its own Xvfb, up to 5 times, 2 s apart: about 4% of X connections fail on these
 # machines and pvbatch opens several (BUILD-NOTES, "X on this kind of machine"), so one run in
 # ten dies for no reason of ours. Exit status 2 is the script's own "a value is wrong", which
 # no retry can fix. The search for a free display starts at a number of this process's own
@@ -9,9 +9,10 @@ attempt=1
 while :; do
   xvfb-run -a -n $((100 + ($$ + 997 * attempt) % 30000)) -s "-screen 0 1280x1024x24" pvbatch "$@"
   status=$?
-  if [ "$status" -eq 0 ] || [ "$status" -eq 2 ] || [ "$attempt" -ge 3 ]; then
+  if [ "$status" -eq 0 ] || [ "$status" -eq 2 ] || [ "$attempt" -ge 5 ]; then
     exit "$status"
   fi
   echo "run_pvbatch.sh: attempt $attempt ended with status $status; trying again" >&2
+  sleep 2
   attempt=$((attempt + 1))
 done
