@@ -24,10 +24,12 @@ SOURCE = os.path.join(REPO, "bench", "peers", "packing5k_14000.txt")
 WET = ["--pore-water", "1e7", "--cells-per-part", "33", "--dt", "2e-8"]
 
 
+def command(bench, packing, steps, wet):
+    return [bench, "--packing", packing, "--steps", str(steps), "--threads", "1"] + (WET if wet else [])
+
+
 def run_once(bench, packing, steps, wet):
-    cmd = [bench, "--packing", packing, "--steps", str(steps), "--threads", "1"]
-    if wet:
-        cmd += WET
+    cmd = command(bench, packing, steps, wet)
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.exit(f"large_samples: {' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}")
@@ -39,9 +41,7 @@ def run_once(bench, packing, steps, wet):
 
 def peak_rss_kb(bench, packing, steps, wet):
     """The peak resident set of one run, from GNU time's format (kB)."""
-    cmd = ["/usr/bin/time", "-f", "%M", bench, "--packing", packing, "--steps", str(steps), "--threads", "1"]
-    if wet:
-        cmd += WET
+    cmd = ["/usr/bin/time", "-f", "%M"] + command(bench, packing, steps, wet)
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.exit(f"large_samples: {' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}")
