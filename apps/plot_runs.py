@@ -1,7 +1,11 @@
 """Plots of triaxial runs (docs/physics.md sections 4-5) from their series.csv, one legend entry per run:
 q against p' with the total stress path, p' and q against eps_z, Cn against eps_z, eps_v against
 eps_z; and summary.md / summary.csv, a row per run with the numbers that matter (docs/results.md's
-tables). Run by `quicksand plot` (which embeds this file); matplotlib's Agg backend needs no display.
+tables). Where some runs are cyclic shears (run.json's triaxial.mode), also cyclic_paths.png (the
+signed deviator sigma_z - sigma_x against p', and p' against the cycles) and liquefaction_curve.png
+(CSR or strain amplitude against the cycles to liquefaction N_L, log N, one line per label: runs
+given the same label, e.g. three seeds of one sample, make one curve). Run by `quicksand plot`
+(which embeds this file); matplotlib's Agg backend needs no display.
 
 usage: plot_runs.py OUT_DIR RUN_DIR[=LABEL] ...
 """
@@ -35,6 +39,17 @@ def read_run(spec):
     if missing:
         sys.exit(f"quicksand plot: {series}: missing columns {', '.join(missing)}")
     data = {c: [float(r[c]) for r in rows] for c in COLUMNS}
+    data["cyclic"] = cyclic_record(path)
+    if data["cyclic"]:
+        missing = [c for c in CYCLIC_COLUMNS if c not in rows[0]]
+        if missing:
+            sys.exit(f"quicksand plot: {series}: a cyclic run, missing columns {', '.join(missing)}")
+        data["cycle"] = [float(r["cycle"]) for r in rows]
+        # The signed deviator: the walls' axial stress less their lateral mean (u is isotropic, so
+        # it is the effective one too), negative in the extension half-cycles.
+        data["q_signed"] = [1e-3 * (0.5 * (float(r["sigma_z_min"]) + float(r["sigma_z_max"])) -
+                                    0.25 * sum(float(r[c]) for c in ("sigma_x_min", "sigma_x_max", "sigma_y_min", "sigma_y_max")))
+                            for r in rows]
     # Strains in per cent, stresses in kPa: the paper's axes.
     for c in ("eps_z", "eps_v", "eps_v_cells"):
         data[c] = [100.0 * v for v in data[c]]
@@ -42,6 +57,26 @@ def read_run(spec):
         data[c] = [1e-3 * v for v in data[c]]
     data["sample"] = sample_homogeneity(path)
     return label or os.path.basename(os.path.normpath(path)), data
+
+
+CYCLIC_COLUMNS = ("cycle", "sigma_x_min", "sigma_x_max", "sigma_y_min", "sigma_y_max", "sigma_z_min", "sigma_z_max")
+
+
+def cyclic_record(path):
+    """A cyclic shear's settings and end from its run.json ({} for any other run): the load's
+    amplitude (CSR, or eps_z's under strain control), N at the stop, N_L (None: not liquefied)."""
+    try:
+        with open(os.path.join(path, "run.json")) as f:
+            info = json.load(f)
+    except (OSError, ValueError):
+        return {}
+    settings = info.get("triaxial", {}).get("cyclic")
+    end = info.get("cyclic")
+    if not settings or not end:
+        return {}
+    stress = settings["control"] == "stress"
+    return {"control": settings["control"], "amplitude": settings["csr"] if stress else settings["strain_amplitude"],
+            "cycles": end["cycles"], "n_l": end["cycles_to_liquefaction"], "criterion": end["criterion"]}
 
 
 def sample_homogeneity(path):
@@ -102,12 +137,7 @@ def figure(out_dir, name, runs, draw, xlabel, ylabel, title, styles, scaled=Fals
         ax.set_ylabel(ylabel)
         ax.set_title(heading, fontsize="medium")
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(out_dir, name)
-    fig.savefig(path + ".partial.png")
-    os.replace(path + ".partial.png", path)  # a reader never sees half a file
-    plt.close(fig)
-    print(path + (f" (two panels: the runs' stress scales differ more than {SCALE_RATIO:g}x)" if len(panels) > 1 else ""))
+    save(fig, out_dir, name, f" (two panels: the runs' stress scales differ more than {SCALE_RATIO:g}x)" if len(panels) > 1 else "")
 
 
 SUMMARY = [
@@ -119,6 +149,7 @@ SUMMARY = [
     ("cn_end", "final Cn"), ("eps_v_cells", "max eps_v cells (%)"), ("eps_v", "max eps_v walls (%)"),
     ("eps_z_end", "last eps_z (%)"),
     ("centre_ratio", "sample: central p' / whole"), ("window_spread", "sample: p' spread over 3x3x3 windows"),
+    ("cyclic_load", "cyclic: CSR (stress) or eps_z amplitude (strain)"), ("n_l", "cyclic: cycles to liquefaction N_L"),
 ]
 
 
@@ -135,6 +166,9 @@ def summarise(label, d):
         "cn_end": d["cn"][-1], "eps_v_cells": max(abs(v) for v in d["eps_v_cells"]),
         "eps_v": max(abs(v) for v in d["eps_v"]), "eps_z_end": d["eps_z"][-1],
         "centre_ratio": d["sample"].get("centre_ratio"), "window_spread": d["sample"].get("window_spread"),
+        "cyclic_load": d["cyclic"].get("amplitude"),
+        "n_l": d["cyclic"].get("n_l") if d["cyclic"].get("n_l") is not None else
+               (f"none in {d['cyclic']['cycles']:.3g}" if d["cyclic"] else None),
     }
 
 
@@ -196,7 +230,72 @@ def main(argv):
     figure(out_dir, "volumetric.png", runs, volumetric, "axial strain eps_z (%)",
            "volumetric strain eps_v (%, compression positive)", "Volumetric strain",
            [("-", "Delaunay cells"), ("--", "walls")])
+    cyclic = [(label, data) for label, data in runs if data["cyclic"]]
+    if cyclic:
+        cyclic_paths(out_dir, cyclic)
+        liquefaction_curve(out_dir, cyclic)
     write_summary(out_dir, runs)
+
+
+def save(fig, out_dir, name, note=""):
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path + ".partial.png")
+    os.replace(path + ".partial.png", path)  # a reader never sees half a file
+    plt.close(fig)
+    print(path + note)
+
+
+def cyclic_paths(out_dir, runs):
+    """The butterfly: sigma_z - sigma_x against p', and p' against the cycles, one colour a run."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, (path_ax, decay_ax) = plt.subplots(1, 2, figsize=(12.8, 4.8), dpi=120)
+    for k, (label, d) in enumerate(runs):
+        colour = colours[k % len(colours)]
+        path_ax.plot(d["p_eff"], d["q_signed"], color=colour, linewidth=0.8, label=label)
+        decay_ax.plot(d["cycle"], d["p_eff"], color=colour, linewidth=0.8, label=label)
+    path_ax.set_xlabel("mean effective stress p' (kPa)")
+    path_ax.set_ylabel("sigma_z - sigma_x (kPa, compression positive)")
+    path_ax.set_title("Cyclic stress paths", fontsize="medium")
+    decay_ax.set_xlabel("cycles N")
+    decay_ax.set_ylabel("p' (kPa)")
+    decay_ax.set_title("p' cycle by cycle", fontsize="medium")
+    for ax in (path_ax, decay_ax):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small", loc="best")
+    save(fig, out_dir, "cyclic_paths.png")
+
+
+def liquefaction_curve(out_dir, runs):
+    """The load against N_L, log N: filled markers where it liquefied, open ones with an arrow at
+    the cycles run where it did not; a line through each label's median N_L per load."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    labels = list(dict.fromkeys(label for label, _ in runs))
+    controls = {d["cyclic"]["control"] for _, d in runs}
+    fig, ax = plt.subplots(figsize=(7.2, 4.8), dpi=120)
+    for k, label in enumerate(labels):
+        colour = colours[k % len(colours)]
+        points = [d["cyclic"] for l, d in runs if l == label]
+        done = [(c["n_l"], c["amplitude"]) for c in points if c["n_l"] is not None]
+        runout = [(c["cycles"], c["amplitude"]) for c in points if c["n_l"] is None]
+        if done:
+            ax.plot(*zip(*done), "o", color=colour, label=f"{label}: liquefied")
+            by_load = {}
+            for n, a in done:
+                by_load.setdefault(a, []).append(n)
+            medians = sorted((a, sorted(ns)[len(ns) // 2]) for a, ns in by_load.items())
+            ax.plot([n for _, n in medians], [a for a, _ in medians], "-", color=colour, alpha=0.6)
+        if runout:
+            ax.plot(*zip(*runout), "o", markerfacecolor="none", color=colour, label=f"{label}: not liquefied")
+            for n, a in runout:
+                ax.annotate("", xy=(n * 1.6, a), xytext=(n, a), arrowprops={"arrowstyle": "->", "color": colour})
+    ax.set_xscale("log")
+    ax.set_xlabel("cycles to liquefaction N_L")
+    ax.set_ylabel("CSR = q_cyc / (2 sigma'_c)" if controls == {"stress"} else "cyclic load (CSR, or eps_z amplitude)")
+    ax.set_title("Liquefaction resistance", fontsize="medium")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    save(fig, out_dir, "liquefaction_curve.png")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ add_library(quicksand_engine STATIC
   protocol/run_files.cpp
   protocol/runner.cpp
   protocol/triaxial.cpp
+  protocol/cyclic.cpp
 )
 target_include_directories(quicksand_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quicksand_engine

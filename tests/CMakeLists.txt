@@ -39,6 +39,8 @@ quicksand_test(test_measure engine/measure_test.cpp)
 quicksand_test(test_protocol engine/protocol_test.cpp)
 target_link_libraries(test_protocol PRIVATE quicksand_hdf5 nlohmann_json::nlohmann_json)  # reads series.h5, writes run.json
 quicksand_test(test_contact_records engine/contact_records_test.cpp)
+quicksand_test(test_cyclic engine/cyclic_test.cpp)
+target_link_libraries(test_cyclic PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
 
 # The pore-water stage in the engine (docs/physics.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp engine/pore_water_scene_test.cpp
@@ -262,10 +264,10 @@ foreach(scene ${shipped_scenes})
 endforeach()
 
 # Every shipped quick scene run with `quicksand run` and its outcome asserted (liquefies, hardens,
-# locks, comes to rest: tests/scenes/quick_scene_test.py), one thread each; locked.toml shears the
-# loose run's sample. The acceptance test (test_triaxial) runs loose, dense and drained on seeds
+# locks, comes to rest, liquefies cyclically: tests/scenes/quick_scene_test.py), one thread each;
+# locked.toml shears the loose run's sample, cyclic.toml mu0_0.1's. The acceptance test (test_triaxial) runs loose, dense and drained on seeds
 # 1-3; a quick scene in neither list stops the configure, so a new one gets an outcome.
-set(quick_scenes_run compress loose locked mu0_0.15 mu0_0.1 mu0_0.05)
+set(quick_scenes_run compress loose locked cyclic mu0_0.15 mu0_0.1 mu0_0.05)
 set(quick_scenes_in_acceptance constant_volume dense drained loose)
 file(GLOB quick_scene_files RELATIVE ${PROJECT_SOURCE_DIR}/scenes/quick ${PROJECT_SOURCE_DIR}/scenes/quick/*.toml)
 foreach(file ${quick_scene_files})
@@ -279,6 +281,8 @@ foreach(name ${quick_scenes_run})
   set(from "")
   if(name STREQUAL "locked")
     set(from ${quick_runs}/loose)
+  elseif(name STREQUAL "cyclic")
+    set(from ${quick_runs}/mu0_0.1)
   endif()
   add_test(NAME quick_scene.${name}
     COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scenes/quick_scene_test.py
@@ -288,3 +292,5 @@ foreach(name ${quick_scenes_run})
 endforeach()
 set_tests_properties(quick_scene.loose PROPERTIES FIXTURES_SETUP quick_loose)
 set_tests_properties(quick_scene.locked PROPERTIES FIXTURES_REQUIRED quick_loose)
+set_tests_properties(quick_scene.mu0_0.1 PROPERTIES FIXTURES_SETUP quick_medium)
+set_tests_properties(quick_scene.cyclic PROPERTIES FIXTURES_REQUIRED quick_medium)

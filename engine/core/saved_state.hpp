@@ -25,6 +25,13 @@ struct StageOrigin {
   double energy_reference = 0.0;  // J: the mechanical energy at the start less the walls' work by then
 };
 
+// Where a cyclic stage is in its cycles, as far as its stop needs (CycleWatch): the cycle its
+// last check fell in (-1: none yet) and the range of eps_z over that cycle's checks.
+struct CycleProgress {
+  std::int64_t cycle = -1;
+  double strain_low = 0.0, strain_high = 0.0;
+};
+
 struct SavedState {
   Grains grains;  // in the engine's local order (the order of the sums)
   std::vector<SpringRecord> springs;
@@ -36,6 +43,7 @@ struct SavedState {
   std::string rng_state;  // the scene RNG (std::mt19937_64 text form)
   std::optional<PoreWaterRecord> pore_water;  // the pore-water term, when the run has one
   StageOrigin stage;
+  CycleProgress cycle;
 };
 
 SavedState capture(const Simulation& s, const std::string& rng_state);

@@ -223,6 +223,7 @@ StepReport Simulation::advance() {
   // the energy stored in a liquefying shear, tripping the blow-up guard.
   for (int w = 0; w < Box::kWalls; ++w)
     wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
+  if (box.cycle) box.follow_cycle(step + 1, dt);
   if (box.affine) {
     const SampleResponse sample = sample_response(*this);
     box.update_speeds(material.kn, dt, &sample);

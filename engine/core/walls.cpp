@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 
 namespace quicksand {
@@ -118,6 +119,25 @@ void Box::hold_volume(double dt) {
     if (walls[2 * a].control != WallControl::constant_volume) continue;
     const double inward = 0.5 * length(a) * (1.0 - stretch) / dt;
     walls[2 * a].inward_speed = walls[2 * a + 1].inward_speed = inward;
+  }
+}
+
+double AxialCycle::at(double n) const {
+  return mean + amplitude * std::sin(2.0 * std::numbers::pi * n);
+}
+
+void Box::follow_cycle(std::int64_t step, double dt) {
+  const int low = 2 * kAxialAxis, high = low + 1;
+  if (cycle->control == AxialCycle::Control::stress) {
+    walls[low].target_stress = walls[high].target_stress = cycle->at(cycle->cycles(step, dt));
+    return;
+  }
+  // A target length, not a rate: the walls' round-off does not accumulate into a drift.
+  const double target = reference_length[kAxialAxis] * (1.0 - cycle->at(cycle->cycles(step + 1, dt)));
+  const double inward = 0.5 * (length(kAxialAxis) - target) / dt;
+  for (Wall* w : {&walls[low], &walls[high]}) {
+    w->velocity = w->inward_speed = inward;
+    w->acceleration = 0.0;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "engine/core/grains.hpp"
@@ -70,6 +71,25 @@ struct ServoAxes {
   double mean_excess(const SampleResponse& sample) const;
 };
 
+// Cyclic axial loading (a cyclic triaxial test) of the walls of kAxialAxis: a sine of `frequency`
+// Hz in phase 0 at the step `start_step` (the stage's start), of amplitude `amplitude` about
+// `mean`. Stress control: the axial walls are servo walls whose target sigma_z it moves (Pa);
+// strain control: velocity walls that follow eps_z (about 0, from the reference length).
+struct AxialCycle {
+  enum class Control { stress, strain };
+  Control control = Control::stress;
+  double mean = 0.0;       // Pa (stress control; strain control cycles about eps_z = 0)
+  double amplitude = 0.0;  // Pa of sigma_z, or of eps_z
+  double frequency = 0.0;  // Hz
+  std::int64_t start_step = 0;
+  // Cycles since the start at the step, counted from the step number so that a restart computes
+  // the same phase to the bit.
+  double cycles(std::int64_t step, double dt) const {
+    return frequency * (static_cast<double>(step - start_step) * dt);
+  }
+  double at(double cycles) const;  // the loaded quantity after `cycles`: mean + amplitude sin(2 pi N)
+};
+
 // Per-wall totals of one force evaluation (summed in fixed blocks).
 struct WallSums {
   std::array<double, kWalls> force{}, elastic{};
@@ -104,6 +124,8 @@ class Box {
   // the walls' controls (a checkpoint records it only to say how its forces were made); false
   // in every physical stage.
   bool affine = false;
+  // Cyclic axial loading, moved by follow_cycle each step; a setting of the scene, like `affine`.
+  std::optional<AxialCycle> cycle;
 
   static Box around(Vec3 lo, Vec3 hi);
   double length(int a) const { return walls[2 * a + 1].position - walls[2 * a].position; }
@@ -154,6 +176,10 @@ class Box {
   // shift together where an axis' two walls carry different stresses.
   void hold_sample_stress(const SampleResponse& sample, double kn, double dt);
   ServoAxes servo_axes() const;
+  // The axial walls' target stress (stress control) or speed (strain control: the box's axial
+  // length after the next dt is that of the cycle's strain then) for the state at `step`; before
+  // update_speeds, whose servo and velocity walls then follow them.
+  void follow_cycle(std::int64_t step, double dt);
   // Moves the walls over dt; returns each wall's inward move (m, 0 for a fixed wall), from which
   // the simulation takes the walls' work for the energy budget.
   std::array<double, kWalls> advance(double dt);

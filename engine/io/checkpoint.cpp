@@ -35,6 +35,9 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
     w.attribute("rng_state", saved.rng_state);
     w.attribute("stage_start_step", saved.stage.start_step);
     w.attribute("stage_energy_reference", saved.stage.energy_reference);
+    w.attribute("stage_cycle", saved.cycle.cycle);
+    w.attribute("stage_cycle_strain_low", saved.cycle.strain_low);
+    w.attribute("stage_cycle_strain_high", saved.cycle.strain_high);
     const Material& m = saved.material;
     w.doubles("material", {m.kn, m.kt, m.mu, m.restitution, m.rolling_stiffness, m.rolling_friction});
 
@@ -136,6 +139,11 @@ SavedState read_verified(const std::string& path) {
   s.stage.energy_reference = r.number("stage_energy_reference");
   if (s.stage.start_step < 0 || s.stage.start_step > s.step)
     r.fail("stage_start_step", "a step between 0 and the checkpoint's step " + std::to_string(s.step));
+  // Checkpoints from before cyclic loading have no cycle: they were never in one.
+  if (r.has_attribute("stage_cycle")) {
+    s.cycle = {r.integer("stage_cycle"), r.number("stage_cycle_strain_low"), r.number("stage_cycle_strain_high")};
+    if (s.cycle.cycle < -1) r.fail("stage_cycle", "a cycle number >= -1");
+  }
   const auto m = r.doubles("material", 6);
   s.material = {m[0], m[1], m[2], m[3], m[4], m[5]};
 

@@ -42,7 +42,8 @@ SeriesRow measure_row(const Simulation& s) {
           effective.p, effective.q, pore.u_b, cn.cn, cn.cn_mech,
           static_cast<double>(pore.inverted_cells), e.kinetic, e.contact + e.wall, pore.energy,
           max_overlap_ratio(s), b.stress(0), b.stress(1), b.stress(2),
-          b.stress(3), b.stress(4), b.stress(5), b.length(0), b.length(1), b.length(2)};
+          b.stress(3), b.stress(4), b.stress(5), b.length(0), b.length(1), b.length(2),
+          b.cycle ? b.cycle->cycles(s.step, s.dt) : 0.0};
 }
 
 std::vector<SeriesRow> read_series_csv(const std::filesystem::path& path) {

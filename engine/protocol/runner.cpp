@@ -13,6 +13,7 @@
 
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/protocol/cyclic.hpp"
 #include "engine/protocol/equilibrium.hpp"
 #include "engine/core/format.hpp"
 #include "engine/core/measure.hpp"
@@ -36,6 +37,9 @@ std::string stop_condition(const Scene& scene) {
       return "until eps_z = " + digits(scene.until.axial_strain) + (most.empty() ? "" : ", at most " + most);
     case StopCondition::Kind::equilibrium:
       return "until at rest, at most " + most;
+    case StopCondition::Kind::liquefaction:
+      return "until liquefied or after " + digits(scene.until.cycles) + " cycles" +
+             (most.empty() ? "" : ", at most " + most);
     case StopCondition::Kind::steps:
       break;
   }
@@ -156,6 +160,8 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::blew_up: return "blew_up";
     case RunOutcome::interrupted: return "interrupted";
     case RunOutcome::axial_strain: return "axial_strain";
+    case RunOutcome::liquefied: return "liquefied";
+    case RunOutcome::cycles: return "cycles";
     case RunOutcome::not_at_rest: return "not_at_rest";
     case RunOutcome::output_failed: return "output_failed";
   }
@@ -179,6 +185,7 @@ class StageRun {
 
  private:
   void check_run_directory() const;
+  void start_cycles();
   void set_up_fresh();
   void restore_checkpoint();
   void open_outputs();
@@ -190,6 +197,7 @@ class StageRun {
   bool ended_at_checkpoint();
   bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
   bool reached_strain(std::int64_t k, double eps_z);
+  bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
   bool stop_requested();
   void report_progress(double eps_z);
@@ -208,6 +216,7 @@ class StageRun {
   SavedState checkpoint_state() const {
     SavedState saved = capture(sim_, rng_.state());
     saved.stage = origin_;
+    if (cycles_) saved.cycle = cycles_->progress();
     return saved;
   }
   // `remedy` ends the message: what to change (by default, the step).
@@ -225,6 +234,8 @@ class StageRun {
   StableStep stable_;
   PoreWaterSetup pore_;
   std::optional<StageOrigin> stored_origin_;  // a continuation's, from its checkpoint
+  CycleProgress stored_cycle_;                // a continuation's, from its checkpoint
+  std::optional<CycleWatch> cycles_;          // a cyclic stage's end
   StageOrigin origin_;
   std::int64_t interval_ = 1;  // series rows, counted from the stage's start
   std::optional<RunFiles> files_;
@@ -248,6 +259,7 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   if (options.restart) restore_checkpoint();
   else set_up_fresh();
   origin_ = stored_origin_ ? *stored_origin_ : StageOrigin{sim_.step, energies(sim_).total() - sim_.wall_work};
+  start_cycles();
   interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
   open_outputs();
   inversions_.emplace(sim_);
@@ -263,6 +275,16 @@ void StageRun::check_run_directory() const {
                             (options_.out_dir / "checkpoint.h5").string() + "), or --overwrite");
 }
 
+// The cycle's phase counts from the stage's first step; its first move is set here, the rest
+// by each step (Simulation::advance), so a continuation moves the walls as the uninterrupted run.
+void StageRun::start_cycles() {
+  if (!scene_.cycle) return;
+  sim_.box.cycle = scene_.cycle;
+  sim_.box.cycle->start_step = start();
+  sim_.box.follow_cycle(sim_.step, sim_.dt);
+  cycles_.emplace(scene_.until, stored_cycle_);
+}
+
 void StageRun::set_up_fresh() {
   pore::MeshReport mesh;
   stable_ = set_up(scene_, rng_, sim_, &mesh);
@@ -275,7 +297,10 @@ void StageRun::set_up_fresh() {
 void StageRun::restore_checkpoint() {
   SavedState saved = read_checkpoint(options_.restart->string());
   restore(sim_, saved);
-  if (continuation_) stored_origin_ = saved.stage;
+  if (continuation_) {
+    stored_origin_ = saved.stage;
+    stored_cycle_ = saved.cycle;
+  }
   else sim_.box.set_reference();
   rng_.set_state(saved.rng_state);
   // The damping stays on where it was (with the scene's rate; see settle()).
@@ -343,7 +368,7 @@ bool StageRun::step() {
 }
 
 bool StageRun::stops_at(std::int64_t k) {
-  if ((k % scene_.check_interval == 0 || k == scene_.steps) && !check(k)) return true;
+  if ((k % scene_.check_interval == 0 || k == scene_.steps) && (!check(k) || cycles_ended())) return true;
   return reached_strain(k, axial_strain(sim_.box));
 }
 
@@ -417,6 +442,15 @@ bool StageRun::check(std::int64_t k) {
   return true;
 }
 
+bool StageRun::cycles_ended() {
+  if (!cycles_) return false;
+  const std::optional<CycleEnd> end = cycles_->check(sim_);
+  if (!end) return false;
+  result_.outcome = end->liquefied ? RunOutcome::liquefied : RunOutcome::cycles;
+  result_.message = end->message;
+  return true;
+}
+
 bool StageRun::reached_strain(std::int64_t k, double eps_z) {
   if (!scene_.until.is(StopCondition::Kind::axial_strain) || eps_z < scene_.until.axial_strain) return false;
   result_.outcome = RunOutcome::axial_strain;
@@ -487,6 +521,7 @@ void StageRun::write_run_json() {
                      {"steps", result_.steps}, {"final_step", sim_.step}, {"time", sim_.time},
                      {"restart", options_.restart ? options_.restart->string() : ""}};
   info["final"] = final_measures(sim_);
+  if (cycles_) info["cyclic"] = cycles_->describe(sim_);
   if (!pore_.info.is_null()) info["pore_water"] = pore_.info;
   const double ran = static_cast<double>(sim_.step - first_);  // by this invocation, in result.seconds
   info["timing"] = {{"seconds", result_.seconds},

@@ -50,7 +50,8 @@ struct RunOptions {
 // output_failed: a file of the run could not be written (a full disk, an unwritable folder): the
 // run stops after that step with what can still be written (run_files.hpp), resumable from its
 // last checkpoint.
-enum class RunOutcome { completed, equilibrium, axial_strain, not_at_rest, blew_up, interrupted, output_failed };
+// liquefied / cycles: a cyclic stage's two ends (CycleWatch).
+enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, output_failed };
 
 std::string to_string(RunOutcome o);
 

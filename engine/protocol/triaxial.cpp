@@ -28,6 +28,55 @@ nlohmann::json read_json(const fs::path& path) {
   }
 }
 
+// The axial walls at a constant strain rate after a ramp, until the axial strain.
+void load_monotonically(const TriaxialSpec& t, Scene& shear) {
+  for (int w : {kZMin, kZMax}) {
+    WallSpec& z = shear.walls[w];
+    z = {WallControl::velocity};
+    z.strain_rate = t.strain_rate;
+    z.inertial_number = t.strain_rate > 0.0 ? 0.0 : t.inertial_number;
+    z.ramp_strain = t.ramp_strain;
+  }
+  shear.until = {StopCondition::Kind::axial_strain, t.axial_strain};
+}
+
+// The axial walls by the cycle (servo walls whose target it moves, or velocity walls whose speed
+// it sets), until liquefied or the cycles are done.
+void load_cyclically(const TriaxialSpec& t, Scene& shear) {
+  const CyclicSpec& c = *t.cyclic;
+  const bool stress = c.control == AxialCycle::Control::stress;
+  for (int w : {kZMin, kZMax})
+    shear.walls[w] = stress ? WallSpec{WallControl::servo, t.stress} : WallSpec{WallControl::velocity};
+  // sigma'_c is the confining stress: the water starts the shear at u = 0.
+  shear.cycle = AxialCycle{c.control, stress ? t.stress : 0.0,
+                           stress ? 2.0 * c.csr * t.stress : c.strain_amplitude, c.frequency};
+  shear.until = {StopCondition::Kind::liquefaction};
+  shear.until.p_eff_below = c.liquefied_below * t.stress;
+  shear.until.double_amplitude = stress ? c.double_amplitude : 0.0;  // strain control sets the range
+  shear.until.cycles = c.cycles;
+}
+
+// run.json's "triaxial": the protocol's settings, a monotonic shear's strain rate as it ran
+// (from the shear's run.json, `info`).
+nlohmann::json describe_shear(const TriaxialSpec& t, const nlohmann::json& info) {
+  nlohmann::json out = {{"stress", t.stress}, {"compression_mu", t.compression_mu},
+                        {"lateral", t.constant_volume ? "constant_volume" : "servo"},
+                        {"mode", t.cyclic ? "cyclic" : "monotonic"}};
+  if (t.cyclic) {
+    const CyclicSpec& c = *t.cyclic;
+    out["cyclic"] = {{"control", c.control == AxialCycle::Control::stress ? "stress" : "strain"},
+                     {"csr", c.csr}, {"strain_amplitude", c.strain_amplitude},
+                     {"frequency", c.frequency}, {"cycles", c.cycles},
+                     {"liquefied_below", c.liquefied_below}, {"double_amplitude", c.double_amplitude}};
+    return out;
+  }
+  out.update({{"inertial_number", t.strain_rate > 0 ? 0.0 : t.inertial_number},
+              {"strain_rate", info["walls"]["z_max"]["velocity"].get<double>() * 2.0 /
+                                  info["box"]["reference_length"][2].get<double>()},
+              {"axial_strain", t.axial_strain}, {"ramp_strain", t.ramp_strain}});
+  return out;
+}
+
 }  // namespace
 
 StageScenes stage_scenes(const Scene& scene) {
@@ -48,20 +97,14 @@ StageScenes stage_scenes(const Scene& scene) {
   Scene& s = out.shear;
   s.triaxial.reset();
   for (int w = 0; w < kWalls; ++w) {
-    if (Box::axis(w) != kAxialAxis) {
-      // A constant-volume wall keeps the confining stress as its target only to scale the inertial
-      // number's strain rate (scene_setup.cpp); it does not hold it.
-      s.walls[w] = {t.constant_volume ? WallControl::constant_volume : WallControl::servo, t.stress};
-      continue;
-    }
-    WallSpec& z = s.walls[w];
-    z = {WallControl::velocity};
-    z.strain_rate = t.strain_rate;
-    z.inertial_number = t.strain_rate > 0.0 ? 0.0 : t.inertial_number;
-    z.ramp_strain = t.ramp_strain;
+    if (Box::axis(w) == kAxialAxis) continue;
+    // A constant-volume wall keeps the confining stress as its target only to scale the inertial
+    // number's strain rate (scene_setup.cpp); it does not hold it.
+    s.walls[w] = {t.constant_volume ? WallControl::constant_volume : WallControl::servo, t.stress};
   }
   s.steps = t.shear_steps ? t.shear_steps : Scene::kNoStepLimit;
-  s.until = {StopCondition::Kind::axial_strain, t.axial_strain};
+  if (t.cyclic) load_cyclically(t, s);
+  else load_monotonically(t, s);
   if (!s.output_interval) s.output_interval = kShearInterval;
   return out;
 }
@@ -162,23 +205,16 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
     sample = compression_dir / "checkpoint.h5";
   }
   log << "quicksand: stage 2/2: " << (scene.triaxial->constant_volume ? "constant-volume" : "undrained")
-      << " shear to eps_z = " << scene.triaxial->axial_strain
+      << (scene.triaxial->cyclic ? " cyclic shear" : " shear to eps_z = " + digits(scene.triaxial->axial_strain))
       << " from " << sample.string() << " -> " << dir.string() << "\n";
   stage.out_dir = dir;
   stage.restart = sample;
   stage.outputs = options.outputs;
   const RunResult sheared = run_scene(stages.shear, stage, log);
   nlohmann::json info = read_json(dir / "run.json");
-  info["triaxial"] = {{"compressed_sample", fs::absolute(sample).lexically_normal().string()},
-                      {"compression_dir", from ? "" : compression_dir.string()},
-                      {"stress", scene.triaxial->stress},
-                      {"compression_mu", scene.triaxial->compression_mu},
-                      {"inertial_number", scene.triaxial->strain_rate > 0 ? 0.0 : scene.triaxial->inertial_number},
-                      {"strain_rate", info["walls"]["z_max"]["velocity"].get<double>() * 2.0 /
-                                          info["box"]["reference_length"][2].get<double>()},
-                      {"axial_strain", scene.triaxial->axial_strain},
-                      {"ramp_strain", scene.triaxial->ramp_strain},
-                      {"lateral", scene.triaxial->constant_volume ? "constant_volume" : "servo"}};
+  info["triaxial"] = describe_shear(*scene.triaxial, info);
+  info["triaxial"]["compressed_sample"] = fs::absolute(sample).lexically_normal().string();
+  info["triaxial"]["compression_dir"] = from ? "" : compression_dir.string();
   write_atomically(dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
   return sheared;
 }

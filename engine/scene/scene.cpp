@@ -366,7 +366,44 @@ void read_compression(Section s, TriaxialSpec& t) {
   s.finish();
 }
 
+constexpr const char* kMonotonicKeys[] = {"inertial_number", "strain_rate", "axial_strain", "ramp_strain"};
+constexpr const char* kCyclicKeys[] = {"control", "csr", "strain_amplitude", "frequency", "cycles",
+                                       "liquefied_below", "double_amplitude"};
+
+CyclicSpec read_cyclic(Section& s) {
+  for (const char* key : kMonotonicKeys)
+    if (s.has(key)) s.fail(key, "no monotonic loading key with mode = 'cyclic' (the cycle sets the axial walls)");
+  CyclicSpec c;
+  const bool strain = s.text("control", "stress", {"stress", "strain"}) == "strain";
+  c.control = strain ? AxialCycle::Control::strain : AxialCycle::Control::stress;
+  const char* amplitude = strain ? "strain_amplitude" : "csr";
+  const char* other = strain ? "csr" : "strain_amplitude";
+  if (s.has(other)) s.fail(other, std::string("'") + amplitude + "' with control = '" + (strain ? "strain" : "stress") + "'");
+  if (!s.has(amplitude))
+    s.fail(amplitude, strain ? "the axial strain's amplitude of a strain-controlled cycle"
+                             : "the cyclic stress ratio q_amplitude / (2 sigma'_c) of a stress-controlled cycle");
+  const auto below_half = [](double v) { return v > 0 && v < 0.5; };
+  if (strain) c.strain_amplitude = s.number("strain_amplitude", 0.0, below_half, "an axial strain in (0, 0.5)");
+  else c.csr = s.number("csr", 0.0, below_half, "a ratio in (0, 0.5) (sigma_z stays compressive)");
+  if (!s.has("frequency")) s.fail("frequency", "the cycle's frequency (Hz)");
+  c.frequency = s.number("frequency", 0.0, positive, "a frequency > 0 (Hz)");
+  c.cycles = s.number("cycles", c.cycles, positive, "a number of cycles > 0 (the most)");
+  c.liquefied_below = s.number("liquefied_below", c.liquefied_below, [](double v) { return v > 0 && v < 1; },
+                               "a fraction of sigma'_c in (0, 1)");
+  c.double_amplitude = s.number("double_amplitude", c.double_amplitude, positive, "an axial strain range > 0");
+  return c;
+}
+
 void read_shear(Section s, TriaxialSpec& t) {
+  if (s.text("mode", "monotonic", {"monotonic", "cyclic"}) == "cyclic") {
+    t.cyclic = read_cyclic(s);
+    t.shear_steps = s.integer("steps", 0, 1, "a number of steps >= 1 (the most)");
+    t.constant_volume = s.text("lateral", "servo", {"servo", "constant_volume"}) == "constant_volume";
+    s.finish();
+    return;
+  }
+  for (const char* key : kCyclicKeys)
+    if (s.has(key)) s.fail(key, "mode = 'cyclic' for a cyclic key");
   if (s.has("strain_rate") && s.has("inertial_number"))
     s.fail("strain_rate", "either 'strain_rate' or 'inertial_number', not both");
   t.inertial_number = s.number("inertial_number", t.inertial_number, positive, "an inertial number > 0");
@@ -422,6 +459,7 @@ const char* StopCondition::name() const {
   switch (kind) {
     case Kind::equilibrium: return "equilibrium";
     case Kind::axial_strain: return "axial_strain";
+    case Kind::liquefaction: return "liquefaction";
     case Kind::steps: break;
   }
   return "steps";

@@ -63,6 +63,19 @@ struct EquilibriumCriteria {
   double kinetic_ratio = 1e-2;     // kinetic over elastic energy below
 };
 
+// A cyclic shear's loading and its end ([shear] mode = "cyclic", docs/physics.md section 5).
+struct CyclicSpec {
+  AxialCycle::Control control = AxialCycle::Control::stress;
+  double csr = 0.0;               // stress control: q's amplitude is 2 csr sigma'_c (the confining stress)
+  double strain_amplitude = 0.0;  // strain control: eps_z's amplitude
+  double frequency = 0.0;         // Hz
+  double cycles = 50.0;           // the most
+  // Liquefied: p' below this fraction of sigma'_c, or (stress control) eps_z's range within one
+  // cycle at least double_amplitude.
+  double liquefied_below = 0.05;
+  double double_amplitude = 0.05;
+};
+
 // The triaxial protocol (docs/physics.md section 5) as two stages of one run: isotropic compression of
 // the grains to `stress` with friction `mu` until at rest, then undrained shearing with the
 // material's friction: the pore water (if any) built on the compressed sample, the z walls at a
@@ -88,15 +101,23 @@ struct TriaxialSpec {
   // lateral = "constant_volume": the x and y walls keep the box's volume instead of the confining
   // stress (no pore water: the usual DEM shortcut for an undrained test); "servo" (the default).
   bool constant_volume = false;
+  // mode = "cyclic" (absent: "monotonic"): the axial walls load the sample by a sine instead of at a
+  // constant rate, until it liquefies or has had `cycles` cycles.
+  std::optional<CyclicSpec> cyclic;
 };
 
 // What ends a run before its step limit ([run] until).
 struct StopCondition {
-  enum class Kind { steps, equilibrium, axial_strain };
+  enum class Kind { steps, equilibrium, axial_strain, liquefaction };
   Kind kind = Kind::steps;
   double axial_strain = 0.0;  // Kind::axial_strain: eps_z (from the stage's start) to stop at
+  // Kind::liquefaction (a cyclic stage): at p' below p_eff_below (Pa), at eps_z's range within
+  // one cycle reaching double_amplitude (0: not asked), or after `cycles` cycles.
+  double p_eff_below = 0.0;
+  double double_amplitude = 0.0;
+  double cycles = 0.0;
   bool is(Kind k) const { return kind == k; }
-  const char* name() const;  // the scene's word: "steps", "equilibrium", "axial_strain"
+  const char* name() const;  // the scene's word: "steps", "equilibrium", "axial_strain", "liquefaction"
 };
 
 struct Scene {
@@ -108,6 +129,7 @@ struct Scene {
   std::array<WallSpec, kWalls> walls;
   ServoSettings servo;  // max_speed 0: the speed of an inertial number 5e-3 (scene_setup.cpp)
   bool affine = false;  // [walls] affine: the grain centres follow the walls (Box::affine)
+  std::optional<AxialCycle> cycle;  // a cyclic shear's axial loading (its start_step: the runner's)
   // [run]
   std::optional<double> dt;  // s; absent: dt_safety * dt_crit
   double dt_safety = 0.3;

@@ -19,6 +19,10 @@ brackets):
 - mu0_0.05: hardens more, p' at 1% above 4 p'_0 [40.4 kPa], u_b below 0.1 p [0.03].
 - locked (Nc = 1, the loose sample's): volumetric locking, q at 1% above 10 p'_0 [119 kPa] where
   the loose sample liquefies.
+- cyclic (mu0_0.1's sample, stress-controlled at CSR 0.3, 500 Hz): liquefies by p' (below 5% of
+  sigma'_c) after N_L in [2, 10] cycles [4.46]; p' at the end of every whole cycle below the one
+  before (the water's pressure ratchets up), and the walls' deviator reaches at least 80% of
+  q_cyc = 2 CSR sigma'_c in the first cycle.
 Every triaxial scene: the compression at equilibrium with its central cube's p' within 25% of the
 whole sample's (at 2000 grains the ratio varies by about 0.07 between realizations about a mean
 0.08 above 1: tests/acceptance/triaxial_test.cpp, expect_homogeneous), the shear to eps_z = 1%.
@@ -32,6 +36,9 @@ import subprocess
 import sys
 
 failures = []
+# scenes/quick/cyclic.toml's load and the cycles to liquefaction it must take (measured: 4.46).
+CYCLIC_CSR = 0.3
+CYCLIC_N_L = (2.0, 10.0)
 
 
 def check(ok, what):
@@ -80,12 +87,34 @@ def triaxial_common(run_dir, centre_tolerance):
     return series
 
 
+def cyclic(run_dir):
+    shear = record(run_dir)
+    check(shear["outcome"]["status"] == "liquefied", f"cyclic: {shear['outcome']['message']}")
+    if shear["outcome"]["status"] != "liquefied":
+        return
+    n_l = shear["cyclic"]["cycles_to_liquefaction"]
+    check(shear["cyclic"]["criterion"] == "p_eff", f"cyclic: liquefied by {shear['cyclic']['criterion']}, not p'")
+    check(CYCLIC_N_L[0] <= n_l <= CYCLIC_N_L[1], f"cyclic: N_L = {n_l:.3g}, expected in {CYCLIC_N_L}")
+    series = rows(os.path.join(run_dir, "series.csv"))
+    ends = [min(series, key=lambda r: abs(r["cycle"] - n)) for n in range(1, int(n_l) + 1)]
+    p_ends = [series[0]["p_eff"]] + [r["p_eff"] for r in ends]
+    check(all(b < a for a, b in zip(p_ends, p_ends[1:])), f"cyclic: p' at the whole cycles {p_ends} does not fall")
+    sigma = shear["triaxial"]["stress"]
+    q_cyc = 2.0 * CYCLIC_CSR * sigma
+    first = [r for r in series if r["cycle"] <= 1.0]
+    q_top = max(0.5 * (r["sigma_z_min"] + r["sigma_z_max"]) - 0.5 * (r["sigma_x_min"] + r["sigma_x_max"]) for r in first)
+    check(q_top >= 0.8 * q_cyc, f"cyclic: the deviator reached {q_top:.0f} Pa in the first cycle, q_cyc = {q_cyc:.0f} Pa")
+
+
 def expect(name, run_dir):
     if name == "compress":
         r = record(run_dir)
         check(r["outcome"]["status"] == "equilibrium", f"compress: {r['outcome']['message']}")
         for w, sigma in enumerate(r["final"]["wall_stress"]):
             check(abs(sigma - 5e3) <= 0.01 * 5e3, f"wall {w} at {sigma:.0f} Pa, not within 1% of 5 kPa")
+        return
+    if name == "cyclic":
+        cyclic(run_dir)
         return
     series = triaxial_common(run_dir, 0.25)
     if name in ("loose", "mu0_0.15"):
