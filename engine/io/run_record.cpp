@@ -73,11 +73,17 @@ nlohmann::json final_measures(const Simulation& s) {
   const Coordination cn = coordination(s);
   std::vector<double> stresses;
   for (int w = 0; w < Box::kWalls; ++w) stresses.push_back(s.box.stress(w));
+  // The box's strain rate from its walls' speeds (1/s, compression positive): a sample "at rest"
+  // by its energies can still be creeping under servo walls.
+  std::vector<double> rates;
+  for (int a = 0; a < 3; ++a)
+    rates.push_back((s.box.walls[2 * a].inward_speed + s.box.walls[2 * a + 1].inward_speed) / s.box.length(a));
   nlohmann::json j = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
                       {"unbalanced_force_ratio", unbalanced_force_ratio(s)},
                       {"coordination", cn.cn}, {"mechanical_coordination", cn.cn_mech},
                       {"wall_stress", stresses}, {"damping", s.damping},
                       {"box", {s.box.length(0), s.box.length(1), s.box.length(2)}},
+                      {"strain_rate", rates}, {"volumetric_strain_rate", rates[0] + rates[1] + rates[2]},
                       {"homogeneity", describe(homogeneity(s))}};
   if (find_pore_water(s)) {
     const PoreMeasures m = pore_measures(s);

@@ -12,7 +12,10 @@ std::optional<CycleEnd> CycleWatch::check(const Simulation& s) {
   const double n = s.box.cycle->cycles(s.step, s.dt);
   const auto cycle = static_cast<std::int64_t>(std::floor(n));
   const double eps_z = axial_strain(s.box);
-  if (cycle != progress_.cycle) progress_ = {cycle, eps_z, eps_z};
+  // At the first check of a new cycle the last one's range is the one to report if the cycles are done.
+  const double finished_range = progress_.strain_high - progress_.strain_low;
+  const bool new_cycle = cycle != progress_.cycle;
+  if (new_cycle) progress_ = {cycle, eps_z, eps_z};
   progress_.strain_low = std::min(progress_.strain_low, eps_z);
   progress_.strain_high = std::max(progress_.strain_high, eps_z);
   const std::string in = "in cycle " + std::to_string(cycle + 1) + " (after " + digits(n, 4) + " cycles)";
@@ -30,7 +33,8 @@ std::optional<CycleEnd> CycleWatch::check(const Simulation& s) {
   }
   if (n >= stop_.cycles)
     return CycleEnd{false, "completed " + digits(stop_.cycles) + " cycles without liquefying (p' = " +
-                               digits(p_eff) + " Pa; eps_z ranged over " + digits(range) + " in the last)"};
+                               digits(p_eff) + " Pa; eps_z ranged over " + digits(new_cycle ? finished_range : range) +
+                               " in the last)"};
   return std::nullopt;
 }
 

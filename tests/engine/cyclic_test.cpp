@@ -154,9 +154,12 @@ TEST(Cyclic, WatchEndsByStressByRangeOrByCycles) {
 
   stop.p_eff_below = -1.0;  // never
   CycleWatch watch(stop, {});
-  auto at = [&](std::int64_t step, double eps_z) {
+  auto place = [&](std::int64_t step, double eps_z) {
     s.step = step;
     s.box.walls[kZMax].position = 0.01 * (1.0 - eps_z);
+  };
+  auto at = [&](std::int64_t step, double eps_z) {
+    place(step, eps_z);
     return watch.check(s);
   };
   EXPECT_FALSE(at(100, 0.03));
@@ -171,15 +174,18 @@ TEST(Cyclic, WatchEndsByStressByRangeOrByCycles) {
   EXPECT_EQ(watch.describe(s)["criterion"], "double_amplitude");
   EXPECT_EQ(watch.describe(s)["cycles_to_liquefaction"], 1.5);
 
+  // The last cycle's range is reported at the first check of the next one.
   CycleWatch calm(stop, {});
-  s.box.walls[kZMax].position = 0.01;
-  s.step = 2900;
+  place(2100, 0.001);
   EXPECT_FALSE(calm.check(s));
-  s.step = 3000;
+  place(2900, -0.001);
+  EXPECT_FALSE(calm.check(s));
+  place(3000, 0.0);
   const std::optional<CycleEnd> by_cycles = calm.check(s);
   ASSERT_TRUE(by_cycles.has_value());
   EXPECT_FALSE(by_cycles->liquefied);
-  EXPECT_NE(by_cycles->message.find("completed 3 cycles without liquefying"), std::string::npos) << by_cycles->message;
+  EXPECT_NE(by_cycles->message.find("completed 3 cycles without liquefying (p' = 0 Pa; eps_z ranged over 0.002 in the last)"),
+            std::string::npos) << by_cycles->message;
   EXPECT_TRUE(calm.describe(s)["cycles_to_liquefaction"].is_null());
 }
 

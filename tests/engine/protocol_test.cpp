@@ -98,6 +98,17 @@ TEST(Protocol, RunStopsAtTheAxialStrain) {
   const auto eps_z = reader.doubles("series/eps_z", static_cast<long long>(rows.size()));
   for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_NEAR(eps_z[k], rows[k][2], 1e-11 * std::abs(rows[k][2]) + 1e-300);
   EXPECT_EQ(reader.text("series/p_eff/unit"), "Pa");
+
+  // run.json's final strain rates come from the walls' speeds: the z walls at 2 /s of the
+  // reference length, over the present one; the x and y walls, servo walls with no grain to
+  // touch, at their speed cap inwards.
+  const nlohmann::json info = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+  const auto& rates = info["final"]["strain_rate"];
+  const double lz = info["final"]["box"][2].get<double>();
+  EXPECT_NEAR(rates[2].get<double>(), 2.0 * 0.01 / lz, 1e-9);
+  EXPECT_GT(rates[0].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(info["final"]["volumetric_strain_rate"].get<double>(),
+                   rates[0].get<double>() + rates[1].get<double>() + rates[2].get<double>());
 }
 
 std::string error_of(const std::string& text) { return test::scene_error(text); }
