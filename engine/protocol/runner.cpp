@@ -300,8 +300,9 @@ void StageRun::restore_checkpoint() {
   if (continuation_) {
     stored_origin_ = saved.stage;
     stored_cycle_ = saved.cycle;
+  } else {
+    sim_.box.set_reference();
   }
-  else sim_.box.set_reference();
   rng_.set_state(saved.rng_state);
   // The damping stays on where it was (with the scene's rate; see settle()).
   sim_.damping = saved.damping > 0.0 ? scene_.damping : 0.0;
