@@ -80,14 +80,15 @@ TEST(Cyclic, StrainControlFollowsTheSine) {
 TEST(Cyclic, StressControlMovesTheServoTarget) {
   Box box;
   for (int w : {kZMin, kZMax}) box.walls[w].control = WallControl::servo;
-  box.cycle = AxialCycle{AxialCycle::Control::stress, 5e3, 1e3, 100.0, 1000};
-  const double dt = 1e-5;  // a quarter cycle is 250 steps
-  box.follow_cycle(1000, dt);
+  // The stage starts at step 1100, a tenth of a cycle after step 0 (a quarter cycle is 250 steps).
+  box.cycle = AxialCycle{AxialCycle::Control::stress, 5e3, 1e3, 100.0, 1100};
+  const double dt = 1e-5;
+  box.follow_cycle(1100, dt);
   EXPECT_EQ(box.walls[kZMax].target_stress, 5e3);
-  box.follow_cycle(1250, dt);
+  box.follow_cycle(1350, dt);
   EXPECT_NEAR(box.walls[kZMax].target_stress, 6e3, 1e-9);
   EXPECT_EQ(box.walls[kZMin].target_stress, box.walls[kZMax].target_stress);
-  box.follow_cycle(1750, dt);
+  box.follow_cycle(1850, dt);
   EXPECT_NEAR(box.walls[kZMin].target_stress, 4e3, 1e-9);
 }
 
