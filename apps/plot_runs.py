@@ -273,6 +273,7 @@ def liquefaction_curve(out_dir, runs):
     labels = list(dict.fromkeys(label for label, _ in runs))
     controls = {d["cyclic"]["control"] for _, d in runs}
     fig, ax = plt.subplots(figsize=(7.2, 4.8), dpi=120)
+    arrow = 1.6  # a run-out's arrow reaches this factor past the cycles it ran
     for k, label in enumerate(labels):
         colour = colours[k % len(colours)]
         points = [d["cyclic"] for l, d in runs if l == label]
@@ -288,8 +289,9 @@ def liquefaction_curve(out_dir, runs):
         if runout:
             ax.plot(*zip(*runout), "o", markerfacecolor="none", color=colour, label=f"{label}: not liquefied")
             for n, a in runout:
-                ax.annotate("", xy=(n * 1.6, a), xytext=(n, a), arrowprops={"arrowstyle": "->", "color": colour})
+                ax.annotate("", xy=(n * arrow, a), xytext=(n, a), arrowprops={"arrowstyle": "->", "color": colour})
     ax.set_xscale("log")
+    ax.set_xlim(right=1.2 * arrow * max(d["cyclic"]["cycles"] for _, d in runs))  # the arrows inside
     ax.set_xlabel("cycles to liquefaction N_L")
     ax.set_ylabel("CSR = q_cyc / (2 sigma'_c)" if controls == {"stress"} else "cyclic load (CSR, or eps_z amplitude)")
     ax.set_title("Liquefaction resistance", fontsize="medium")
