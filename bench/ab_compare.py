@@ -11,9 +11,13 @@ medians on different levels, while the fastest runs of each are the same level.
   bench/ab_compare.py BASELINE_BIN CHANGE_BIN [--N 2000,14000] [--steps 2000] [--runs 5]
                       [--threads 1] [--pore-water KW] [--out FILE.json]
                       [--baseline-env NAME=VALUE] [--change-env NAME=VALUE]
+                      [--baseline-arg=OPTION] [--change-arg=OPTION]
 
 The -env options set a variable for one side only: one binary at two kernel levels is
   bench/ab_compare.py B B --baseline-env QUICKSAND_KERNEL=x86-64
+and the -arg options pass one more option of quicksand_bench_run to one side only: the wet step
+against the dry one, in one binary, is
+  bench/ab_compare.py B B --change-arg=--pore-water=1e7 --change-arg=--cells-per-part=33
 
 Build the baseline from a worktree of the commit before the change, e.g.
   git worktree add /tmp/base COMMIT && cmake -S /tmp/base -B /tmp/base/build -G Ninja \\
@@ -28,10 +32,11 @@ PACKINGS = {2000: os.path.join(REPO, 'tests', 'data', 'packing5k_2000.txt'),
             14000: os.path.join(REPO, 'bench', 'peers', 'packing5k_14000.txt')}
 
 
-def run_once(binary, packing, args, env=None):
+def run_once(binary, packing, args, env=None, extra=()):
     command = [binary, '--packing', packing, '--steps', str(args.steps), '--threads', str(args.threads)]
     if args.pore_water is not None:
         command += ['--pore-water', str(args.pore_water)]
+    command += list(extra)
     done = subprocess.run(command, capture_output=True, text=True, env=dict(os.environ, **(env or {})))
     if done.returncode != 0:
         sys.exit(f'ab_compare: {" ".join(command)} exited {done.returncode}:\n{done.stderr}')
@@ -53,6 +58,8 @@ def main():
     parser.add_argument('--out', help='the times and medians as JSON')
     parser.add_argument('--baseline-env', action='append', default=[], metavar='NAME=VALUE')
     parser.add_argument('--change-env', action='append', default=[], metavar='NAME=VALUE')
+    parser.add_argument('--baseline-arg', action='append', default=[], metavar='OPTION')
+    parser.add_argument('--change-arg', action='append', default=[], metavar='OPTION')
     args = parser.parse_args()
     envs = {}
     for which in ('baseline', 'change'):
@@ -71,7 +78,8 @@ def main():
         for r in range(args.runs):
             order = ['baseline', 'change'] if r % 2 == 0 else ['change', 'baseline']
             for which in order:
-                times[which].append(run_once(getattr(args, which), PACKINGS[n], args, envs[which]))
+                times[which].append(run_once(getattr(args, which), PACKINGS[n], args, envs[which],
+                                             getattr(args, which + '_arg')))
         base, change = statistics.median(times['baseline']), statistics.median(times['change'])
         fastest = min(times['change']) / min(times['baseline'])
         report[n] = {'times': times, 'median_baseline_s': base, 'median_change_s': change, 'ratio': change / base,
