@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/kernel_level.hpp"
 #include "engine/core/measure.hpp"
 
 namespace quicksand {
@@ -16,6 +17,9 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       seed_(record.seed),
       stiffness_over_mass_(record.stiffness_over_mass),
       wall_cells_in_layer_(record.wall_cells_in_layer) {
+  // The contacts' kernel level (QUICKSAND_KERNEL) sets the pore loops': the same bits either way.
+  const KernelLevel level = default_kernel_level();
+  constraint_.use_avx2(level == KernelLevel::x86_64_v3 || level == KernelLevel::x86_64_v4);
   std::vector<Vec3> discarded(g.size());
   constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
 }

@@ -38,6 +38,15 @@ class PoreConstraint {
   void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces,
                   std::size_t threaded_from = 4096);
 
+  // add_forces' loops in their AVX2 form (x86-64-v3: four cells, or a face's three coordinates, a
+  // register) or their x86-64 one. Both perform the same IEEE operations (the library is compiled
+  // without fused multiply-add), so the choice changes the speed, never the bits. A constraint
+  // starts with the best this build and CPU run; the engine sets it from its kernel level
+  // (QUICKSAND_KERNEL). use_avx2(true) throws std::invalid_argument where avx2_runnable() is false.
+  static bool avx2_runnable();
+  void use_avx2(bool on);
+  bool uses_avx2() const { return avx2_; }
+
   // An upper bound on the largest omega^2 (1/s^2) of the pore stiffness K = sum_P Kw/V0_P g_P g_P^T
   // (g_P = dV_P/dx) on the grains' masses, for the stable time step; inv_mass = 0 for fixed grains.
   // With one grain free it is Kw |n|^2 / (36 V_P m) (docs/physics.md); a part's grains move together,
@@ -74,6 +83,9 @@ class PoreConstraint {
 
  private:
   double cells_pressure_volume_sum() const;  // sum over cells of u V
+  std::span<const std::int32_t> faces_of(std::size_t grain) const;  // ascending, no padding
+
+  struct Kernel;  // add_forces' loops at each instruction-set level (pore_constraint.cpp)
 
   // A face between two parts, or on the hull: the only faces that carry force, since a part's
   // dV_P/dx_k is a sixth of the summed area normals (twice the area) of its boundary faces at k.
@@ -81,6 +93,10 @@ class PoreConstraint {
     std::int32_t a, b, c;  // grains, ordered so (x_b - x_a) x (x_c - x_a) points out of `inside`
     std::int32_t inside, outside;  // parts; outside = n_parts on the hull (the layer, or u = 0)
   };
+  // The faces that carry force, listed as the cells' faces in the order `cells` (mesh indices)
+  // gives, each once.
+  static std::vector<Face> boundary_faces(const PoreMesh& mesh,
+                                          std::span<const std::int32_t> cells);
 
   PoreMesh mesh_;
   double kw_;
@@ -94,8 +110,20 @@ class PoreConstraint {
   std::optional<double> layer_v0_;
   double layer_v_ = 0.0;
   std::vector<Face> faces_;
-  std::vector<Vec3> face_force_;  // (u_inside - u_outside) / 6 times the face's outward normal
+  // A Vec3 in 32 bytes, so that the AVX2 loops move it as one register (`spare` is their fourth
+  // lane, summed and never used).
+  struct alignas(32) Padded {
+    Vec3 v;
+    double spare = 0.0;
+  };
+  // A team's loops: (u_inside - u_outside) / 6 times each face's outward normal, and one entry
+  // more, at index faces_.size(): the zero that pads every grain's list in grain_faces_ to an even
+  // length.
+  std::vector<Padded> face_force_;
   std::vector<std::int32_t> grain_begin_, grain_faces_;  // CSR: grain -> its faces, ascending
+  // One thread's loop: each grain's sum of its faces' forces, zero between steps.
+  std::vector<Padded> grain_sum_;
+  bool avx2_ = false;
 };
 
 }  // namespace quicksand::pore

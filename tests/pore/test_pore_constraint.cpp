@@ -237,6 +237,32 @@ TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   }
 }
 
+// The AVX2 loops do the x86-64 loops' operations: the same forces, cell volumes and pressures, to
+// the bit, threaded or not.
+TEST(PoreConstraint, SameBitsWithAndWithoutAvx2) {
+  if (!PoreConstraint::avx2_runnable()) GTEST_SKIP() << "this build or CPU has no AVX2 loops";
+  const std::vector<Vec3> x0 = test::packing2000();
+  const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
+  const double box = std::pow(0.0168, 3);
+  PoreConstraint pc(mesh, 1e7, x0.size(), PoreConstraint::boundary_layer_volume(mesh, box));
+  const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
+  const int threads = omp_get_max_threads();
+  for (const int team : {1, 4}) {
+    omp_set_num_threads(team);
+    pc.use_avx2(false);
+    const std::vector<Vec3> plain = pore_forces(pc, x, 0.999 * box, 0);
+    std::vector<double> plain_volumes(pc.n_cells());
+    for (std::size_t c = 0; c < pc.n_cells(); ++c) plain_volumes[c] = pc.cell_volume(c);
+    const double plain_layer = pc.layer_pressure();
+    pc.use_avx2(true);
+    EXPECT_EQ(pore_forces(pc, x, 0.999 * box, 0), plain) << team << " threads";  // bitwise
+    for (std::size_t c = 0; c < pc.n_cells(); ++c)
+      ASSERT_EQ(pc.cell_volume(c), plain_volumes[c]) << "cell " << c << ", " << team << " threads";
+    EXPECT_EQ(pc.layer_pressure(), plain_layer) << team << " threads";
+  }
+  omp_set_num_threads(threads);
+}
+
 // The mass-scaled stiffness sum_P Kw/V0_P g_P g_P^T (g_P = dV_P/dx) assembled densely; with the
 // boundary layer one more term, g_L = -sum_P g_P.
 Eigen::MatrixXd dense_scaled_stiffness(const PoreMesh& mesh, const std::vector<Vec3>& x,
