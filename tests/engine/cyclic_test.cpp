@@ -24,41 +24,19 @@ namespace quicksand {
 namespace {
 
 namespace fs = std::filesystem;
-using test::set_up;
 
-// One grain of radius 0.5 mm in a 1 cm box: the walls never touch it.
-const std::string kOneGrain = R"(
-[grains]
-list = [[0.005, 0.005, 0.005, 0.5e-3]]
-[box]
-size = [0.01, 0.01, 0.01]
-[walls]
-z = { control = "velocity", velocity = 0.0 }
-[run]
-steps = 1
-)";
-
-const std::string kCyclic = R"(
-[grains]
-count = 10
-radius = [0.45e-3, 0.9e-3]
-solid_fraction = 0.3
-[compression]
-mu = 0.2
-steps = 1000
-[shear]
-mode = "cyclic"
-csr = 0.1
-frequency = 200.0
-)";
+const std::string kCyclic = test::kTenGrainTriaxial + "mode = \"cyclic\"\ncsr = 0.1\nfrequency = 200.0\n";
 
 std::string error_of(const std::string& text) { return test::scene_error(text); }
 
 // Strain control sets a target length each step, so eps_z is the sine to 1e-12 over five cycles
-// (a rate-based update would drift by about amplitude * (omega dt)^2 = 2e-8 a step here),
-// both walls moving alike and eps_z positive (compression) in the first half-cycle.
+// (a rate-based update would drift by about amplitude * (omega dt)^2 = 2e-9 a step here),
+// both walls moving alike and eps_z positive (compression) in the first half-cycle. One grain in
+// a 1 cm box: the walls never touch it.
 TEST(Cyclic, StrainControlFollowsTheSine) {
-  Simulation s = set_up(parse_scene(kOneGrain, "one-grain.toml"));
+  Simulation s = test::one_grain();
+  s.prepare();
+  for (int w : {kZMin, kZMax}) s.box.walls[w].control = WallControl::velocity;
   const double amplitude = 1e-3, frequency = 2000.0;
   s.box.cycle = AxialCycle{AxialCycle::Control::strain, 0.0, amplitude, frequency, s.step};
   s.box.follow_cycle(s.step, s.dt);

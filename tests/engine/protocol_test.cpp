@@ -113,17 +113,7 @@ TEST(Protocol, RunStopsAtTheAxialStrain) {
 
 std::string error_of(const std::string& text) { return test::scene_error(text); }
 
-const std::string kTriaxial = R"(
-[grains]
-count = 10
-radius = [0.45e-3, 0.9e-3]
-solid_fraction = 0.3
-[compression]
-mu = 0.2
-steps = 1000
-[shear]
-axial_strain = 0.01
-)";
+const std::string kTriaxial = test::kTenGrainTriaxial + "axial_strain = 0.01\n";
 
 TEST(Protocol, TriaxialSceneIsChecked) {
   const Scene ok = parse_scene(kTriaxial, "s.toml");

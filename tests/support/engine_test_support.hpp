@@ -115,4 +115,17 @@ size = [0.01, 0.01, 0.01]
 steps = 10
 )";
 
+// A triaxial scene of ten generated grains ending in its [shear] table, for the tests of the
+// protocol's keys: append the shear's keys (and any table after them).
+inline const std::string kTenGrainTriaxial = R"(
+[grains]
+count = 10
+radius = [0.45e-3, 0.9e-3]
+solid_fraction = 0.3
+[compression]
+mu = 0.2
+steps = 1000
+[shear]
+)";
+
 }  // namespace quicksand::test
