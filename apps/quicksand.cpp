@@ -15,6 +15,7 @@
 
 #include "engine/io/checkpoint.hpp"
 #include "engine/core/kernel_level.hpp"
+#include "engine/core/format.hpp"
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/random.hpp"
@@ -142,6 +143,14 @@ std::string homogeneity_text(const quicksand::Homogeneity& h) {
   return text.str();
 }
 
+std::string mobilised_text(const quicksand::MobilisedContacts& m) {
+  const auto share = [&](std::size_t n) {
+    return std::to_string(n) + " (" + quicksand::digits(m.contacts ? 100.0 * n / m.contacts : 0.0) + "%)";
+  };
+  return "grain contacts at their caps: " + share(m.either) + " of " + std::to_string(m.contacts) +
+         "; sliding (mu Fn) " + share(m.sliding) + ", rolling (eta mu Fn) " + share(m.rolling);
+}
+
 // The measurements of docs/physics.md section 4 of a checkpoint's state, for a look without ParaView.
 int measure_command(const std::string& checkpoint) {
   const quicksand::SavedState saved = quicksand::read_checkpoint(checkpoint);
@@ -159,6 +168,7 @@ int measure_command(const std::string& checkpoint) {
             << "  p = " << tot.p << " Pa, q = " << tot.q << " Pa, p' = " << eff.p << " Pa, q' = " << eff.q
             << " Pa, u_b = " << quicksand::pore_measures(s).u_b << " Pa\n"
             << "  Cn = " << cn.cn << ", mechanical Cn = " << cn.cn_mech << " (" << cn.rattlers << " rattlers)\n"
+            << "  " << mobilised_text(quicksand::mobilised_contacts(s)) << "\n"
             << "  E_kin = " << e.kinetic << " J (skeleton " << quicksand::skeleton_kinetic_energy(s)
             << " J), E_elastic = " << e.contact + e.wall << " J, unbalanced force ratio "
             << ratio_text(quicksand::unbalanced_force_ratio(s), "no contact force") << "\n";

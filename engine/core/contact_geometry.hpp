@@ -21,6 +21,11 @@ struct PairContact {
   Vec3 force() const { return normal_force + friction_force; }
 };
 
+// A sliding contact's spring was scaled to its cap in the last evaluation, so its force equals the
+// cap up to a few roundings; a sticking one is below it by far more than this.
+inline constexpr double kCapTolerance = 1e-9;
+inline bool at_cap(double force, double cap) { return force >= (1.0 - kCapTolerance) * cap; }
+
 inline PairContact pair_contact(const Simulation& s, std::size_t p) {
   const Grains& g = s.grains;
   const auto i = s.contacts().first()[p], j = s.contacts().second()[p];

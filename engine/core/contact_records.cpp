@@ -6,10 +6,6 @@
 namespace quicksand {
 namespace {
 
-// A sliding contact's spring was scaled to the cap in the last evaluation, so kt |xi| equals
-// mu kn delta up to a few roundings; a sticking one is below it by far more than this.
-constexpr double kCapTolerance = 1e-9;
-
 // The dashpot part from the law itself (contact_batch.hpp) at the state's velocities: evaluated
 // with dt = 0 on a copy of the springs, so nothing is advanced; without rolling, whose spring
 // makes torques only.
@@ -46,7 +42,7 @@ std::vector<ContactRecord> contact_records(const Simulation& s) {
     r.tangential_force = c.friction_force;
     r.viscous_force = viscous_on_j(s, p, at_rest);
     r.overlap = c.overlap;
-    r.sliding = norm(c.friction_force) >= (1.0 - kCapTolerance) * m.mu * norm(c.normal_force);
+    r.sliding = at_cap(norm(c.friction_force), m.mu * norm(c.normal_force));
     out.push_back(r);
   }
   const double factor = m.damping_factor();

@@ -250,6 +250,25 @@ double skeleton_kinetic_energy(const Simulation& s) {
   });
 }
 
+MobilisedContacts mobilised_contacts(const Simulation& s) {
+  const Material& m = s.material;
+  const double rolling_kt = m.rolling_stiffness * m.kt;
+  MobilisedContacts out;
+  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
+    const PairContact c = pair_contact(s, p);
+    if (!c.touching) continue;
+    const double fn = norm(c.normal_force);
+    const bool slides = at_cap(norm(c.friction_force), m.mu * fn);
+    const bool rolls = m.rolling() && at_cap(rolling_kt * norm(s.contacts().rolling_springs()[p]),
+                                             m.rolling_friction * m.mu * fn);
+    ++out.contacts;
+    out.sliding += slides;
+    out.rolling += rolls;
+    out.either += slides || rolls;
+  }
+  return out;
+}
+
 Coordination coordination(const Simulation& s) {
   const ContactCounts n = contact_counts(s);
   const std::size_t grains = s.grains.size();

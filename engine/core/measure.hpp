@@ -82,6 +82,14 @@ ContactCounts contact_counts(const Simulation& s);
 // Coordination numbers (docs/physics.md section 4): cn = 2 (grain-grain contacts) / grains; cn_mech
 // leaves out the rattlers (fewer than 2 contacts, wall contacts counted) in one pass, then
 // 2 (grain-grain contacts among the rest) / (the rest).
+// The grain-grain contacts whose friction (mu Fn) or rolling moment (eta mu Fn, with rolling
+// resistance on) is at its cap: they give way at once, so a packing with too few others has
+// motions that nothing resists.
+struct MobilisedContacts {
+  std::size_t contacts = 0, sliding = 0, rolling = 0, either = 0;
+};
+MobilisedContacts mobilised_contacts(const Simulation& s);
+
 struct Coordination {
   double cn = 0.0, cn_mech = 0.0;
   std::size_t rattlers = 0;

@@ -25,6 +25,11 @@ nlohmann::json describe(const Homogeneity& h) {
           {"window_max_ratio", h.window_max() / h.window_mean()}};
 }
 
+// run.json's "mobilised_contacts": the grain contacts at their friction or rolling cap.
+nlohmann::json describe(const MobilisedContacts& m) {
+  return {{"contacts", m.contacts}, {"sliding", m.sliding}, {"rolling", m.rolling}, {"either", m.either}};
+}
+
 }  // namespace
 
 nlohmann::json describe_run(const Scene& sc, const Simulation& s, const StableStep& stable) {
@@ -84,6 +89,7 @@ nlohmann::json final_measures(const Simulation& s) {
                       {"wall_stress", stresses}, {"damping", s.damping},
                       {"box", {s.box.length(0), s.box.length(1), s.box.length(2)}},
                       {"strain_rate", rates}, {"volumetric_strain_rate", rates[0] + rates[1] + rates[2]},
+                      {"mobilised_contacts", describe(mobilised_contacts(s))},
                       {"homogeneity", describe(homogeneity(s))}};
   if (find_pore_water(s)) {
     const PoreMeasures m = pore_measures(s);

@@ -82,6 +82,32 @@ TEST(ContactRecords, SlidingIsTheCoulombCap) {
   }
 }
 
+// mobilised_contacts counts what the records call sliding, and the rolling moments at their cap
+// eta mu Fn = 0.5 N: j sliding past i (100 m/s along y) slides but does not roll; spun about z at
+// 1e5 rad/s it stretches the rolling spring by R_e w dt = 5e-7 m a step, whose 0.06 N grow past the
+// cap within ten steps; at 1e-3 m/s neither.
+TEST(ContactRecords, MobilisedContactsAreThoseAtTheirCaps) {
+  struct Case {
+    Vec3 v, w;
+    int steps;
+    std::size_t sliding, rolling;
+  };
+  for (const Case& c : {Case{{0, 100.0, 0}, {}, 1, 1, 0}, Case{{0, 1e-3, 0}, {}, 1, 0, 0},
+                        Case{{}, {0, 0, 1e5}, 10, 1, 1}}) {
+    Simulation s = pair(kR, kR, 0.0);
+    s.material.rolling_stiffness = 0.12;
+    s.grains.velocity[1] = c.v;
+    s.grains.angular_velocity[1] = c.w;
+    for (int k = 0; k < c.steps; ++k) s.advance();
+    const MobilisedContacts m = mobilised_contacts(s);
+    EXPECT_EQ(m.contacts, 1u);
+    EXPECT_EQ(m.sliding, c.sliding) << c.v.y << " " << c.w.z;
+    EXPECT_EQ(m.rolling, c.rolling) << c.v.y << " " << c.w.z;
+    EXPECT_EQ(m.either, std::max(c.sliding, c.rolling));
+    EXPECT_EQ(contact_records(s)[0].sliding, c.sliding == 1);
+  }
+}
+
 TEST(ContactRecords, WallContactFields) {
   // A grain pressing by kDelta on the x_min wall (at x = 0) while moving into it.
   Simulation s;
