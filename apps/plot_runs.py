@@ -55,7 +55,7 @@ def read_run(spec):
         data[c] = [100.0 * v for v in data[c]]
     for c in ("p", "q", "p_eff", "q_eff", "u_b"):
         data[c] = [1e-3 * v for v in data[c]]
-    data["sample"] = sample_homogeneity(path)
+    data["sample"] = compressed_sample(path)
     return label or os.path.basename(os.path.normpath(path)), data
 
 
@@ -79,28 +79,35 @@ def cyclic_record(path):
             "cycles": end["cycles"], "n_l": end["cycles_to_liquefaction"], "criterion": end["criterion"]}
 
 
-def sample_homogeneity(path):
-    """The compressed sample's homogeneity (final.homogeneity of its run.json): the run's own
-    compression/ stage, else the sample a triaxial run sheared (run.json's
+def compressed_sample(path):
+    """The compressed sample's final measures (`final` of its run.json: homogeneity, mobilised
+    contacts): the run's own compression/ stage, else the sample a triaxial run sheared (run.json's
     triaxial.compressed_sample, unless that is the run's own checkpoint: a continued shear), else
-    the run itself when it is no shear; {} for runs written before the measure existed."""
+    the run itself when it is no shear; {} where there is none."""
     def load(run_json):
         try:
             with open(run_json) as f:
                 return json.load(f)
         except (OSError, ValueError):
             return {}
-    homogeneity = lambda info: info.get("final", {}).get("homogeneity", {})
+    final = lambda info: info.get("final", {})
     own = load(os.path.join(path, "compression", "run.json"))
     if own:
-        return homogeneity(own)
+        return final(own)
     info = load(os.path.join(path, "run.json"))
     if "triaxial" not in info:
-        return homogeneity(info)
+        return final(info)
     sample = os.path.dirname(info["triaxial"].get("compressed_sample", ""))
     if sample and os.path.abspath(sample) != os.path.abspath(path):
-        return homogeneity(load(os.path.join(sample, "run.json")))
+        return final(load(os.path.join(sample, "run.json")))
     return {}
+
+
+def mobilised_share(sample):
+    """The share of the compressed sample's grain contacts at their friction or rolling cap (None
+    for samples written before the count existed)."""
+    m = sample.get("mobilised_contacts")
+    return m["either"] / m["contacts"] if m and m["contacts"] else None
 
 
 # Runs whose stress scales differ by more than this get a second panel for the small ones: a
@@ -149,6 +156,7 @@ SUMMARY = [
     ("cn_end", "final Cn"), ("eps_v_cells", "max eps_v cells (%)"), ("eps_v", "max eps_v walls (%)"),
     ("eps_z_end", "last eps_z (%)"),
     ("centre_ratio", "sample: central p' / whole"), ("window_spread", "sample: p' spread over 3x3x3 windows"),
+    ("mobilised", "sample: contacts at their friction or rolling cap"),
     ("cyclic_load", "cyclic: CSR (stress) or eps_z amplitude (strain)"), ("n_l", "cyclic: cycles to liquefaction N_L"),
 ]
 
@@ -165,7 +173,9 @@ def summarise(label, d):
         "ub_max": max((u / p for u, p in zip(d["u_b"], d["p"]) if p > 0), default=0.0),
         "cn_end": d["cn"][-1], "eps_v_cells": max(abs(v) for v in d["eps_v_cells"]),
         "eps_v": max(abs(v) for v in d["eps_v"]), "eps_z_end": d["eps_z"][-1],
-        "centre_ratio": d["sample"].get("centre_ratio"), "window_spread": d["sample"].get("window_spread"),
+        "centre_ratio": d["sample"].get("homogeneity", {}).get("centre_ratio"),
+        "window_spread": d["sample"].get("homogeneity", {}).get("window_spread"),
+        "mobilised": mobilised_share(d["sample"]),
         "cyclic_load": d["cyclic"].get("amplitude"),
         "n_l": d["cyclic"].get("n_l") if d["cyclic"].get("n_l") is not None else
                (f"none in {d['cyclic']['cycles']:.3g}" if d["cyclic"] else None),

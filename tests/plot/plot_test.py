@@ -1,6 +1,7 @@
 """`quicksand plot` on hand-written run directories: the stress plots get a second panel when the
 runs' stress scales differ by more than 10x (a liquefying and a hardening sample), not otherwise;
-summary.csv has a row per run with the sample's homogeneity from its run.json; cyclic runs add
+summary.csv has a row per run with the sample's homogeneity and its share of contacts at their
+caps from its run.json; cyclic runs add
 their two charts and their load and N_L to the summary (a run that did not liquefy says so), and a
 cyclic run's series without the cycle column is refused by name.
 
@@ -17,7 +18,7 @@ import tempfile
 COLUMNS = ("step", "eps_z", "eps_v", "eps_v_cells", "p", "q", "p_eff", "q_eff", "u_b", "cn", "cn_mech")
 
 
-def write_run(path, peak_kpa, homogeneity=None):
+def write_run(path, peak_kpa, homogeneity=None, mobilised=None):
     """A run directory with a series.csv whose p' and q rise linearly to peak_kpa."""
     os.makedirs(path)
     with open(os.path.join(path, "series.csv"), "w", newline="") as f:
@@ -28,7 +29,7 @@ def write_run(path, peak_kpa, homogeneity=None):
             w.writerow([k, 1e-3 * k, 0, 0, s, 0.5 * s, s, 0.5 * s, 0, 3.0, 4.0])
     if homogeneity is not None:
         with open(os.path.join(path, "run.json"), "w") as f:
-            json.dump({"final": {"homogeneity": homogeneity}}, f)
+            json.dump({"final": {"homogeneity": homogeneity, "mobilised_contacts": mobilised}}, f)
 
 
 CYCLIC_COLUMNS = COLUMNS + ("cycle", "sigma_x_min", "sigma_x_max", "sigma_y_min", "sigma_y_max", "sigma_z_min", "sigma_z_max")
@@ -67,7 +68,8 @@ def plot(binary, out, runs, expect_failure=False):
 def main(binary):
     with tempfile.TemporaryDirectory() as work:
         small, large, near = (os.path.join(work, n) for n in ("small", "large", "near"))
-        write_run(small, 6.0, {"centre_ratio": 0.97, "window_spread": 0.21})
+        write_run(small, 6.0, {"centre_ratio": 0.97, "window_spread": 0.21},
+                  {"contacts": 400, "sliding": 250, "rolling": 100, "either": 300})
         write_run(large, 100.0)
         write_run(near, 40.0)
         two = plot(binary, os.path.join(work, "two"), [small, large])
@@ -83,6 +85,8 @@ def main(binary):
             rows = {os.path.basename(r["run"]): r for r in csv.DictReader(f)}
         if rows["small"]["centre_ratio"] != "0.97" or rows["large"]["centre_ratio"] != "none":
             sys.exit(f"plot_test: summary.csv's centre_ratio: {rows}")
+        if rows["small"]["mobilised"] != "0.75" or rows["large"]["mobilised"] != "none":
+            sys.exit(f"plot_test: summary.csv's share of mobilised contacts: {rows}")
         if rows["small"]["n_l"] != "none" or os.path.exists(os.path.join(work, "two", "liquefaction_curve.png")):
             sys.exit(f"plot_test: monotonic runs got a cyclic load or chart: {rows['small']}")
         cyclic_checks(binary, work, small)
