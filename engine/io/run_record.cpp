@@ -81,8 +81,7 @@ nlohmann::json final_measures(const Simulation& s) {
   // The box's strain rate from its walls' speeds (1/s, compression positive): a sample "at rest"
   // by its energies can still be creeping under servo walls.
   std::vector<double> rates;
-  for (int a = 0; a < 3; ++a)
-    rates.push_back((s.box.walls[2 * a].inward_speed + s.box.walls[2 * a + 1].inward_speed) / s.box.length(a));
+  for (int a = 0; a < 3; ++a) rates.push_back(2.0 * s.box.stretch_speed(a) / s.box.length(a));
   nlohmann::json j = {{"kinetic_energy", e.kinetic}, {"elastic_energy", e.contact + e.wall},
                       {"unbalanced_force_ratio", unbalanced_force_ratio(s)},
                       {"coordination", cn.cn}, {"mechanical_coordination", cn.cn_mech},
