@@ -18,6 +18,7 @@ option(QUICKSAND_NATIVE "Compile the engine for the building machine's CPU only 
 # VTK 9.2 every VTK target uses. Without either option nothing uses VTK.
 option(QUICKSAND_WITH_PARAVIEW "Use ParaView 5.11's SDK (its VTK) for the export, render and filters, and build the plugin" OFF)
 option(QUICKSAND_WITH_VTK "Without ParaView: the export, render and filters on the system VTK 9.1" OFF)
+option(QUICKSAND_WITH_PYTHON "Build the Python module (`import quicksand`, pybind11)" ON)
 option(QUICKSAND_WITH_QT "Build the Qt viewer (`quicksand view`) on the ParaView route when Qt 5 is found" ON)
 set(QUICKSAND_USES_VTK OFF)
 if(QUICKSAND_WITH_PARAVIEW OR QUICKSAND_WITH_VTK)
@@ -74,6 +75,10 @@ elseif(QUICKSAND_WITH_VTK)
     InteractionStyle IOImage)
 endif()
 
+if(QUICKSAND_WITH_PYTHON)
+  # The module is a shared object: the static engine it links must be position independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 add_subdirectory(engine)
 if(QUICKSAND_USES_VTK)
   add_subdirectory(export)
@@ -92,6 +97,9 @@ if(QUICKSAND_WITH_QT AND QUICKSAND_WITH_PARAVIEW)
   endif()
 endif()
 add_subdirectory(apps)
+if(QUICKSAND_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(QUICKSAND_BUILD_TESTS OR QUICKSAND_BUILD_BENCH)
   add_subdirectory(tests/support)

@@ -31,7 +31,7 @@
 #ifdef QUICKSAND_HAS_VIEWER
 #include "apps/view_command.hpp"
 #endif
-#include "export/snapshot_writer.hpp"
+#include "export/run_snapshots.hpp"
 #include "render/run_reader.hpp"
 #endif
 
@@ -60,22 +60,8 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   options.stop = &stop_requested;
   options.overwrite = overwrite;
 #ifdef QUICKSAND_HAS_VTK
-  // A run continued in its own directory adds its snapshots to that directory's run.pvd.
-  const bool continues_here = !restart.empty() && quicksand::continues_run(restart, out);
-  quicksand::vtk_export::SnapshotWriter snapshots(out, continues_here);
-  options.outputs.snapshot = [&](const quicksand::Simulation& s) { snapshots.write(s); };
-  options.outputs.resume = [&](double time, bool keep) { return snapshots.resume(time, keep); };
-  // A triaxial run's compression stage writes its own in compression/ (a continued compression
-  // appends to them).
-  const std::filesystem::path compression_dir = std::filesystem::path(out) / "compression";
-  quicksand::vtk_export::SnapshotWriter compression_snapshots(
-      compression_dir, !restart.empty() && quicksand::continues_run(restart, compression_dir));
-  options.compression_outputs.snapshot = [&](const quicksand::Simulation& s) {
-    compression_snapshots.write(s);
-  };
-  options.compression_outputs.resume = [&](double time, bool keep) {
-    return compression_snapshots.resume(time, keep);
-  };
+  quicksand::vtk_export::RunSnapshots snapshots(out, options.restart);
+  snapshots.attach(options);
 #endif
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -89,12 +75,12 @@ int run_command(const std::string& scene_path, const std::string& out, const std
             << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
             << "timing)"
 #ifdef QUICKSAND_HAS_VTK
-            << ", run.pvd (" << snapshots.snapshots() << " VTK snapshots in snapshots/)"
+            << ", run.pvd (" << snapshots.run_snapshots() << " VTK snapshots in snapshots/)"
 #endif
             << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
 #ifdef QUICKSAND_HAS_VTK
-            << (compression_snapshots.snapshots() > 0
-                    ? " (" + std::to_string(compression_snapshots.snapshots()) + " VTK snapshots)"
+            << (snapshots.compression_snapshots() > 0
+                    ? " (" + std::to_string(snapshots.compression_snapshots()) + " VTK snapshots)"
                     : std::string())
 #endif
             << "\n";

@@ -2,6 +2,7 @@
 # written as XML files with a .vtm per snapshot and run.pvd. Engine + VTK IO only; apps link it.
 add_library(quicksand_export STATIC
   datasets.cpp
+  run_snapshots.cpp
   snapshot_writer.cpp
 )
 target_include_directories(quicksand_export PUBLIC ${PROJECT_SOURCE_DIR})

@@ -294,3 +294,17 @@ set_tests_properties(quick_scene.loose PROPERTIES FIXTURES_SETUP quick_loose)
 set_tests_properties(quick_scene.locked PROPERTIES FIXTURES_REQUIRED quick_loose)
 set_tests_properties(quick_scene.mu0_0.1 PROPERTIES FIXTURES_SETUP quick_medium)
 set_tests_properties(quick_scene.cyclic PROPERTIES FIXTURES_REQUIRED quick_medium)
+
+# `import quicksand` (docs/python.md): the module against the command, and the worked example,
+# which shears quick_scene.loose's compressed sample and must record that run's own series.
+if(QUICKSAND_WITH_PYTHON)
+  add_test(NAME python.module COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/module_test.py
+    $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/python_module)
+  add_test(NAME python.example_liquefaction COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/example_test.py
+    ${PROJECT_SOURCE_DIR}/examples/python/liquefaction.py ${quick_runs}/loose ${CMAKE_CURRENT_BINARY_DIR}/python_example)
+  set_tests_properties(python.module python.example_liquefaction PROPERTIES
+    ENVIRONMENT PYTHONPATH=${PROJECT_BINARY_DIR}/python FAIL_REGULAR_EXPRESSION "FAILED")
+  set_tests_properties(python.module PROPERTIES PASS_REGULAR_EXPRESSION "module_test: passed")
+  set_tests_properties(python.example_liquefaction PROPERTIES PASS_REGULAR_EXPRESSION "example_test: passed"
+    FIXTURES_REQUIRED quick_loose TIMEOUT 1200)
+endif()

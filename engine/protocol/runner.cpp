@@ -159,6 +159,7 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::equilibrium: return "equilibrium";
     case RunOutcome::blew_up: return "blew_up";
     case RunOutcome::interrupted: return "interrupted";
+    case RunOutcome::stopped: return "stopped";
     case RunOutcome::axial_strain: return "axial_strain";
     case RunOutcome::liquefied: return "liquefied";
     case RunOutcome::cycles: return "cycles";
@@ -200,6 +201,7 @@ class StageRun {
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
   bool stop_requested();
+  bool callback_stops(std::int64_t k);
   void report_progress(double eps_z);
   void finish();
   void write_run_json();
@@ -359,7 +361,7 @@ bool StageRun::step() {
   }
   if (sim_.step % scene_.check_interval == 0) settle(sim_, scene_, log_);
   write_due_outputs(k);
-  if (stop_requested()) return false;
+  if (stop_requested() || callback_stops(k)) return false;
   if (files_->failed()) {
     if (!series_due()) files_->row(sim_);  // the step it stopped at, as an interrupt does
     return false;
@@ -474,6 +476,17 @@ bool StageRun::stop_requested() {
   result_.outcome = RunOutcome::interrupted;
   result_.message = "interrupted at step " + std::to_string(sim_.step) + "; resume with --restart " +
                     files_->checkpoint_path().string();
+  if (!series_due()) files_->row(sim_);
+  return true;
+}
+
+bool StageRun::callback_stops(std::int64_t k) {
+  const StageOutputs& out = options_.outputs;
+  if (!out.callback || out.callback_interval <= 0 || k % out.callback_interval != 0 || out.callback(sim_))
+    return false;
+  result_.outcome = RunOutcome::stopped;
+  result_.message = "stopped by the callback at step " + std::to_string(sim_.step) +
+                    "; resume with --restart " + files_->checkpoint_path().string();
   if (!series_due()) files_->row(sim_);
   return true;
 }

@@ -20,7 +20,12 @@ namespace quicksand {
 // lengths the run's strains are relative to.
 using SnapshotHook = std::function<void(const Simulation& state)>;
 
-// What a caller writes of a stage beside the engine's own files (apps: its VTK snapshots).
+// Called with a stage's state every StageOutputs::callback_interval steps: a caller's own servo,
+// stop or live plot (the Python module). It may change the state; false stops the stage.
+using StepCallback = std::function<bool(Simulation& state)>;
+
+// What a caller writes of a stage beside the engine's own files (apps: its VTK snapshots), and
+// what it does with the stage as it runs.
 struct StageOutputs {
   // Called at the start of a fresh run and every `[output] snapshot_interval` steps (when > 0),
   // and at the end: with the final state, the state it stopped at on interrupt, or the last good
@@ -32,6 +37,11 @@ struct StageOutputs {
   // wrote after that time (a run killed after its last checkpoint), and at it unless kept, and
   // says whether it holds a snapshot of that time (the run writes it again if not).
   std::function<bool(double time, bool keep_at_time)> resume;
+  // Called after the step's outputs at every multiple of the interval counted from the stage's
+  // start (so a continuation calls it at the same steps); false stops the stage after that step
+  // as an interrupt does (outcome `stopped`, resumable from its checkpoint). Empty: never.
+  StepCallback callback;
+  std::int64_t callback_interval = 0;
 };
 
 struct RunOptions {
@@ -51,7 +61,8 @@ struct RunOptions {
 // run stops after that step with what can still be written (run_files.hpp), resumable from its
 // last checkpoint.
 // liquefied / cycles: a cyclic stage's two ends (CycleWatch).
-enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, output_failed };
+// stopped: the caller's StageOutputs::callback asked to stop.
+enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed };
 
 std::string to_string(RunOutcome o);
 

@@ -111,6 +111,53 @@ TEST(Run, InterruptedRunLeavesACheckpointToResumeFrom) {
   EXPECT_NE(r.message.find("--restart"), std::string::npos);
 }
 
+// The caller's callback (the Python module's): at every multiple of its interval counted from the
+// stage's start, after that step; false stops the stage with its checkpoint, and a continuation
+// calls it at the same steps.
+TEST(Run, CallbackIsCalledAtItsIntervalAndCanStop) {
+  const Scene scene = parse_scene(packing_scene("steps = 300"), "callback.toml");
+  std::vector<std::int64_t> calls;
+  RunOptions o;
+  o.out_dir = scratch("callback");
+  o.outputs.callback_interval = 70;
+  o.outputs.callback = [&](Simulation& s) {
+    calls.push_back(s.step);
+    return s.step < 140;
+  };
+  std::ostringstream log;
+  const RunResult stopped = run_scene(scene, o, log);
+  EXPECT_EQ(stopped.outcome, RunOutcome::stopped);
+  EXPECT_EQ(calls, (std::vector<std::int64_t>{70, 140}));
+  EXPECT_EQ(read_checkpoint((o.out_dir / "checkpoint.h5").string()).step, 140);
+  EXPECT_NE(stopped.message.find("--restart"), std::string::npos);
+  o.restart = o.out_dir / "checkpoint.h5";
+  o.outputs.callback = [&](Simulation& s) {
+    calls.push_back(s.step);
+    return true;
+  };
+  EXPECT_EQ(run_scene(scene, o, log).outcome, RunOutcome::completed);
+  EXPECT_EQ(calls, (std::vector<std::int64_t>{70, 140, 210, 280}));
+  // A new stage from that run's checkpoint (another directory) counts from its own start.
+  const fs::path stopped_at = scratch("callback-stopped");
+  fs::create_directories(stopped_at);
+  calls.clear();
+  o.restart = stopped_at / "checkpoint.h5";
+  o.outputs.callback_interval = 100;
+  o.outputs.callback = [&](Simulation& s) {
+    calls.push_back(s.step);
+    return true;
+  };
+  RunOptions first = o;
+  first.restart.reset();
+  first.out_dir = stopped_at;
+  first.outputs.callback = [](Simulation& s) { return s.step < 140; };
+  first.outputs.callback_interval = 140;
+  ASSERT_EQ(run_scene(scene, first, log).outcome, RunOutcome::stopped);
+  o.out_dir = scratch("callback-new-stage");
+  EXPECT_EQ(run_scene(scene, o, log).outcome, RunOutcome::completed);
+  EXPECT_EQ(calls, (std::vector<std::int64_t>{240, 340, 440}));
+}
+
 TEST(Run, CorruptCheckpointIsNamed) {
   const fs::path dir = scratch("corrupt");
   fs::create_directories(dir);

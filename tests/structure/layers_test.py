@@ -28,8 +28,10 @@ RULES = {
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     # The viewer reads run directories through render/ and measures with the filters' module.
     "gui": (["gui/", "render/"], [r"^CGAL/", r"^hdf5", r"^toml"]),
+    # The Python module wires the engine and the snapshot export, as apps/ does.
+    "python": (["engine/", "export/", "python/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/"]),
 }
-PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "tests/", "bench/")
+PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "python/", "tests/", "bench/")
 SOURCE = re.compile(r"\.(c|cc|cpp|cxx|h|hh|hpp|hxx)$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
@@ -44,7 +46,7 @@ def rule_for(path):
 
 def check(repo):
     broken, seen = [], {folder: 0 for folder in RULES}
-    for top in ("engine", "export", "render", "vtkfilters", "gui"):
+    for top in ("engine", "export", "render", "vtkfilters", "gui", "python"):
         for dirpath, _, files in os.walk(os.path.join(repo, top)):
             for name in sorted(files):
                 if not SOURCE.search(name):
