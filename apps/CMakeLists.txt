@@ -23,6 +23,11 @@ if(QUICKSAND_USES_VTK)
   target_link_libraries(quicksand PRIVATE quicksand_export quicksand_render)
   target_compile_definitions(quicksand PRIVATE QUICKSAND_HAS_VTK)
 endif()
+if(TARGET quicksand_catalyst)
+  # `run --catalyst`: ParaView Catalyst in situ (catalyst/).
+  target_link_libraries(quicksand PRIVATE quicksand_catalyst)
+  target_compile_definitions(quicksand PRIVATE QUICKSAND_HAS_CATALYST)
+endif()
 if(QUICKSAND_BUILDS_VIEWER)
   # `view` opens the Qt viewer (gui/).
   target_sources(quicksand PRIVATE view_command.cpp)

@@ -32,6 +32,9 @@
 #include "apps/view_command.hpp"
 #endif
 #include "export/run_snapshots.hpp"
+#ifdef QUICKSAND_HAS_CATALYST
+#include "catalyst/catalyst_pipeline.hpp"
+#endif
 #include "render/run_reader.hpp"
 #endif
 
@@ -40,8 +43,33 @@ namespace {
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested = true; }
 
-int run_command(const std::string& scene_path, const std::string& out, const std::string& restart,
-                const std::string& from, std::optional<std::uint64_t> seed, bool overwrite) {
+struct RunArgs {
+  std::string scene, out = "out", restart, from;
+  std::optional<std::uint64_t> seed;
+  bool overwrite = false;
+  std::string catalyst;  // a Catalyst script (docs/catalyst.md), handed the state every catalyst_every steps
+  std::int64_t catalyst_every = 1000;
+};
+
+#ifdef QUICKSAND_HAS_CATALYST
+// The Catalyst script on both stages' callbacks: a failing script stops the stage there.
+void attach_catalyst(quicksand::catalyst::CatalystPipeline& catalyst, bool triaxial, std::int64_t every,
+                     quicksand::RunOptions& options) {
+  options.outputs.callback = [&catalyst, triaxial](quicksand::Simulation& s) {
+    return catalyst.execute(s, triaxial ? "shear" : "run");
+  };
+  options.compression_outputs.callback = [&catalyst](quicksand::Simulation& s) {
+    return catalyst.execute(s, "compression");
+  };
+  options.outputs.callback_interval = options.compression_outputs.callback_interval = every;
+}
+#endif
+
+int run_command(const RunArgs& args) {
+  const std::string& scene_path = args.scene;
+  const std::string& out = args.out;
+  const std::string& restart = args.restart;
+  const std::string& from = args.from;
   try {  // a bad QUICKSAND_KERNEL is bad input, said before anything is read or written
     quicksand::default_kernel_level();
   } catch (const std::invalid_argument& e) {
@@ -49,7 +77,7 @@ int run_command(const std::string& scene_path, const std::string& out, const std
     return 2;
   }
   quicksand::Scene scene = quicksand::load_scene(scene_path);
-  if (seed) scene.seed = *seed;
+  if (args.seed) scene.seed = *args.seed;
   if (!from.empty() && !scene.triaxial)
     throw quicksand::SceneError(scene_path + ": --from shears another run's compressed sample: "
                                 "expected a triaxial scene ([compression] and [shear])");
@@ -58,10 +86,25 @@ int run_command(const std::string& scene_path, const std::string& out, const std
   if (!restart.empty()) options.restart = restart;
   options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
   options.stop = &stop_requested;
-  options.overwrite = overwrite;
+  options.overwrite = args.overwrite;
 #ifdef QUICKSAND_HAS_VTK
   quicksand::vtk_export::RunSnapshots snapshots(out, options.restart);
   snapshots.attach(options);
+#endif
+#ifdef QUICKSAND_HAS_CATALYST
+  std::optional<quicksand::catalyst::CatalystPipeline> catalyst;
+  if (!args.catalyst.empty()) {
+    try {  // bad input, said before any step
+      if (args.catalyst_every < 1)
+        throw std::invalid_argument("--catalyst-every: expected a number of steps >= 1, got " +
+                                    std::to_string(args.catalyst_every));
+      catalyst.emplace(args.catalyst);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "quicksand: " << e.what() << "\n";
+      return 2;
+    }
+    attach_catalyst(*catalyst, scene.triaxial.has_value(), args.catalyst_every, options);
+  }
 #endif
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -70,6 +113,12 @@ int run_command(const std::string& scene_path, const std::string& out, const std
                                                                             : std::optional<std::filesystem::path>(from),
                                                std::cerr)
                      : quicksand::run_scene(scene, options, std::cerr);
+#ifdef QUICKSAND_HAS_CATALYST
+  if (catalyst && !catalyst->failure().empty()) {
+    std::cerr << "quicksand: " << catalyst->failure() << "; " << r.message << "\n";
+    return 2;
+  }
+#endif
   std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
             << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
             << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
@@ -174,21 +223,25 @@ int main(int argc, char** argv) {
   app.fallthrough();  // -j also after the subcommand: `quicksand run SCENE -j 2`
 
   auto* run = app.add_subcommand("run", "Run a scene file (TOML) and write its run directory");
-  std::string scene_path, out = "out", restart;
-  run->add_option("scene", scene_path, "scene file (TOML), see scenes/ and docs/scenes.md")->required();
-  run->add_option("-o,--output", out, "run directory to write (created if missing)");
-  run->add_option("--restart", restart,
+  RunArgs run_args;
+  std::string scene_path;
+  run->add_option("scene", run_args.scene, "scene file (TOML), see scenes/ and docs/scenes.md")->required();
+  run->add_option("-o,--output", run_args.out, "run directory to write (created if missing)");
+  run->add_option("--restart", run_args.restart,
                   "continue from a checkpoint.h5 (its grains, contacts and walls; the scene's "
                   "material, walls' control and run settings)");
 
-  std::optional<std::uint64_t> seed;
-  run->add_option("--seed", seed, "replace the scene's seed (the same study on another sample)");
-  std::string from;
-  run->add_option("--from", from,
+  run->add_option("--seed", run_args.seed, "replace the scene's seed (the same study on another sample)");
+  run->add_option("--from", run_args.from,
                   "a triaxial scene: shear the compressed sample of this run directory instead of "
                   "compressing one (its seed, grains and compression must match the scene's)");
-  bool overwrite = false;
-  run->add_flag("--overwrite", overwrite, "replace the run already in the output directory");
+  run->add_flag("--overwrite", run_args.overwrite, "replace the run already in the output directory");
+#ifdef QUICKSAND_HAS_CATALYST
+  run->add_option("--catalyst", run_args.catalyst,
+                  "a ParaView Catalyst script (docs/catalyst.md) handed the state in situ every "
+                  "--catalyst-every steps of each stage, without files");
+  run->add_option("--catalyst-every", run_args.catalyst_every, "steps between Catalyst calls (default 1000)");
+#endif
 
   auto* check = app.add_subcommand("check", "Validate a scene file and print its grains, box and time step");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -227,7 +280,7 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) omp_set_num_threads(threads);
   try {
-    if (run->parsed()) return run_command(scene_path, out, restart, from, seed, overwrite);
+    if (run->parsed()) return run_command(run_args);
     if (check->parsed()) return check_command(scene_path);
     if (measure->parsed()) return measure_command(checkpoint);
     if (plot->parsed()) return quicksand::apps::plot_command(plot_dir, plotted);

@@ -221,4 +221,11 @@ vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s) {
   return data;
 }
 
+std::vector<SnapshotBlock> snapshot_blocks(const Simulation& s) {
+  std::vector<SnapshotBlock> blocks{{"grains", grains_dataset(s)}, {"contacts", contacts_dataset(s)}};
+  if (auto pores = pores_dataset(s)) blocks.push_back({"pores", pores});
+  blocks.push_back({"walls", walls_dataset(s)});
+  return blocks;
+}
+
 }  // namespace quicksand::vtk_export

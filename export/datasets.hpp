@@ -7,9 +7,12 @@
 
 #include <vtkSmartPointer.h>
 
+#include <vector>
+
 #include "engine/io/series.hpp"
 #include "engine/core/simulation.hpp"
 
+class vtkDataSet;
 class vtkPolyData;
 class vtkUnstructuredGrid;
 
@@ -20,5 +23,13 @@ vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s);
 // Null for a dry run (no pore-water term).
 vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s);
 vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s);
+
+// A snapshot's blocks in their order and with their names: grains, contacts, pores (not in a dry
+// run), walls. The snapshot files and the Catalyst channel hold exactly these.
+struct SnapshotBlock {
+  const char* name;
+  vtkSmartPointer<vtkDataSet> data;
+};
+std::vector<SnapshotBlock> snapshot_blocks(const Simulation& s);
 
 }  // namespace quicksand::vtk_export

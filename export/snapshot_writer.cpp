@@ -90,16 +90,13 @@ void SnapshotWriter::write(const Simulation& s) {
   const fs::path pieces = dir_ / "snapshots" / name;
   fs::create_directories(pieces);
   std::vector<std::pair<std::string, std::string>> blocks;  // block name, file relative to the .vtm
-  auto piece = [&](const char* block, const char* extension) {
-    const std::string file = std::string(block) + extension;
-    blocks.emplace_back(block, name + "/" + file);
-    return pieces / file;
-  };
-  write_xml<vtkXMLPolyDataWriter>(piece("grains", ".vtp"), grains_dataset(s).Get());
-  write_xml<vtkXMLPolyDataWriter>(piece("contacts", ".vtp"), contacts_dataset(s).Get());
-  if (const auto pores = pores_dataset(s))
-    write_xml<vtkXMLUnstructuredGridWriter>(piece("pores", ".vtu"), pores.Get());
-  write_xml<vtkXMLPolyDataWriter>(piece("walls", ".vtp"), walls_dataset(s).Get());
+  for (const SnapshotBlock& block : snapshot_blocks(s)) {
+    auto* grid = vtkUnstructuredGrid::SafeDownCast(block.data);
+    const std::string file = std::string(block.name) + (grid ? ".vtu" : ".vtp");
+    blocks.emplace_back(block.name, name + "/" + file);
+    if (grid) write_xml<vtkXMLUnstructuredGridWriter>(pieces / file, grid);
+    else write_xml<vtkXMLPolyDataWriter>(pieces / file, vtkPolyData::SafeDownCast(block.data));
+  }
 
   const std::string vtm = "snapshots/" + name + ".vtm";
   write_atomically(dir_ / vtm, [&](std::ostream& out) {

@@ -295,6 +295,18 @@ set_tests_properties(quick_scene.locked PROPERTIES FIXTURES_REQUIRED quick_loose
 set_tests_properties(quick_scene.mu0_0.1 PROPERTIES FIXTURES_SETUP quick_medium)
 set_tests_properties(quick_scene.cyclic PROPERTIES FIXTURES_REQUIRED quick_medium)
 
+# ParaView Catalyst in situ (docs/catalyst.md): the example script during a wet run against the
+# plugin on the snapshots the run wrote, broken scripts named, Live without a viewer. RUN_SERIAL:
+# its renders and pvbatch open X connections, which fail beside other tests' load (vtkfilters/).
+if(TARGET quicksand_catalyst)
+  add_test(NAME catalyst.in_situ COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/catalyst/catalyst_test.py
+    $<TARGET_FILE:quicksand> $<TARGET_FILE:QuicksandFilters> ${PROJECT_SOURCE_DIR}/examples/catalyst/stress_and_frame.py
+    ${CMAKE_CURRENT_SOURCE_DIR}/catalyst/snapshot_stress.py ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/run_pvbatch.sh
+    ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/catalyst)
+  set_tests_properties(catalyst.in_situ PROPERTIES PASS_REGULAR_EXPRESSION "catalyst_test: passed"
+    FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
+
 # `import quicksand` (docs/python.md): the module against the command, and the worked example,
 # which shears quick_scene.loose's compressed sample and must record that run's own series.
 if(QUICKSAND_WITH_PYTHON)

@@ -28,10 +28,12 @@ RULES = {
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     # The viewer reads run directories through render/ and measures with the filters' module.
     "gui": (["gui/", "render/"], [r"^CGAL/", r"^hdf5", r"^toml"]),
+    # Catalyst hands the export's datasets of a state to ParaView.
+    "catalyst": (["engine/", "export/", "catalyst/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     # The Python module wires the engine and the snapshot export, as apps/ does.
     "python": (["engine/", "export/", "python/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/"]),
 }
-PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "python/", "tests/", "bench/")
+PROJECT_ROOTS = ("engine/", "export/", "render/", "vtkfilters/", "apps/", "gui/", "python/", "catalyst/", "tests/", "bench/")
 SOURCE = re.compile(r"\.(c|cc|cpp|cxx|h|hh|hpp|hxx)$")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
@@ -46,7 +48,7 @@ def rule_for(path):
 
 def check(repo):
     broken, seen = [], {folder: 0 for folder in RULES}
-    for top in ("engine", "export", "render", "vtkfilters", "gui", "python"):
+    for top in ("engine", "export", "render", "vtkfilters", "gui", "python", "catalyst"):
         for dirpath, _, files in os.walk(os.path.join(repo, top)):
             for name in sorted(files):
                 if not SOURCE.search(name):
