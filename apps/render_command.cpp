@@ -58,6 +58,11 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
                             std::stoul(v) > 0;
         return number ? std::string() : "expected last, all or a number of frames >= 1, got " + v;
       });
+  render->add_option("--colormap", args.colourmap,
+                     "auto (default: cool-warm, a diverging map, for the signed pore_pressure and "
+                     "volumetric_strain, centred on 0 or the field's mean; viridis for magnitudes), "
+                     "viridis or cool-warm")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(render::kColourMaps), std::end(render::kColourMaps))));
   render->add_option("--clip", args.clip, "cut the sample at the middle of this axis and look "
                                           "along it (none: the whole sample from +y)")
       ->check(CLI::IsMember({"x", "y", "z", "none"}));
@@ -98,6 +103,7 @@ int render_command(const RenderArgs& args, int argc, char** argv) {
   const auto chosen = choose(all, args.frames);
   render::FrameOptions options;
   options.clip_axis = args.clip == "none" ? -1 : args.clip[0] - 'x';
+  options.colourmap = args.colourmap;
   options.cut_at = args.cut_at;
   if (args.chains_above >= 0.0) options.chain_threshold = args.chains_above;
   if (args.range.size() == 2) {

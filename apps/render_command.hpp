@@ -8,7 +8,7 @@
 namespace quicksand::apps {
 
 struct RenderArgs {
-  std::string run_dir, out_dir = "frames", frames = "last", clip = "y", size = "1024x768";
+  std::string run_dir, out_dir = "frames", frames = "last", clip = "y", size = "1024x768", colourmap = "auto";
   std::vector<std::string> fields;
   std::vector<double> range;        // LO HI: the colour range of every frame; empty: each its own
   double cut_at = 0.5;              // where the cut is, a fraction of the box along its axis

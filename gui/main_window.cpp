@@ -103,6 +103,10 @@ QWidget* MainWindow::build_view_panel(QWidget* parent) {
   auto* form = new QFormLayout(group);
   field_ = new QComboBox(group);
   for (const char* f : render::kFields) field_->addItem(f);
+  colourmap_ = new QComboBox(group);
+  for (const char* c : render::kColourMaps) colourmap_->addItem(c);
+  colourmap_->setToolTip(tr("auto: cool-warm (diverging, centred on 0 or the mean) for pore pressure and "
+                            "volumetric strain, viridis for magnitudes"));
   fix_range_ = new QCheckBox(tr("fixed over time"), group);
   auto* range = new QHBoxLayout;
   for (QDoubleSpinBox*& box : range_) {
@@ -124,6 +128,7 @@ QWidget* MainWindow::build_view_panel(QWidget* parent) {
   chains_->setSingleStep(1e-4);
   chains_->setSpecialValueText(tr("the mean |force|"));
   form->addRow(tr("colour by"), field_);
+  form->addRow(tr("colours"), colourmap_);
   form->addRow(tr("colour range"), fix_range_);
   form->addRow(range);
   form->addRow(tr("view"), clip_);
@@ -134,6 +139,7 @@ QWidget* MainWindow::build_view_panel(QWidget* parent) {
     if (!updating_) set_chain_threshold(v < 0.0 ? std::nullopt : std::optional(v));
   });
   connect(field_, &QComboBox::currentTextChanged, this, [this](const QString& f) { if (!updating_) set_field(f); });
+  connect(colourmap_, &QComboBox::currentTextChanged, this, [this](const QString& c) { if (!updating_) set_colourmap(c); });
   connect(fix_range_, &QCheckBox::toggled, this, [this](bool on) {
     if (updating_) return;
     set_colour_range(on && scene_ ? std::optional(scene_->field_range()) : std::nullopt);
@@ -324,6 +330,11 @@ void MainWindow::set_snapshot(int index) {
 void MainWindow::set_field(const QString& field) {
   state_.field = field.toStdString();
   state_.colour_range.reset();  // another field, other units
+  redraw();
+}
+
+void MainWindow::set_colourmap(const QString& map) {
+  state_.colourmap = map.toStdString();
   redraw();
 }
 
@@ -534,6 +545,7 @@ void MainWindow::update_time_controls() {
   slider_->setRange(0, snapshot_count() - 1);
   slider_->setValue(snapshot_index());
   field_->setCurrentText(QString::fromStdString(state_.field));
+  colourmap_->setCurrentText(QString::fromStdString(state_.colourmap));
   fix_range_->setChecked(state_.colour_range.has_value());
   const std::array<double, 2> range = state_.colour_range ? *state_.colour_range : scene_->field_range();
   for (int k = 0; k < 2; ++k) {

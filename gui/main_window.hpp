@@ -71,6 +71,7 @@ class MainWindow : public QMainWindow {
  public slots:
   void set_snapshot(int index);
   void set_field(const QString& field);
+  void set_colourmap(const QString& map);
   void set_colour_range(const std::optional<std::array<double, 2>>& range);
   void set_clip_axis(int axis);  // 0-2, -1 for no cut
   void set_cut_at(double fraction);  // the cut's place along its axis, 0-1
@@ -138,6 +139,7 @@ class MainWindow : public QMainWindow {
   QComboBox* stage_ = nullptr;
   QAction* stage_action_ = nullptr;  // the stage box's place in the time bar (shown for a triaxial run)
   QComboBox* field_ = nullptr;
+  QComboBox* colourmap_ = nullptr;
   QCheckBox* fix_range_ = nullptr;
   QDoubleSpinBox* range_[2] = {};
   QComboBox* clip_ = nullptr;

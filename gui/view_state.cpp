@@ -35,10 +35,19 @@ struct Reader {
   }
 };
 
-std::string field_names() {
+template <std::size_t N>
+std::string names_of(const char* const (&list)[N]) {
   std::string names;
-  for (const char* f : render::kFields) names += (names.empty() ? "" : ", ") + std::string(f);
+  for (const char* f : list) names += (names.empty() ? "" : ", ") + std::string(f);
   return names;
+}
+
+// One of a list of names, or the key's failure naming them.
+template <std::size_t N>
+std::string one_of(const Reader& r, const json& v, const char* key, const char* const (&list)[N]) {
+  const auto known = std::find(std::begin(list), std::end(list), v.is_string() ? v.get<std::string>() : std::string());
+  if (known == std::end(list)) r.fail(key, "one of " + names_of(list));
+  return *known;
 }
 
 Region parse_region(const Reader& r) {
@@ -76,13 +85,8 @@ ViewState parse(const std::filesystem::path& file, const json& root) {
     if (!v->is_number_integer() || v->get<int>() < -1) r.fail("snapshot", "an index >= 0, or -1 for the newest");
     s.snapshot = v->get<int>();
   }
-  if (const json* v = r.find("field")) {
-    const auto known = std::find(std::begin(render::kFields), std::end(render::kFields),
-                                 v->is_string() ? v->get<std::string>() : std::string());
-    if (known == std::end(render::kFields))
-      r.fail("field", "one of " + field_names());
-    s.field = *known;
-  }
+  if (const json* v = r.find("field")) s.field = one_of(r, *v, "field", render::kFields);
+  if (const json* v = r.find("colourmap")) s.colourmap = one_of(r, *v, "colourmap", render::kColourMaps);
   if (const json* v = r.find("clip_axis")) {
     if (!v->is_number_integer() || v->get<int>() < -1 || v->get<int>() > 2)
       r.fail("clip_axis", "0, 1 or 2 (x, y, z), or -1 for no cut");
@@ -133,7 +137,7 @@ ViewState read_view_state(const std::filesystem::path& file) {
 }
 
 void write_view_state(const ViewState& s, const std::filesystem::path& file) {
-  json root = {{"stage", s.stage.empty() ? "shear" : s.stage}, {"snapshot", s.snapshot}, {"cut_at", s.cut_at}, {"field", s.field}, {"clip_axis", s.clip_axis}};
+  json root = {{"stage", s.stage.empty() ? "shear" : s.stage}, {"snapshot", s.snapshot}, {"cut_at", s.cut_at}, {"field", s.field}, {"colourmap", s.colourmap}, {"clip_axis", s.clip_axis}};
   if (s.colour_range) root["colour_range"] = *s.colour_range;
   if (s.region) root["region"] = region_json(*s.region);
   if (s.picked) root["picked"] = *s.picked;

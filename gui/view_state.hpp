@@ -27,6 +27,7 @@ struct ViewState {
   std::string stage;  // "" the run's own snapshots (a triaxial run's shear), or "compression"
   int snapshot = -1;  // index into the stage's run.pvd; -1 the newest
   std::string field = "pore_pressure";  // one of render::kFields
+  std::string colourmap = "auto";       // one of render::kColourMaps
   std::optional<std::array<double, 2>> colour_range;  // fixed over time; unset: each frame's own
   int clip_axis = 1;                    // 0-2, or -1 for no cut
   double cut_at = 0.5;                  // the cut's place, a fraction of the box along its axis

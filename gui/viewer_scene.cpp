@@ -104,14 +104,15 @@ void ViewerScene::prefetch(std::size_t index) {
 
 void ViewerScene::show(const ViewState& state, vtkRenderWindow* window, int width, int height) {
   const std::size_t index = index_of(state);
-  const FrameKey key{entries_.at(index).vtm, state.field,     state.clip_axis, state.cut_at,
-                     state.colour_range,      state.chain_threshold, width,   height};
+  const FrameKey key{entries_.at(index).vtm, state.field, state.colourmap, state.clip_axis, state.cut_at,
+                     state.colour_range,        state.chain_threshold, width,   height};
   if (!layers_ || !(key == key_)) {
     std::optional<render::SnapshotData> read;
     if (!snapshot_ || snapshot_->vtm != key.vtm) read = take_or_read(key.vtm);
     const render::SnapshotData& data = read ? *read : *snapshot_;
     render::FrameOptions options;
     options.field = state.field;
+    options.colourmap = state.colourmap;
     options.clip_axis = state.clip_axis;
     options.cut_at = state.cut_at;
     options.range = state.colour_range;

@@ -61,7 +61,7 @@ class ViewerScene {
   // What the composed frame depends on.
   struct FrameKey {
     std::filesystem::path vtm;
-    std::string field;
+    std::string field, colourmap;
     int clip_axis = 0;
     double cut_at = 0.5;
     std::optional<std::array<double, 2>> range;

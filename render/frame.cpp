@@ -193,13 +193,9 @@ vtkSmartPointer<vtkLookupTable> ramp(double lo, double hi, double hue_from, doub
   return lut;
 }
 
-// The fields' colours: viridis (matplotlib's), whose lightness rises evenly from dark purple to
-// yellow, so equal steps of the field look equal, unlike a rainbow's bands; sampled at ninths.
-vtkSmartPointer<vtkLookupTable> perceptual(double lo, double hi) {
-  static constexpr double kViridis[9][3] = {
-      {0.267004, 0.004874, 0.329415}, {0.282623, 0.140926, 0.457517}, {0.229739, 0.322361, 0.545706},
-      {0.172719, 0.448791, 0.557885}, {0.127568, 0.566949, 0.550556}, {0.157851, 0.683765, 0.501686},
-      {0.369214, 0.788888, 0.382914}, {0.678489, 0.863742, 0.189503}, {0.993248, 0.906157, 0.143936}};
+// A 256-entry table interpolated linearly between nine colours at eighths of the range.
+using NineColours = double[9][3];
+vtkSmartPointer<vtkLookupTable> table(const NineColours& colours, double lo, double hi) {
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   set_range(lut, lo, hi);
   lut->SetNumberOfTableValues(256);
@@ -207,11 +203,55 @@ vtkSmartPointer<vtkLookupTable> perceptual(double lo, double hi) {
     const double x = 8.0 * k / 255.0;
     const int i = std::min(7, static_cast<int>(x));
     const double f = x - i;
-    lut->SetTableValue(k, (1 - f) * kViridis[i][0] + f * kViridis[i + 1][0],
-                       (1 - f) * kViridis[i][1] + f * kViridis[i + 1][1],
-                       (1 - f) * kViridis[i][2] + f * kViridis[i + 1][2], 1.0);
+    lut->SetTableValue(k, (1 - f) * colours[i][0] + f * colours[i + 1][0],
+                       (1 - f) * colours[i][1] + f * colours[i + 1][1],
+                       (1 - f) * colours[i][2] + f * colours[i + 1][2], 1.0);
   }
   return lut;
+}
+
+// viridis (matplotlib's): its lightness rises evenly from dark purple to yellow, so equal steps
+// of the field look equal, unlike a rainbow's bands. For magnitudes.
+constexpr NineColours kViridis = {
+    {0.267004, 0.004874, 0.329415}, {0.282623, 0.140926, 0.457517}, {0.229739, 0.322361, 0.545706},
+    {0.172719, 0.448791, 0.557885}, {0.127568, 0.566949, 0.550556}, {0.157851, 0.683765, 0.501686},
+    {0.369214, 0.788888, 0.382914}, {0.678489, 0.863742, 0.189503}, {0.993248, 0.906157, 0.143936}};
+// Moreland's cool-warm (ParaView's default map; K. Moreland, "Diverging Color Maps for Scientific
+// Visualization", 2009): blue and red of equal lightness either side of a light grey, for
+// quantities with a meaningful centre (suction against compression, dilation against compaction).
+constexpr NineColours kCoolWarm = {
+    {59 / 255.0, 76 / 255.0, 192 / 255.0},   {98 / 255.0, 130 / 255.0, 234 / 255.0},
+    {141 / 255.0, 176 / 255.0, 254 / 255.0}, {184 / 255.0, 208 / 255.0, 249 / 255.0},
+    {221 / 255.0, 221 / 255.0, 221 / 255.0}, {245 / 255.0, 196 / 255.0, 173 / 255.0},
+    {244 / 255.0, 154 / 255.0, 123 / 255.0}, {222 / 255.0, 96 / 255.0, 77 / 255.0},
+    {180 / 255.0, 4 / 255.0, 38 / 255.0}};
+
+}  // namespace
+
+bool is_signed_field(std::string_view field) { return field == "pore_pressure" || field == "volumetric_strain"; }
+
+vtkSmartPointer<vtkLookupTable> field_colours(const std::string& field, const std::string& colourmap,
+                                              const std::optional<std::array<double, 2>>& fixed,
+                                              double lo, double hi, double mean) {
+  const bool cool_warm = colourmap == "cool-warm" || (colourmap == "auto" && is_signed_field(field));
+  if (fixed) return table(cool_warm ? kCoolWarm : kViridis, (*fixed)[0], (*fixed)[1]);
+  if (!cool_warm) return table(kViridis, lo, hi);
+  const double centre = lo < 0.0 && hi > 0.0 ? 0.0 : mean;
+  const double half = std::max(hi - centre, centre - lo);
+  return table(kCoolWarm, centre - half, centre + half);
+}
+
+namespace {
+
+// The mean of a scalar array, or of a vector array's magnitudes (what its colours show).
+double mean_of(vtkDataArray* a) {
+  double sum = 0.0;
+  for (vtkIdType k = 0; k < a->GetNumberOfTuples(); ++k) {
+    double s = 0.0;
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c) s += a->GetComponent(k, c) * a->GetComponent(k, c);
+    sum += a->GetNumberOfComponents() == 1 ? a->GetComponent(k, 0) : std::sqrt(s);
+  }
+  return a->GetNumberOfTuples() ? sum / static_cast<double>(a->GetNumberOfTuples()) : 0.0;
 }
 
 double magnitude_range_max(vtkDataArray* a) {
@@ -263,8 +303,7 @@ void require_arrays(const SnapshotData& snap, const std::string& field) {
 // Grains as shaded spheres: with a cut, those below the cut plane in one half of the view, so
 // that the cut face shows the inside of the packing. A grain field colours them (its colours go
 // to `field_lut`); with a pore field they stay grey. The grains drawn go to `grains`.
-vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, const std::string& field,
-                                      const std::optional<std::array<double, 2>>& range,
+vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, const FrameOptions& options,
                                       vtkSmartPointer<vtkLookupTable>& field_lut,
                                       vtkSmartPointer<vtkPolyData>& grains) {
   grains = snap.grains;
@@ -277,12 +316,14 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
   mapper->SetSplatShaderCode(kSphereSplat);
   mapper->EmissiveOff();
   mapper->SetTriangleScale(1.0f);  // the splat is a disc of the radius: no fragments to discard around it
+  const std::string& field = options.field;
   if (is_pore_field(field)) {
     mapper->ScalarVisibilityOff();
   } else {
     vtkDataArray* a = snap.grains->GetPointData()->GetArray(field.c_str());
     const double hi = a->GetNumberOfComponents() == 1 ? a->GetRange(0)[1] : magnitude_range_max(a);
-    field_lut = range ? perceptual((*range)[0], (*range)[1]) : perceptual(0.0, hi);
+    // A grain field is a magnitude or a count: its range starts at 0.
+    field_lut = field_colours(field, options.colourmap, options.range, 0.0, hi, mean_of(a));
     if (a->GetNumberOfComponents() > 1) field_lut->SetVectorModeToMagnitude();
     mapper->SetLookupTable(field_lut);
     mapper->SetScalarModeToUsePointFieldData();
@@ -298,15 +339,16 @@ vtkSmartPointer<vtkActor> grain_actor(const SnapshotData& snap, const View& v, c
 
 // The pore cells sliced on the cut plane, in the other half of the view, coloured by the pore
 // field (its colours go to `field_lut`) or else by partition.
-vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View& v, const std::string& field,
-                                           const std::optional<std::array<double, 2>>& fixed,
+vtkSmartPointer<vtkActor> pore_slice_actor(const SnapshotData& snap, const View& v, const FrameOptions& options,
                                            vtkSmartPointer<vtkLookupTable>& field_lut) {
+  const std::string& field = options.field;
   const char* cell_field = is_pore_field(field) ? field.c_str() : "partition";
   const auto half = keep_side(slice(snap.pores, v.cut, v.cut_plane()), v.across, v.middle(v.across), true);
-  const double* range = snap.pores->GetCellData()->GetArray(cell_field)->GetRange(0);
-  const auto lut = field == "partition" || !is_pore_field(field) ? partition_colours(range[1])
-                   : fixed                    ? perceptual((*fixed)[0], (*fixed)[1])
-                                              : perceptual(range[0], range[1]);
+  vtkDataArray* values = snap.pores->GetCellData()->GetArray(cell_field);
+  const double* range = values->GetRange(0);
+  const auto lut = field == "partition" || !is_pore_field(field)
+                       ? partition_colours(range[1])
+                       : field_colours(field, options.colourmap, options.range, range[0], range[1], mean_of(values));
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(half);
   mapper->SetLookupTable(lut);
@@ -428,10 +470,10 @@ FrameLayers compose_frame(const SnapshotData& snap, const FrameOptions& options)
   vtkSmartPointer<vtkLookupTable> field_lut;
   vtkSmartPointer<vtkPolyData> grains_shown;
   double chain_threshold = 0.0;
-  renderer->AddActor(grain_actor(snap, view, options.field, options.range, field_lut, grains_shown));
+  renderer->AddActor(grain_actor(snap, view, options, field_lut, grains_shown));
   renderer->AddActor(wall_actor(snap));
   if (view.cut >= 0) {
-    if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options.field, options.range, field_lut));
+    if (snap.pores) renderer->AddActor(pore_slice_actor(snap, view, options, field_lut));
     chain_threshold = add_force_chains(snap, view, options, font, renderer, overlay);
   }
   if (field_lut) overlay->AddActor2D(colour_bar(field_lut, title_of(options.field), false, font));

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "render/run_reader.hpp"
 
+class vtkLookupTable;
 class vtkPolyData;
 class vtkRenderWindow;
 class vtkRenderer;
@@ -25,10 +27,16 @@ inline constexpr const char* kFields[] = {"pore_pressure", "partition", "volumet
                                           "velocity", "force", "radius", "angular_velocity", "torque",
                                           "wall_contacts"};
 
+// The fields' colour maps (`render --colormap`, the viewer's colouring): "auto" gives the signed
+// fields (pore_pressure, volumetric_strain) the diverging cool-warm map and the magnitudes viridis;
+// partitions keep their own colours whatever is asked.
+inline constexpr const char* kColourMaps[] = {"auto", "viridis", "cool-warm"};
+
 struct FrameOptions {
   std::string field = "pore_pressure";
+  std::string colourmap = "auto";  // one of kColourMaps
   // The field's colour range, the same for every frame of a series; unset: the frame's own range
-  // (from 0 for a grain field). Partitions keep their own colours.
+  // (from 0 for a grain field on viridis; about its centre on cool-warm: docs/commands.md).
   std::optional<std::array<double, 2>> range;
   int clip_axis = 1;  // 0-2: cut the sample across this axis and look along it; -1: no cut
   double cut_at = 0.5;  // where along that axis, as a fraction of the box (0.5: the middle)
@@ -36,6 +44,17 @@ struct FrameOptions {
   std::optional<double> chain_threshold;
   int width = 1024, height = 768;
 };
+
+// Whether a field is signed about a meaningful centre (pore pressure: suction or compression;
+// volumetric strain: dilation or compaction), which "auto" colours cool-warm.
+bool is_signed_field(std::string_view field);
+// The field's colours for `colourmap` over a fixed range, or over the data's [lo, hi] with their
+// mean: viridis over [lo, hi]; cool-warm (Moreland's diverging map) centred on 0 where the data
+// straddle it, else on their mean, and as wide as the larger deviation either side, so its grey
+// is the centre and equal deviations look equally deep. 256 entries.
+vtkSmartPointer<vtkLookupTable> field_colours(const std::string& field, const std::string& colourmap,
+                                              const std::optional<std::array<double, 2>>& fixed,
+                                              double lo, double hi, double mean);
 
 // A window for offscreen frames on an open X display (Display*, see x_display.hpp).
 vtkSmartPointer<vtkRenderWindow> offscreen_window(void* display);

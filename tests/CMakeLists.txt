@@ -58,7 +58,7 @@ if(QUICKSAND_USES_VTK)
   quicksand_test(test_snapshot_files export/snapshot_files_test.cpp)
   target_link_libraries(test_snapshot_files PRIVATE quicksand_export VTK::IOXML)
   quicksand_test(test_render render/render_test.cpp)
-  target_link_libraries(test_render PRIVATE VTK::IOXML VTK::IOImage)
+  target_link_libraries(test_render PRIVATE quicksand_render VTK::IOXML VTK::IOImage VTK::CommonCore)
   target_compile_definitions(test_render PRIVATE QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
   add_dependencies(test_render quicksand)
 endif()
@@ -100,9 +100,9 @@ endfunction()
 set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli)
 
 quicksand_cli(cli.help 0 "run.*check" --help)
-# A bad command line is bad input (exit 2), with CLI11's message.
-quicksand_cli(cli.bad_option 2 "--frames: expected last, all or a number of frames >= 1, got 0"
-  render . --frames 0)
+# A bad command line is bad input (exit 2), with CLI11's message (in every build: `render` and its
+# options need VTK, below).
+quicksand_cli(cli.bad_option 2 "Could not convert: --threads = x" check tiny_compress.toml -j x)
 quicksand_cli(cli.no_subcommand 2 "A subcommand is required")
 quicksand_cli(cli.check 0 "valid; 60 grains.*dt_crit" check tiny_compress.toml)
 # The global -j also after the subcommand (docs/commands.md writes it there).
@@ -156,6 +156,14 @@ if(QUICKSAND_BUILDS_VIEWER)
     view . --state bad_view_state.json --screenshot ${cli_out}/view.png)
   quicksand_cli(cli.view_not_a_run 2 "no_such_run: not a directory: expected a run directory"
     view no_such_run --screenshot ${cli_out}/view.png)
+  quicksand_cli(cli.render_bad_frames 2 "--frames: expected last, all or a number of frames >= 1, got 0"
+    render . --frames 0)
+  quicksand_cli(cli.render_bad_colormap 2 "--colormap: rainbow not in \\{auto,viridis,cool-warm\\}"
+    render . --colormap rainbow)
+  # Every colour map draws (the viewer test checks the ranges; render_test the maps themselves).
+  quicksand_cli(cli.render_colormaps 0 "pore_pressure_step_0000000200.png"
+    render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --colormap cool-warm --field pore_pressure volumetric_strain
+    --size 320x240 -o ${cli_out}/frames_cool_warm)
   quicksand_cli(cli.render_range_inverted 2 "--range 5 1: expected LO below HI"
     render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --range 5 1 -o ${cli_out}/frames_range)
   quicksand_cli(cli.render_cut_at_outside 2 "--cut-at: Value 1.5 not in range 0.000000 to 1.000000"
@@ -165,7 +173,7 @@ if(QUICKSAND_BUILDS_VIEWER)
     render ${CMAKE_CURRENT_BINARY_DIR}/gui/run --frames all --range -10 10 --cut-at 0.3 --chains-above 0.02
     --size 320x240 -o ${cli_out}/frames_film)
   set_tests_properties(cli.render_range_inverted cli.render_cut_at_outside cli.render_fixed_range
-    PROPERTIES FIXTURES_REQUIRED viewer_run)
+    cli.render_colormaps PROPERTIES FIXTURES_REQUIRED viewer_run)
   quicksand_cli(cli.view_window_needs_screenshot 2 "--window requires --screenshot" view . --window)
   # The whole window, panels included, of the viewer test's run.
   quicksand_cli(cli.view_window_screenshot 0 "view_window.png"

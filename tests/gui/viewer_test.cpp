@@ -426,9 +426,17 @@ class ViewerTest : public QObject {
 
     w.set_field("volumetric_strain");
     QVERIFY2(w.status_text().isEmpty(), qPrintable(w.status_text()));
+    // A signed field on the default (auto) colours: cool-warm centred on 0, which the strains
+    // straddle, as wide as the larger side; on viridis, the data's own range.
     const double* strain = snap.pores->GetCellData()->GetArray("volumetric_strain")->GetRange(0);
+    QVERIFY(strain[0] < 0.0 && strain[1] > 0.0);
+    const double half = std::max(-strain[0], strain[1]);
+    QCOMPARE(w.scene()->field_range()[0], -half);
+    QCOMPARE(w.scene()->field_range()[1], half);
+    w.set_colourmap("viridis");
     QCOMPARE(w.scene()->field_range()[0], strain[0]);
     QCOMPARE(w.scene()->field_range()[1], strain[1]);
+    w.set_colourmap("auto");
     w.set_field("radius");
     QCOMPARE(w.scene()->field_range()[1], snap.grains->GetPointData()->GetArray("radius")->GetRange(0)[1]);
     for (const char* f : quicksand::render::kFields) {

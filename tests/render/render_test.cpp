@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vtkImageData.h>
+#include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 #include <vtkPointData.h>
@@ -13,11 +14,14 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "render/frame.hpp"
 
 namespace {
 
@@ -139,3 +143,80 @@ TEST_F(Render, NoDisplayAndNoXvfbIsAClearError) {
 }
 
 }  // namespace
+
+// The colour maps (`render --colormap`, docs/commands.md): perceptual, and centred where a signed
+// field's meaning changes.
+namespace colours {
+
+// CIE L* of an sRGB colour (D65): what "equally light" means for the maps.
+double lightness(const double rgb[3]) {
+  auto linear = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const double y = 0.2126 * linear(rgb[0]) + 0.7152 * linear(rgb[1]) + 0.0722 * linear(rgb[2]);
+  return y > 216.0 / 24389.0 ? 116.0 * std::cbrt(y) - 16.0 : y * 24389.0 / 27.0;
+}
+
+std::array<double, 3> colour(vtkLookupTable* lut, double value) {
+  std::array<double, 3> rgb{};
+  lut->GetColor(value, rgb.data());
+  return rgb;
+}
+
+bool near(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  for (int c = 0; c < 3; ++c)
+    if (std::abs(a[c] - b[c]) > 1.0 / 255.0) return false;
+  return true;
+}
+
+}  // namespace colours
+
+TEST(ColourMaps, SignedFieldsAreDivergingAboutTheirCentre) {
+  using quicksand::render::field_colours;
+  const std::array<double, 3> grey{221 / 255.0, 221 / 255.0, 221 / 255.0}, blue{59 / 255.0, 76 / 255.0, 192 / 255.0},
+      red{180 / 255.0, 4 / 255.0, 38 / 255.0};
+  // Pore pressure all above 0 (a liquefying sample): centred on its mean, as wide as the larger side.
+  auto lut = field_colours("pore_pressure", "auto", std::nullopt, 1000.0, 5000.0, 4000.0);
+  EXPECT_EQ(lut->GetTableRange()[0], 1000.0);
+  EXPECT_EQ(lut->GetTableRange()[1], 7000.0);
+  EXPECT_TRUE(colours::near(colours::colour(lut, 4000.0), grey));
+  EXPECT_TRUE(colours::near(colours::colour(lut, 1000.0), blue));
+  // Strains either side of 0: centred on 0.
+  lut = field_colours("volumetric_strain", "auto", std::nullopt, -2e-3, 1e-3, -1e-4);
+  EXPECT_EQ(lut->GetTableRange()[0], -2e-3);
+  EXPECT_EQ(lut->GetTableRange()[1], 2e-3);
+  EXPECT_TRUE(colours::near(colours::colour(lut, 0.0), grey));
+  EXPECT_TRUE(colours::near(colours::colour(lut, 2e-3), red));
+  // Magnitudes: viridis over the data, from dark purple.
+  lut = field_colours("coordination", "auto", std::nullopt, 0.0, 8.0, 4.0);
+  EXPECT_EQ(lut->GetTableRange()[1], 8.0);
+  EXPECT_TRUE(colours::near(colours::colour(lut, 0.0), {0.267004, 0.004874, 0.329415}));
+  // Asked for: the map named, over a fixed range exactly.
+  lut = field_colours("pore_pressure", "viridis", std::nullopt, 1000.0, 5000.0, 4000.0);
+  EXPECT_EQ(lut->GetTableRange()[0], 1000.0);
+  EXPECT_EQ(lut->GetTableRange()[1], 5000.0);
+  lut = field_colours("velocity", "cool-warm", std::array{-1.0, 3.0}, 0.0, 9.0, 1.0);
+  EXPECT_EQ(lut->GetTableRange()[0], -1.0);
+  EXPECT_TRUE(colours::near(colours::colour(lut, 1.0), grey));
+}
+
+TEST(ColourMaps, LightnessDoesNotInventFeatures) {
+  using quicksand::render::field_colours;
+  // viridis: L* rises along its 256 entries (no band looks like an edge); cool-warm: L* rises to
+  // the centre and falls after it, its two ends within 5 of each other (equal deviations, equally
+  // deep). The table holds 8-bit colours: a step may hold or dip by their rounding (0.1 in L*),
+  // every 8 steps must move.
+  auto viridis = field_colours("coordination", "viridis", std::nullopt, 0.0, 255.0, 0.0);
+  auto cool_warm = field_colours("volumetric_strain", "cool-warm", std::array{0.0, 255.0}, 0.0, 255.0, 0.0);
+  ASSERT_EQ(viridis->GetNumberOfTableValues(), 256);
+  ASSERT_EQ(cool_warm->GetNumberOfTableValues(), 256);
+  auto l = [](vtkLookupTable* lut, int k) { return colours::lightness(lut->GetTableValue(k)); };
+  constexpr double kRounding = 0.1;
+  for (int k = 1; k < 256; ++k) {
+    EXPECT_GT(l(viridis, k), l(viridis, k - 1) - kRounding) << k;
+    if (k >= 8) EXPECT_GT(l(viridis, k), l(viridis, k - 8)) << k;
+    if (k <= 127) EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 1) - kRounding) << k;
+    if (k >= 8 && k <= 127) EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
+    if (k > 128) EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 1) + kRounding) << k;
+    if (k >= 136) EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
+  }
+  EXPECT_NEAR(l(cool_warm, 0), l(cool_warm, 255), 5.0);
+}
