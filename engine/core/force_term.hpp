@@ -17,8 +17,10 @@ class ForceTerm {
   virtual const char* name() const = 0;
   // Adds to force[grain] and to the walls' force (and to their elastic_force, for a static push
   // the servo must balance); reads the walls' positions. Threaded from threaded_from grains on.
-  virtual void add_forces(const Grains& g, Box& box, std::span<Vec3> force,
-                          std::size_t threaded_from) = 0;
+  // `dt` (s): the time since the last evaluation, over which a term with a state of its own (the
+  // draining pore water) advances it; 0 when the same state is evaluated again.
+  virtual void add_forces(const Grains& g, Box& box, std::span<Vec3> force, std::size_t threaded_from,
+                          double dt) = 0;
   // Largest stiffness seen by one grain over that grain's mass, 1/s^2.
   virtual double max_stiffness_over_mass(const Grains& g) const = 0;
   virtual double energy() const = 0;  // J, stored by the term

@@ -16,7 +16,11 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       cells_per_part_(record.cells_per_part),
       seed_(record.seed),
       stiffness_over_mass_(record.stiffness_over_mass),
-      wall_cells_in_layer_(record.wall_cells_in_layer) {
+      wall_cells_in_layer_(record.wall_cells_in_layer),
+      hydraulic_conductivity_(record.hydraulic_conductivity),
+      drained_walls_(record.drained_walls) {
+  if (hydraulic_conductivity_ > 0.0)
+    constraint_.drain(std::move(record.network), std::move(record.water), record.drained);
   // The contacts' kernel level (QUICKSAND_KERNEL) sets the pore loops': the same bits either way.
   const KernelLevel level = default_kernel_level();
   constraint_.use_avx2(level == KernelLevel::x86_64_v3 || level == KernelLevel::x86_64_v4);
@@ -25,8 +29,8 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
 }
 
 void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
-                               std::size_t threaded_from) {
-  constraint_.add_forces(g.position, box.volume(), force, threaded_from);
+                               std::size_t threaded_from, double dt) {
+  constraint_.add_forces(g.position, box.volume(), force, threaded_from, dt);
   if (!constraint_.has_boundary_layer()) return;
   // E_L = Kw (V_L - V0_L)^2 / (2 V0_L) with dV_L = A_w per unit outward move of wall w.
   for (int w = 0; w < Box::kWalls; ++w) {
@@ -40,6 +44,14 @@ PoreWaterRecord PoreWaterTerm::record() const {
   PoreWaterRecord r{constraint_.mesh(), std::nullopt, constraint_.kw(), cells_per_part_, seed_,
                     stiffness_over_mass_, wall_cells_in_layer_};
   if (constraint_.has_boundary_layer()) r.layer_reference_volume = constraint_.layer_reference_volume();
+  if (const pore::FlowNetwork* network = constraint_.flow_network()) {
+    r.hydraulic_conductivity = hydraulic_conductivity_;
+    r.drained_walls = drained_walls_;
+    r.network = *network;
+    const auto parts = constraint_.n_parts() + (constraint_.has_boundary_layer() ? 1 : 0);
+    for (std::int32_t p = 0; p < parts; ++p) r.water.push_back(constraint_.water(p));
+    r.drained = constraint_.drained_water();
+  }
   return r;
 }
 
@@ -65,6 +77,15 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   r.cells_per_part = spec.cells_per_part;
   r.seed = spec.seed;
   r.wall_cells_in_layer = spec.wall_cells_in_layer;
+  // Drainage needs a pressure to flow by (Kw > 0); its network is the geometry of this state.
+  if (spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0) {
+    std::array<double, Box::kWalls> planes{};
+    for (int w = 0; w < Box::kWalls; ++w) planes[w] = box.walls[w].position;
+    r.hydraulic_conductivity = spec.hydraulic_conductivity;
+    r.drained_walls = spec.drained_walls;
+    r.network = pore::flow_network(r.mesh, g.position, spec.hydraulic_conductivity / kWaterUnitWeight,
+                                   spec.drained_walls, planes, spec.boundary_layer);
+  }
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
   term->stiffness_over_mass_ = term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
@@ -82,8 +103,11 @@ PoreMeasures pore_measures(const Simulation& s) {
   if (!water) return {};
   const pore::PoreConstraint& c = water->constraint();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
+  const std::int32_t parts = c.n_parts() + (c.has_boundary_layer() ? 1 : 0);
+  double stored = 0.0;
+  for (std::int32_t p = 0; p < parts; ++p) stored += c.water(p);
   return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
-          c.energy()};
+          c.energy(), stored, c.drained_water()};
 }
 
 InversionWatch::InversionWatch(const Simulation& s) {
@@ -117,8 +141,9 @@ std::vector<PoreCellRecord> pore_records(const Simulation& s) {
   std::vector<PoreCellRecord> out(c.n_cells());
   for (std::size_t k = 0; k < out.size(); ++k) {
     const double v = c.cell_volume(k), v0 = mesh.reference_volume[k];
-    out[k] = {mesh.cells[k], mesh.part[k], c.part_pressure(mesh.part[k]), 1.0 - v / v0, v, v0,
-              v <= 0.0};
+    const std::int32_t p = mesh.part[k];
+    out[k] = {mesh.cells[k], p, c.part_pressure(p), 1.0 - v / v0, v, v0, v <= 0.0,
+              c.water(p) / c.part_reference_volume(p) - 1.0, c.inflow(p)};
   }
   return out;
 }

@@ -32,7 +32,17 @@ struct PoreWaterSpec {
   // radius from it) left out of the parts, their water in the boundary layer: the flat cells
   // along the walls whose stiffness sets the wet time step (docs/stability.md). Needs the layer.
   bool wall_cells_in_layer = false;
+  // Drainage (docs/physics.md section 3): the hydraulic conductivity K (m/s; 0, the default: every
+  // part undrained, the paper's model), its water flowing between the parts at (K / gamma_w) A / L
+  // times their pressure difference, and out through the walls of `drained_walls` (bit w for wall
+  // w) at u = 0. Drained walls need the hull-only mesh (boundary_layer = false).
+  double hydraulic_conductivity = 0.0;
+  std::uint8_t drained_walls = 0;
 };
+
+// gamma_w = rho_w g, N/m^3 (water at 1000 kg/m^3, g = 9.81 m/s^2): K / gamma_w is the mobility
+// k / mu of Darcy's law, m^2 / (Pa s).
+inline constexpr double kWaterUnitWeight = 9810.0;
 
 // The term as plain data: the mesh with its partition and reference volumes (a restart must reuse
 // them: rebuilding would act as a drainage event), the boundary layer's reference volume V0_L
@@ -46,6 +56,14 @@ struct PoreWaterRecord {
   int seed = 0;                      // METIS seed
   double stiffness_over_mass = 0.0;  // 1/s^2
   bool wall_cells_in_layer = false;  // built with wall_cells = "layer" (a restart must ask the same)
+  // Drainage: K (m/s; 0 undrained, the rest then empty), the drained walls, the flow network of
+  // the geometry the mesh was built on, the water each part stores (m^3, the layer's last) and
+  // the water drained so far (m^3).
+  double hydraulic_conductivity = 0.0;
+  std::uint8_t drained_walls = 0;
+  pore::FlowNetwork network;
+  std::vector<double> water;
+  double drained = 0.0;
 };
 
 // A grain touches a wall when its centre lies within kWallTouch times its radius of it (a grain at
@@ -71,8 +89,8 @@ class PoreWaterTerm final : public ForceTerm {
   const char* name() const override { return "pore_water"; }
   // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
   // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
-  void add_forces(const Grains& g, Box& box, std::span<Vec3> force,
-                  std::size_t threaded_from) override;
+  void add_forces(const Grains& g, Box& box, std::span<Vec3> force, std::size_t threaded_from,
+                  double dt) override;
   // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
   // and a restart must choose the same one to continue bit-identically. The bound moves with the
   // strain only as much as the cell volumes do (small, docs/physics.md section 3).
@@ -83,6 +101,8 @@ class PoreWaterTerm final : public ForceTerm {
   double cells_per_part() const { return cells_per_part_; }
   int seed() const { return seed_; }
   bool wall_cells_in_layer() const { return wall_cells_in_layer_; }
+  double hydraulic_conductivity() const { return hydraulic_conductivity_; }
+  std::uint8_t drained_walls() const { return drained_walls_; }
   PoreWaterRecord record() const;
 
  private:
@@ -91,6 +111,8 @@ class PoreWaterTerm final : public ForceTerm {
   int seed_;
   double stiffness_over_mass_;
   bool wall_cells_in_layer_;
+  double hydraulic_conductivity_;
+  std::uint8_t drained_walls_;
 };
 
 // The simulation's pore-water term, or null for a dry run.
@@ -107,6 +129,9 @@ struct PoreMeasures {
   double u_b = 0.0;
   std::size_t inverted_cells = 0;  // cells with V <= 0
   double energy = 0.0;             // J, stored in the water
+  // m^3: the water the parts store (sum W_P, the layer's included), and what has drained out;
+  // their sum is constant (drainage conserves water).
+  double water = 0.0, drained = 0.0;
 };
 PoreMeasures pore_measures(const Simulation& s);
 
@@ -136,6 +161,10 @@ struct PoreCellRecord {
   double volume = 0.0;              // V, m^3, signed
   double reference_volume = 0.0;    // V0, m^3
   bool inverted = false;            // V <= 0
+  // Its part's water: stored change (W_P - V0_P) / V0_P (0 undrained; < 0 drained out), and net
+  // inflow over the last step (m^3/s).
+  double water_change = 0.0;
+  double inflow = 0.0;
 };
 // Every cell in mesh order; empty for a dry run.
 std::vector<PoreCellRecord> pore_records(const Simulation& s);

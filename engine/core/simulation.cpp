@@ -195,7 +195,7 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
     return report_.contacts;
   }
   box.add_contact_forces(grains, material, threaded_from);
-  for (auto& term : force_terms) term->add_forces(grains, box, grains.force, threaded_from);
+  for (auto& term : force_terms) term->add_forces(grains, box, grains.force, threaded_from, spring_dt);
   const std::int64_t n = static_cast<std::int64_t>(grains.size());
 #pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(threaded_from))
   for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));

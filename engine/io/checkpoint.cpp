@@ -19,6 +19,30 @@ using Reader = hdf5::Reader<CheckpointError>;
 using hdf5::Handle;
 using hdf5::silence_hdf5;
 
+// Drainage (docs/run_directory.md): the group pore_water/drainage, absent for undrained parts.
+void write_drainage(Writer& w, const PoreWaterRecord& pw) {
+  const pore::FlowNetwork& n = pw.network;
+  std::vector<std::int32_t> pairs, outlet_parts;
+  std::vector<double> pair_conductance, outlet_conductance;
+  for (const pore::FlowNetwork::Pair& e : n.pairs) {
+    pairs.insert(pairs.end(), {e.p, e.q});
+    pair_conductance.push_back(e.conductance);
+  }
+  for (const pore::FlowNetwork::Outlet& o : n.outlets) {
+    outlet_parts.push_back(o.part);
+    outlet_conductance.push_back(o.conductance);
+  }
+  w.group("pore_water/drainage");
+  w.attribute("pore_water/drainage/hydraulic_conductivity", pw.hydraulic_conductivity);
+  w.attribute("pore_water/drainage/drained_walls", std::int64_t{pw.drained_walls});
+  w.attribute("pore_water/drainage/drained", pw.drained);
+  w.dataset("pore_water/drainage/pairs", H5T_NATIVE_INT32, pairs.data(), n.pairs.size(), 2);
+  w.doubles("pore_water/drainage/pair_conductance", pair_conductance);
+  w.dataset("pore_water/drainage/outlet_parts", H5T_NATIVE_INT32, outlet_parts.data(), outlet_parts.size(), 0);
+  w.doubles("pore_water/drainage/outlet_conductance", outlet_conductance);
+  w.doubles("pore_water/drainage/water", pw.water);
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const SavedState& saved) {
@@ -105,11 +129,46 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
       w.attribute("pore_water/boundary_layer", std::int64_t{pw.layer_reference_volume.has_value()});
       w.attribute("pore_water/layer_reference_volume", pw.layer_reference_volume.value_or(0.0));
       w.attribute("pore_water/wall_cells_in_layer", std::int64_t{pw.wall_cells_in_layer});
+      if (pw.hydraulic_conductivity > 0.0) write_drainage(w, pw);
     }
   });
 }
 
 namespace {
+
+
+// The drainage group of pore_water (write_drainage), checked against the mesh's parts.
+void read_drainage(Reader& r, PoreWaterRecord& pw) {
+  const std::string g = "pore_water/drainage/";
+  const std::int64_t parts = pw.mesh.n_parts + (pw.layer_reference_volume ? 1 : 0);
+  pw.hydraulic_conductivity = r.number(g + "hydraulic_conductivity");
+  if (!(pw.hydraulic_conductivity > 0.0) || !std::isfinite(pw.hydraulic_conductivity))
+    r.fail(g + "hydraulic_conductivity", "a finite conductivity > 0 (m/s)");
+  const std::int64_t walls = r.integer(g + "drained_walls");
+  if (walls < 0 || walls >= 64) r.fail(g + "drained_walls", "a set of the six walls (bits 0-5)");
+  pw.drained_walls = static_cast<std::uint8_t>(walls);
+  pw.drained = r.number(g + "drained");
+  const auto pairs = r.dataset<std::int32_t>(g + "pairs", H5T_NATIVE_INT32, -1, 2, 2);
+  const auto pair_conductance = r.doubles(g + "pair_conductance", static_cast<long long>(pairs.size() / 2));
+  const auto outlets = r.dataset<std::int32_t>(g + "outlet_parts", H5T_NATIVE_INT32, -1, 0, 1);
+  const auto outlet_conductance = r.doubles(g + "outlet_conductance", static_cast<long long>(outlets.size()));
+  pw.water = r.doubles(g + "water", parts);
+  auto positive = [](double c) { return c > 0.0 && std::isfinite(c); };
+  for (std::size_t k = 0; k < pair_conductance.size(); ++k) {
+    const std::int32_t p = pairs[2 * k], q = pairs[2 * k + 1];
+    if (p < 0 || q <= p || q >= parts || !positive(pair_conductance[k]))
+      r.fail(g + "pairs", "pairs p < q of the mesh's parts with conductances > 0");
+    pw.network.pairs.push_back({p, q, pair_conductance[k]});
+  }
+  for (std::size_t k = 0; k < outlets.size(); ++k) {
+    if (outlets[k] < 0 || outlets[k] >= parts || !positive(outlet_conductance[k]))
+      r.fail(g + "outlet_parts", "parts of the mesh with conductances > 0");
+    pw.network.outlets.push_back({outlets[k], outlet_conductance[k]});
+  }
+  for (const double w : pw.water)
+    if (!std::isfinite(w)) r.fail(g + "water", "finite water volumes (m^3)");
+  if (!std::isfinite(pw.drained)) r.fail(g + "drained", "a finite volume (m^3)");
+}
 
 SavedState read_verified(const std::string& path) {
   silence_hdf5();
@@ -229,6 +288,7 @@ SavedState read_verified(const std::string& path) {
     for (const double v : {pw.kw, pw.stiffness_over_mass})
       if (!(v >= 0.0) || !std::isfinite(v))
         r.fail("pore_water", "a finite kw >= 0 and stiffness_over_mass >= 0");
+    if (H5Lexists(file, "pore_water/drainage", H5P_DEFAULT) > 0) read_drainage(r, pw);
     s.pore_water = std::move(pw);
   }
   return s;

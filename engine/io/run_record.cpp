@@ -93,7 +93,8 @@ nlohmann::json final_measures(const Simulation& s) {
   if (find_pore_water(s)) {
     const PoreMeasures m = pore_measures(s);
     j["pore_water"] = {{"eps_v_cells", m.eps_v_cells}, {"u_b", m.u_b},
-                       {"inverted_cells", m.inverted_cells}, {"e_pore", m.energy}};
+                       {"inverted_cells", m.inverted_cells}, {"e_pore", m.energy},
+                       {"water", m.water}, {"drained", m.drained}};
   }
   return j;
 }

@@ -12,6 +12,7 @@ target_link_libraries(quicksand_pore_triangulation PRIVATE CGAL::CGAL quicksand_
 
 add_library(quicksand_pore STATIC
   cell_graph.cpp
+  drainage.cpp
   partition.cpp
   pore_constraint.cpp
   pore_mesh.cpp)
@@ -19,5 +20,5 @@ target_include_directories(quicksand_pore PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(quicksand_pore PRIVATE ${METIS_INCLUDE_DIR})
 # Linking the object library adds its objects and CGAL's libraries (GMP, MPFR), not its flags.
 target_link_libraries(quicksand_pore
-  PUBLIC OpenMP::OpenMP_CXX
+  PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen
   PRIVATE quicksand_pore_triangulation ${METIS_LIBRARY} quicksand_warnings quicksand_cpu)

@@ -355,8 +355,51 @@ double PoreConstraint::boundary_layer_volume(const PoreMesh& mesh, double box_vo
   return box_volume - std::accumulate(v0.begin(), v0.end(), 0.0);
 }
 
+void PoreConstraint::drain(FlowNetwork network, std::vector<double> water, double drained) {
+  const std::size_t parts = v0_part_.size() + (layer_v0_ ? 1 : 0);
+  if (water.empty()) {
+    water = v0_part_;
+    if (layer_v0_) water.push_back(*layer_v0_);
+  }
+  if (water.size() != parts)
+    throw std::invalid_argument("pore constraint: the stored water has " + std::to_string(water.size()) +
+                                " parts, expected " + std::to_string(parts));
+  for (const FlowNetwork::Pair& e : network.pairs)
+    if (e.p < 0 || e.q <= e.p || static_cast<std::size_t>(e.q) >= parts || !(e.conductance > 0.0))
+      throw std::invalid_argument("pore constraint: a flow pair outside the mesh's parts, or a conductance <= 0");
+  for (const FlowNetwork::Outlet& o : network.outlets)
+    if (o.part < 0 || static_cast<std::size_t>(o.part) >= parts || !(o.conductance > 0.0))
+      throw std::invalid_argument("pore constraint: an outlet outside the mesh's parts, or a conductance <= 0");
+  std::vector<double> v0(v0_part_);
+  if (layer_v0_) v0.push_back(*layer_v0_);
+  drainage_ = std::make_unique<Drainage>(std::move(network), std::move(v0), kw_);
+  water_ = std::move(water);
+  drained_ = drained;
+  network_v_.assign(parts, 0.0);
+  network_u_.assign(parts, 0.0);
+}
+
+void PoreConstraint::drained_pressures(double dt) {
+  const std::size_t parts = water_.size();
+  std::copy(v_part_.begin(), v_part_.end(), network_v_.begin());
+  if (layer_v0_) network_v_[parts - 1] = layer_v_;
+  if (dt > 0.0) drained_ += drainage_->step(network_v_, water_, network_u_, dt);
+  // The law of the stored water, so that u, W and V agree to the bit after any step.
+  for (std::size_t p = 0; p < parts; ++p)
+    u_part_[p] = -kw_ * (network_v_[p] - water_[p]) / reference_volume(p);
+}
+
+double PoreConstraint::water(std::int32_t part) const {
+  if (drainage_) return water_[static_cast<std::size_t>(part)];
+  return reference_volume(static_cast<std::size_t>(part));
+}
+
+double PoreConstraint::inflow(std::int32_t part) const {
+  return drainage_ ? drainage_->inflow()[static_cast<std::size_t>(part)] : 0.0;
+}
+
 void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volume,
-                                std::span<Vec3> forces, std::size_t threaded_from) {
+                                std::span<Vec3> forces, std::size_t threaded_from, double dt) {
   check_size("positions", positions.size(), n_grains_);
   check_size("forces", forces.size(), n_grains_);
   const Vec3* x = positions.data();
@@ -378,14 +421,17 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volu
       const double volume = std::accumulate(cell_volume_.begin() + part_begin_[p],
                                             cell_volume_.begin() + part_begin_[p + 1], 0.0);
       v_part_[p] = volume;
-      u_part_[p] = -kw_ * (volume - v0_part_[p]) / v0_part_[p];
+      if (!drainage_) u_part_[p] = -kw_ * (volume - v0_part_[p]) / v0_part_[p];
     }
     // The layer's volume sums the parts' in part order, as boundary_layer_volume sums the V0_P.
-    if (layer_v0_) {
+    if (layer_v0_ || drainage_) {
 #pragma omp single
       {
-        layer_v_ = box_volume - std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
-        u_part_[n_parts] = -kw_ * (layer_v_ - *layer_v0_) / *layer_v0_;
+        if (layer_v0_) {
+          layer_v_ = box_volume - std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
+          if (!drainage_) u_part_[n_parts] = -kw_ * (layer_v_ - *layer_v0_) / *layer_v0_;
+        }
+        if (drainage_) drained_pressures(dt);
       }
     }
     if (threads == 1) {
@@ -410,9 +456,6 @@ double PoreConstraint::max_stiffness_over_mass(std::span<const Vec3> positions,
   // geometric term u_P d2V_P/dx2 is left out: |u_P| << Kw. The boundary layer is row n_parts, its
   // gradient at a hull grain minus the hull faces' (V_L = V_box - sum V_P).
   const auto n_parts = static_cast<std::size_t>(mesh_.n_parts) + (layer_v0_ ? 1 : 0);
-  auto reference_volume = [&](std::size_t p) {
-    return p < v0_part_.size() ? v0_part_[p] : *layer_v0_;
-  };
   // h_P,k for every part P whose boundary passes through grain k, from k's faces.
   std::vector<std::int32_t> grain_begin(n_grains_ + 1, 0), entry_grain;
   std::vector<std::pair<std::int32_t, Vec3>> entries;  // (P, h_P,k), grouped by grain k
@@ -484,10 +527,14 @@ std::size_t PoreConstraint::inverted_cells() const {
 }
 
 double PoreConstraint::energy() const {
-  auto stored = [&](double v, double v0) { return kw_ * (v - v0) * (v - v0) / (2.0 * v0); };
+  // Without drainage the water is V0: these are exactly the undrained law's terms.
+  auto stored = [&](double v, std::size_t p) {
+    const double w = drainage_ ? water_[p] : reference_volume(p);
+    return kw_ * (v - w) * (v - w) / (2.0 * reference_volume(p));
+  };
   double e = 0.0;
-  for (std::size_t p = 0; p < v0_part_.size(); ++p) e += stored(v_part_[p], v0_part_[p]);
-  return layer_v0_ ? e + stored(layer_v_, *layer_v0_) : e;
+  for (std::size_t p = 0; p < v0_part_.size(); ++p) e += stored(v_part_[p], p);
+  return layer_v0_ ? e + stored(layer_v_, v0_part_.size()) : e;
 }
 
 double PoreConstraint::relative_volume_change() const {

@@ -11,10 +11,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "engine/pore/drainage.hpp"
 #include "engine/pore/pore_mesh.hpp"
 #include "engine/core/vec3.hpp"
 
@@ -31,12 +33,21 @@ class PoreConstraint {
   // summed as add_forces sums V_L, so that u_L is exactly 0 there.
   static double boundary_layer_volume(const PoreMesh& mesh, double box_volume);
 
+  // Lets the water flow through `network` (drainage.hpp; Kw > 0): each part's pressure then
+  // follows its stored water, `water` (m^3 per part, the layer's last; empty: every part at its
+  // V0, where it holds exactly the undrained pressures), and `drained` (m^3) has left so far.
+  // std::invalid_argument when the sizes or the network's parts do not fit the mesh.
+  void drain(FlowNetwork network, std::vector<double> water, double drained);
+  bool drains() const { return drainage_ != nullptr; }
+
   // Adds the pore forces (N) to forces[grain] from the current positions (m) and box volume (m^3;
   // only the boundary layer reads it). Threaded with OpenMP from `threaded_from` grains on (below,
   // waking a team every step costs more than it saves; the engine passes its simulation's
   // threshold); the result is bitwise the same for any number of threads.
+  // `dt` (s): the time since the last call, over which the water flows when it drains (0: the same
+  // state evaluated again, no flow).
   void add_forces(std::span<const Vec3> positions, double box_volume, std::span<Vec3> forces,
-                  std::size_t threaded_from = 4096);
+                  std::size_t threaded_from = 4096, double dt = 0.0);
 
   // add_forces' loops in their AVX2 form (x86-64-v3: four cells, or a face's three coordinates, a
   // register) or their x86-64 one. Both perform the same IEEE operations (the library is compiled
@@ -74,7 +85,13 @@ class PoreConstraint {
   double layer_volume() const { return layer_v_; }
   double layer_reference_volume() const { return layer_v0_.value_or(0.0); }
   std::size_t inverted_cells() const;  // cells with V <= 0
-  // sum_P Kw (V_P - V0_P)^2 / (2 V0_P), J, the boundary layer included.
+  // The water stored, W_P (m^3; V0_P without drainage; the layer's at n_parts), the water that has
+  // left through drained walls (m^3), and a part's net inflow over the last step (m^3/s).
+  double water(std::int32_t part) const;
+  double drained_water() const { return drained_; }
+  double inflow(std::int32_t part) const;
+  const FlowNetwork* flow_network() const { return drainage_ ? &drainage_->network() : nullptr; }
+  // sum_P Kw (V_P - W_P)^2 / (2 V0_P), J, the boundary layer included.
   double energy() const;
   // sum V / sum V0 - 1 of the cells, expansion positive (the volumetric strain is its negative).
   double relative_volume_change() const;
@@ -83,6 +100,9 @@ class PoreConstraint {
 
  private:
   double cells_pressure_volume_sum() const;  // sum over cells of u V
+  // With drainage: the step's flows (dt > 0) and every pressure from its stored water.
+  void drained_pressures(double dt);
+  double reference_volume(std::size_t p) const { return p < v0_part_.size() ? v0_part_[p] : *layer_v0_; }
   std::span<const std::int32_t> faces_of(std::size_t grain) const;  // ascending, no padding
 
   struct Kernel;  // add_forces' loops at each instruction-set level (pore_constraint.cpp)
@@ -109,6 +129,10 @@ class PoreConstraint {
   std::vector<double> v0_part_, v_part_, u_part_;  // u_part_ has a trailing u_L (0: no layer)
   std::optional<double> layer_v0_;
   double layer_v_ = 0.0;
+  std::unique_ptr<Drainage> drainage_;  // null: undrained parts, the paper's model
+  std::vector<double> water_;           // W_P, the layer's last (drainage only)
+  std::vector<double> network_v_, network_u_;  // the volumes and pressures a step solves for
+  double drained_ = 0.0;
   std::vector<Face> faces_;
   // A Vec3 in 32 bytes, so that the AVX2 loops move it as one register (`spare` is their fourth
   // lane, summed and never used).

@@ -51,6 +51,14 @@ struct PoreWaterSetup {
   bool changed_forces = false;  // the state's forces were computed without (or with other) water
 };
 
+// The drained walls' names, in wall order.
+std::vector<std::string> drained_wall_names(std::uint8_t bits) {
+  std::vector<std::string> names;
+  for (int w = 0; w < Box::kWalls; ++w)
+    if (bits & (1u << w)) names.emplace_back(Box::name(w));
+  return names;
+}
+
 // A restart continues the checkpoint's pore water exactly as it was built.
 void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   const PoreWaterSpec& spec = *scene.pore_water;
@@ -73,6 +81,10 @@ void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   auto cells = [](bool in_layer) { return std::string(in_layer ? "\"layer\"" : "\"parts\""); };
   if (spec.wall_cells_in_layer != stored.wall_cells_in_layer)
     refuse("wall_cells", cells(stored.wall_cells_in_layer), cells(spec.wall_cells_in_layer));
+  // The flow network was built with the mesh, for its conductivity and drained walls.
+  same("hydraulic_conductivity", spec.kw > 0.0 ? spec.hydraulic_conductivity : 0.0, stored.hydraulic_conductivity);
+  auto walls = [](std::uint8_t bits) { return nlohmann::json(drained_wall_names(bits)).dump(); };
+  if (spec.drained_walls != stored.drained_walls) refuse("drained", walls(stored.drained_walls), walls(spec.drained_walls));
 }
 
 // run.json's "pore_water" for a mesh just built.
@@ -98,6 +110,8 @@ nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nl
                {"build", "start"}, {"boundary_layer", spec.boundary_layer},
                {"wall_cells", water.wall_cells_in_layer() ? "layer" : "parts"},
                {"layer_reference_volume", water.constraint().layer_reference_volume()},
+               {"hydraulic_conductivity", water.hydraulic_conductivity()},
+               {"drained", drained_wall_names(water.drained_walls())},
                {"cells", water.constraint().n_cells()},
                {"parts", water.constraint().n_parts()},
                {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)}});

@@ -433,6 +433,32 @@ void read_limits(Section s, Scene& scene) {
   s.finish();
 }
 
+// The water's flow (PoreWaterSpec): its conductivity and the walls it drains through.
+void read_drainage(Section& s, PoreWaterSpec& w) {
+  w.hydraulic_conductivity = s.number("hydraulic_conductivity", 0.0, non_negative,
+                                      "a hydraulic conductivity >= 0 (m/s; 0: undrained parts)");
+  if (w.hydraulic_conductivity > 0.0 && !(w.kw > 0.0))
+    s.fail("hydraulic_conductivity", "0 with kw = 0 (water without a bulk modulus has no pressure to flow by)");
+  const toml::node* drained = s.node("drained");
+  if (!drained) return;
+  const std::string walls = "an array of wall names (x_min, x_max, y_min, y_max, z_min, z_max)";
+  const toml::array* names = drained->as_array();
+  if (!names) s.fail("drained", walls);
+  for (const toml::node& n : *names) {
+    const auto name = n.value_exact<std::string>();
+    int wall = -1;
+    for (int k = 0; k < kWalls; ++k)
+      if (name && *name == Box::name(k)) wall = k;
+    if (wall < 0) s.fail("drained", walls);
+    w.drained_walls |= static_cast<std::uint8_t>(1u << wall);
+  }
+  if (w.drained_walls && !(w.hydraulic_conductivity > 0.0))
+    s.fail("drained", "no drained walls while hydraulic_conductivity is 0 (nothing flows)");
+  if (w.drained_walls && w.boundary_layer)
+    s.fail("drained", "boundary_layer = false beside it: the boundary layer is one part along every "
+                      "wall and would drain the whole hull through a drained wall");
+}
+
 void read_pore_water(Section s, Scene& scene) {
   if (!s.present()) return;
   PoreWaterSpec w;
@@ -447,6 +473,7 @@ void read_pore_water(Section s, Scene& scene) {
   w.wall_cells_in_layer = s.text("wall_cells", "parts", {"parts", "layer"}) == "layer";
   if (w.wall_cells_in_layer && !w.boundary_layer)
     s.fail("wall_cells", "'parts' with boundary_layer = false (the wall cells' water goes to the layer)");
+  read_drainage(s, w);
   // The one policy: build at the start of the run (see PoreWaterSpec for why there is no rebuild).
   s.text("build", "start", {"start"});
   s.finish();

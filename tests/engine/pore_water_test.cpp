@@ -107,7 +107,7 @@ TEST(PoreWater, LayerPushOnAWallIsMinusTheEnergyGradient) {
   std::vector<Vec3> discarded(s.grains.size());
   auto water_on = [&](Box b) {  // the walls with the water's push alone
     for (Wall& w : b.walls) w.force = w.elastic_force = 0.0;
-    water->add_forces(s.grains, b, discarded, s.threaded_from);
+    water->add_forces(s.grains, b, discarded, s.threaded_from, 0.0);
     return b;
   };
   const Box pushed = water_on(squeezed);

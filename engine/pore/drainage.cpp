@@ -1,0 +1,236 @@
+// Eigen's sparse products would fork OpenMP threads for each product of a few thousand rows,
+// which costs more than the product (86% of a step's drainage in libgomp, measured): one thread.
+#define EIGEN_DONT_PARALLELIZE
+#include "engine/pore/drainage.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "engine/pore/cell_graph.hpp"
+#include "engine/pore/tet_geometry.hpp"
+
+namespace quicksand::pore {
+
+namespace {
+
+std::vector<Vec3> part_centroids(const PoreMesh& mesh, std::span<const Vec3> x) {
+  const auto n = static_cast<std::size_t>(mesh.n_parts);
+  std::vector<Vec3> weighted(n);
+  std::vector<double> volume(n, 0.0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    const Cell& v = mesh.cells[c];
+    const Vec3 centre = 0.25 * (x[v[0]] + x[v[1]] + x[v[2]] + x[v[3]]);
+    const double v0 = mesh.reference_volume[c];
+    weighted[mesh.part[c]] += v0 * centre;
+    volume[mesh.part[c]] += v0;
+  }
+  for (std::size_t p = 0; p < n; ++p) weighted[p] *= 1.0 / volume[p];
+  return weighted;
+}
+
+// The hull face's wall: the one its outward normal points at most (its largest component).
+int facing_wall(const Vec3& outward) {
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(outward[a]) > std::abs(outward[axis])) axis = a;
+  return 2 * axis + (outward[axis] > 0.0 ? 1 : 0);
+}
+
+// The faces' raw conductances per unit mobility: A / L between parts (L the centroids' distance),
+// to the layer (L the distance from the part's centroid to the face), and to each wall (the hull
+// faces facing it, L the centroid's distance from its plane).
+struct RawNetwork {
+  std::map<std::pair<std::int32_t, std::int32_t>, double> pairs;
+  std::array<std::map<std::int32_t, double>, 6> walls;
+};
+
+RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, const std::array<double, 6>& planes,
+                       bool layer) {
+  const std::vector<Vec3> centroid = part_centroids(mesh, x);
+  const std::vector<Cell> neighbours = face_neighbours(mesh.cells);
+  RawNetwork raw;
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    const std::int32_t p = mesh.part[c];
+    const Cell& v = mesh.cells[c];
+    for (int k = 0; k < 4; ++k) {
+      const std::int32_t d = neighbours[c][k];
+      if (d != kHull && (mesh.part[d] == p || d < static_cast<std::int32_t>(c))) continue;  // inside a part, or seen
+      const auto& o = kOppositeFace[k];
+      const Vec3 &a = x[v[o[0]]], &b = x[v[o[1]]], &e = x[v[o[2]]];
+      const Vec3 normal = cross(b - a, e - a);  // twice the area, out of the cell (tet_geometry.hpp)
+      const double area = 0.5 * std::sqrt(norm2(normal));
+      if (d != kHull) {
+        const std::int32_t q = mesh.part[d];
+        raw.pairs[{std::min(p, q), std::max(p, q)}] += area / std::sqrt(norm2(centroid[p] - centroid[q]));
+        continue;
+      }
+      if (layer) raw.pairs[{p, mesh.n_parts}] += area / std::sqrt(norm2(centroid[p] - (1.0 / 3.0) * (a + b + e)));
+      const int w = facing_wall(normal);
+      raw.walls[w][p] += area / std::abs(centroid[p][w / 2] - planes[w]);
+    }
+  }
+  return raw;
+}
+
+// Steady flow across the sample along `axis` (u = 1 at its low wall, 0 at its high one) through
+// the parts alone, against Darcy's law for the hull's extent: the raw network's conductivity over
+// the continuum's, per unit mobility.
+double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, double length, double area) {
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_parts);
+  for (const auto& [pq, c] : raw.pairs) {
+    if (pq.second == n_parts) continue;
+    entries.emplace_back(pq.first, pq.first, c);
+    entries.emplace_back(pq.second, pq.second, c);
+    entries.emplace_back(pq.first, pq.second, -c);
+    entries.emplace_back(pq.second, pq.first, -c);
+  }
+  for (const auto& [p, c] : raw.walls[2 * axis]) {
+    entries.emplace_back(p, p, c);
+    rhs[p] += c;
+  }
+  for (const auto& [p, c] : raw.walls[2 * axis + 1]) entries.emplace_back(p, p, c);
+  Eigen::SparseMatrix<double> m(n_parts, n_parts);
+  m.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(m);
+  if (solver.info() != Eigen::Success) throw std::invalid_argument("drainage: the parts are not connected across the sample");
+  const Eigen::VectorXd u = solver.solve(rhs);
+  double flux = 0.0;
+  for (const auto& [p, c] : raw.walls[2 * axis + 1]) flux += c * u[p];
+  return flux * length / area;
+}
+
+}  // namespace
+
+FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double mobility,
+                         std::uint8_t drained, const std::array<double, 6>& planes, bool layer) {
+  if (!(mobility > 0.0) || !std::isfinite(mobility))
+    throw std::invalid_argument("drainage: the mobility k/mu must be finite and > 0, got " + std::to_string(mobility));
+  if (layer && drained)
+    throw std::invalid_argument("drainage: a drained wall needs the hull-only mesh (boundary_layer = false): the "
+                                "boundary layer lies along every wall and would drain the whole hull through it");
+  const RawNetwork raw = raw_network(mesh, x, planes, layer);
+  // The hull's extent: the grain centres' bounds.
+  Vec3 lo = x[0], hi = x[0];
+  for (const Vec3& p : x)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  FlowNetwork network;
+  double sum = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double length = hi[a] - lo[a], area = (hi[(a + 1) % 3] - lo[(a + 1) % 3]) * (hi[(a + 2) % 3] - lo[(a + 2) % 3]);
+    network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length, area);
+    sum += network.conductivity_ratio[a];
+  }
+  // The raw network's conductivity differs from the continuum's with the parts' size and shape
+  // (0.98 to 1.28 at Nc 3 to 33 on a dense packing, 5-10% apart between the axes): scaled so that
+  // along the axis of the drained walls, where they are on one, or else on the mean over the
+  // axes, it is the mobility asked for.
+  int axis = -1;
+  for (int w = 0; w < 6; ++w)
+    if (drained & (1u << w)) axis = (axis < 0 || axis == w / 2) ? w / 2 : 3;
+  network.scale = axis >= 0 && axis < 3 ? 1.0 / network.conductivity_ratio[axis] : 3.0 / sum;
+  const double c0 = mobility * network.scale;
+  for (const auto& [pq, c] : raw.pairs) network.pairs.push_back({pq.first, pq.second, c0 * c});
+  std::map<std::int32_t, double> outlets;
+  for (int w = 0; w < 6; ++w)
+    if (drained & (1u << w))
+      for (const auto& [p, c] : raw.walls[w]) outlets[p] += c0 * c;
+  for (const auto& [p, c] : outlets) network.outlets.push_back({p, c});
+  return network;
+}
+
+// (V0/Kw + dt A): assembled once per dt, solved by conjugate gradients from the last pressures and,
+// where they do not converge, by its Cholesky factorisation.
+struct Drainage::System {
+  double dt = 0.0;
+  Eigen::SparseMatrix<double> matrix;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> direct;
+  bool factorised = false;
+
+  System(const FlowNetwork& network, const std::vector<double>& v0, double kw, double step) : dt(step) {
+    const auto n = static_cast<Eigen::Index>(v0.size());
+    std::vector<Eigen::Triplet<double>> entries;
+    for (Eigen::Index p = 0; p < n; ++p) entries.emplace_back(p, p, v0[p] / kw);
+    for (const FlowNetwork::Pair& e : network.pairs) {
+      const double a = dt * e.conductance;
+      entries.emplace_back(e.p, e.p, a);
+      entries.emplace_back(e.q, e.q, a);
+      entries.emplace_back(e.p, e.q, -a);
+      entries.emplace_back(e.q, e.p, -a);
+    }
+    for (const FlowNetwork::Outlet& o : network.outlets) entries.emplace_back(o.part, o.part, dt * o.conductance);
+    matrix.resize(n, n);
+    matrix.setFromTriplets(entries.begin(), entries.end());
+    iterative.compute(matrix);
+    // Residual below 1e-10 of the right-hand side: the pressures to 1e-10 of themselves (the water
+    // is conserved exactly whatever they are), in a few iterations where dt is short against the
+    // parts' drainage time; beyond 50 the factorisation is cheaper.
+    iterative.setTolerance(1e-10);
+    iterative.setMaxIterations(50);
+  }
+
+  // From the pressures without flow, Kw (W - V) / V0: a function of the state alone, so that a
+  // restart iterates as the uninterrupted run did.
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) {
+    Eigen::VectorXd u = iterative.solveWithGuess(rhs, guess);
+    if (iterative.info() != Eigen::Success) {
+      if (!factorised) {
+        direct.compute(matrix);
+        if (direct.info() != Eigen::Success)
+          throw std::runtime_error("drainage: the water's system could not be factorised (a part of zero volume?)");
+        factorised = true;
+      }
+      u = direct.solve(rhs);
+    }
+    return u;
+  }
+};
+
+Drainage::Drainage(FlowNetwork network, std::vector<double> v0, double kw)
+    : network_(std::move(network)), v0_(std::move(v0)), kw_(kw), inflow_(v0_.size(), 0.0) {
+  if (!(kw > 0.0) || !std::isfinite(kw))
+    throw std::invalid_argument("drainage: Kw must be finite and > 0 (without it the water has no pressure to flow by)");
+}
+
+Drainage::~Drainage() = default;
+
+double Drainage::step(std::span<const double> v, std::span<double> w, std::span<double> u, double dt) {
+  if (!system_ || system_->dt != dt) system_ = std::make_unique<System>(network_, v0_, kw_, dt);
+  const auto n = static_cast<Eigen::Index>(v0_.size());
+  Eigen::VectorXd rhs(n), guess(n);
+  for (Eigen::Index p = 0; p < n; ++p) {
+    rhs[p] = w[p] - v[p];
+    guess[p] = kw_ * rhs[p] / v0_[p];
+  }
+  const Eigen::VectorXd solved = system_->solve(rhs, guess);
+  for (Eigen::Index p = 0; p < n; ++p) u[p] = solved[p];
+  std::fill(inflow_.begin(), inflow_.end(), 0.0);
+  for (const FlowNetwork::Pair& e : network_.pairs) {
+    const double moved = dt * e.conductance * (u[e.p] - u[e.q]);
+    w[e.p] -= moved;
+    w[e.q] += moved;
+    inflow_[e.p] -= moved / dt;
+    inflow_[e.q] += moved / dt;
+  }
+  double out = 0.0;
+  for (const FlowNetwork::Outlet& o : network_.outlets) {
+    const double moved = dt * o.conductance * u[o.part];
+    w[o.part] -= moved;
+    inflow_[o.part] -= moved / dt;
+    out += moved;
+  }
+  return out;
+}
+
+}  // namespace quicksand::pore

@@ -1,0 +1,123 @@
+// Darcy flow between the parts (engine/pore/drainage.*): backward Euler against the closed form of
+// two parts and of one part draining, water conserved pair by pair, the network's conductances
+// from its geometry, and the constraint's pressures following the stored water.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "engine/pore/drainage.hpp"
+#include "engine/pore/pore_constraint.hpp"
+#include "pore_test_support.hpp"
+
+namespace quicksand::pore {
+namespace {
+
+// Two parts at fixed volumes, part 0 holding more water: u_0 - u_1 decays by exactly
+// 1 / (1 + lambda dt) a step, lambda = Kw C (1/V0_0 + 1/V0_1) (backward Euler of the exponential),
+// and the water moves from one to the other without loss.
+TEST(Drainage, TwoPartsEqualiseAsBackwardEulerSays) {
+  const double kw = 1e7, c = 2e-11, dt = 1e-6;
+  const std::vector<double> v0{3e-9, 5e-9};
+  Drainage d({{{0, 1, c}}, {}}, v0, kw);
+  std::vector<double> v = v0, w{v0[0] * (1 + 1e-4), v0[1]}, u(2);
+  const double total = w[0] + w[1];
+  double gap = kw * (w[0] - v[0]) / v0[0] - kw * (w[1] - v[1]) / v0[1];
+  const double factor = 1.0 / (1.0 + kw * c * (1.0 / v0[0] + 1.0 / v0[1]) * dt);
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_EQ(d.step(v, w, u, dt), 0.0);  // no outlet: nothing leaves
+    gap *= factor;
+    EXPECT_NEAR(u[0] - u[1], gap, 1e-9 * std::abs(gap)) << k;
+    EXPECT_NEAR(w[0] + w[1], total, 1e-15 * total) << k;
+    // The pressures are the stored water's.
+    EXPECT_NEAR(u[0], kw * (w[0] - v[0]) / v0[0], 1e-9 * std::abs(u[0]));
+  }
+  EXPECT_LT(std::abs(gap), 0.05 * 1e3);  // most of the 1 kPa difference has gone
+  EXPECT_NEAR(d.inflow()[0], -d.inflow()[1], 1e-20);
+}
+
+// One part draining through an outlet at u = 0: u falls by 1 / (1 + Kw C dt / V0) a step and the
+// water it loses is what the step returns.
+TEST(Drainage, OnePartDrainsThroughItsOutlet) {
+  const double kw = 1e7, c = 1e-12, dt = 2e-6, v0 = 4e-9;
+  Drainage d({{}, {{0, c}}}, {v0}, kw);
+  std::vector<double> v{v0 * (1 - 1e-4)}, w{v0}, u(1);
+  double expected = kw * (w[0] - v[0]) / v0, drained = 0.0;
+  const double start = w[0];
+  for (int k = 0; k < 40; ++k) {
+    drained += d.step(v, w, u, dt);
+    expected /= 1.0 + kw * c * dt / v0;
+    EXPECT_NEAR(u[0], expected, 1e-9 * std::abs(expected)) << k;
+    EXPECT_NEAR(w[0] + drained, start, 1e-15 * start) << k;
+  }
+  EXPECT_GT(drained, 0.0);
+}
+
+// The network of a packing: every pair once with p < q and a conductance > 0; a drained wall's
+// outlets are the hull parts facing it, their summed A / d ~ the hull's face area there over the
+// parts' depth; the layer joins the hull parts instead and refuses a drained wall.
+TEST(Drainage, NetworkFromTheMeshsGeometry) {
+  const std::vector<Vec3> x = test::random_points(400, 0.03, 3);
+  const PoreMesh mesh = build_pore_mesh(x, 8.0, 1, nullptr);
+  const std::array<double, 6> planes{0.0, 1.0, 0.0, 1.0, 0.0, 1.0};  // random_points: the unit cube
+  const double mobility = 1e-8;
+  const FlowNetwork top = flow_network(mesh, x, mobility, 1u << 5, planes, false);
+  ASSERT_FALSE(top.pairs.empty());
+  ASSERT_FALSE(top.outlets.empty());
+  for (std::size_t k = 0; k < top.pairs.size(); ++k) {
+    EXPECT_LT(top.pairs[k].p, top.pairs[k].q);
+    EXPECT_LT(top.pairs[k].q, mesh.n_parts);
+    EXPECT_GT(top.pairs[k].conductance, 0.0);
+    if (k) EXPECT_TRUE(std::pair(top.pairs[k - 1].p, top.pairs[k - 1].q) < std::pair(top.pairs[k].p, top.pairs[k].q));
+  }
+  // Conductance is linear in the mobility; sealed walls give no outlets.
+  const FlowNetwork twice = flow_network(mesh, x, 2 * mobility, 1u << 5, planes, false);
+  EXPECT_DOUBLE_EQ(twice.outlets[0].conductance, 2 * top.outlets[0].conductance);
+  EXPECT_TRUE(flow_network(mesh, x, mobility, 0, planes, false).outlets.empty());
+  // Drained top and bottom: two disjoint sets of parts (50 parts across a unit cube).
+  const FlowNetwork bottom = flow_network(mesh, x, mobility, 1u << 4, planes, false);
+  for (const auto& a : top.outlets)
+    for (const auto& b : bottom.outlets) EXPECT_NE(a.part, b.part);
+  const FlowNetwork layer = flow_network(mesh, x, mobility, 0, planes, true);
+  EXPECT_TRUE(layer.outlets.empty());
+  EXPECT_EQ(layer.pairs.back().q, mesh.n_parts);
+  EXPECT_THROW(flow_network(mesh, x, mobility, 1u << 5, planes, true), std::invalid_argument);
+  EXPECT_THROW(flow_network(mesh, x, 0.0, 0, planes, false), std::invalid_argument);
+}
+
+// In the constraint: with the water at V0 the pressures are the undrained law's to the bit, a
+// re-evaluation (dt = 0) moves no water, and a squeezed mesh draining through its top loses water
+// until its pressures fall, the total (stored + drained) kept to round-off.
+TEST(Drainage, ConstraintPressuresFollowTheStoredWater) {
+  const std::vector<Vec3> x0 = test::random_points(400, 0.03, 3);
+  const PoreMesh mesh = build_pore_mesh(x0, 8.0, 1, nullptr);
+  const double kw = 1e7;
+  PoreConstraint undrained(mesh, kw, x0.size()), drained(mesh, kw, x0.size());
+  const std::array<double, 6> planes{0.0, 1.0, 0.0, 1.0, 0.0, 1.0};  // random_points: the unit cube
+  drained.drain(flow_network(mesh, x0, 1e-6, 1u << 5, planes, false), {}, 0.0);
+  std::vector<Vec3> x = x0;
+  for (Vec3& p : x) p.z *= 0.999;  // squeezed 0.1% along z
+  std::vector<Vec3> f1(x.size()), f2(x.size());
+  undrained.add_forces(x, 0.0, f1);
+  drained.add_forces(x, 0.0, f2, 4096, 0.0);
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) EXPECT_EQ(drained.part_pressure(p), undrained.part_pressure(p));
+  EXPECT_EQ(f1, f2);
+  EXPECT_EQ(drained.energy(), undrained.energy());
+  double stored = 0.0;
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) stored += drained.water(p);
+  const double mean_start = undrained.pressure_volume_sum();
+  // c_v = mobility Kw = 10 m^2/s: 500 steps of 2e-4 s are T_v = 1 for the unit cube drained at its top.
+  for (int k = 0; k < 500; ++k) drained.add_forces(x, 0.0, f2, 4096, 2e-4);
+  double now = drained.drained_water();
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p) now += drained.water(p);
+  EXPECT_NEAR(now, stored, 1e-14 * stored);
+  EXPECT_GT(drained.drained_water(), 0.0);
+  EXPECT_LT(drained.pressure_volume_sum(), 0.2 * mean_start);  // the water drains, its pressure falls
+  for (std::int32_t p = 0; p < mesh.n_parts; ++p)
+    EXPECT_NEAR(drained.part_pressure(p), -kw * (drained.part_volume(p) - drained.water(p)) / drained.part_reference_volume(p),
+                1e-6 * std::abs(drained.part_pressure(p)) + 1e-12);
+}
+
+}  // namespace
+}  // namespace quicksand::pore
