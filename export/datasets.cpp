@@ -159,6 +159,7 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
   auto pressure = doubles("pore_pressure", 1, n), strain = doubles("volumetric_strain", 1, n),
        volume = doubles("volume", 1, n), reference_volume = doubles("reference_volume", 1, n);
   auto inverted = integers<vtkUnsignedCharArray>("inverted", n);
+  auto water_change = doubles("water_change", 1, n), inflow = doubles("water_inflow", 1, n);
   auto data = vtkSmartPointer<vtkUnstructuredGrid>::New();
   data->SetPoints(xyz);
   data->AllocateExact(static_cast<vtkIdType>(n), 4);
@@ -173,8 +174,11 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
     volume->SetValue(id, c.volume);
     reference_volume->SetValue(id, c.reference_volume);
     inverted->SetValue(id, c.inverted ? 1 : 0);
+    water_change->SetValue(id, c.water_change);
+    inflow->SetValue(id, c.inflow);
   }
-  add_arrays(data->GetCellData(), partition, pressure, strain, volume, reference_volume, inverted);
+  add_arrays(data->GetCellData(), partition, pressure, strain, volume, reference_volume, inverted,
+             water_change, inflow);
   add_field_data(data, s);
   // The water between the mesh's hull and the walls is no cell: its pressure and volumes go with
   // the pores as field data (zeros without the layer), so u_b can be recomputed from the files.
