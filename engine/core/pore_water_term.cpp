@@ -79,12 +79,10 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   r.wall_cells_in_layer = spec.wall_cells_in_layer;
   // Drainage needs a pressure to flow by (Kw > 0); its network is the geometry of this state.
   if (spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0) {
-    std::array<double, Box::kWalls> planes{};
-    for (int w = 0; w < Box::kWalls; ++w) planes[w] = box.walls[w].position;
     r.hydraulic_conductivity = spec.hydraulic_conductivity;
     r.drained_walls = spec.drained_walls;
     r.network = pore::flow_network(r.mesh, g.position, spec.hydraulic_conductivity / kWaterUnitWeight,
-                                   spec.drained_walls, planes, spec.boundary_layer);
+                                   spec.drained_walls, spec.boundary_layer);
   }
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);

@@ -45,14 +45,13 @@ int facing_wall(const Vec3& outward) {
 
 // The faces' raw conductances per unit mobility: A / L between parts (L the centroids' distance),
 // to the layer (L the distance from the part's centroid to the face), and to each wall (the hull
-// faces facing it, L the centroid's distance from its plane).
+// faces facing it, L the distance from the centroid to the face along the wall's normal).
 struct RawNetwork {
   std::map<std::pair<std::int32_t, std::int32_t>, double> pairs;
   std::array<std::map<std::int32_t, double>, 6> walls;
 };
 
-RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, const std::array<double, 6>& planes,
-                       bool layer) {
+RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer) {
   const std::vector<Vec3> centroid = part_centroids(mesh, x);
   const std::vector<Cell> neighbours = face_neighbours(mesh.cells);
   RawNetwork raw;
@@ -72,8 +71,12 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, const std:
         continue;
       }
       if (layer) raw.pairs[{p, mesh.n_parts}] += area / std::sqrt(norm2(centroid[p] - (1.0 / 3.0) * (a + b + e)));
+      // Outside the hull-only mesh the water drains freely (its hull faces see u = 0): a drained
+      // wall's water leaves through the hull faces facing it, across the part's centroid's
+      // distance from the face along the wall's normal.
       const int w = facing_wall(normal);
-      raw.walls[w][p] += area / std::abs(centroid[p][w / 2] - planes[w]);
+      const Vec3 centre = (1.0 / 3.0) * (a + b + e);
+      raw.walls[w][p] += area / std::abs(centroid[p][w / 2] - centre[w / 2]);
     }
   }
   return raw;
@@ -110,13 +113,13 @@ double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, 
 }  // namespace
 
 FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double mobility,
-                         std::uint8_t drained, const std::array<double, 6>& planes, bool layer) {
+                         std::uint8_t drained, bool layer) {
   if (!(mobility > 0.0) || !std::isfinite(mobility))
     throw std::invalid_argument("drainage: the mobility k/mu must be finite and > 0, got " + std::to_string(mobility));
   if (layer && drained)
     throw std::invalid_argument("drainage: a drained wall needs the hull-only mesh (boundary_layer = false): the "
                                 "boundary layer lies along every wall and would drain the whole hull through it");
-  const RawNetwork raw = raw_network(mesh, x, planes, layer);
+  const RawNetwork raw = raw_network(mesh, x, layer);
   // The hull's extent: the grain centres' bounds.
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& p : x)

@@ -38,14 +38,15 @@ struct FlowNetwork {
 // The network of a mesh at the grains' positions (its reference geometry): C_PQ = s mobility A_PQ
 // / L_PQ for parts sharing faces (A_PQ the faces' area, L_PQ the distance of the parts'
 // centroids), and for a part's hull faces whose outward normal points most towards a drained wall
-// (bit w of `drained`, walls 0 x_min ... 5 z_max at the coordinates `planes`), C_P = s mobility A /
-// d_P, d_P its centroid's distance from that wall. s scales the network so that steady flow across
+// (bit w of `drained`, walls 0 x_min ... 5 z_max), C_P = s mobility A / d_P, d_P the distance from
+// its centroid to the face along the wall's normal (outside the hull-only mesh the water drains
+// freely). s scales the network so that steady flow across
 // the sample between opposite walls obeys Darcy's law with the mobility asked for: along the axis
 // of the drained walls where they are on one, else on the mean of the three axes. With `layer` the hull faces join the boundary layer (part n_parts) at the
 // distance of the part's centroid from each face, and no wall may be drained
 // (std::invalid_argument: the layer lies along every wall and would drain the whole hull).
 FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> positions, double mobility,
-                         std::uint8_t drained, const std::array<double, 6>& planes, bool layer);
+                         std::uint8_t drained, bool layer);
 
 class Drainage {
  public:

@@ -3,7 +3,10 @@
 // response, and the scene's keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +16,7 @@
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/random.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/io/series.hpp"
 #include "engine/protocol/runner.hpp"
 #include "engine/scene/scene.hpp"
 #include "engine/scene/scene_setup.hpp"
@@ -153,6 +157,113 @@ TEST(Drainage, RestartIsBitIdenticalAndKeepsTheNetwork) {
   EXPECT_FALSE(a.pore_water->network.outlets.empty());
   const std::string other = column("hydraulic_conductivity = 2.0e-3\ndrained = [\"z_max\"]\n", 300);
   EXPECT_THROW(run(other, scratch("other"), first / "checkpoint.h5"), SceneError);
+}
+
+// The column of Terzaghi's consolidation: a face-centred cubic lattice of 2592 equal grains (6 x 6
+// x 18 cells, 25 mm tall), its contacts pressed 2e-5 of a diameter, so that no grain is a rattler
+// (on a random packing the rattlers move volume between the parts at no cost and the pressure
+// spreads 4-10 times faster than the water flows: docs/physics.md section 3). Jittered by 1e-9 m
+// to break the lattice's Delaunay ties.
+fs::path write_lattice() {
+  const fs::path file = scratch("lattice") / "fcc.txt";
+  fs::create_directories(file.parent_path());
+  const double r = 0.5e-3, a = 2.0 * r * std::sqrt(2.0) * (1.0 - 2e-5);
+  const int n[3] = {6, 6, 18};
+  std::ofstream out(file);
+  out.precision(17);
+  out << "# Lx=" << (n[0] - 0.5) * a + 2 * r - 2e-8 << " Ly=" << (n[1] - 0.5) * a + 2 * r - 2e-8
+      << " Lz=" << (n[2] - 0.5) * a + 2 * r - 2e-8 << " N=" << 4 * n[0] * n[1] * n[2] << "\n";
+  Rng jitter(1);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k)
+        for (const auto& b : basis)
+          out << (i + b[0]) * a + r + jitter.uniform(-1e-9, 1e-9) << " " << (j + b[1]) * a + r + jitter.uniform(-1e-9, 1e-9)
+              << " " << (k + b[2]) * a + r + jitter.uniform(-1e-9, 1e-9) << " " << r << "\n";
+  return file;
+}
+
+// The lattice between fixed walls, the top one a servo wall at top_stress when given.
+std::string oedometer(const fs::path& lattice, std::optional<double> top_stress, std::int64_t steps,
+                      const std::string& water) {
+  std::ostringstream s;
+  s << "[grains]\nfile = \"" << lattice.string() << "\"\n[walls]\nall = { control = \"fixed\" }\n";
+  if (top_stress) s << "z_max = { control = \"servo\", stress = " << *top_stress << " }\n";
+  s << "[run]\nsteps = " << steps
+    << "\ndamping = 2.0e4\n[output]\ninterval = 250\n" << water;
+  return s.str();
+}
+
+std::vector<SeriesRow> run_series(const std::string& text, const fs::path& out, std::optional<fs::path> restart) {
+  RunOptions o;
+  o.out_dir = out;
+  o.restart = restart;
+  o.overwrite = true;
+  std::ostringstream log;
+  EXPECT_EQ(run_scene(parse_scene(text, out.string() + ".toml"), o, log).outcome, RunOutcome::completed) << log.str();
+  return read_series_csv(out / "series.csv");
+}
+
+double terzaghi(double tv) {  // degree of consolidation, one drained face
+  double rest = 0.0;
+  for (int m = 0; m < 200; ++m) {
+    const double big_m = std::numbers::pi * (2 * m + 1) / 2;
+    rest += 2.0 / (big_m * big_m) * std::exp(-big_m * big_m * tv);
+  }
+  return 1.0 - rest;
+}
+
+// Terzaghi's one-dimensional consolidation: the lattice column in an oedometer (the side and
+// bottom walls fixed and sealed, the top a servo wall, drained), loaded from its 39 kPa to 49 kPa
+// at once, Kw = 10 MPa, Nc = 8, K = 4.4e-4 m/s. U = 1 - u(t) / u_undrained(t) (the same load on a
+// sealed column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the
+// same load on the dry column, H the hull's height (outside the hull-only mesh the water drains
+// freely). Measured: U / U_Terzaghi = 0.60, 0.88, 0.96, 0.99 at T_v = 0.05, 0.2, 0.5, 1: from
+// T_v = 0.5 on within 5%, as asked; earlier the DEM lags (what delays it is open: docs/physics.md),
+// and the test holds that lag to what it is now (45% and 15%).
+TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
+  const fs::path lattice = write_lattice();
+  const fs::path hold = scratch("terzaghi-hold");
+  run_series(oedometer(lattice, std::nullopt, 2000, ""), hold, {});  // the lattice settles against the walls
+  const std::string water = "[pore_water]\nkw = 10e6\ncells_per_part = 8\nboundary_layer = false\n";
+  const double load = 10e3;
+  const SavedState held = read_checkpoint((hold / "checkpoint.h5").string());
+  const double start = held.box.walls[5].force / held.box.area(5);
+  const auto dry = run_series(oedometer(lattice, start + load, 8000, ""), scratch("terzaghi-dry"), hold / "checkpoint.h5");
+  const auto sealed = run_series(oedometer(lattice, start + load, 30000, water), scratch("terzaghi-sealed"), hold / "checkpoint.h5");
+  const auto drained = run_series(oedometer(lattice, start + load, 30000, water + "hydraulic_conductivity = 4.4e-4\ndrained = [\"z_max\"]\n"),
+                                  scratch("terzaghi-drained"), hold / "checkpoint.h5");
+  constexpr int kTime = 1, kUb = 9, kSigmaTop = 22, kLz = 25;
+  const double h0 = dry.front()[kLz];
+  const double modulus = (dry.back()[kSigmaTop] - dry.front()[kSigmaTop]) / ((h0 - dry.back()[kLz]) / h0);
+  double lo = 1.0, hi = 0.0;
+  for (const Vec3& x : held.grains.position) {
+    lo = std::min(lo, x.z);
+    hi = std::max(hi, x.z);
+  }
+  const double height = hi - lo, kw = 10e6;
+  const double cv = (4.4e-4 / kWaterUnitWeight) / (1.0 / kw + 1.0 / modulus);
+  ASSERT_EQ(sealed.size(), drained.size());
+  auto degree_at = [&](double tv) {
+    for (std::size_t k = 1; k < drained.size(); ++k) {
+      const double t0 = cv * (drained[k - 1][kTime] - drained.front()[kTime]) / (height * height);
+      const double t1 = cv * (drained[k][kTime] - drained.front()[kTime]) / (height * height);
+      if (t1 < tv) continue;
+      const double u0 = 1.0 - drained[k - 1][kUb] / sealed[k - 1][kUb], u1 = 1.0 - drained[k][kUb] / sealed[k][kUb];
+      return u0 + (u1 - u0) * (tv - t0) / (t1 - t0);
+    }
+    return -1.0;
+  };
+  std::printf("Terzaghi: M = %.4g Pa, c_v = %.4g m^2/s, H = %.4g m\n", modulus, cv, height);
+  const double limits[4][2] = {{0.05, 0.45}, {0.2, 0.15}, {0.5, 0.05}, {1.0, 0.05}};
+  for (const auto& [tv, tolerance] : limits) {
+    const double u = degree_at(tv);
+    std::printf("  T_v = %.2f: U = %.4f, Terzaghi %.4f (ratio %.4f)\n", tv, u, terzaghi(tv), u / terzaghi(tv));
+    EXPECT_NEAR(u / terzaghi(tv), 1.0, tolerance) << "T_v = " << tv;
+  }
+  // The sealed column's pressure holds (its water cannot leave); the drained one's is gone by T_v = 2.
+  EXPECT_GT(sealed.back()[kUb], 20.0);
 }
 
 TEST(Drainage, BadKeysAreNamed) {

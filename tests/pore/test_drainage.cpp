@@ -60,9 +60,8 @@ TEST(Drainage, OnePartDrainsThroughItsOutlet) {
 TEST(Drainage, NetworkFromTheMeshsGeometry) {
   const std::vector<Vec3> x = test::random_points(400, 0.03, 3);
   const PoreMesh mesh = build_pore_mesh(x, 8.0, 1, nullptr);
-  const std::array<double, 6> planes{0.0, 1.0, 0.0, 1.0, 0.0, 1.0};  // random_points: the unit cube
   const double mobility = 1e-8;
-  const FlowNetwork top = flow_network(mesh, x, mobility, 1u << 5, planes, false);
+  const FlowNetwork top = flow_network(mesh, x, mobility, 1u << 5, false);
   ASSERT_FALSE(top.pairs.empty());
   ASSERT_FALSE(top.outlets.empty());
   for (std::size_t k = 0; k < top.pairs.size(); ++k) {
@@ -72,18 +71,18 @@ TEST(Drainage, NetworkFromTheMeshsGeometry) {
     if (k) EXPECT_TRUE(std::pair(top.pairs[k - 1].p, top.pairs[k - 1].q) < std::pair(top.pairs[k].p, top.pairs[k].q));
   }
   // Conductance is linear in the mobility; sealed walls give no outlets.
-  const FlowNetwork twice = flow_network(mesh, x, 2 * mobility, 1u << 5, planes, false);
+  const FlowNetwork twice = flow_network(mesh, x, 2 * mobility, 1u << 5, false);
   EXPECT_DOUBLE_EQ(twice.outlets[0].conductance, 2 * top.outlets[0].conductance);
-  EXPECT_TRUE(flow_network(mesh, x, mobility, 0, planes, false).outlets.empty());
+  EXPECT_TRUE(flow_network(mesh, x, mobility, 0, false).outlets.empty());
   // Drained top and bottom: two disjoint sets of parts (50 parts across a unit cube).
-  const FlowNetwork bottom = flow_network(mesh, x, mobility, 1u << 4, planes, false);
+  const FlowNetwork bottom = flow_network(mesh, x, mobility, 1u << 4, false);
   for (const auto& a : top.outlets)
     for (const auto& b : bottom.outlets) EXPECT_NE(a.part, b.part);
-  const FlowNetwork layer = flow_network(mesh, x, mobility, 0, planes, true);
+  const FlowNetwork layer = flow_network(mesh, x, mobility, 0, true);
   EXPECT_TRUE(layer.outlets.empty());
   EXPECT_EQ(layer.pairs.back().q, mesh.n_parts);
-  EXPECT_THROW(flow_network(mesh, x, mobility, 1u << 5, planes, true), std::invalid_argument);
-  EXPECT_THROW(flow_network(mesh, x, 0.0, 0, planes, false), std::invalid_argument);
+  EXPECT_THROW(flow_network(mesh, x, mobility, 1u << 5, true), std::invalid_argument);
+  EXPECT_THROW(flow_network(mesh, x, 0.0, 0, false), std::invalid_argument);
 }
 
 // In the constraint: with the water at V0 the pressures are the undrained law's to the bit, a
@@ -94,8 +93,7 @@ TEST(Drainage, ConstraintPressuresFollowTheStoredWater) {
   const PoreMesh mesh = build_pore_mesh(x0, 8.0, 1, nullptr);
   const double kw = 1e7;
   PoreConstraint undrained(mesh, kw, x0.size()), drained(mesh, kw, x0.size());
-  const std::array<double, 6> planes{0.0, 1.0, 0.0, 1.0, 0.0, 1.0};  // random_points: the unit cube
-  drained.drain(flow_network(mesh, x0, 1e-6, 1u << 5, planes, false), {}, 0.0);
+  drained.drain(flow_network(mesh, x0, 1e-6, 1u << 5, false), {}, 0.0);
   std::vector<Vec3> x = x0;
   for (Vec3& p : x) p.z *= 0.999;  // squeezed 0.1% along z
   std::vector<Vec3> f1(x.size()), f2(x.size());
