@@ -139,6 +139,9 @@ class Arrays(unittest.TestCase):
         # Each part's pressure is Kw times its volume change (docs/physics.md section 3).
         expected = -pore["kw"] * (pore["part_volume"] - pore["part_reference_volume"]) / pore["part_reference_volume"]
         np.testing.assert_allclose(parts, expected, rtol=1e-9, atol=1e-9 * np.abs(parts).max())
+        # Undrained: every part stores its reference volume and nothing has left.
+        np.testing.assert_array_equal(pore["part_water"], pore["part_reference_volume"])
+        self.assertEqual(pore["drained"], 0.0)
         self.assertIsNone(quicksand.Simulation(quicksand.Scene(data("tiny_compress.toml"))).pore())
 
     def test_measure_has_the_series_columns(self):
