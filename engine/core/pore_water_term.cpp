@@ -41,8 +41,13 @@ void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
 }
 
 PoreWaterRecord PoreWaterTerm::record() const {
-  PoreWaterRecord r{constraint_.mesh(), std::nullopt, constraint_.kw(), cells_per_part_, seed_,
-                    stiffness_over_mass_, wall_cells_in_layer_};
+  PoreWaterRecord r;
+  r.mesh = constraint_.mesh();
+  r.kw = constraint_.kw();
+  r.cells_per_part = cells_per_part_;
+  r.seed = seed_;
+  r.stiffness_over_mass = stiffness_over_mass_;
+  r.wall_cells_in_layer = wall_cells_in_layer_;
   if (constraint_.has_boundary_layer()) r.layer_reference_volume = constraint_.layer_reference_volume();
   if (const pore::FlowNetwork* network = constraint_.flow_network()) {
     r.hydraulic_conductivity = hydraulic_conductivity_;

@@ -68,7 +68,9 @@ TEST(Drainage, NetworkFromTheMeshsGeometry) {
     EXPECT_LT(top.pairs[k].p, top.pairs[k].q);
     EXPECT_LT(top.pairs[k].q, mesh.n_parts);
     EXPECT_GT(top.pairs[k].conductance, 0.0);
-    if (k) EXPECT_TRUE(std::pair(top.pairs[k - 1].p, top.pairs[k - 1].q) < std::pair(top.pairs[k].p, top.pairs[k].q));
+    if (k) {
+      EXPECT_TRUE(std::pair(top.pairs[k - 1].p, top.pairs[k - 1].q) < std::pair(top.pairs[k].p, top.pairs[k].q));
+    }
   }
   // Conductance is linear in the mobility; sealed walls give no outlets.
   const FlowNetwork twice = flow_network(mesh, x, 2 * mobility, 1u << 5, false);

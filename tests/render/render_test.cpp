@@ -212,11 +212,21 @@ TEST(ColourMaps, LightnessDoesNotInventFeatures) {
   constexpr double kRounding = 0.1;
   for (int k = 1; k < 256; ++k) {
     EXPECT_GT(l(viridis, k), l(viridis, k - 1) - kRounding) << k;
-    if (k >= 8) EXPECT_GT(l(viridis, k), l(viridis, k - 8)) << k;
-    if (k <= 127) EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 1) - kRounding) << k;
-    if (k >= 8 && k <= 127) EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
-    if (k > 128) EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 1) + kRounding) << k;
-    if (k >= 136) EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
+    if (k >= 8) {
+      EXPECT_GT(l(viridis, k), l(viridis, k - 8)) << k;
+    }
+    if (k <= 127) {
+      EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 1) - kRounding) << k;
+    }
+    if (k >= 8 && k <= 127) {
+      EXPECT_GT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
+    }
+    if (k > 128) {
+      EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 1) + kRounding) << k;
+    }
+    if (k >= 136) {
+      EXPECT_LT(l(cool_warm, k), l(cool_warm, k - 8)) << k;
+    }
   }
   EXPECT_NEAR(l(cool_warm, 0), l(cool_warm, 255), 5.0);
 }
