@@ -53,8 +53,7 @@ PoreWaterRecord PoreWaterTerm::record() const {
     r.hydraulic_conductivity = hydraulic_conductivity_;
     r.drained_walls = drained_walls_;
     r.network = *network;
-    const auto parts = constraint_.n_parts() + (constraint_.has_boundary_layer() ? 1 : 0);
-    for (std::int32_t p = 0; p < parts; ++p) r.water.push_back(constraint_.water(p));
+    for (std::int32_t p = 0; p < constraint_.water_parts(); ++p) r.water.push_back(constraint_.water(p));
     r.drained = constraint_.drained_water();
   }
   return r;
@@ -106,11 +105,8 @@ PoreMeasures pore_measures(const Simulation& s) {
   if (!water) return {};
   const pore::PoreConstraint& c = water->constraint();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
-  const std::int32_t parts = c.n_parts() + (c.has_boundary_layer() ? 1 : 0);
-  double stored = 0.0;
-  for (std::int32_t p = 0; p < parts; ++p) stored += c.water(p);
   return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
-          c.energy(), stored, c.drained_water()};
+          c.energy(), c.stored_water(), c.drained_water()};
 }
 
 InversionWatch::InversionWatch(const Simulation& s) {

@@ -136,7 +136,6 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
 
 namespace {
 
-
 // The drainage group of pore_water (write_drainage), checked against the mesh's parts.
 void read_drainage(Reader& r, PoreWaterRecord& pw) {
   const std::string g = "pore_water/drainage/";

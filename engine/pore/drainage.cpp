@@ -43,6 +43,14 @@ int facing_wall(const Vec3& outward) {
   return 2 * axis + (outward[axis] > 0.0 ? 1 : 0);
 }
 
+// A conductance c between p and q in a Laplacian's entries.
+void add_link(std::vector<Eigen::Triplet<double>>& entries, std::int32_t p, std::int32_t q, double c) {
+  entries.emplace_back(p, p, c);
+  entries.emplace_back(q, q, c);
+  entries.emplace_back(p, q, -c);
+  entries.emplace_back(q, p, -c);
+}
+
 // The faces' raw conductances per unit mobility: A / L between parts (L the centroids' distance),
 // to the layer (L the distance from the part's centroid to the face), and to each wall (the hull
 // faces facing it, L the distance from the centroid to the face along the wall's normal).
@@ -88,13 +96,8 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
 double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, double length, double area) {
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_parts);
-  for (const auto& [pq, c] : raw.pairs) {
-    if (pq.second == n_parts) continue;
-    entries.emplace_back(pq.first, pq.first, c);
-    entries.emplace_back(pq.second, pq.second, c);
-    entries.emplace_back(pq.first, pq.second, -c);
-    entries.emplace_back(pq.second, pq.first, -c);
-  }
+  for (const auto& [pq, c] : raw.pairs)
+    if (pq.second != n_parts) add_link(entries, pq.first, pq.second, c);
   for (const auto& [p, c] : raw.walls[2 * axis]) {
     entries.emplace_back(p, p, c);
     rhs[p] += c;
@@ -165,13 +168,7 @@ struct Drainage::System {
     const auto n = static_cast<Eigen::Index>(v0.size());
     std::vector<Eigen::Triplet<double>> entries;
     for (Eigen::Index p = 0; p < n; ++p) entries.emplace_back(p, p, v0[p] / kw);
-    for (const FlowNetwork::Pair& e : network.pairs) {
-      const double a = dt * e.conductance;
-      entries.emplace_back(e.p, e.p, a);
-      entries.emplace_back(e.q, e.q, a);
-      entries.emplace_back(e.p, e.q, -a);
-      entries.emplace_back(e.q, e.p, -a);
-    }
+    for (const FlowNetwork::Pair& e : network.pairs) add_link(entries, e.p, e.q, dt * e.conductance);
     for (const FlowNetwork::Outlet& o : network.outlets) entries.emplace_back(o.part, o.part, dt * o.conductance);
     matrix.resize(n, n);
     matrix.setFromTriplets(entries.begin(), entries.end());

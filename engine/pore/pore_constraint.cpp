@@ -356,11 +356,10 @@ double PoreConstraint::boundary_layer_volume(const PoreMesh& mesh, double box_vo
 }
 
 void PoreConstraint::drain(FlowNetwork network, std::vector<double> water, double drained) {
-  const std::size_t parts = v0_part_.size() + (layer_v0_ ? 1 : 0);
-  if (water.empty()) {
-    water = v0_part_;
-    if (layer_v0_) water.push_back(*layer_v0_);
-  }
+  const auto parts = static_cast<std::size_t>(water_parts());
+  std::vector<double> v0(v0_part_);
+  if (layer_v0_) v0.push_back(*layer_v0_);
+  if (water.empty()) water = v0;
   if (water.size() != parts)
     throw std::invalid_argument("pore constraint: the stored water has " + std::to_string(water.size()) +
                                 " parts, expected " + std::to_string(parts));
@@ -370,8 +369,6 @@ void PoreConstraint::drain(FlowNetwork network, std::vector<double> water, doubl
   for (const FlowNetwork::Outlet& o : network.outlets)
     if (o.part < 0 || static_cast<std::size_t>(o.part) >= parts || !(o.conductance > 0.0))
       throw std::invalid_argument("pore constraint: an outlet outside the mesh's parts, or a conductance <= 0");
-  std::vector<double> v0(v0_part_);
-  if (layer_v0_) v0.push_back(*layer_v0_);
   drainage_ = std::make_unique<Drainage>(std::move(network), std::move(v0), kw_);
   water_ = std::move(water);
   drained_ = drained;
@@ -392,6 +389,12 @@ void PoreConstraint::drained_pressures(double dt) {
 double PoreConstraint::water(std::int32_t part) const {
   if (drainage_) return water_[static_cast<std::size_t>(part)];
   return reference_volume(static_cast<std::size_t>(part));
+}
+
+double PoreConstraint::stored_water() const {
+  double sum = 0.0;
+  for (std::int32_t p = 0; p < water_parts(); ++p) sum += water(p);
+  return sum;
 }
 
 double PoreConstraint::inflow(std::int32_t part) const {
@@ -529,7 +532,7 @@ std::size_t PoreConstraint::inverted_cells() const {
 double PoreConstraint::energy() const {
   // Without drainage the water is V0: these are exactly the undrained law's terms.
   auto stored = [&](double v, std::size_t p) {
-    const double w = drainage_ ? water_[p] : reference_volume(p);
+    const double w = water(static_cast<std::int32_t>(p));
     return kw_ * (v - w) * (v - w) / (2.0 * reference_volume(p));
   };
   double e = 0.0;

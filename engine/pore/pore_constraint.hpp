@@ -74,6 +74,8 @@ class PoreConstraint {
   std::int32_t n_parts() const { return mesh_.n_parts; }
   std::int32_t part_of_cell(std::size_t cell) const { return mesh_.part[cell]; }
   bool has_boundary_layer() const { return layer_v0_.has_value(); }
+  // The parts that hold water: the mesh's and, with it, the boundary layer (index n_parts).
+  std::int32_t water_parts() const { return mesh_.n_parts + (layer_v0_ ? 1 : 0); }
 
   // State of the last add_forces.
   double part_pressure(std::int32_t part) const { return u_part_[part]; }  // u_P, Pa
@@ -88,6 +90,7 @@ class PoreConstraint {
   // The water stored, W_P (m^3; V0_P without drainage; the layer's at n_parts), the water that has
   // left through drained walls (m^3), and a part's net inflow over the last step (m^3/s).
   double water(std::int32_t part) const;
+  double stored_water() const;  // sum of water(p) over the water_parts()
   double drained_water() const { return drained_; }
   double inflow(std::int32_t part) const;
   const FlowNetwork* flow_network() const { return drainage_ ? &drainage_->network() : nullptr; }

@@ -214,6 +214,7 @@ class StageRun {
   bool reached_strain(std::int64_t k, double eps_z);
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
+  void stop_resumably(RunOutcome outcome, const std::string& what);
   bool stop_requested();
   bool callback_stops(std::int64_t k);
   void report_progress(double eps_z);
@@ -485,12 +486,18 @@ void StageRun::write_due_outputs(std::int64_t k) {
   if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) files_->checkpoint(checkpoint_state());
 }
 
-bool StageRun::stop_requested() {
-  if (!options_.stop || !options_.stop->load()) return false;
-  result_.outcome = RunOutcome::interrupted;
-  result_.message = "interrupted at step " + std::to_string(sim_.step) + "; resume with --restart " +
+// The stage stops after this step with the row of the step it stopped at; finish() writes the
+// checkpoint to resume from.
+void StageRun::stop_resumably(RunOutcome outcome, const std::string& what) {
+  result_.outcome = outcome;
+  result_.message = what + " at step " + std::to_string(sim_.step) + "; resume with --restart " +
                     files_->checkpoint_path().string();
   if (!series_due()) files_->row(sim_);
+}
+
+bool StageRun::stop_requested() {
+  if (!options_.stop || !options_.stop->load()) return false;
+  stop_resumably(RunOutcome::interrupted, "interrupted");
   return true;
 }
 
@@ -498,10 +505,7 @@ bool StageRun::callback_stops(std::int64_t k) {
   const StageOutputs& out = options_.outputs;
   if (!out.callback || out.callback_interval <= 0 || k % out.callback_interval != 0 || out.callback(sim_))
     return false;
-  result_.outcome = RunOutcome::stopped;
-  result_.message = "stopped by the callback at step " + std::to_string(sim_.step) +
-                    "; resume with --restart " + files_->checkpoint_path().string();
-  if (!series_due()) files_->row(sim_);
+  stop_resumably(RunOutcome::stopped, "stopped by the callback");
   return true;
 }
 
