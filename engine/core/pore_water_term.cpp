@@ -18,7 +18,8 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       stiffness_over_mass_(record.stiffness_over_mass),
       wall_cells_in_layer_(record.wall_cells_in_layer),
       hydraulic_conductivity_(record.hydraulic_conductivity),
-      drained_walls_(record.drained_walls) {
+      drained_walls_(record.drained_walls),
+      drain_pressure_(record.drain_pressure) {
   if (hydraulic_conductivity_ > 0.0)
     constraint_.drain(std::move(record.network), std::move(record.water), record.drained);
   // The contacts' kernel level (QUICKSAND_KERNEL) sets the pore loops': the same bits either way.
@@ -52,6 +53,7 @@ PoreWaterRecord PoreWaterTerm::record() const {
   if (const pore::FlowNetwork* network = constraint_.flow_network()) {
     r.hydraulic_conductivity = hydraulic_conductivity_;
     r.drained_walls = drained_walls_;
+    r.drain_pressure = drain_pressure_;
     r.network = *network;
     for (std::int32_t p = 0; p < constraint_.water_parts(); ++p) r.water.push_back(constraint_.water(p));
     r.drained = constraint_.drained_water();
@@ -85,8 +87,9 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   if (spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0) {
     r.hydraulic_conductivity = spec.hydraulic_conductivity;
     r.drained_walls = spec.drained_walls;
+    r.drain_pressure = spec.drain_pressure;
     r.network = pore::flow_network(r.mesh, g.position, spec.hydraulic_conductivity / kWaterUnitWeight,
-                                   spec.drained_walls, spec.boundary_layer);
+                                   spec.drained_walls, spec.boundary_layer, spec.drain_pressure);
   }
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);

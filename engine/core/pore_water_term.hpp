@@ -2,6 +2,7 @@
 // simulation, and what a checkpoint keeps of it. CGAL stays behind build_pore_mesh.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -35,9 +36,11 @@ struct PoreWaterSpec {
   // Drainage (docs/physics.md section 3): the hydraulic conductivity K (m/s; 0, the default: every
   // part undrained, the paper's model), its water flowing between the parts at (K / gamma_w) A / L
   // times their pressure difference, and out through the walls of `drained_walls` (bit w for wall
-  // w) at u = 0. Drained walls need the hull-only mesh (boundary_layer = false).
+  // w) held at `drain_pressure[w]` Pa (0: open). Drained walls need the hull-only mesh
+  // (boundary_layer = false).
   double hydraulic_conductivity = 0.0;
   std::uint8_t drained_walls = 0;
+  std::array<double, 6> drain_pressure{};
 };
 
 // gamma_w = rho_w g, N/m^3 (water at 1000 kg/m^3, g = 9.81 m/s^2): K / gamma_w is the mobility
@@ -56,11 +59,13 @@ struct PoreWaterRecord {
   int seed = 0;                      // METIS seed
   double stiffness_over_mass = 0.0;  // 1/s^2
   bool wall_cells_in_layer = false;  // built with wall_cells = "layer" (a restart must ask the same)
-  // Drainage: K (m/s; 0 undrained, the rest then empty), the drained walls, the flow network of
+  // Drainage: K (m/s; 0 undrained, the rest then empty), the drained walls and their pressures
+  // (Pa), the flow network of
   // the geometry the mesh was built on, the water each part stores (m^3, the layer's last) and
   // the water drained so far (m^3).
   double hydraulic_conductivity = 0.0;
   std::uint8_t drained_walls = 0;
+  std::array<double, 6> drain_pressure{};
   pore::FlowNetwork network;
   std::vector<double> water;
   double drained = 0.0;
@@ -103,6 +108,7 @@ class PoreWaterTerm final : public ForceTerm {
   bool wall_cells_in_layer() const { return wall_cells_in_layer_; }
   double hydraulic_conductivity() const { return hydraulic_conductivity_; }
   std::uint8_t drained_walls() const { return drained_walls_; }
+  const std::array<double, 6>& drain_pressure() const { return drain_pressure_; }
   PoreWaterRecord record() const;
 
  private:
@@ -113,6 +119,7 @@ class PoreWaterTerm final : public ForceTerm {
   bool wall_cells_in_layer_;
   double hydraulic_conductivity_;
   std::uint8_t drained_walls_;
+  std::array<double, 6> drain_pressure_;
 };
 
 // The simulation's pore-water term, or null for a dry run.

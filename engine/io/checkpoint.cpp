@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,7 +24,7 @@ using hdf5::silence_hdf5;
 void write_drainage(Writer& w, const PoreWaterRecord& pw) {
   const pore::FlowNetwork& n = pw.network;
   std::vector<std::int32_t> pairs, outlet_parts;
-  std::vector<double> pair_conductance, outlet_conductance;
+  std::vector<double> pair_conductance, outlet_conductance, outlet_supply;
   for (const pore::FlowNetwork::Pair& e : n.pairs) {
     pairs.insert(pairs.end(), {e.p, e.q});
     pair_conductance.push_back(e.conductance);
@@ -31,6 +32,7 @@ void write_drainage(Writer& w, const PoreWaterRecord& pw) {
   for (const pore::FlowNetwork::Outlet& o : n.outlets) {
     outlet_parts.push_back(o.part);
     outlet_conductance.push_back(o.conductance);
+    outlet_supply.push_back(o.supply);
   }
   w.group("pore_water/drainage");
   w.attribute("pore_water/drainage/hydraulic_conductivity", pw.hydraulic_conductivity);
@@ -40,6 +42,8 @@ void write_drainage(Writer& w, const PoreWaterRecord& pw) {
   w.doubles("pore_water/drainage/pair_conductance", pair_conductance);
   w.dataset("pore_water/drainage/outlet_parts", H5T_NATIVE_INT32, outlet_parts.data(), outlet_parts.size(), 0);
   w.doubles("pore_water/drainage/outlet_conductance", outlet_conductance);
+  w.doubles("pore_water/drainage/outlet_supply", outlet_supply);
+  w.doubles("pore_water/drainage/drain_pressure", {pw.drain_pressure.begin(), pw.drain_pressure.end()});
   w.doubles("pore_water/drainage/water", pw.water);
 }
 
@@ -151,6 +155,14 @@ void read_drainage(Reader& r, PoreWaterRecord& pw) {
   const auto pair_conductance = r.doubles(g + "pair_conductance", static_cast<long long>(pairs.size() / 2));
   const auto outlets = r.dataset<std::int32_t>(g + "outlet_parts", H5T_NATIVE_INT32, -1, 0, 1);
   const auto outlet_conductance = r.doubles(g + "outlet_conductance", static_cast<long long>(outlets.size()));
+  // Checkpoints before drained walls had given pressures drained at u = 0 and store neither.
+  const auto outlet_supply = r.has_dataset(g + "outlet_supply")
+                                 ? r.doubles(g + "outlet_supply", static_cast<long long>(outlets.size()))
+                                 : std::vector<double>(outlets.size(), 0.0);
+  if (r.has_dataset(g + "drain_pressure")) {
+    const auto pressure = r.doubles(g + "drain_pressure", 6);
+    std::copy(pressure.begin(), pressure.end(), pw.drain_pressure.begin());
+  }
   pw.water = r.doubles(g + "water", parts);
   auto positive = [](double c) { return c > 0.0 && std::isfinite(c); };
   for (std::size_t k = 0; k < pair_conductance.size(); ++k) {
@@ -162,8 +174,11 @@ void read_drainage(Reader& r, PoreWaterRecord& pw) {
   for (std::size_t k = 0; k < outlets.size(); ++k) {
     if (outlets[k] < 0 || outlets[k] >= parts || !positive(outlet_conductance[k]))
       r.fail(g + "outlet_parts", "parts of the mesh with conductances > 0");
-    pw.network.outlets.push_back({outlets[k], outlet_conductance[k]});
+    if (!std::isfinite(outlet_supply[k])) r.fail(g + "outlet_supply", "finite flows (m^3/s)");
+    pw.network.outlets.push_back({outlets[k], outlet_conductance[k], outlet_supply[k]});
   }
+  for (const double u : pw.drain_pressure)
+    if (!std::isfinite(u)) r.fail(g + "drain_pressure", "six finite pressures (Pa)");
   for (const double w : pw.water)
     if (!std::isfinite(w)) r.fail(g + "water", "finite water volumes (m^3)");
   if (!std::isfinite(pw.drained)) r.fail(g + "drained", "a finite volume (m^3)");

@@ -120,7 +120,7 @@ struct Reader {
   template <class T>
   std::vector<T> dataset(const std::string& name, hid_t type, long long rows, hsize_t cols,
                          std::size_t per_row) {
-    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) fail(name, "a dataset");
+    if (!has_dataset(name)) fail(name, "a dataset");
     Handle set(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
     Handle space(H5Dget_space(set), H5Sclose);
     hsize_t dims[2] = {0, 0};
@@ -143,6 +143,7 @@ struct Reader {
   std::vector<std::int64_t> ints(const std::string& name, long long rows) {
     return dataset<std::int64_t>(name, H5T_NATIVE_INT64, rows, 0, 1);
   }
+  bool has_dataset(const std::string& name) const { return H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0; }
   bool has_attribute(const std::string& name) const {
     const AttributePath at(name);
     return H5Aexists_by_name(file, at.object.c_str(), at.attribute.c_str(), H5P_DEFAULT) > 0;

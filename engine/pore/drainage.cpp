@@ -51,8 +51,12 @@ void add_link(std::vector<Eigen::Triplet<double>>& entries, std::int32_t p, std:
   entries.emplace_back(q, p, -c);
 }
 
-// The faces' raw conductances per unit mobility: A / L between parts (L the centroids' distance),
-// to the layer (L the distance from the part's centroid to the face), and to each wall (the hull
+// The faces' raw conductances per unit mobility. Between parts N . d / |d|^2, N the vector sum of
+// their shared faces' areas (from p to q) and d the link between their centroids: the flux k G . N
+// that a uniform gradient G along d drives across the interface, over the pressure difference
+// G |d|. The summed areas' A / |d| counted every fold of a jagged interface: on the lattice column
+// its middle conducted 3.5 times as well as its ends, now 1.2-1.9 times (docs/physics.md). To the
+// layer A / L (L the distance from the part's centroid to the face), and to each wall (the hull
 // faces facing it, L the distance from the centroid to the face along the wall's normal).
 struct RawNetwork {
   std::map<std::pair<std::int32_t, std::int32_t>, double> pairs;
@@ -63,6 +67,8 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
   const std::vector<Vec3> centroid = part_centroids(mesh, x);
   const std::vector<Cell> neighbours = face_neighbours(mesh.cells);
   RawNetwork raw;
+  std::map<std::pair<std::int32_t, std::int32_t>, Vec3> interfaces;
+  std::map<std::pair<std::int32_t, std::int32_t>, double> scalar;
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
     const std::int32_t p = mesh.part[c];
     const Cell& v = mesh.cells[c];
@@ -75,7 +81,8 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
       const double area = 0.5 * std::sqrt(norm2(normal));
       if (d != kHull) {
         const std::int32_t q = mesh.part[d];
-        raw.pairs[{std::min(p, q), std::max(p, q)}] += area / std::sqrt(norm2(centroid[p] - centroid[q]));
+        interfaces[{std::min(p, q), std::max(p, q)}] += (p < q ? 0.5 : -0.5) * normal;
+        scalar[{std::min(p, q), std::max(p, q)}] += area;
         continue;
       }
       if (layer) raw.pairs[{p, mesh.n_parts}] += area / std::sqrt(norm2(centroid[p] - (1.0 / 3.0) * (a + b + e)));
@@ -87,17 +94,25 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
       raw.walls[w][p] += area / std::abs(centroid[p][w / 2] - centre[w / 2]);
     }
   }
+  for (const auto& [pq, n] : interfaces) {
+    const Vec3 link = centroid[pq.second] - centroid[pq.first];
+    const double l2 = norm2(link);
+    // The projection on the link, floored at 5% of the faces' A / L so that every pair stays a
+    // link (a pair whose faces turn away from its centroids' line would otherwise pull back).
+    raw.pairs[pq] = std::max(dot(n, link) / l2, 0.05 * scalar[pq] / std::sqrt(l2));
+  }
   return raw;
 }
 
 // Steady flow across the sample along `axis` (u = 1 at its low wall, 0 at its high one) through
-// the parts alone, against Darcy's law for the hull's extent: the raw network's conductivity over
-// the continuum's, per unit mobility.
-double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, double length, double area) {
+// the parts alone, their pairs' conductances times `pair_scale`, against Darcy's law for the
+// hull's extent: the network's conductivity over the continuum's, per unit mobility.
+double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, double length, double area,
+                         double pair_scale) {
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_parts);
   for (const auto& [pq, c] : raw.pairs)
-    if (pq.second != n_parts) add_link(entries, pq.first, pq.second, c);
+    if (pq.second != n_parts) add_link(entries, pq.first, pq.second, pair_scale * c);
   for (const auto& [p, c] : raw.walls[2 * axis]) {
     entries.emplace_back(p, p, c);
     rhs[p] += c;
@@ -113,10 +128,33 @@ double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, 
   return flux * length / area;
 }
 
+// The scales of the conductances at which steady flow along `axis` is Darcy's. Only the pairs'
+// are scaled: their faces follow the parts' jagged boundaries, whose summed area A over the
+// centroids' distance L exceeds the continuum's (0.98-1.28 at Nc 3-33), while the links to the
+// walls and the layer cross the flat hull along its normal and are the continuum's already
+// (scaling them too put a third of a permeameter's pressure drop at its ends). The network
+// resists as a pair part and a wall part in series, 1 / ratio = a / s + b: solved for s from two
+// evaluations and refined until the ratio is 1 to 1e-12. Where the walls' links alone resist more
+// than the whole sample should (a sample a part or two across), every link is scaled alike.
+FlowNetwork::Scale calibrate(const RawNetwork& raw, std::int32_t n_parts, int axis, double length, double area) {
+  auto ratio = [&](double s) { return axis_conductivity(raw, n_parts, axis, length, area, s); };
+  double s0 = 1.0, r0 = ratio(s0);
+  const FlowNetwork::Scale alike{1.0 / r0, 1.0 / r0};
+  double s1 = 1.0 / r0, r1 = ratio(s1);
+  for (int k = 0; k < 20 && std::abs(r1 - 1.0) > 1e-12; ++k) {
+    const double a = (1.0 / r0 - 1.0 / r1) / (1.0 / s0 - 1.0 / s1), b = 1.0 / r1 - a / s1;
+    if (!(b < 1.0) || !(a > 0.0)) return alike;
+    s0 = s1, r0 = r1;
+    s1 = a / (1.0 - b);
+    r1 = ratio(s1);
+  }
+  return std::abs(r1 - 1.0) < 1e-9 ? FlowNetwork::Scale{s1, 1.0} : alike;
+}
+
 }  // namespace
 
 FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double mobility,
-                         std::uint8_t drained, bool layer) {
+                         std::uint8_t drained, bool layer, const std::array<double, 6>& pressure) {
   if (!(mobility > 0.0) || !std::isfinite(mobility))
     throw std::invalid_argument("drainage: the mobility k/mu must be finite and > 0, got " + std::to_string(mobility));
   if (layer && drained)
@@ -131,27 +169,42 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
       hi[a] = std::max(hi[a], p[a]);
     }
   FlowNetwork network;
-  double sum = 0.0;
+  std::array<double, 3> length{}, area{};
   for (int a = 0; a < 3; ++a) {
-    const double length = hi[a] - lo[a], area = (hi[(a + 1) % 3] - lo[(a + 1) % 3]) * (hi[(a + 2) % 3] - lo[(a + 2) % 3]);
-    network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length, area);
-    sum += network.conductivity_ratio[a];
+    length[a] = hi[a] - lo[a];
+    area[a] = (hi[(a + 1) % 3] - lo[(a + 1) % 3]) * (hi[(a + 2) % 3] - lo[(a + 2) % 3]);
+    network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length[a], area[a], 1.0);
   }
-  // The raw network's conductivity differs from the continuum's with the parts' size and shape
-  // (0.98 to 1.28 at Nc 3 to 33 on a dense packing, 5-10% apart between the axes): scaled so that
-  // along the axis of the drained walls, where they are on one, or else on the mean over the
-  // axes, it is the mobility asked for.
+  // Calibrated along the axis of the drained walls where they are on one, else on each axis and
+  // averaged (the network's conductivity differs between the axes by 5-10%).
   int axis = -1;
   for (int w = 0; w < 6; ++w)
     if (drained & (1u << w)) axis = (axis < 0 || axis == w / 2) ? w / 2 : 3;
-  network.scale = axis >= 0 && axis < 3 ? 1.0 / network.conductivity_ratio[axis] : 3.0 / sum;
-  const double c0 = mobility * network.scale;
-  for (const auto& [pq, c] : raw.pairs) network.pairs.push_back({pq.first, pq.second, c0 * c});
-  std::map<std::int32_t, double> outlets;
+  if (axis >= 0 && axis < 3) {
+    network.scale = calibrate(raw, mesh.n_parts, axis, length[axis], area[axis]);
+  } else {
+    network.scale = {0.0, 0.0};
+    for (int a = 0; a < 3; ++a) {
+      const FlowNetwork::Scale s = calibrate(raw, mesh.n_parts, a, length[a], area[a]);
+      network.scale.pairs += s.pairs / 3.0;
+      network.scale.walls += s.walls / 3.0;
+    }
+  }
+  const FlowNetwork::Scale& scale = network.scale;
+  for (const auto& [pq, c] : raw.pairs)
+    network.pairs.push_back({pq.first, pq.second, mobility * (pq.second == mesh.n_parts ? scale.walls : scale.pairs) * c});
+  for (int w = 0; w < 6; ++w)
+    if (!std::isfinite(pressure[w]))
+      throw std::invalid_argument("drainage: a drained wall's pressure must be finite, got " + std::to_string(pressure[w]));
+  std::map<std::int32_t, FlowNetwork::Outlet> outlets;
   for (int w = 0; w < 6; ++w)
     if (drained & (1u << w))
-      for (const auto& [p, c] : raw.walls[w]) outlets[p] += c0 * c;
-  for (const auto& [p, c] : outlets) network.outlets.push_back({p, c});
+      for (const auto& [p, c] : raw.walls[w]) {
+        FlowNetwork::Outlet& o = outlets.try_emplace(p, FlowNetwork::Outlet{p, 0.0, 0.0}).first->second;
+        o.conductance += mobility * scale.walls * c;
+        o.supply += mobility * scale.walls * c * pressure[w];
+      }
+  for (const auto& [p, o] : outlets) network.outlets.push_back(o);
   return network;
 }
 
@@ -213,6 +266,8 @@ double Drainage::step(std::span<const double> v, std::span<double> w, std::span<
     rhs[p] = w[p] - v[p];
     guess[p] = kw_ * rhs[p] / v0_[p];
   }
+  for (const FlowNetwork::Outlet& o : network_.outlets)
+    if (o.supply != 0.0) rhs[o.part] += dt * o.supply;
   const Eigen::VectorXd solved = system_->solve(rhs, guess);
   for (Eigen::Index p = 0; p < n; ++p) u[p] = solved[p];
   std::fill(inflow_.begin(), inflow_.end(), 0.0);
@@ -225,7 +280,7 @@ double Drainage::step(std::span<const double> v, std::span<double> w, std::span<
   }
   double out = 0.0;
   for (const FlowNetwork::Outlet& o : network_.outlets) {
-    const double moved = dt * o.conductance * u[o.part];
+    const double moved = dt * o.conductance * u[o.part] - dt * o.supply;
     w[o.part] -= moved;
     inflow_[o.part] -= moved / dt;
     out += moved;

@@ -59,6 +59,14 @@ std::vector<std::string> drained_wall_names(std::uint8_t bits) {
   return names;
 }
 
+// Each drained wall's pressure (Pa) by its name.
+nlohmann::json drain_pressures(std::uint8_t bits, const std::array<double, 6>& pressure) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int w = 0; w < Box::kWalls; ++w)
+    if (bits & (1u << w)) out[Box::name(w)] = pressure[static_cast<std::size_t>(w)];
+  return out;
+}
+
 // A restart continues the checkpoint's pore water exactly as it was built.
 void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   const PoreWaterSpec& spec = *scene.pore_water;
@@ -85,6 +93,9 @@ void check_continuation(const Scene& scene, const PoreWaterRecord& stored) {
   same("hydraulic_conductivity", spec.kw > 0.0 ? spec.hydraulic_conductivity : 0.0, stored.hydraulic_conductivity);
   auto walls = [](std::uint8_t bits) { return nlohmann::json(drained_wall_names(bits)).dump(); };
   if (spec.drained_walls != stored.drained_walls) refuse("drained", walls(stored.drained_walls), walls(spec.drained_walls));
+  if (spec.drain_pressure != stored.drain_pressure)
+    refuse("drained", "pressures " + drain_pressures(stored.drained_walls, stored.drain_pressure).dump() + " Pa",
+           drain_pressures(spec.drained_walls, spec.drain_pressure).dump());
 }
 
 // run.json's "pore_water" for a mesh just built.
@@ -112,6 +123,7 @@ nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nl
                {"layer_reference_volume", water.constraint().layer_reference_volume()},
                {"hydraulic_conductivity", water.hydraulic_conductivity()},
                {"drained", drained_wall_names(water.drained_walls())},
+               {"drain_pressure", drain_pressures(water.drained_walls(), water.drain_pressure())},
                {"cells", water.constraint().n_cells()},
                {"parts", water.constraint().n_parts()},
                {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)}});

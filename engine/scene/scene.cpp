@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <toml++/toml.h>
 
 namespace quicksand {
@@ -441,16 +442,31 @@ void read_drainage(Section& s, PoreWaterSpec& w) {
     s.fail("hydraulic_conductivity", "0 with kw = 0 (water without a bulk modulus has no pressure to flow by)");
   const toml::node* drained = s.node("drained");
   if (!drained) return;
-  const std::string walls = "an array of wall names (x_min, x_max, y_min, y_max, z_min, z_max)";
-  const toml::array* names = drained->as_array();
-  if (!names) s.fail("drained", walls);
-  for (const toml::node& n : *names) {
-    const auto name = n.value_exact<std::string>();
-    int wall = -1;
+  const std::string walls =
+      "an array of wall names (x_min, x_max, y_min, y_max, z_min, z_max), drained at u = 0, or a table "
+      "of them with each one's pressure in Pa (e.g. { z_min = 2.0e3, z_max = 0.0 })";
+  auto wall_named = [&](std::string_view name) {
     for (int k = 0; k < kWalls; ++k)
-      if (name && *name == Box::name(k)) wall = k;
-    if (wall < 0) s.fail("drained", walls);
-    w.drained_walls |= static_cast<std::uint8_t>(1u << wall);
+      if (name == Box::name(k)) return k;
+    s.fail("drained", walls);
+  };
+  if (const toml::array* names = drained->as_array()) {
+    for (const toml::node& n : *names) {
+      const auto name = n.value_exact<std::string>();
+      if (!name) s.fail("drained", walls);
+      w.drained_walls |= static_cast<std::uint8_t>(1u << wall_named(*name));
+    }
+  } else if (const toml::table* given = drained->as_table()) {
+    for (const auto& [name, value] : *given) {
+      const int wall = wall_named(name.str());
+      const auto pressure = value.value<double>();
+      if (!pressure || !std::isfinite(*pressure))
+        s.fail("drained", "a pressure in Pa for '" + std::string(name.str()) + "' (" + walls + ")");
+      w.drained_walls |= static_cast<std::uint8_t>(1u << wall);
+      w.drain_pressure[static_cast<std::size_t>(wall)] = *pressure;
+    }
+  } else {
+    s.fail("drained", walls);
   }
   if (w.drained_walls && !(w.hydraulic_conductivity > 0.0))
     s.fail("drained", "no drained walls while hydraulic_conductivity is 0 (nothing flows)");

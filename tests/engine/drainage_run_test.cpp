@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
@@ -71,12 +72,24 @@ TEST(Drainage, UndrainedResultsAreTheStoredOnes) {
     scene_text.insert(scene_text.find("cells_per_part = 33\n") + 20, extra);
     ASSERT_EQ(run_scene(parse_scene(scene_text, std::string(QUICKSAND_TEST_DATA) + "/tiny_pore.toml"), o, log).outcome,
               RunOutcome::completed);
+    // The series has gained columns since (water, drained): the stored ones compare to the bit,
+    // the new ones hold the undrained water (sum V0, constant) and nothing drained.
     std::ifstream got(out / "series.csv"), want(std::string(QUICKSAND_TEST_DATA) + "/undrained_series.csv");
-    std::stringstream a, b;
-    a << got.rdbuf();
-    b << want.rdbuf();
-    ASSERT_FALSE(b.str().empty());
-    EXPECT_EQ(a.str(), b.str()) << "with '" << extra << "'";
+    std::string a, b, water;
+    std::size_t rows = 0;
+    while (std::getline(want, b)) {
+      ASSERT_TRUE(std::getline(got, a)) << "row " << rows;
+      ASSERT_EQ(a.substr(0, b.size() + 1), b + ",") << "row " << rows << " with '" << extra << "'";
+      const std::string added = a.substr(b.size() + 1);
+      if (rows == 0) EXPECT_EQ(added, "water,drained");
+      else if (rows == 1) water = added;
+      else EXPECT_EQ(added, water) << "row " << rows;
+      ++rows;
+    }
+    EXPECT_GT(rows, 2u);
+    EXPECT_FALSE(std::getline(got, a));
+    EXPECT_EQ(water.substr(water.find(',')), ",0");
+    EXPECT_GT(std::stod(water), 0.0);
   }
 }
 
@@ -157,6 +170,10 @@ TEST(Drainage, RestartIsBitIdenticalAndKeepsTheNetwork) {
   EXPECT_FALSE(a.pore_water->network.outlets.empty());
   const std::string other = column("hydraulic_conductivity = 2.0e-3\ndrained = [\"z_max\"]\n", 300);
   EXPECT_THROW(run(other, scratch("other"), first / "checkpoint.h5"), SceneError);
+  const std::string pressed = column("hydraulic_conductivity = 1.0e-3\ndrained = { z_max = 5.0 }\n", 300);
+  EXPECT_NE(test::message_of<SceneError>([&] { run(pressed, scratch("pressed"), first / "checkpoint.h5"); })
+                .find("key 'pore_water.drained': expected the checkpoint's pressures {\"z_max\":0.0} Pa"),
+            std::string::npos);
 }
 
 // The column of Terzaghi's consolidation: a face-centred cubic lattice of 2592 equal grains (6 x 6
@@ -219,9 +236,11 @@ double terzaghi(double tv) {  // degree of consolidation, one drained face
 // at once, Kw = 10 MPa, Nc = 8, K = 4.4e-4 m/s. U = 1 - u(t) / u_undrained(t) (the same load on a
 // sealed column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the
 // same load on the dry column, H the hull's height (outside the hull-only mesh the water drains
-// freely). Measured: U / U_Terzaghi = 0.60, 0.88, 0.96, 0.99 at T_v = 0.05, 0.2, 0.5, 1: from
-// T_v = 0.5 on within 5%, as asked; earlier the DEM lags (what delays it is open: docs/physics.md),
-// and the test holds that lag to what it is now (45% and 15%).
+// freely). Measured: U / U_Terzaghi = 0.665, 0.908, 0.969, 0.991 at T_v = 0.05, 0.2, 0.5, 1
+// (0.60, 0.88, 0.96, 0.99 with the network of summed face areas): from T_v = 0.5 on within 5%,
+// as asked; earlier the DEM lags, the parts along the drained face resisting more than the
+// continuum there (the permeameter below), and the test holds that lag to what it is now (35%
+// and 10%).
 TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
   const fs::path lattice = write_lattice();
   const fs::path hold = scratch("terzaghi-hold");
@@ -256,7 +275,7 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
     return -1.0;
   };
   std::printf("Terzaghi: M = %.4g Pa, c_v = %.4g m^2/s, H = %.4g m\n", modulus, cv, height);
-  const double limits[4][2] = {{0.05, 0.45}, {0.2, 0.15}, {0.5, 0.05}, {1.0, 0.05}};
+  const double limits[4][2] = {{0.05, 0.35}, {0.2, 0.10}, {0.5, 0.05}, {1.0, 0.05}};
   for (const auto& [tv, tolerance] : limits) {
     const double u = degree_at(tv);
     std::printf("  T_v = %.2f: U = %.4f, Terzaghi %.4f (ratio %.4f)\n", tv, u, terzaghi(tv), u / terzaghi(tv));
@@ -264,6 +283,76 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
   }
   // The sealed column's pressure holds (its water cannot leave); the drained one's is gone by T_v = 2.
   EXPECT_GT(sealed.back()[kUb], 20.0);
+}
+
+// A constant-head permeameter: the lattice column between fixed walls, water let in at its bottom
+// wall at 1 kPa and out at its top at 0 (`drained = { z_min = 1.0e3, z_max = 0.0 }`), every other
+// wall sealed. In the steady state (after T_v = c_v t / H^2 of about 4) the water flows through at
+// Darcy's rate, Q = (K / gamma_w) A du / H over the hull's cross-section A and height H, in at
+// the bottom as fast as out at the top (each within 1%; measured 0.0%), and the stored water
+// changes only by the net flow (to 1e-13). The parts' pressures fall with height nearly
+// linearly: the least-squares slope is 0.83 of -du / H (held above 0.8: the parts at the hull
+// resist more than the continuum there, docs/physics.md) and no part lies more than 12.2% of du
+// off the line (held below 15%). A network of the faces' summed areas instead of their vector
+// sums (the one before) fails both: slope 0.70, 21% off, its middle 3.5 times as conductive as
+// its ends.
+TEST(Drainage, PermeameterFlowsAtDarcysRate) {
+  const fs::path lattice = write_lattice();
+  const double head = 1.0e3, conductivity = 4.4e-3;
+  const std::string water = "[pore_water]\nkw = 10e6\ncells_per_part = 8\nboundary_layer = false\n"
+                            "hydraulic_conductivity = 4.4e-3\ndrained = { z_min = 1.0e3, z_max = 0.0 }\n";
+  Simulation s = set_up_column(oedometer(lattice, std::nullopt, 1, water));
+  const PoreMeasures start = pore_measures(s);
+  for (int k = 1; k <= 6000; ++k) {
+    s.advance();
+    if (k % 500) continue;
+    const PoreMeasures m = pore_measures(s);
+    EXPECT_NEAR(m.water + m.drained, start.water, 1e-13 * start.water) << "step " << k;
+  }
+  const pore::PoreConstraint& c = find_pore_water(s)->constraint();
+  const pore::FlowNetwork& network = *c.flow_network();
+  double in = 0.0, out = 0.0;
+  for (const pore::FlowNetwork::Outlet& o : network.outlets) {
+    const double leaving = o.conductance * c.part_pressure(o.part) - o.supply;
+    (o.supply > 0.0 ? in : out) += o.supply > 0.0 ? -leaving : leaving;
+  }
+  Vec3 lo = s.grains.position[0], hi = lo;
+  for (const Vec3& x : s.grains.position)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], x[a]);
+      hi[a] = std::max(hi[a], x[a]);
+    }
+  const double height = hi.z - lo.z, area = (hi.x - lo.x) * (hi.y - lo.y);
+  const double darcy = conductivity / kWaterUnitWeight * area * head / height;
+  // Each part's pressure against the height of its centroid.
+  const pore::PoreMesh& mesh = c.mesh();
+  std::vector<double> z(static_cast<std::size_t>(mesh.n_parts), 0.0), volume(z.size(), 0.0);
+  for (std::size_t cell = 0; cell < mesh.cells.size(); ++cell) {
+    const auto& v = mesh.cells[cell];
+    const auto p = static_cast<std::size_t>(mesh.part[cell]);
+    const double centre = 0.25 * (s.grains.position[v[0]].z + s.grains.position[v[1]].z +
+                                  s.grains.position[v[2]].z + s.grains.position[v[3]].z);
+    z[p] += mesh.reference_volume[cell] * centre;
+    volume[p] += mesh.reference_volume[cell];
+  }
+  double sz = 0, su = 0, szz = 0, szu = 0;
+  const double n = static_cast<double>(z.size());
+  for (std::size_t p = 0; p < z.size(); ++p) {
+    z[p] /= volume[p];
+    const double u = c.part_pressure(static_cast<std::int32_t>(p));
+    sz += z[p], su += u, szz += z[p] * z[p], szu += z[p] * u;
+  }
+  const double slope = (n * szu - sz * su) / (n * szz - sz * sz), offset = (su - slope * sz) / n;
+  double worst = 0.0;
+  for (std::size_t p = 0; p < z.size(); ++p)
+    worst = std::max(worst, std::abs(c.part_pressure(static_cast<std::int32_t>(p)) - (offset + slope * z[p])));
+  std::printf("permeameter: in %.5g, out %.5g, Darcy %.5g m^3/s; slope %.5g of -du/H, worst %.4g of du\n", in, out,
+              darcy, slope / (-head / height), worst / head);
+  EXPECT_NEAR(out / darcy, 1.0, 0.01);
+  EXPECT_NEAR(in / darcy, 1.0, 0.01);
+  EXPECT_GT(slope / (-head / height), 0.8);
+  EXPECT_LT(slope / (-head / height), 1.0);
+  EXPECT_LT(worst, 0.15 * head);
 }
 
 TEST(Drainage, BadKeysAreNamed) {
@@ -277,6 +366,12 @@ TEST(Drainage, BadKeysAreNamed) {
   EXPECT_NE(message("hydraulic_conductivity = 1e-3\ndrained = [\"top\"]\n").find("key 'pore_water.drained': expected an array of wall names"),
             std::string::npos);
   EXPECT_NE(message("drained = [\"z_max\"]\n").find("no drained walls while hydraulic_conductivity is 0"), std::string::npos);
+  EXPECT_NE(message("hydraulic_conductivity = 1e-3\ndrained = { top = 1.0 }\n").find("key 'pore_water.drained': expected an array of wall names"),
+            std::string::npos);
+  EXPECT_NE(message("hydraulic_conductivity = 1e-3\ndrained = { z_min = \"high\" }\n").find("expected a pressure in Pa for 'z_min'"),
+            std::string::npos);
+  EXPECT_NE(message("hydraulic_conductivity = 1e-3\ndrained = 1.0\n").find("or a table of them with each one's pressure in Pa"),
+            std::string::npos);
   EXPECT_NE(message("hydraulic_conductivity = 1e-3\ndrained = [\"z_max\"]\n", "").find("boundary_layer = false beside it"),
             std::string::npos);
   EXPECT_NE(message("kw = 0.0\nhydraulic_conductivity = 1e-3\n").find("0 with kw = 0"), std::string::npos)

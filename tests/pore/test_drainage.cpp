@@ -7,8 +7,16 @@
 #include <numeric>
 #include <vector>
 
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <tuple>
+
 #include "engine/pore/drainage.hpp"
 #include "engine/pore/pore_constraint.hpp"
+#include "engine/scene/packing_file.hpp"
 #include "pore_test_support.hpp"
 
 namespace quicksand::pore {
@@ -20,7 +28,9 @@ namespace {
 TEST(Drainage, TwoPartsEqualiseAsBackwardEulerSays) {
   const double kw = 1e7, c = 2e-11, dt = 1e-6;
   const std::vector<double> v0{3e-9, 5e-9};
-  Drainage d({{{0, 1, c}}, {}}, v0, kw);
+  FlowNetwork network;
+  network.pairs = {{0, 1, c}};
+  Drainage d(network, v0, kw);
   std::vector<double> v = v0, w{v0[0] * (1 + 1e-4), v0[1]}, u(2);
   const double total = w[0] + w[1];
   double gap = kw * (w[0] - v[0]) / v0[0] - kw * (w[1] - v[1]) / v0[1];
@@ -41,7 +51,9 @@ TEST(Drainage, TwoPartsEqualiseAsBackwardEulerSays) {
 // water it loses is what the step returns.
 TEST(Drainage, OnePartDrainsThroughItsOutlet) {
   const double kw = 1e7, c = 1e-12, dt = 2e-6, v0 = 4e-9;
-  Drainage d({{}, {{0, c}}}, {v0}, kw);
+  FlowNetwork network;
+  network.outlets = {{0, c, 0.0}};
+  Drainage d(network, {v0}, kw);
   std::vector<double> v{v0 * (1 - 1e-4)}, w{v0}, u(1);
   double expected = kw * (w[0] - v[0]) / v0, drained = 0.0;
   const double start = w[0];
@@ -52,6 +64,25 @@ TEST(Drainage, OnePartDrainsThroughItsOutlet) {
     EXPECT_NEAR(w[0] + drained, start, 1e-15 * start) << k;
   }
   EXPECT_GT(drained, 0.0);
+}
+
+// An outlet to a wall held at u_w (supply C u_w): the part's pressure relaxes to u_w, its
+// difference falling by 1 / (1 + Kw C dt / V0) a step, the water coming in (a negative return).
+TEST(Drainage, OnePartFillsFromAWallAtAGivenPressure) {
+  const double kw = 1e7, c = 1e-12, dt = 2e-6, v0 = 4e-9, wall = 2e3;
+  FlowNetwork network;
+  network.outlets = {{0, c, c * wall}};
+  Drainage d(network, {v0}, kw);
+  std::vector<double> v{v0}, w{v0}, u(1);
+  double gap = 0.0 - wall, drained = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    drained += d.step(v, w, u, dt);
+    gap /= 1.0 + kw * c * dt / v0;
+    EXPECT_NEAR(u[0] - wall, gap, 1e-9 * wall) << k;
+    EXPECT_NEAR(w[0] + drained, v0, 1e-15 * v0) << k;
+  }
+  EXPECT_LT(drained, 0.0);
+  EXPECT_GT(u[0], 0.1 * wall);  // 18% of the way in 40 steps
 }
 
 // The network of a packing: every pair once with p < q and a conductance > 0; a drained wall's
@@ -85,6 +116,52 @@ TEST(Drainage, NetworkFromTheMeshsGeometry) {
   EXPECT_EQ(layer.pairs.back().q, mesh.n_parts);
   EXPECT_THROW(flow_network(mesh, x, mobility, 1u << 5, true), std::invalid_argument);
   EXPECT_THROW(flow_network(mesh, x, 0.0, 0, false), std::invalid_argument);
+}
+
+// The calibration on the dense 2000-grain packing: a drained axis' steady flow between its walls
+// at 1 kPa and 0 (the network's own linear system, A u = supply) is Darcy's over the hull's
+// extent to 1e-9 at Nc = 3, 8 and 33, in at one wall as fast as out at the other. The raw network
+// of projected face areas conducts less than the continuum (measured 0.33-0.38, 0.44-0.55 and
+// 0.62-0.74 of it along the three axes at Nc 3, 8, 33; held in (0.25, 1)), the pairs scaled up
+// to Darcy's rate, the walls' links as they are.
+TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
+  std::vector<Vec3> x;
+  for (const auto& g : read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt").grains) x.push_back(g.position);
+  Vec3 lo = x[0], hi = x[0];
+  for (const Vec3& p : x)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  const double mobility = 1e-8, head = 1e3;
+  for (const double nc : {3.0, 8.0, 33.0}) {
+    const PoreMesh mesh = build_pore_mesh(x, nc, 1, nullptr);
+    const FlowNetwork n = flow_network(mesh, x, mobility, (1u << 4) | (1u << 5), false, {0, 0, 0, 0, head, 0});
+    for (const double r : n.conductivity_ratio) {
+      EXPECT_GT(r, 0.25) << "Nc " << nc;
+      EXPECT_LT(r, 1.0) << "Nc " << nc;
+    }
+    EXPECT_GT(n.scale.pairs, 1.0) << "Nc " << nc;
+    EXPECT_EQ(n.scale.walls, 1.0) << "Nc " << nc;
+    std::printf("Nc %g: raw conductivity over the continuum's %.3f %.3f %.3f, pairs scaled by %.4f\n", nc,
+                n.conductivity_ratio[0], n.conductivity_ratio[1], n.conductivity_ratio[2], n.scale.pairs);
+    const auto parts = static_cast<Eigen::Index>(mesh.n_parts);
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd supply = Eigen::VectorXd::Zero(parts);
+    for (const auto& e : n.pairs)
+      for (const auto& [i, j, c] : {std::tuple(e.p, e.p, e.conductance), std::tuple(e.q, e.q, e.conductance),
+                                    std::tuple(e.p, e.q, -e.conductance), std::tuple(e.q, e.p, -e.conductance)})
+        entries.emplace_back(i, j, c);
+    for (const auto& o : n.outlets) {
+      entries.emplace_back(o.part, o.part, o.conductance);
+      supply[o.part] += o.supply;
+    }
+    Eigen::SparseMatrix<double> a(parts, parts);
+    a.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::VectorXd u = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(a).solve(supply);
+    double in = 0.0, out = 0.0;
+    for (const auto& o : n.outlets) (o.supply > 0.0 ? in : out) += std::abs(o.conductance * u[o.part] - o.supply);
+    const double darcy = mobility * (hi.x - lo.x) * (hi.y - lo.y) * head / (hi.z - lo.z);
+    EXPECT_NEAR(out / darcy, 1.0, 1e-9) << "Nc " << nc;
+    EXPECT_NEAR(in / darcy, 1.0, 1e-9) << "Nc " << nc;
+  }
 }
 
 // In the constraint: with the water at V0 the pressures are the undrained law's to the bit, a
