@@ -23,6 +23,10 @@ brackets):
   sigma'_c) after N_L in [2, 10] cycles [4.46]; p' at the end of every whole cycle below the one
   before (the water's pressure ratchets up), and the walls' deviator reaches at least 80% of
   q_cyc = 2 CSR sigma'_c in the first cycle.
+Held (the compressed sample continued dry from its checkpoint for 6000 steps with every wall
+fixed, at the shear's friction mu = 0.2; docs/results.md, "Are the compressed samples static?"):
+mu0_0.1 is static, p' above 0.98 p'_0 [0.994]; mu0_0.15 nearly, above 0.85 p'_0 [0.947]; the
+loose sample, compressed at mu0 = mu, collapses, p' below 0.01 p'_0 [0.00002].
 Every triaxial scene: the compression at equilibrium with its central cube's p' within 25% of the
 whole sample's (at 2000 grains the ratio varies by about 0.07 between realizations about a mean
 0.08 above 1: tests/acceptance/triaxial_test.cpp, expect_homogeneous), the shear to eps_z = 1%.
@@ -106,6 +110,50 @@ def cyclic(run_dir):
     check(q_top >= 0.8 * q_cyc, f"cyclic: the deviator reached {q_top:.0f} Pa in the first cycle, q_cyc = {q_cyc:.0f} Pa")
 
 
+# p' of the held sample after 6000 steps over its start: (lowest, highest) allowed.
+HOLD_RATIO = {"loose": (0.0, 0.01), "mu0_0.15": (0.85, 1.01), "mu0_0.1": (0.98, 1.01)}
+
+
+def toml_table(name, table):
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, (int, float)):
+            return repr(v)
+        if isinstance(v, str):
+            return '"' + v + '"'
+        if isinstance(v, list):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        raise ValueError(f"unexpected value {v!r} in [{name}]")
+    return f"[{name}]\n" + "".join(f"{k} = {value(v)}\n" for k, v in table.items())
+
+
+def hold(exe, scene_path, run_dir, name):
+    """The compressed sample held between fixed walls at the shear's friction."""
+    import tomllib
+    with open(scene_path, "rb") as f:
+        scene = tomllib.load(f)
+    text = (toml_table("grains", scene["grains"]) + toml_table("material", scene["material"]) +
+            '[walls]\nall = { control = "fixed" }\n[run]\nsteps = 6000\n[output]\ninterval = 1000\n')
+    held = run_dir + "_held"
+    shutil.rmtree(held, ignore_errors=True)
+    os.makedirs(held)
+    hold_scene = os.path.join(held, "hold.toml")
+    with open(hold_scene, "w") as f:
+        f.write(text)
+    cmd = [exe, "-j", "1", "run", hold_scene, "-o", os.path.join(held, "run"),
+           "--restart", os.path.join(run_dir, "compression", "checkpoint.h5")]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    check(run.returncode == 0, f"{' '.join(cmd)}: exit {run.returncode}\n{run.stderr[-2000:]}")
+    if run.returncode != 0:
+        return
+    series = rows(os.path.join(held, "run", "series.csv"))
+    ratio = series[-1]["p_eff"] / series[0]["p_eff"]
+    lo, hi = HOLD_RATIO[name]
+    check(lo <= ratio <= hi, f"held at mu = {scene['material']['mu']}: p' went to {ratio:.4g} of its start, "
+          f"expected [{lo}, {hi}]")
+
+
 def expect(name, run_dir):
     if name == "compress":
         r = record(run_dir)
@@ -144,6 +192,8 @@ def main():
     check(run.returncode == 0, f"{' '.join(cmd)}: exit {run.returncode}\n{run.stdout[-2000:]}{run.stderr[-2000:]}")
     if run.returncode == 0:
         expect(name, run_dir)
+        if name in HOLD_RATIO:
+            hold(exe, os.path.join(scenes, "quick", name + ".toml"), run_dir, name)
     for f in failures:
         print(f"FAIL: {name}: {f}")
     print("FAIL" if failures else f"quick scene {name}: passed")
