@@ -148,3 +148,32 @@ def compare(rows, sigma_c):
         if m["eps_liq"] is not None and ref_m["eps_liq"] is not None:
             row["eps_liq_diff"] = m["eps_liq"] - ref_m["eps_liq"]
     return ref is not None
+
+
+GAMMA_W = 9810.0   # N/m^3, the unit weight that turns K into the mobility K / gamma_w (the engine's)
+
+
+def water_consolidation_rate(run_dir):
+    """Knob k: c_w / H_dr^2 per unit conductivity (1/s per m/s) of a shear drained at both z
+    walls, c_w = K Kw / (gamma_w n) the water's own consolidation coefficient (the skeleton's
+    compressibility left out), n the compressed sample's porosity, H_dr half the height of its
+    grain centres (the hull the water drains across); and the shear's strain rate (1/s). None
+    where the run directories lack them."""
+    info = read_run_json(run_dir) or {}
+    kw, rate = dig(info, "pore_water", "kw"), dig(info, "triaxial", "strain_rate")
+    sample = dig(info, "triaxial", "compressed_sample")
+    if not kw or not rate or not sample:
+        return None
+    compression = os.path.dirname(sample)
+    box = dig(read_run_json(compression) or {}, "final", "box")
+    try:
+        with open(os.path.join(compression, "grains.csv"), newline="") as f:
+            grains = [(float(r["z"]), float(r["radius"])) for r in csv.DictReader(f)]
+    except (OSError, KeyError, ValueError):
+        return None
+    if not box or not grains:
+        return None
+    solid = sum(4.0 / 3.0 * math.pi * r ** 3 for _, r in grains)
+    porosity = 1.0 - solid / (box[0] * box[1] * box[2])
+    half = 0.5 * (max(z for z, _ in grains) - min(z for z, _ in grains))
+    return kw / (GAMMA_W * porosity * half * half), rate

@@ -11,9 +11,11 @@ import tomlkit
 # Where each knob lives in the scene ([section], key; section None: top level), and the default a
 # scene without the key gets. skin is in units of R_min here, in metres in the scene.
 # volume is 0 for the pore-water constraint, 1 for the constant-volume shortcut ([shear] lateral).
+# k is the hydraulic conductivity (m/s) with the z walls drained.
 KNOB_KEY = {"dt": ("run", "dt_safety", 0.3), "kw": ("pore_water", "kw", 10e6),
             "nc": ("pore_water", "cells_per_part", 33), "skin": ("run", "skin", 0.1),
-            "n": ("grains", "count", None), "volume": ("shear", "lateral", 0)}
+            "n": ("grains", "count", None), "volume": ("shear", "lateral", 0),
+            "k": ("pore_water", "hydraulic_conductivity", 0.0)}
 VOLUME_METHODS = ["pore_water", "constant_volume"]
 
 
@@ -27,7 +29,7 @@ def fmt_value(knob, v):
         return VOLUME_METHODS[int(v)]
     if knob in ("nc", "n"):
         return str(int(v))
-    if knob == "kw":
+    if knob in ("kw", "k"):
         return f"{v:.0e}".replace("+0", "").replace("+", "") if v else "0"
     return f"{v:g}"
 

@@ -26,6 +26,11 @@ usage:
   --knob volume     [shear] lateral = "servo" with the scene's [pore_water] (0, the reference) or
                     "constant_volume" without water (1): the undrained shortcut against the pore
                     constraint (docs/speed-accuracy.md, "Constant volume")
+  --knob k          [pore_water] hydraulic_conductivity = 0 1e-5 1e-4 1e-3 1e-2 1e-1 m/s with
+                    drained = ["z_min", "z_max"] (every variant, the reference K = 0 too, on the
+                    hull-only mesh: boundary_layer = false, which drained walls need): from
+                    undrained to drained parts (docs/results.md, "Partial drainage"); also writes
+                    OUT_DIR/k_drainage.png, the liquefaction strain and the final p' against K
   --knob n          [grains] count = 500 1000 2000 4000 8000, each seed of --seeds (default 1;
                     the top-level `seed`), each compressed and sheared afresh (no --sample); cost:
                     compression + shear. Reference: --reference RUN_DIR, a finished run of the
@@ -70,8 +75,9 @@ import subprocess
 import sys
 import time
 
-from study_chart import LABEL, chart, point_label
-from study_metrics import compare, cost_ratios, dig, read_run_json, read_series, run_cost
+from study_chart import LABEL, chart, drainage_chart, point_label
+from study_metrics import (compare, cost_ratios, dig, read_run_json, read_series, run_cost,
+                           water_consolidation_rate)
 from study_scene import KNOB_KEY, fail, fmt_value, read_scene, with_keys
 
 DEFAULT_VALUES = {
@@ -81,6 +87,7 @@ DEFAULT_VALUES = {
     "skin": [0.02, 0.05, 0.1, 0.3, 1.0],
     "n": [500, 1000, 2000, 4000, 8000],
     "volume": [0, 1],
+    "k": [0.0, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1],
 }
 # `quicksand run`'s exit code for a run.json outcome status (docs/commands.md, the exit codes).
 EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "interrupted": 130}
@@ -125,6 +132,10 @@ class Study:
                      else [(section, key, "servo")])
         elif self.knob in ("nc", "n"):
             edits = [(section, key, int(value))]
+        elif self.knob == "k":   # drained walls need the hull-only mesh; the reference has it too
+            edits = [(section, "boundary_layer", False), (section, key, float(value))]
+            if value > 0:
+                edits.append((section, "drained", ["z_min", "z_max"]))
         else:
             edits = [(section, key, float(value))]
         if self.knob == "dt" and value > 1.0:
@@ -177,6 +188,7 @@ class Study:
                "message": "", "run_dir": os.path.join(self.runs_dir, name)}
         elapsed = None
         own = (sample is not None and value == self.scene_value and self.args.repeats == 1 and
+               self.knob != "k" and   # the reference K = 0 is on the hull-only mesh, unlike the scene
                read_run_json(sample) is not None and
                os.path.isfile(os.path.join(sample, "series.csv")))
         if own:
@@ -322,6 +334,10 @@ def main():
         print("quicksand study: the reference variant did not finish: no errors", file=sys.stderr)
     write_csv(os.path.join(study.out, f"{args.knob}.csv"), rows)
     chart(args.knob, rows, os.path.join(study.out, f"{args.knob}.png"))
+    if args.knob == "k":
+        drained = next((r for r in rows if r["value"] > 0 and r["status"] == "ok"), None)
+        consolidation = water_consolidation_rate(drained["run_dir"]) if drained else None
+        drainage_chart(rows, os.path.join(study.out, "k_drainage.png"), consolidation)
 
     finished = [r for r in rows if r["status"] == "ok"]
     if finished:

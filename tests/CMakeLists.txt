@@ -243,8 +243,8 @@ set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliabil
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
 # a blow-up is a row, the skin changes nothing but the cost, knob n compresses per N, kw, nc and
-# the constant-volume shortcut take effect, bad input.
-foreach(study_case dt skin n kw nc volume bad_input)
+# the constant-volume shortcut take effect, the drained variants keep their water balance, bad input.
+foreach(study_case dt skin n kw nc volume k bad_input)
   add_test(NAME study.${study_case}
     COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
             $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${study_case})

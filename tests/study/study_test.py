@@ -1,6 +1,6 @@
 """`quicksand study speed-accuracy` end to end on a 300-grain sample (tests/data/tiny_triaxial.toml).
 
-usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | kw | nc | volume | bad_input)
+usage: study_test.py QUICKSAND DATA_DIR CASE    (CASE: dt | skin | n | kw | nc | volume | k | bad_input)
 
 - dt: dt_safety 0.3 (the reference) runs, 10 (far above the real limit, stability_study set by
   the study; 3 ran through the affine sample's 0.2% shear unharmed) blows up: its row says
@@ -19,6 +19,11 @@ The dt case also checks the chart and `quicksand plot`'s q_p.png and summary.csv
 - volume: the constant-volume variant has no pore water (no pore_water in its run.json, u_b = 0 on
   every row) and keeps the box's volume (|eps_v| < 1e-12 on every row), its path lies off the pore
   constraint's (distance > 0) and the reference's is 0.
+- k: every variant on the hull-only mesh (boundary_layer false in run.json, the reference K = 0
+  too, not the sample's own shear), the drained ones through the z walls; the water balance of
+  series.csv (water + drained constant to 1e-12) on every variant, nothing drained at K = 0, water
+  out under the large K (the sample contracts), whose pore pressure stays below a tenth of the
+  undrained variant's largest (measured 0.04%), and the drainage chart drawn.
 - bad_input: a missing sample, --sample with knob n and an unknown study exit 2 naming what is wrong.
 Each case works in its own temporary directory, so CTest may run them in parallel.
 """
@@ -55,7 +60,7 @@ def main():
     sample = os.path.join(work, "sample")
     study = [quicksand, "-j", "1", "study", "speed-accuracy", "--scene", scene, "-o",
              os.path.join(work, "out")]
-    if case in ("dt", "skin", "kw", "nc", "volume"):
+    if case in ("dt", "skin", "kw", "nc", "volume", "k"):
         run([quicksand, "-j", "1", "run", scene, "-o", sample], 0)
     if case == "dt":
         run(study + ["--knob", "dt", "--sample", sample, "--values", "0.3", "10"], 0)
@@ -111,6 +116,27 @@ def main():
                 water = json.load(f)["pore_water"]
             check(abs(water["cells_per_part_mean"] - nc) < 0.05 * nc, f"Nc = {nc}: {water}")
             check((float(row["path_error"]) == 0.0) == (nc == 33.0), f"Nc = {nc}: path distance {row['path_error']}")
+    elif case == "k":
+        run(study + ["--knob", "k", "--sample", sample, "--values", "1e-1"], 0)
+        r = {float(row["value"]): row for row in rows(os.path.join(work, "out", "k.csv"))}
+        check(sorted(r) == [0.0, 0.1] and all(x["status"] == "ok" for x in r.values()), f"{r}")
+        check(r[0.0]["run_dir"] != sample and float(r[0.0]["path_error"]) == 0.0, f"reference {r[0.0]}")
+        u_max = {}
+        for k, row in r.items():
+            with open(os.path.join(row["run_dir"], "run.json")) as f:
+                water = json.load(f)["pore_water"]
+            check(water["boundary_layer"] is False and water["hydraulic_conductivity"] == k and
+                  water["drained"] == (["z_min", "z_max"] if k else []), f"K = {k}: {water}")
+            series = rows(os.path.join(row["run_dir"], "series.csv"))
+            start = float(series[0]["water"]) + float(series[0]["drained"])
+            check(all(abs(float(x["water"]) + float(x["drained"]) - start) < 1e-12 * start for x in series),
+                  f"K = {k}: water + drained must stay {start}")
+            out = float(series[-1]["drained"])
+            check(out == 0.0 if k == 0 else out > 0.0, f"K = {k}: drained {out}")
+            u_max[k] = max(float(x["u_b"]) for x in series)
+        check(u_max[0.1] < 0.1 * u_max[0.0], f"K = 0.1 must drain the pressure: u_b {u_max}")
+        print(f"largest u_b: {u_max}")
+        check(os.path.getsize(os.path.join(work, "out", "k_drainage.png")) > 10000, "k_drainage.png not drawn")
     elif case == "volume":
         run(study + ["--knob", "volume", "--sample", sample], 0)
         r = {float(row["value"]): row for row in rows(os.path.join(work, "out", "volume.csv"))}
