@@ -226,7 +226,7 @@ endif()
 add_test(NAME reliability.full_disk
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data
-          ${CMAKE_CURRENT_BINARY_DIR}/reliability/full_disk)
+          ${CMAKE_CURRENT_BINARY_DIR}/reliability/full_disk $<$<NOT:$<BOOL:${QUICKSAND_USES_VTK}>>:--no-snapshots>)
 # 60 s of seeded mutations of the shipped scenes (edge values, cut lines, junk bytes) through
 # `quicksand check`: exit 0 or 2 naming the file, never a signal or a hang (60 s each).
 add_test(NAME reliability.scene_fuzz

@@ -2,7 +2,10 @@
 """A disk that fills up while a run writes: the run stops with exit 5 naming the file, the last
 checkpoint stays valid, and --restart (with room again) ends with the uninterrupted run's files.
 
-usage: full_disk_test.py QUICKSAND DATA_DIR WORKDIR
+usage: full_disk_test.py QUICKSAND DATA_DIR WORKDIR [--no-snapshots]
+
+--no-snapshots: a build without VTK writes no snapshots, so the contacts.vtp case is not one of
+its cases (the three series.csv cases still run).
 
 The full disk is a file-size limit (RLIMIT_FSIZE, with SIGXFSZ ignored: a write past it fails
 with EFBIG as one past a full disk fails with ENOSPC), so no mount or root is needed. The cases
@@ -88,10 +91,13 @@ def check_case(exe, data, work, scene_name, kb, expected_file, references):
 
 def main():
     exe, data, work = sys.argv[1:4]
+    snapshots = "--no-snapshots" not in sys.argv[4:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     problems, references = [], {}
     for scene_name, kb, expected_file in CASES:
+        if expected_file.endswith(".vtp") and not snapshots:
+            continue
         problems += check_case(exe, data, work, scene_name, kb, expected_file, references)
     return report(problems)
 
