@@ -32,39 +32,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-# The uniform-by-number grading of Table I (radius 0.45-0.9 mm, Cu 1.40-1.41 measured on seeds 1-3)
-# as docs/results.md gives it ("Loose against dense": the loose rows, mu0 = 0.2, and the bullet
-# "The initial Cn separates the two", mu0 = 0.15, 0.1, 0.05; the affine samples, seeds 1-3), for
-# --uniform-docs: those runs (scenes/quick/loose.toml, mu0_*.toml) are not rerun here.
-# mu0, seed, Cu measured, cn0, cn_mech0, peak q (kPa), its eps_z, p' at 1% (kPa; None: not given,
-# the lowest p' was 0.00), eps_z where p' < 10% of peak (%; None: none), centre ratio
-UNIFORM_DOCS = [
-    (0.2, 1, 1.404, 3.68, 3.94, 2.65, 1.1e-4, None, 0.09, 1.04),
-    (0.2, 2, 1.413, 3.71, 3.96, 2.32, 1.3e-4, None, 0.08, 1.14),
-    (0.2, 3, 1.410, 3.78, 3.98, 2.47, 9.4e-5, None, 0.07, 0.99),
-    (0.15, 1, 1.404, 3.63, 4.03, 4.24, 1.3e-4, 0.01, 0.23, 0.98),
-    (0.15, 2, 1.413, 3.87, 4.19, 3.71, 1.3e-4, 0.00, 0.16, 0.94),
-    (0.15, 3, 1.410, 3.87, 4.16, 3.99, 1.1e-4, 0.00, 0.20, 0.95),
-    (0.1, 1, 1.404, 4.06, 4.43, 11.8, 1.0e-2, 12.6, None, 1.02),
-    (0.1, 2, 1.413, 3.97, 4.40, 9.38, 1.0e-2, 10.1, None, 1.02),
-    (0.1, 3, 1.410, 3.99, 4.42, 6.57, 1.0e-2, 6.98, None, 1.08),
-    (0.05, 1, 1.404, 4.19, 4.76, 44.2, 1.0e-2, 40.4, None, 1.16),
-    (0.05, 2, 1.413, 4.22, 4.75, 46.6, 1.0e-2, 42.2, None, 1.03),
-    (0.05, 3, 1.410, 4.30, 4.80, 52.2, 1.0e-2, 45.0, None, 1.02),
-]
-
-
-def uniform_docs_runs(grading):
-    out = []
-    for mu0, seed, cu, cn0, cnm, q, qe, pend, eliq, cr in UNIFORM_DOCS:
-        out.append(dict(dir="docs/results.md", extra="docs/results.md", grading=grading, mu0=mu0, seed=seed, cu=cu, d50=None,
-                        cn0=cn0, cn_mech0=cnm, solid=None, centre=cr, p0=None, p_peak=None, p_end=pend,
-                        q_peak=q, q_peak_eps=qe, liquefied=eliq is not None, eps_liq=eliq,
-                        comp_steps=None, shear_steps=None, rattlers_n=None, rattlers_m=None, dt_comp=1.40e-7, dt_shear=None,
-                        seconds=None, threads=None))
-    return out
-
-
 NAME = re.compile(r"^(?P<grading>[^_]+)_mu(?P<mu0>[0-9.]+)_s(?P<seed>\d+)(?P<tag>_[a-z]+)?$")
 
 
@@ -183,9 +150,6 @@ def main():
     ap.add_argument("dirs", nargs="+", help="run directories, or folders holding them")
     ap.add_argument("-o", "--output", default="docs/results/grading_critical_cn.png")
     ap.add_argument("--table", help="write the markdown tables here (default: stdout)")
-    ap.add_argument("--uniform-docs", metavar="LABEL",
-                    help="add the uniform grading's runs as docs/results.md gives them, under this label "
-                         "(unless run directories of that label are given)")
     args = ap.parse_args()
 
     cands = []
@@ -195,12 +159,10 @@ def main():
         else:
             cands += sorted(glob.glob(os.path.join(d, "*")))
     runs = [r for r in (read_run(d) for d in cands if os.path.isdir(d)) if r]
-    if args.uniform_docs:
-        runs += uniform_docs_runs(args.uniform_docs)
     if not runs:
         sys.exit("no finished runs found")
-    # runs with a tag (a directory named ..._s1_undamped) and the docs' rows are shown apart:
-    # listed and drawn, left out of the brackets
+    # runs with a tag (a directory named ..._s1_undamped) are shown apart: listed and drawn, left
+    # out of the brackets
     extras = [r for r in runs if r["extra"]]
     runs = [r for r in runs if not r["extra"]]
     gradings = sorted({r["grading"] for r in runs + extras},
