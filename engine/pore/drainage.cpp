@@ -67,8 +67,11 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
   const std::vector<Vec3> centroid = part_centroids(mesh, x);
   const std::vector<Cell> neighbours = face_neighbours(mesh.cells);
   RawNetwork raw;
-  std::map<std::pair<std::int32_t, std::int32_t>, Vec3> interfaces;
-  std::map<std::pair<std::int32_t, std::int32_t>, double> scalar;
+  struct Interface {
+    Vec3 normal;        // the faces' vector area, from the lower part to the higher
+    double area = 0.0;  // their summed area
+  };
+  std::map<std::pair<std::int32_t, std::int32_t>, Interface> interfaces;
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
     const std::int32_t p = mesh.part[c];
     const Cell& v = mesh.cells[c];
@@ -81,8 +84,9 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
       const double area = 0.5 * std::sqrt(norm2(normal));
       if (d != kHull) {
         const std::int32_t q = mesh.part[d];
-        interfaces[{std::min(p, q), std::max(p, q)}] += (p < q ? 0.5 : -0.5) * normal;
-        scalar[{std::min(p, q), std::max(p, q)}] += area;
+        Interface& f = interfaces[{std::min(p, q), std::max(p, q)}];
+        f.normal += (p < q ? 0.5 : -0.5) * normal;
+        f.area += area;
         continue;
       }
       if (layer) raw.pairs[{p, mesh.n_parts}] += area / std::sqrt(norm2(centroid[p] - (1.0 / 3.0) * (a + b + e)));
@@ -94,12 +98,12 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
       raw.walls[w][p] += area / std::abs(centroid[p][w / 2] - centre[w / 2]);
     }
   }
-  for (const auto& [pq, n] : interfaces) {
+  for (const auto& [pq, f] : interfaces) {
     const Vec3 link = centroid[pq.second] - centroid[pq.first];
     const double l2 = norm2(link);
     // The projection on the link, floored at 5% of the faces' A / L so that every pair stays a
     // link (a pair whose faces turn away from its centroids' line would otherwise pull back).
-    raw.pairs[pq] = std::max(dot(n, link) / l2, 0.05 * scalar[pq] / std::sqrt(l2));
+    raw.pairs[pq] = std::max(dot(f.normal, link) / l2, 0.05 * f.area / std::sqrt(l2));
   }
   return raw;
 }
@@ -129,8 +133,8 @@ double axis_conductivity(const RawNetwork& raw, std::int32_t n_parts, int axis, 
 }
 
 // The scales of the conductances at which steady flow along `axis` is Darcy's. Only the pairs'
-// are scaled: their faces follow the parts' jagged boundaries, whose summed area A over the
-// centroids' distance L exceeds the continuum's (0.98-1.28 at Nc 3-33), while the links to the
+// are scaled: their interfaces follow the parts' jagged boundaries, and the projected network
+// conducts 0.33-0.74 of the continuum at Nc 3-33 on a dense packing, while the links to the
 // walls and the layer cross the flat hull along its normal and are the continuum's already
 // (scaling them too put a third of a permeameter's pressure drop at its ends). The network
 // resists as a pair part and a wall part in series, 1 / ratio = a / s + b: solved for s from two
@@ -160,6 +164,9 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
   if (layer && drained)
     throw std::invalid_argument("drainage: a drained wall needs the hull-only mesh (boundary_layer = false): the "
                                 "boundary layer lies along every wall and would drain the whole hull through it");
+  for (int w = 0; w < 6; ++w)
+    if (!std::isfinite(pressure[w]))
+      throw std::invalid_argument("drainage: a drained wall's pressure must be finite, got " + std::to_string(pressure[w]));
   const RawNetwork raw = raw_network(mesh, x, layer);
   // The hull's extent: the grain centres' bounds.
   Vec3 lo = x[0], hi = x[0];
@@ -176,7 +183,7 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
     network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length[a], area[a], 1.0);
   }
   // Calibrated along the axis of the drained walls where they are on one, else on each axis and
-  // averaged (the network's conductivity differs between the axes by 5-10%).
+  // averaged (the network's conductivity differs between the axes by 13-24%).
   int axis = -1;
   for (int w = 0; w < 6; ++w)
     if (drained & (1u << w)) axis = (axis < 0 || axis == w / 2) ? w / 2 : 3;
@@ -193,9 +200,6 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
   const FlowNetwork::Scale& scale = network.scale;
   for (const auto& [pq, c] : raw.pairs)
     network.pairs.push_back({pq.first, pq.second, mobility * (pq.second == mesh.n_parts ? scale.walls : scale.pairs) * c});
-  for (int w = 0; w < 6; ++w)
-    if (!std::isfinite(pressure[w]))
-      throw std::invalid_argument("drainage: a drained wall's pressure must be finite, got " + std::to_string(pressure[w]));
   std::map<std::int32_t, FlowNetwork::Outlet> outlets;
   for (int w = 0; w < 6; ++w)
     if (drained & (1u << w))

@@ -2,8 +2,8 @@
 // section 3, "Drainage"). A part P stores the water W_P (m^3: the volume it fills at u = 0) and its
 // pressure is u_P = Kw (W_P - V_P) / V0_P, the undrained law of pore_constraint.hpp while W_P = V0_P.
 // Between two parts the water flows at C_PQ (u_P - u_Q) (m^3/s), out through a drained wall w at
-// C_Pw (u_P - u_w), u_w the wall's given pressure (0: open to the air); the conductances come from the mobility k / mu (m^2 / (Pa s)) and the geometry the mesh
-// was built on.
+// C_Pw (u_P - u_w), u_w the wall's given pressure (0: open to the air); the conductances come
+// from the mobility k / mu (m^2 / (Pa s)) and the geometry the mesh was built on.
 #pragma once
 
 #include <array>
@@ -29,7 +29,7 @@ struct FlowNetwork {
   };
   std::vector<Pair> pairs;      // by (p, q)
   std::vector<Outlet> outlets;  // by part
-  // How the faces' A / L conductances were scaled to give the mobility asked for (flow_network):
+  // How the raw conductances were scaled to give the mobility asked for (flow_network):
   // those between parts, and those across the hull to the walls and the layer; and the network's
   // conductivity along x, y and z before it, over the continuum's (from the build; not stored in
   // checkpoints).
@@ -40,9 +40,9 @@ struct FlowNetwork {
   std::array<double, 3> conductivity_ratio{1.0, 1.0, 1.0};
 };
 
-// The network of a mesh at the grains' positions (its reference geometry): C_PQ = s mobility A_PQ
-// / L_PQ for parts sharing faces (A_PQ the faces' area, L_PQ the distance of the parts'
-// centroids), and for a part's hull faces whose outward normal points most towards a drained wall
+// The network of a mesh at the grains' positions (its reference geometry): C_PQ = s mobility
+// N_PQ . d_PQ / |d_PQ|^2 for parts sharing faces (N_PQ the faces' vector area, d_PQ the link
+// between the parts' centroids), and for a part's hull faces whose outward normal points most towards a drained wall
 // (bit w of `drained`, walls 0 x_min ... 5 z_max, held at pressure[w] Pa) C_Pw = mobility A / d_P,
 // d_P the distance from its centroid to the face along the wall's normal (outside the hull-only
 // mesh the water drains freely). s scales the pairs so that steady flow across the sample

@@ -114,27 +114,18 @@ def cyclic(run_dir):
 HOLD_RATIO = {"loose": (0.0, 0.01), "mu0_0.15": (0.85, 1.01), "mu0_0.1": (0.98, 1.01)}
 
 
-def toml_table(name, table):
-    def value(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, (int, float)):
-            return repr(v)
-        if isinstance(v, str):
-            return '"' + v + '"'
-        if isinstance(v, list):
-            return "[" + ", ".join(value(x) for x in v) + "]"
-        raise ValueError(f"unexpected value {v!r} in [{name}]")
-    return f"[{name}]\n" + "".join(f"{k} = {value(v)}\n" for k, v in table.items())
-
-
 def hold(exe, scene_path, run_dir, name):
-    """The compressed sample held between fixed walls at the shear's friction."""
-    import tomllib
-    with open(scene_path, "rb") as f:
-        scene = tomllib.load(f)
-    text = (toml_table("grains", scene["grains"]) + toml_table("material", scene["material"]) +
-            '[walls]\nall = { control = "fixed" }\n[run]\nsteps = 6000\n[output]\ninterval = 1000\n')
+    """The compressed sample held between fixed walls at the shear's friction: the scene's
+    [grains] and [material] (the shear's mu) in a plain scene."""
+    import tomlkit
+    with open(scene_path) as f:
+        scene = tomlkit.parse(f.read())
+    hold_doc = tomlkit.document()
+    for section in ("grains", "material"):
+        hold_doc[section] = scene[section]
+    hold_doc.update(tomlkit.parse('[walls]\nall = { control = "fixed" }\n[run]\nsteps = 6000\n'
+                                  '[output]\ninterval = 1000\n'))
+    text = tomlkit.dumps(hold_doc)
     held = run_dir + "_held"
     shutil.rmtree(held, ignore_errors=True)
     os.makedirs(held)
