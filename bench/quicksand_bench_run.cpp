@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--cells-per-part", cells_per_part, "Nc of the pore-water partition")
       ->check(CLI::Range(1.0, 1e9));
+  std::size_t threaded_from = quicksand::kTeamFrom;
+  app.add_option("--threaded-from", threaded_from,
+                 "grains from which a step's loops run on the team (default: the engine's)");
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
   try {
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
   }
   sim.box = quicksand::Box::around({0, 0, 0}, *file.box);
   sim.dt = dt;
+  sim.threaded_from = threaded_from;
   sim.skin = skin > 0 ? skin : 0.1 * r_min;
   sim.prepare();
   // After prepare(): the mesh holds the sorted grains' local indices.
@@ -87,6 +91,7 @@ int main(int argc, char** argv) {
   r["N"] = sim.grains.size();
   r["steps"] = steps;
   r["threads"] = threads;
+  r["threaded_from"] = threaded_from;
   r["kernel"] = quicksand::name(sim.contacts().kernel_level());
   r["rolling"] = rolling;
   r["skin_m"] = sim.skin;

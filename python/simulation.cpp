@@ -148,7 +148,7 @@ void advance(const StatePtr& st, std::int64_t n) {
   Interrupt interrupt;
   {
     py::gil_scoped_release release;
-    for (std::int64_t k = 0; k < n && !interrupt.requested(); ++k) s.advance();
+    for (std::int64_t k = 0; k < n && !interrupt.requested(); ++k) st->team().advance(s);
   }
   interrupt.raise_if_requested();
 }

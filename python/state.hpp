@@ -8,6 +8,7 @@
 
 #include "engine/core/random.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/core/team_choice.hpp"
 
 namespace quicksand::python {
 
@@ -22,11 +23,14 @@ class State {
   void end_loan() { sim_ = nullptr; }
   // The scene's random-number state (a checkpoint stores it); only an owned state has its own.
   const Rng& rng() const;
+  // The steps' choice of the team of threads or one (the simulation's own while lent).
+  TeamChoice& team() { return team_; }
 
  private:
   std::unique_ptr<Simulation> owned_;
   Simulation* sim_;
   Rng rng_;
+  TeamChoice team_;
 };
 
 // Lends `s` to Python for the scope of this object (a run's callback).

@@ -2,11 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per test file; the shared helpers (tests/support) bring the engine and the data
-# folder (packings, scenes) as a definition.
+# folder (packings, scenes) as a definition. One thread each unless a test asks for a team itself
+# (omp_set_num_threads): CTest runs as many tests at once as there are cores, and the engine's
+# step threads from 512 grains, so two tests' teams would share the cores (their spinning threads
+# then run several times slower: docs/benchmarks.md). The command line and the Python module choose
+# by themselves (TeamChoice).
 function(quicksand_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE quicksand_test_support GTest::gtest_main quicksand_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
 # Engine physics (docs/physics.md sections 1-2).
@@ -16,6 +20,7 @@ quicksand_test(test_friction engine/friction_test.cpp)
 quicksand_test(test_rolling engine/rolling_test.cpp)
 quicksand_test(test_servo_stress engine/servo_stress_test.cpp)
 quicksand_test(test_threads engine/threads_test.cpp)
+quicksand_test(test_team_choice engine/team_choice_test.cpp)
 quicksand_test(test_stability engine/stability_test.cpp)
 quicksand_test(test_damping engine/damping_test.cpp)
 quicksand_test(test_affine engine/affine_test.cpp)

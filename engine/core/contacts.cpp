@@ -59,7 +59,7 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
 #define QUICKSAND_INLINE __attribute__((always_inline))
 
 struct ContactKernel {
-  // One thread's share of compute() (every thread of the team runs it: it holds barriers).
+  // One thread's share of compute_share() (every thread of the team runs it: it holds barriers).
   // Always inlined into one function per instruction-set level (below), with the batch kernel and
   // the gathering and scattering around it, which take more of a step than the kernel itself.
   template <bool Rolling>
@@ -107,20 +107,29 @@ ShareFunction<Rolling> share_at(KernelLevel level) {
 
 }  // namespace
 
-template <bool Rolling>
-ContactStats Contacts::evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from) {
-  const std::int64_t n = static_cast<std::int64_t>(g.size());
-  const ShareFunction<Rolling> share = share_at<Rolling>(level_);
-  std::int64_t touching = 0;
-  double max_ratio = 0.0;
-  crossing_.resize(std::max<std::size_t>(crossing_.size(), omp_get_max_threads()));
-#pragma omp parallel reduction(+ : touching) reduction(max : max_ratio) if (n > static_cast<std::int64_t>(threaded_from))
-  {
-    const ContactStats mine = share(*this, g, c, omp_get_num_threads(), omp_get_thread_num());
-    touching += mine.touching;
-    max_ratio = std::max(max_ratio, mine.max_overlap_ratio);
-  }
-  return {touching, max_ratio};
+GrainRange Contacts::thread_range(int threads, int t) const {
+  const auto own = list_.own_begin();
+  const std::size_t n = own.empty() ? 0 : own.size() - 1;
+  const std::int64_t pairs = static_cast<std::int64_t>(list_.size());
+  auto start = [&](int k) -> std::size_t {  // balanced on pair counts
+    if (k <= 0) return 0;
+    if (k >= threads) return n;
+    return std::min(n, static_cast<std::size_t>(
+                           std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin()));
+  };
+  const std::size_t begin = start(t);
+  return {begin, std::max(begin, start(t + 1))};
+}
+
+void Contacts::prepare_team(bool rolling, int threads) {
+  if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
+  crossing_.resize(std::max<std::size_t>(crossing_.size(), static_cast<std::size_t>(threads)));
+}
+
+ContactStats Contacts::compute_share(Grains& g, const ContactConstants& c, bool rolling, int threads,
+                                     int t) {
+  return rolling ? share_at<true>(level_)(*this, g, c, threads, t)
+                 : share_at<false>(level_)(*this, g, c, threads, t);
 }
 
 template <bool Rolling>
@@ -131,16 +140,10 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
   const auto own = self.list_.own_begin();
   const auto partner_begin = self.list_.partner_begin();
   const auto partner = self.list_.partner_pairs();
-  const std::int64_t n = static_cast<std::int64_t>(g.size());
-  const std::int64_t pairs = static_cast<std::int64_t>(self.list_.size());
   std::int64_t touching = 0;
   double max_ratio = 0.0;
-  auto range_start = [&](int k) {  // grain ranges balanced on pair counts
-    if (k >= threads) return n;
-    return static_cast<std::int64_t>(
-        std::lower_bound(own.begin(), own.end(), pairs * k / threads) - own.begin());
-  };
-  const std::int64_t begin = range_start(t), end = std::max(begin, range_start(t + 1));
+  const GrainRange range = self.thread_range(threads, t);
+  const auto begin = static_cast<std::int64_t>(range.begin), end = static_cast<std::int64_t>(range.end);
 
   // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
   // evaluated again but still take their place in the order of the sums.
@@ -193,16 +196,16 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
     self.torque_i_[p] = batch.torque_i(lane);
     self.torque_j_[p] = batch.torque_j(lane);
   };
-  std::vector<std::int64_t>& mine = self.crossing_[t];
+  std::vector<std::int64_t>& mine = self.crossing_[t].pairs;
   mine.clear();
   for (std::int64_t i = begin; i < end; ++i)
     for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
 #pragma omp barrier
   std::size_t total = 0;
-  for (int k = 0; k < threads; ++k) total += self.crossing_[k].size();
+  for (int k = 0; k < threads; ++k) total += self.crossing_[k].pairs.size();
   const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
   for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
-    const auto& list = self.crossing_[k];
+    const auto& list = self.crossing_[k].pairs;
     for (std::size_t q = 0; q < list.size(); ++q, ++at) {
       if (at < from || at >= to) continue;
       enqueue(list[q], false);
@@ -245,12 +248,6 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
   }
   flush(scatter);
   return {touching, max_ratio};
-}
-
-ContactStats Contacts::compute(Grains& g, const ContactConstants& c, bool rolling,
-                               std::size_t threaded_from) {
-  if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
-  return rolling ? evaluate<true>(g, c, threaded_from) : evaluate<false>(g, c, threaded_from);
 }
 
 void Contacts::use_kernel_level(KernelLevel level) {

@@ -11,6 +11,7 @@
 #include "engine/core/grains.hpp"
 #include "engine/core/kernel_level.hpp"
 #include "engine/core/neighbour_list.hpp"
+#include "engine/core/reduce.hpp"
 
 namespace quicksand {
 
@@ -33,9 +34,16 @@ class Contacts {
   const NeighbourList& list() const { return list_; }
 
   // Evaluates every listed pair (updating springs; a pair that no longer overlaps loses its
-  // history), then overwrites each grain's force and torque with the sum of its contacts.
-  ContactStats compute(Grains& g, const ContactConstants& c, bool rolling,
-                       std::size_t threaded_from);
+  // history), then overwrites each grain's force and torque with the sum of its contacts: thread t
+  // of a team of `threads` does the grains of thread_range(threads, t), and every thread of the
+  // team must call it (it holds barriers). prepare_team() first, outside the team's region.
+  // Each thread's grains have their contact forces when its call returns.
+  void prepare_team(bool rolling, int threads);
+  ContactStats compute_share(Grains& g, const ContactConstants& c, bool rolling, int threads, int t);
+  // Thread t's grains: ranges balanced on the listed pairs. The team's other passes over the grains
+  // take the same ranges (TeamBlockSums, reduce.hpp), which leaves each grain's data with one core.
+  // The forces do not depend on the ranges.
+  GrainRange thread_range(int threads, int t) const;
 
   std::span<const std::int32_t> first() const { return list_.first(); }
   std::span<const std::int32_t> second() const { return list_.second(); }
@@ -45,7 +53,7 @@ class Contacts {
   // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
   std::span<const double> dashpots() const { return dashpot_; }
   std::size_t listed() const { return list_.size(); }
-  // The instruction-set level compute() runs at (kernel_level.hpp); every level gives the same bits.
+  // The instruction-set level compute_share() runs at (kernel_level.hpp); every level gives the same bits.
   KernelLevel kernel_level() const { return level_; }
   void use_kernel_level(KernelLevel level);  // std::invalid_argument if this CPU cannot run it
   std::size_t bytes() const;
@@ -55,9 +63,7 @@ class Contacts {
   void restore(const Grains& g, std::span<const SpringRecord> records);
 
  private:
-  friend struct ContactKernel;  // contacts.cpp: one thread's share of compute(), at each level
-  template <bool Rolling>
-  ContactStats evaluate(Grains& g, const ContactConstants& c, std::size_t threaded_from);
+  friend struct ContactKernel;  // contacts.cpp: one thread's share of compute_share(), at each level
 
   KernelLevel level_ = default_kernel_level();
 
@@ -66,7 +72,12 @@ class Contacts {
   std::vector<double> dashpot_;  // m_e gamma_n per pair, N s/m
   // Results of the pairs that cross thread ranges (only those are written, see contacts.cpp).
   std::vector<Vec3> force_i_, torque_i_, torque_j_;
-  std::vector<std::vector<std::int64_t>> crossing_;  // per thread range, rebuilt every evaluation
+  // Per thread range, rebuilt every evaluation; a cache line each, or every thread's push_back
+  // would take the line of its neighbours' lists from their cores.
+  struct alignas(64) CrossingPairs {
+    std::vector<std::int64_t> pairs;
+  };
+  std::vector<CrossingPairs> crossing_;
 };
 
 }  // namespace quicksand

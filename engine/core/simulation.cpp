@@ -1,5 +1,7 @@
 #include "engine/core/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,31 +12,6 @@
 #include "engine/core/reduce.hpp"
 
 namespace quicksand {
-namespace {
-
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
-  std::vector<T> out(v.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-  v = std::move(out);
-}
-
-void half_kick(Grains& g, std::size_t i, double dt) {
-  g.velocity[i] += (0.5 * dt * g.inv_mass[i]) * g.force[i];
-  g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
-}
-
-void damp(Grains& g, std::size_t i, double c) {
-  if (g.inv_mass[i] == 0.0) return;  // a fixed grain
-  g.force[i] -= (c / g.inv_mass[i]) * g.velocity[i];
-  g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
-}
-
-// The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
-void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
-  if (c > 0.0) damp(g, i, c);
-  if (dt > 0.0) half_kick(g, i, dt);
-}
 
 // The box's strain over one step as a map of points: per axis, a stretch about the box's centre
 // by the ratio of its lengths. A translation of the box is not carried: grains are moved by the
@@ -63,31 +40,65 @@ struct AffineMap {
   }
 };
 
-// The first half kick and the drift in one pass over the grains (the arrays are read once), the
-// free centres then carried by `map` if given; returns whether a grain has left its neighbour-list
-// reference (NaN counts).
+namespace {
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v = std::move(out);
+}
+
+void half_kick(Grains& g, std::size_t i, double dt) {
+  g.velocity[i] += (0.5 * dt * g.inv_mass[i]) * g.force[i];
+  g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
+}
+
+void damp(Grains& g, std::size_t i, double c) {
+  if (g.inv_mass[i] == 0.0) return;  // a fixed grain
+  g.force[i] -= (c / g.inv_mass[i]) * g.velocity[i];
+  g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
+}
+
+// The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
+void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
+  if (c > 0.0) damp(g, i, c);
+  if (dt > 0.0) half_kick(g, i, dt);
+}
+
+// The first half kick and the drift in one pass over the grains of `range` (the arrays are read
+// once), the free centres then carried by `map` if given; returns whether one of them has left
+// its neighbour-list reference (NaN counts).
 bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const AffineMap* map,
-                    std::size_t threaded_from) {
-  const std::int64_t n = static_cast<std::int64_t>(g.size());
+                    GrainRange range) {
   const auto reference = list.reference();
   const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
   bool stale = !listed;
-#pragma omp parallel for schedule(static) reduction(|| : stale) if (n > static_cast<std::int64_t>(threaded_from))
-  for (std::int64_t i = 0; i < n; ++i) {
-    half_kick(g, static_cast<std::size_t>(i), dt);
+  for (std::size_t i = range.begin; i < range.end; ++i) {
+    half_kick(g, i, dt);
     g.position[i] += dt * g.velocity[i];
-    if (map && !g.fixed(static_cast<std::size_t>(i))) g.position[i] = (*map)(g.position[i]);
+    if (map && !g.fixed(i)) g.position[i] = (*map)(g.position[i]);
     stale = stale || !listed || !(norm2(g.position[i] - reference[i]) <= limit2);
   }
   return stale;
 }
 
-// The work the forces of the state resist the map's displacements with: -sum F . d (J).
+// The work the forces of the state resist the map's displacements with, -F . d (J), of each of
+// grains [begin, end), given to sink.add(double).
+template <class Sink>
+void add_affine_work(const Grains& g, const AffineMap& map, std::size_t begin, std::size_t end, Sink& sink) {
+  for (std::size_t i = begin; i < end; ++i)
+    sink.add(g.fixed(i) ? 0.0 : -dot(g.force[i], map.displacement(g.position[i])));
+}
+
+// Their sum over the grains.
 double affine_work(const Grains& g, const AffineMap& map, std::size_t threaded_from) {
-  return deterministic_sum<double>(g.size(), threaded_from, [&](std::size_t i) {
-    return g.fixed(i) ? 0.0 : -dot(g.force[i], map.displacement(g.position[i]));
-  });
+  return deterministic_block_sum<Sum>(g.size(), threaded_from, [&](std::size_t begin, std::size_t end) {
+           Sum sum;
+           add_affine_work(g, map, begin, end, sum);
+           return sum;
+         }).value;
 }
 
 }  // namespace
@@ -185,21 +196,112 @@ void Simulation::relist() {
   report_ = {};
 }
 
-ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
-  report_.contacts = contacts_.compute(grains, ContactConstants::of(material, spring_dt),
-                                       material.rolling(), threaded_from);
-  const auto finish = [&](std::size_t i) { damp_and_half_kick(grains, i, damping, kick_dt); };
-  if (force_terms.empty()) {
-    // Walls are the last forces: each grain takes its damping and half kick as soon as it has them.
-    box.add_contact_forces(grains, material, threaded_from, finish);
-    return report_.contacts;
+// One evaluation of the forces by a team of threads: every thread of the team calls share(), then
+// one calls finish() after the team's region.
+class Simulation::ForcePass {
+ public:
+  ForcePass(Simulation& s, double spring_dt, double kick_dt)
+      : s_(s),
+        constants_(ContactConstants::of(s.material, spring_dt)),
+        spring_dt_(spring_dt),
+        kick_dt_(kick_dt),
+        walls_last_(s.force_terms.empty()),
+        walls_(s.grains.size(), omp_get_max_threads()),
+        stats_(static_cast<std::size_t>(omp_get_max_threads())) {
+    s.contacts_.prepare_team(s.material.rolling(), omp_get_max_threads());
   }
-  box.add_contact_forces(grains, material, threaded_from);
-  for (auto& term : force_terms) term->add_forces(grains, box, grains.force, threaded_from, spring_dt);
-  const std::int64_t n = static_cast<std::int64_t>(grains.size());
-#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(threaded_from))
-  for (std::int64_t i = 0; i < n; ++i) finish(static_cast<std::size_t>(i));
+
+  // This thread's grains: their contacts, then their walls and, walls being the last forces
+  // (no force terms), each grain's damping and half kick as soon as it has them.
+  void share() {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    stats_[t].value = s_.contacts_.compute_share(s_.grains, constants_, s_.material.rolling(), threads, t);
+    const auto finish = [&](std::size_t i) {
+      if (walls_last_) damp_and_half_kick(s_.grains, i, s_.damping, kick_dt_);
+    };
+    walls_.add_range(t, s_.contacts_.thread_range(threads, t), [&](std::size_t begin, std::size_t end, auto& sink) {
+      s_.box.add_contact_forces(s_.grains, s_.material, begin, end, sink, finish);
+    });
+  }
+
+  // The walls' totals, the force terms, and then (with terms) the damping and half kick.
+  ContactStats finish() {
+    ContactStats total;
+    for (const Stats& s : stats_) {
+      total.touching += s.value.touching;
+      total.max_overlap_ratio = std::max(total.max_overlap_ratio, s.value.max_overlap_ratio);
+    }
+    s_.box.record(walls_.total());
+    if (walls_last_) return total;
+    for (auto& term : s_.force_terms) term->add_forces(s_.grains, s_.box, s_.grains.force, s_.threaded_from, spring_dt_);
+    const std::int64_t n = static_cast<std::int64_t>(s_.grains.size());
+#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(s_.threaded_from))
+    for (std::int64_t i = 0; i < n; ++i) damp_and_half_kick(s_.grains, static_cast<std::size_t>(i), s_.damping, kick_dt_);
+    return total;
+  }
+
+  bool walls_last() const { return walls_last_; }
+
+ private:
+  struct alignas(64) Stats {  // a cache line per thread
+    ContactStats value;
+  };
+  Simulation& s_;
+  const ContactConstants constants_;
+  const double spring_dt_, kick_dt_;
+  const bool walls_last_;
+  TeamBlockSums<WallSums, WallPush> walls_;
+  std::vector<Stats> stats_;
+};
+
+ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
+  ForcePass pass(*this, spring_dt, kick_dt);
+#pragma omp parallel if (grains.size() > threaded_from)
+  pass.share();
+  report_.contacts = pass.finish();
   return report_.contacts;
+}
+
+// The drift and the new forces by one team of threads (one parallel region; each thread's grains
+// the same in every pass), the pairs relisted between them when a grain has left its skin.
+void Simulation::drift_and_forces(const AffineMap* map) {
+  const std::size_t n = grains.size();
+  ForcePass pass(*this, dt, dt);
+  const auto work = [&](std::size_t begin, std::size_t end, auto& sink) {
+    add_affine_work(grains, *map, begin, end, sink);
+  };
+  const int team = omp_get_max_threads();
+  TeamBlockSums<Sum, double> work_before(map ? n : 0, team), work_after(map ? n : 0, team);
+  bool stale = false;
+#pragma omp parallel if (n > threaded_from)
+  {
+    const int t = omp_get_thread_num();
+    const GrainRange mine = contacts_.thread_range(omp_get_num_threads(), t);
+    if (kick_and_drift(grains, dt, contacts_.list(), map, mine)) {
+#pragma omp atomic write
+      stale = true;
+    }
+    if (map) work_before.add_range(t, mine, work);
+#pragma omp barrier
+    bool relist_first;
+#pragma omp atomic read
+    relist_first = stale;
+    if (!relist_first) {
+      pass.share();
+      if (map && pass.walls_last()) work_after.add_range(t, mine, work);
+    }
+  }
+  report_.relisted = stale;
+  // The map's work by the trapezoid rule, as the walls' (advance()).
+  if (map) wall_work += 0.5 * work_before.total().value;
+  if (stale) {
+    contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
+    evaluate_forces(dt, dt);
+  } else {
+    report_.contacts = pass.finish();
+  }
+  if (map)
+    wall_work += 0.5 * (stale || !pass.walls_last() ? affine_work(grains, *map, threaded_from) : work_after.total().value);
 }
 
 StepReport Simulation::advance() {
@@ -210,13 +312,7 @@ StepReport Simulation::advance() {
   const std::array<double, Box::kWalls> moves = box.advance(dt);
   const std::optional<AffineMap> map =
       box.affine ? std::optional<AffineMap>(std::in_place, walls_before, box.bounds()) : std::nullopt;
-  report_.relisted =
-      kick_and_drift(grains, dt, contacts_.list(), map ? &*map : nullptr, threaded_from);
-  // The map's work by the trapezoid rule, as the walls' below.
-  if (map) wall_work += 0.5 * affine_work(grains, *map, threaded_from);
-  if (report_.relisted) contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
-  evaluate_forces(dt, dt);
-  if (map) wall_work += 0.5 * affine_work(grains, *map, threaded_from);
+  drift_and_forces(map ? &*map : nullptr);
   // The walls' work on the grains and the water (they push out, a wall moves in) by the trapezoid
   // rule: the force before the move alone undercounts a stiff push by k dx^2 / 2 every step, and
   // the servo's step-to-step moves on the boundary layer (k = Kw A^2 / V_L) made that several times

@@ -10,10 +10,13 @@
 #include "engine/core/contacts.hpp"
 #include "engine/core/grains.hpp"
 #include "engine/core/material.hpp"
+#include "engine/core/reduce.hpp"
 #include "engine/core/force_term.hpp"
 #include "engine/core/walls.hpp"
 
 namespace quicksand {
+
+struct AffineMap;  // simulation.cpp: the box's stretch over one step
 
 struct StepReport {
   ContactStats contacts;
@@ -39,7 +42,7 @@ class Simulation {
   double damping = 0.0;
   std::vector<std::unique_ptr<ForceTerm>> force_terms;
   // Loops over fewer grains run on one thread (reduce.hpp); results do not depend on it.
-  std::size_t threaded_from = kThreadedFrom;
+  std::size_t threaded_from = kTeamFrom;
 
   // Sorts the grains spatially (once, before any history exists), lists the contacts and
   // evaluates the forces of the initial state, which the first half-kick needs.
@@ -67,6 +70,9 @@ class Simulation {
   // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step), and
   // with kick_dt > 0 the velocities then take the half kick of velocity Verlet.
   ContactStats evaluate_forces(double spring_dt, double kick_dt);
+  // The half kick, drift and new forces of a step (relisting between them when stale).
+  void drift_and_forces(const AffineMap* map);
+  class ForcePass;  // simulation.cpp: one evaluation of the forces by a team of threads
   Contacts contacts_;
   StepReport report_;
 };

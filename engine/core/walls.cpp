@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/core/reduce.hpp"
+
 
 namespace quicksand {
 namespace {
@@ -62,10 +64,6 @@ Bounds Box::bounds() const {
     b.hi[a] = walls[2 * a + 1].position;
   }
   return b;
-}
-
-void Box::add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from) {
-  add_contact_forces(g, m, threaded_from, [](std::size_t) {});
 }
 
 void Box::record(const WallSums& sums) {

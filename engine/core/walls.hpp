@@ -13,7 +13,6 @@
 #include "engine/core/grains.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/neighbour_list.hpp"
-#include "engine/core/reduce.hpp"
 
 namespace quicksand {
 
@@ -90,10 +89,21 @@ struct AxialCycle {
   double at(double cycles) const;  // the loaded quantity after `cycles`: mean + amplitude sin(2 pi N)
 };
 
+// One grain's contact with a wall: its push (N, outward on the wall) and the push's elastic part.
+struct WallPush {
+  int wall;
+  double push, elastic;
+};
+
 // Per-wall totals of one force evaluation (summed in fixed blocks).
 struct WallSums {
   std::array<double, kWalls> force{}, elastic{};
   std::array<std::int64_t, kWalls> contacts{};
+  void add(const WallPush& p) {
+    force[p.wall] += p.push;
+    elastic[p.wall] += p.elastic;
+    ++contacts[p.wall];
+  }
   WallSums& operator+=(const WallSums& o) {
     for (int w = 0; w < kWalls; ++w) {
       force[w] += o.force[w];
@@ -153,13 +163,15 @@ class Box {
   // in the box's frame (Simulation::set_affine).
   Vec3 stretch_velocity(const Vec3& x) const;
 
-  // Adds every wall's contact force to the grains' forces and records each wall's force and count
-  // (threaded from threaded_from grains on, reduce.hpp).
-  void add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from);
-  // The same, calling then(i) once grain i has its wall forces: the integrator's half kick rides
-  // along instead of making another pass over the grains.
-  template <class Then>
-  void add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from, Then&& then);
+  // Adds the wall contact forces of grains [begin, end) to their forces, calling then(i) once
+  // grain i has them (the integrator's half kick rides along instead of making another pass),
+  // and gives each contact to sink.add(WallPush): WallSums, or a TeamBlockSums head (reduce.hpp);
+  // record() takes the walls' totals once every grain's are summed in fixed blocks, so both the
+  // grains' forces and the totals are independent of the thread count.
+  template <class Sink, class Then>
+  void add_contact_forces(Grains& g, const Material& m, std::size_t begin, std::size_t end, Sink& sink,
+                          Then&& then) const;
+  void record(const WallSums& sums);
   void set_reference() { for (int a = 0; a < 3; ++a) reference_length[a] = length(a); }
   double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
   // Sets the servo walls' speed from their last elastic stress (the dashpot part of a wall force
@@ -185,39 +197,27 @@ class Box {
   std::array<double, kWalls> advance(double dt);
   // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.
   double elastic_energy(const Grains& g, const Material& m) const;
-
- private:
-  void record(const WallSums& sums);
 };
 
-template <class Then>
-void Box::add_contact_forces(Grains& g, const Material& m, std::size_t threaded_from, Then&& then) {
+template <class Sink, class Then>
+void Box::add_contact_forces(Grains& g, const Material& m, std::size_t begin, std::size_t end, Sink& sink,
+                             Then&& then) const {
   const double factor = m.damping_factor();
   // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
   std::array<double, 3> middle{};
   for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
-  // Each grain's wall forces are its own; the per-wall totals go through the fixed-block
-  // reduction, so both are independent of the thread count.
-  record(deterministic_block_sum<WallSums>(
-      g.size(), threaded_from, [&](std::size_t begin, std::size_t end) {
-        WallSums s;
-        for (std::size_t i = begin; i < end; ++i) {
-          for (int a = 0; a < 3; ++a) {
-            const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
-            const double overlap = g.radius[i] - gap(w, g.position[i]);
-            if (!(overlap > 0.0)) continue;
-            const double push =
-                m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
-                                     approach_speed(w, g.velocity[i]);  // on the wall, outward
-            g.force[i][a] -= outward(w) * push;
-            s.force[w] += push;
-            s.elastic[w] += m.kn * overlap;
-            ++s.contacts[w];
-          }
-          then(i);
-        }
-        return s;
-      }));
+  for (std::size_t i = begin; i < end; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
+      const double overlap = g.radius[i] - gap(w, g.position[i]);
+      if (!(overlap > 0.0)) continue;
+      const double push = m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
+                                               approach_speed(w, g.velocity[i]);  // on the wall, outward
+      g.force[i][a] -= outward(w) * push;
+      sink.add({w, push, m.kn * overlap});
+    }
+    then(i);
+  }
 }
 
 }  // namespace quicksand

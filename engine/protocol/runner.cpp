@@ -19,6 +19,7 @@
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/random.hpp"
+#include "engine/core/team_choice.hpp"
 #include "engine/protocol/run_files.hpp"
 #include "engine/io/run_record.hpp"
 #include "engine/scene/scene_setup.hpp"
@@ -259,6 +260,7 @@ class StageRun {
   const bool continuation_;
   const Clock::time_point started_ = Clock::now();
   Simulation sim_;
+  TeamChoice team_;  // the steps on the team of threads or on one, as timed
   Rng rng_;
   StableStep stable_;
   PoreWaterSetup pore_;
@@ -379,7 +381,7 @@ RunResult StageRun::run() {
 }
 
 bool StageRun::step() {
-  const StepReport& rep = sim_.advance();
+  const StepReport& rep = team_.advance(sim_);
   const std::int64_t k = sim_.step - start();  // the stage's step count
   if (!overlaps_allowed(rep)) return false;
   if (stops_at(k)) {
@@ -571,6 +573,7 @@ void StageRun::write_run_json() {
   info["timing"] = {{"seconds", result_.seconds},
                     {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0},
                     {"threads", omp_get_max_threads()},
+                    {"team_steps", team_.team_steps()},
                     {"kernel", name(sim_.contacts().kernel_level())}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};
   try {

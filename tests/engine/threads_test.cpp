@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/measure.hpp"
+#include "engine/core/pore_water_term.hpp"
 #include "engine/core/kernel_level.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine_test_support.hpp"
@@ -28,10 +29,16 @@ struct State {
   int relists;
 };
 
+// The step's paths: walls last (the half kick in the walls' pass), an affine stretch (the map's
+// work summed where the grains are), pore water (a force term after the walls).
+enum class Path { plain, affine, wet };
+
 // The dense packing with random velocities and spins (enough to relist the contacts), friction,
 // damping and rolling resistance (unless `rolling` is false), the z_max wall servo-controlled at
-// 5 kPa; 1000 steps, the contacts at `level` (default: the build's best).
-State run(int threads, bool rolling = true, std::optional<KernelLevel> level = std::nullopt) {
+// 5 kPa (`Path::affine`: every wall, the box stretched, a background damping); 1000 steps, the
+// contacts at `level` (default: the build's best).
+State run(int threads, bool rolling = true, std::optional<KernelLevel> level = std::nullopt,
+          Path path = Path::plain) {
   omp_set_num_threads(threads);
   int team = 0;
 #pragma omp parallel
@@ -45,10 +52,19 @@ State run(int threads, bool rolling = true, std::optional<KernelLevel> level = s
   s.threaded_from = 0;  // 2000 grains are below the default size where a team starts: thread all
   test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/rolling ? 0.12 : 0.0), 0.3);
   Wall& top = s.box.walls[kZMax];
-  top.control = WallControl::servo;
+  for (Wall& wall : s.box.walls) {
+    if (path != Path::affine && &wall != &top) continue;
+    wall.control = WallControl::servo;
+    wall.target_stress = 6.0e3;
+  }
   top.target_stress = 5.0e3;
   s.box.servo.max_speed = 1e-4 * test::min_radius(s.grains) / s.dt;
+  if (path == Path::affine) {
+    s.box.affine = true;
+    s.damping = 200.0;
+  }
   s.prepare();
+  if (path == Path::wet) s.force_terms.push_back(PoreWaterTerm::build({1e7, 33, 1}, s.grains, s.box, nullptr));
   test::randomise_velocities(s.grains, 0.3, 0.3 / 0.6e-3, 4242);
   s.refresh_forces();
   State st{};
@@ -87,13 +103,17 @@ void expect_same_bits(const State& a, const State& b, const std::string& what) {
 
 TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
   const int saved = omp_get_max_threads();
-  const State one = run(1);
-  for (const int threads : {2, 3}) expect_same_bits(run(threads), one, std::to_string(threads) + " threads");
+  for (const Path path : {Path::plain, Path::affine, Path::wet}) {
+    const std::string name = path == Path::plain ? "plain" : path == Path::affine ? "affine" : "wet";
+    const State one = run(1, true, std::nullopt, path);
+    for (const int threads : {2, 3, 5})
+      expect_same_bits(run(threads, true, std::nullopt, path), one, name + ", " + std::to_string(threads) + " threads");
+    // The scene did exercise what it should: contacts relisted, the servo wall moved.
+    EXPECT_GT(one.relists, 0) << name;
+    EXPECT_NE(one.wall_speed, 0.0) << name;
+    std::printf("%s: 1000 steps, %d relists, servo wall speed %.3e m/s\n", name.c_str(), one.relists, one.wall_speed);
+  }
   omp_set_num_threads(saved);
-  // The scene did exercise what it should: contacts relisted, the servo wall moved.
-  EXPECT_GT(one.relists, 0);
-  EXPECT_NE(one.wall_speed, 0.0);
-  std::printf("1000 steps, %d relists, servo wall speed %.3e m/s\n", one.relists, one.wall_speed);
 }
 
 // Every level this build has and this CPU runs gives the bits of the lowest, with rolling resistance

@@ -40,7 +40,7 @@ target_link_libraries(quicksand_engine_run PUBLIC quicksand_export PRIVATE quick
 add_executable(test_vtkfilters_engine engine_crosscheck_test.cxx)
 target_link_libraries(test_vtkfilters_engine PRIVATE
   quicksand_engine_run Quicksand::Filters VTK::IOXML GTest::gtest_main quicksand_warnings)
-gtest_discover_tests(test_vtkfilters_engine DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_vtkfilters_engine DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)  # as quicksand_test
 
 add_executable(write_engine_run write_engine_run.cxx)
 target_link_libraries(write_engine_run PRIVATE
