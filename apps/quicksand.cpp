@@ -15,6 +15,7 @@
 
 #include "engine/io/checkpoint.hpp"
 #include "engine/core/kernel_level.hpp"
+#include "engine/core/team_choice.hpp"
 #include "engine/core/format.hpp"
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
@@ -70,8 +71,9 @@ int run_command(const RunArgs& args) {
   const std::string& out = args.out;
   const std::string& restart = args.restart;
   const std::string& from = args.from;
-  try {  // a bad QUICKSAND_KERNEL is bad input, said before anything is read or written
+  try {  // a bad QUICKSAND_KERNEL or QUICKSAND_TEAM is bad input, said before anything is read or written
     quicksand::default_kernel_level();
+    quicksand::team_always();
   } catch (const std::invalid_argument& e) {
     std::cerr << "quicksand: " << e.what() << "\n";
     return 2;

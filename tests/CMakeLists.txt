@@ -116,6 +116,9 @@ quicksand_cli(cli.threads_after_subcommand 0 "valid; 60 grains" check tiny_compr
 quicksand_cli(cli.bad_kernel 2 "QUICKSAND_KERNEL=x86-64-v9: expected one of the kernel levels this build and CPU run: "
   run tiny_compress.toml -o ${cli_out}/bad_kernel)
 set_tests_properties(cli.bad_kernel PROPERTIES ENVIRONMENT QUICKSAND_KERNEL=x86-64-v9)
+quicksand_cli(cli.bad_team 2 "QUICKSAND_TEAM=sometimes: expected auto \\(the default\\) or always"
+  run tiny_compress.toml -o ${cli_out}/bad_team)
+set_tests_properties(cli.bad_team PROPERTIES ENVIRONMENT QUICKSAND_TEAM=sometimes)
 quicksand_cli(cli.bad_scene 2
   "bad_scene.toml:7:[0-9]+: key 'material.restitution': expected a restitution coefficient in \\(0, 1\\], got 1.5"
   check bad_scene.toml)

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace quicksand {
@@ -43,6 +46,13 @@ int other_runnable_tasks() {
 
 }  // namespace
 
+bool team_always() {
+  const char* asked = std::getenv("QUICKSAND_TEAM");
+  if (!asked || !*asked || std::strcmp(asked, "auto") == 0) return false;
+  if (std::strcmp(asked, "always") == 0) return true;
+  throw std::invalid_argument("QUICKSAND_TEAM=" + std::string(asked) + ": expected auto (the default) or always");
+}
+
 StepReport TeamChoice::advance(Simulation& s) {
   if (!started_) {
     threaded_from_ = s.threaded_from;
@@ -50,8 +60,9 @@ StepReport TeamChoice::advance(Simulation& s) {
     started_ = true;
   }
   ++steps_;
-  if (omp_get_max_threads() == 1 || s.grains.size() <= threaded_from_) {
+  if (always_ || omp_get_max_threads() == 1 || s.grains.size() <= threaded_from_) {
     s.threaded_from = threaded_from_;
+    team_steps_ += omp_get_max_threads() > 1 && s.grains.size() > threaded_from_;
     return s.advance();
   }
   switch (phase_) {

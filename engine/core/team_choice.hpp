@@ -16,8 +16,15 @@
 
 namespace quicksand {
 
+// QUICKSAND_TEAM: unset, empty or "auto": TeamChoice chooses; "always": the team on every step
+// that threads at all (a container whose /proc counts the host's tasks, or a benchmark). Any other
+// value is std::invalid_argument naming the variable and the values it takes.
+bool team_always();
+
 class TeamChoice {
  public:
+  TeamChoice() : always_(team_always()) {}
+
   using Clock = std::chrono::steady_clock;
   static constexpr std::int64_t kLooks = 8;        // looks at the machine's load, one a step
   static constexpr std::int64_t kProbeSteps = 64;  // timed steps each way
@@ -32,7 +39,7 @@ class TeamChoice {
   // on one thread (steps that relist not counted), the smaller mean step time (the mean, because
   // on busy cores a team's step now and then waits out a scheduler slice for a thread). A
   // simulation that would run on one thread anyway (one thread available, or fewer grains than
-  // its threaded_from) is left alone.
+  // its threaded_from) is left alone; under QUICKSAND_TEAM=always every other step is on the team.
   StepReport advance(Simulation& s);
   // Steps this chooser advanced on the team, and in all.
   std::int64_t team_steps() const { return team_steps_; }
@@ -44,6 +51,7 @@ class TeamChoice {
   StepReport timed_step(Simulation& s);
   void choose();
 
+  bool always_;
   Phase phase_ = Phase::look;
   std::size_t threaded_from_ = 0;  // the simulation's own, set back when the team is chosen
   bool started_ = false;

@@ -8,14 +8,18 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "engine/core/simulation.hpp"
 #include "engine/core/team_choice.hpp"
 #include "engine_test_support.hpp"
+#include "exception_message.hpp"
 
 namespace quicksand {
 namespace {
@@ -115,6 +119,27 @@ TEST(TeamChoice, StaysOnOneThreadWhileAnotherProcessIsBusy) {
   TeamChoice choice;
   for (int k = 0; k < kSteps; ++k) choice.advance(s);
   EXPECT_EQ(choice.team_steps(), 0);
+}
+
+// QUICKSAND_TEAM=always: every step on the team, busy machine or not; a bad value is refused
+// naming the variable.
+TEST(TeamChoice, EnvironmentAsksForTheTeamAlways) {
+  const char* saved = std::getenv("QUICKSAND_TEAM");
+  const std::string before = saved ? saved : "";
+  const WholeTeam team;
+  setenv("QUICKSAND_TEAM", "always", 1);
+  {
+    const BusyCore busy;
+    Simulation s = agitated_packing();
+    TeamChoice choice;
+    for (int k = 0; k < kSteps; ++k) choice.advance(s);
+    EXPECT_EQ(choice.team_steps(), kSteps);
+  }
+  setenv("QUICKSAND_TEAM", "sometimes", 1);
+  const std::string message = test::message_of<std::invalid_argument>([] { TeamChoice choice; });
+  EXPECT_NE(message.find("QUICKSAND_TEAM=sometimes"), std::string::npos) << message;
+  EXPECT_NE(message.find("always"), std::string::npos) << message;
+  if (saved) setenv("QUICKSAND_TEAM", before.c_str(), 1); else unsetenv("QUICKSAND_TEAM");
 }
 
 }  // namespace
