@@ -24,8 +24,8 @@ double mean(const std::vector<double>& v) {
   return sum / static_cast<double>(v.size());
 }
 
-// Tasks the kernel has runnable now that are not this process's threads (Linux: /proc/loadavg's
-// "running/total" less this process's threads in state R); 0 where /proc cannot say.
+}  // namespace
+
 int other_runnable_tasks() {
   std::ifstream loadavg("/proc/loadavg");
   double load1, load5, load15;
@@ -43,8 +43,6 @@ int other_runnable_tasks() {
   }
   return std::max(0, running - ours);
 }
-
-}  // namespace
 
 bool team_always() {
   const char* asked = std::getenv("QUICKSAND_TEAM");
@@ -70,7 +68,7 @@ StepReport TeamChoice::advance(Simulation& s) {
       if (Clock::now() >= next_look_) phase_ = Phase::look;
       break;
     case Phase::look:
-      others_.push_back(other_runnable_tasks());
+      others_.push_back(other_tasks_());
       if (static_cast<std::int64_t>(others_.size()) == kLooks) look(s);
       break;
     case Phase::time_team:
@@ -103,9 +101,12 @@ StepReport TeamChoice::timed_step(Simulation& s) {
   team_steps_ += way == 0;
   const auto start = Clock::now();
   const StepReport report = s.advance();
-  // A relisting step costs several others: it would weigh on the way it fell in.
-  if (!report.relisted) seconds_[way].push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  // A relisting step costs several others: it would weigh on the way it fell in (unless nearly every
+  // step relists, which would keep the timing from ending).
+  if (!report.relisted || ++relisted_ > kProbeSteps)
+    seconds_[way].push_back(std::chrono::duration<double>(Clock::now() - start).count());
   if (static_cast<std::int64_t>(seconds_[way].size()) == kProbeSteps) {
+    relisted_ = 0;
     if (way == 0) {
       phase_ = Phase::time_one;
     } else {

@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "engine/core/simulation.hpp"
@@ -21,9 +23,15 @@ namespace quicksand {
 // value is std::invalid_argument naming the variable and the values it takes.
 bool team_always();
 
+// Tasks the kernel has runnable now that are not this process's threads (Linux: /proc/loadavg's
+// "running/total" less this process's threads in state R); 0 where /proc cannot say.
+int other_runnable_tasks();
+
 class TeamChoice {
  public:
-  TeamChoice() : always_(team_always()) {}
+  // `other_tasks` tells the other processes' runnable tasks (tests give their own).
+  explicit TeamChoice(std::function<int()> other_tasks = other_runnable_tasks)
+      : always_(team_always()), other_tasks_(std::move(other_tasks)) {}
 
   using Clock = std::chrono::steady_clock;
   static constexpr std::int64_t kLooks = 8;        // looks at the machine's load, one a step
@@ -52,6 +60,7 @@ class TeamChoice {
   void choose();
 
   bool always_;
+  std::function<int()> other_tasks_;
   Phase phase_ = Phase::look;
   std::size_t threaded_from_ = 0;  // the simulation's own, set back when the team is chosen
   bool started_ = false;
@@ -59,6 +68,7 @@ class TeamChoice {
   std::optional<bool> team_faster_;  // the last timing's answer, while the cores stay free
   std::array<std::vector<double>, 2> seconds_;  // per timed step: [0] the team, [1] one thread
   std::vector<int> others_;                     // other processes' runnable tasks, one per look
+  std::int64_t relisted_ = 0;                   // relisting steps left out of this way's timing
   std::int64_t team_steps_ = 0, steps_ = 0;
 };
 

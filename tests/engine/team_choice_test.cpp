@@ -121,6 +121,19 @@ TEST(TeamChoice, StaysOnOneThreadWhileAnotherProcessIsBusy) {
   EXPECT_EQ(choice.team_steps(), 0);
 }
 
+// A sample that relists on every step (a skin of 1e-12 m) still ends its timing: at least the
+// first looks and kProbeSteps steps run on one thread (stuck timing the team, 392 of 400 did not).
+// The machine is told to be idle, so that the timing happens whatever else runs.
+TEST(TeamChoice, TimingEndsWhenEveryStepRelists) {
+  const WholeTeam team;
+  Simulation s = agitated_packing();
+  s.skin = 1e-12;
+  s.relist();
+  TeamChoice choice([] { return 0; });
+  for (int k = 0; k < kSteps; ++k) choice.advance(s);
+  EXPECT_LE(choice.team_steps(), kSteps - TeamChoice::kLooks - TeamChoice::kProbeSteps);
+}
+
 // QUICKSAND_TEAM=always: every step on the team, busy machine or not; a bad value is refused
 // naming the variable.
 TEST(TeamChoice, EnvironmentAsksForTheTeamAlways) {
