@@ -148,7 +148,9 @@ void advance(const StatePtr& st, std::int64_t n) {
   Interrupt interrupt;
   {
     py::gil_scoped_release release;
-    for (std::int64_t k = 0; k < n && !interrupt.requested(); ++k) st->team().advance(s);
+    // A lent simulation follows its run's choice of threads (its threaded_from, as the run left it).
+    for (std::int64_t k = 0; k < n && !interrupt.requested(); ++k)
+      if (st->owned()) st->team().advance(s); else s.advance();
   }
   interrupt.raise_if_requested();
 }

@@ -23,7 +23,7 @@ class State {
   void end_loan() { sim_ = nullptr; }
   // The scene's random-number state (a checkpoint stores it); only an owned state has its own.
   const Rng& rng() const;
-  // The steps' choice of the team of threads or one (the simulation's own while lent).
+  // An owned simulation's choice of the team of threads or one for its steps.
   TeamChoice& team() { return team_; }
 
  private:

@@ -58,9 +58,10 @@ StepReport TeamChoice::advance(Simulation& s) {
     started_ = true;
   }
   ++steps_;
-  if (always_ || omp_get_max_threads() == 1 || s.grains.size() <= threaded_from_) {
+  const bool threads = omp_get_max_threads() > 1 && s.grains.size() > threaded_from_;
+  if (always_ || !threads) {
     s.threaded_from = threaded_from_;
-    team_steps_ += omp_get_max_threads() > 1 && s.grains.size() > threaded_from_;
+    team_steps_ += threads;
     return s.advance();
   }
   switch (phase_) {
