@@ -49,7 +49,7 @@ target_link_libraries(test_cyclic PRIVATE nlohmann_json::nlohmann_json)  # reads
 
 # The pore-water stage in the engine (docs/physics.md section 3): energy, squeeze, dt, scenes, restarts.
 quicksand_test(test_pore_water engine/pore_water_test.cpp engine/pore_water_scene_test.cpp
-               engine/pore_water_run_test.cpp engine/drainage_run_test.cpp)
+               engine/pore_water_run_test.cpp engine/drainage_run_test.cpp engine/remesh_test.cpp)
 target_link_libraries(test_pore_water PRIVATE nlohmann_json::nlohmann_json)  # reads run.json
 # Pore water on lattices and coplanar wall layers: degenerate Delaunay ties.
 quicksand_test(test_degenerate_mesh engine/degenerate_mesh_test.cpp)

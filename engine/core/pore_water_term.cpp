@@ -1,5 +1,6 @@
 #include "engine/core/pore_water_term.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 
 #include "engine/core/kernel_level.hpp"
 #include "engine/core/measure.hpp"
+#include "engine/pore/remesh.hpp"
 
 namespace quicksand {
 
@@ -19,7 +21,8 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       wall_cells_in_layer_(record.wall_cells_in_layer),
       hydraulic_conductivity_(record.hydraulic_conductivity),
       drained_walls_(record.drained_walls),
-      drain_pressure_(record.drain_pressure) {
+      drain_pressure_(record.drain_pressure),
+      remesh_steps_(std::move(record.remesh_steps)) {
   if (hydraulic_conductivity_ > 0.0)
     constraint_.drain(std::move(record.network), std::move(record.water), record.drained);
   // The contacts' kernel level (QUICKSAND_KERNEL) sets the pore loops': the same bits either way.
@@ -27,6 +30,8 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
   constraint_.use_avx2(level == KernelLevel::x86_64_v3 || level == KernelLevel::x86_64_v4);
   std::vector<Vec3> discarded(g.size());
   constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
+  inverted_at_build_ = record.inverted_at_build.value_or(constraint_.inverted_cells());
+  initial_water_ = record.initial_water.value_or(constraint_.stored_water() + constraint_.drained_water());
 }
 
 void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
@@ -58,7 +63,61 @@ PoreWaterRecord PoreWaterTerm::record() const {
     for (std::int32_t p = 0; p < constraint_.water_parts(); ++p) r.water.push_back(constraint_.water(p));
     r.drained = constraint_.drained_water();
   }
+  r.remesh_steps = remesh_steps_;
+  r.inverted_at_build = inverted_at_build_;
+  r.initial_water = initial_water_;
   return r;
+}
+
+bool PoreWaterTerm::degraded(double fraction) const {
+  const std::size_t inverted = constraint_.inverted_cells();
+  return inverted > inverted_at_build_ &&
+         static_cast<double>(inverted - inverted_at_build_) > fraction * static_cast<double>(constraint_.n_cells());
+}
+
+namespace {
+
+// The water of the constraint's last evaluation, as carry_water takes it.
+struct HeldWater {
+  std::vector<double> water, reference;
+  std::optional<pore::LayerWater> layer;
+};
+
+HeldWater held_water(const pore::PoreConstraint& c) {
+  HeldWater h;
+  for (std::int32_t p = 0; p < c.n_parts(); ++p) {
+    h.water.push_back(c.water(p));
+    h.reference.push_back(c.part_reference_volume(p));
+  }
+  if (c.has_boundary_layer()) h.layer = pore::LayerWater{c.water(c.n_parts()), c.layer_reference_volume(), c.layer_volume()};
+  return h;
+}
+
+}  // namespace
+
+std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Box& box, std::int64_t step,
+                                                       pore::MeshReport* report) const {
+  PoreWaterRecord r = record();
+  const std::vector<std::uint8_t> walls = wall_cells_in_layer_ ? wall_grains(g, box) : std::vector<std::uint8_t>{};
+  pore::PoreMesh fresh = pore::build_pore_mesh(g.position, cells_per_part_, seed_, report, walls);
+  const HeldWater held = held_water(constraint_);
+  pore::CarriedWater carried =
+      pore::carry_water({constraint_.mesh(), held.water, held.reference, held.layer}, fresh, g.position);
+  fresh.reference_volume = std::move(carried.cell_reference);
+  r.mesh = std::move(fresh);
+  if (carried.layer) r.layer_reference_volume = carried.layer->reference;
+  if (constraint_.drains()) {
+    r.network = pore::flow_network(r.mesh, g.position, hydraulic_conductivity_ / kWaterUnitWeight,
+                                   drained_walls_, constraint_.has_boundary_layer(), drain_pressure_);
+    r.water = std::move(carried.part_water);
+    if (carried.layer) r.water.push_back(carried.layer->water);
+  }
+  r.remesh_steps.push_back(step);
+  r.inverted_at_build.reset();  // counted on the new mesh by the constructor
+  auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
+  term->stiffness_over_mass_ =
+      std::max(stiffness_over_mass_, term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass));
+  return term;
 }
 
 std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box) {
@@ -109,7 +168,8 @@ PoreMeasures pore_measures(const Simulation& s) {
   const pore::PoreConstraint& c = water->constraint();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
   return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
-          c.energy(), c.stored_water(), c.drained_water()};
+          c.energy(), c.stored_water(), c.drained_water(), water->remeshes(),
+          (c.stored_water() + c.drained_water()) / water->initial_water() - 1.0};
 }
 
 InversionWatch::InversionWatch(const Simulation& s) {

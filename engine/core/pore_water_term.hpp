@@ -18,10 +18,9 @@ namespace quicksand {
 
 // [pore_water] (docs/physics.md section 3): the undrained pore-water constraint on the Delaunay cells of
 // the grain centres. The mesh is built from the centres at the start of the run (`build = "start"`,
-// after set-up or restart) unless the restarted checkpoint holds one, which then carries on. It is
-// never rebuilt during a run: the paper's strains are small, and a rebuild must conserve water
-// (docs/physics.md section 3 item 3), which no scene has needed yet; series.csv counts inverted cells
-// to show when one would.
+// after set-up or restart) unless the restarted checkpoint holds one, which then carries on. By
+// default it is kept for the whole run (the paper's strains are small); `remesh_inverted` rebuilds
+// it when grains have passed through its cells' faces, carrying the water over (pore/remesh.hpp).
 struct PoreWaterSpec {
   double kw = 10e6;              // Pa, bulk modulus of the water (Table I)
   double cells_per_part = 33.0;  // Nc, mean cells per part (the paper: 33; 3 in its conclusion)
@@ -41,6 +40,11 @@ struct PoreWaterSpec {
   double hydraulic_conductivity = 0.0;
   std::uint8_t drained_walls = 0;
   std::array<double, 6> drain_pressure{};
+  // Remeshing: at a check where more than this fraction of the cells have turned inside out
+  // (V <= 0) since the mesh was built, the centres are triangulated and partitioned again and each
+  // new cell takes the water of the old cells it overlaps (docs/physics.md section 3, "Remeshing").
+  // Absent: never (the paper's model, and today's results to the bit).
+  std::optional<double> remesh_inverted{};
 };
 
 // gamma_w = rho_w g, N/m^3 (water at 1000 kg/m^3, g = 9.81 m/s^2): K / gamma_w is the mobility
@@ -69,6 +73,14 @@ struct PoreWaterRecord {
   pore::FlowNetwork network;
   std::vector<double> water;
   double drained = 0.0;
+  // The mesh's history: the steps at which it was rebuilt (ascending; empty: built once), and how
+  // many of its cells were flat or inverted (V <= 0) where it was built, which the remesh trigger
+  // counts from (absent, in checkpoints from before remeshing: counted where it is restored).
+  std::vector<std::int64_t> remesh_steps;
+  std::optional<std::size_t> inverted_at_build;
+  // The water (stored and drained, m^3) when the first mesh was built, which remeshing and drainage
+  // conserve (absent: the water where it is restored).
+  std::optional<double> initial_water;
 };
 
 // A grain touches a wall when its centre lies within kWallTouch times its radius of it (a grain at
@@ -91,14 +103,26 @@ class PoreWaterTerm final : public ForceTerm {
   static std::unique_ptr<PoreWaterTerm> build(const PoreWaterSpec& spec, const Grains& g,
                                           const Box& box, pore::MeshReport* report);
 
+  // Whether more than `fraction` of the cells have turned inside out since the mesh was built.
+  bool degraded(double fraction) const;
+  // The term on a new mesh of the grains' current centres (same Nc, seed, wall cells and
+  // drainage), holding the water this one holds now (pore::carry_water); `step` joins the remesh
+  // history. The pore stiffness bound is the larger of the two meshes', so that dt only falls and
+  // a restart, which picks dt from the stored bound, picks the same one. `report` may be null.
+  std::unique_ptr<PoreWaterTerm> remeshed(const Grains& g, const Box& box, std::int64_t step,
+                                          pore::MeshReport* report) const;
+  std::size_t remeshes() const { return remesh_steps_.size(); }
+  double initial_water() const { return initial_water_; }
+
   const char* name() const override { return "pore_water"; }
   // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
   // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
   void add_forces(const Grains& g, Box& box, std::span<Vec3> force, std::size_t threaded_from,
                   double dt) override;
-  // The bound of the state the mesh was built on, not of g: the time step is chosen once per run,
-  // and a restart must choose the same one to continue bit-identically. The bound moves with the
-  // strain only as much as the cell volumes do (small, docs/physics.md section 3).
+  // The bound of the state the mesh was built on (after remeshes, the largest of the meshes'),
+  // not of g: the time step is chosen from it at the start and at each remesh, and a restart must
+  // choose the same one to continue bit-identically. The bound moves with the strain only as much
+  // as the cell volumes do (small, docs/physics.md section 3).
   double max_stiffness_over_mass(const Grains&) const override { return stiffness_over_mass_; }
   double energy() const override { return constraint_.energy(); }
 
@@ -120,6 +144,9 @@ class PoreWaterTerm final : public ForceTerm {
   double hydraulic_conductivity_;
   std::uint8_t drained_walls_;
   std::array<double, 6> drain_pressure_;
+  std::vector<std::int64_t> remesh_steps_;
+  std::size_t inverted_at_build_;
+  double initial_water_;
 };
 
 // The simulation's pore-water term, or null for a dry run.
@@ -137,14 +164,18 @@ struct PoreMeasures {
   std::size_t inverted_cells = 0;  // cells with V <= 0
   double energy = 0.0;             // J, stored in the water
   // m^3: the water the parts store (sum W_P, the layer's included), and what has drained out;
-  // their sum is constant (drainage conserves water).
+  // their sum is constant (drainage and remeshing conserve water).
   double water = 0.0, drained = 0.0;
+  std::size_t remeshes = 0;  // rebuilds of the mesh so far (pore_water.remesh_inverted)
+  // (water + drained) over the water when the first mesh was built, less 1: 0 to round-off while
+  // the water is conserved (the hull-only mesh's free water is not: its hull moves).
+  double water_balance = 0.0;
 };
 PoreMeasures pore_measures(const Simulation& s);
 
-// The mesh is kept fixed (docs/physics.md section 3: the paper's strains are small), so at large strain
-// grains move through the faces of their cells and fold them over (V <= 0). An inverted cell does
-// no numerical harm (only a part's V0_P is divided by), but it shows that the mesh no longer
+// Without remeshing the mesh is kept fixed (docs/physics.md section 3: the paper's strains are small), so at
+// large strain grains move through the faces of their cells and fold them over (V <= 0). An inverted cell
+// does no numerical harm (only a part's V0_P is divided by), but it shows that the mesh no longer
 // describes the pore space around it. The run loop asks this watch at each check: it gives one
 // warning line, with the step and the axial strain, the first time more cells are inverted than at
 // the start of the run (a lattice's slivers, or a continued large-strain run, may start inverted).

@@ -133,12 +133,36 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
       w.attribute("pore_water/boundary_layer", std::int64_t{pw.layer_reference_volume.has_value()});
       w.attribute("pore_water/layer_reference_volume", pw.layer_reference_volume.value_or(0.0));
       w.attribute("pore_water/wall_cells_in_layer", std::int64_t{pw.wall_cells_in_layer});
+      w.attribute("pore_water/inverted_at_build", static_cast<std::int64_t>(pw.inverted_at_build.value_or(0)));
+      w.attribute("pore_water/initial_water", pw.initial_water.value_or(0.0));
+      if (!pw.remesh_steps.empty()) w.ints("pore_water/remesh_steps", pw.remesh_steps);
       if (pw.hydraulic_conductivity > 0.0) write_drainage(w, pw);
     }
   });
 }
 
 namespace {
+
+// What the checkpoints written since remeshing keep of the mesh's history (absent before).
+void read_remesh_history(Reader& r, PoreWaterRecord& pw, long long n_cells) {
+  if (r.has_attribute("pore_water/inverted_at_build")) {
+    const std::int64_t inverted = r.integer("pore_water/inverted_at_build");
+    if (inverted < 0 || inverted > n_cells)
+      r.fail("pore_water/inverted_at_build", "a number of cells between 0 and " + std::to_string(n_cells));
+    pw.inverted_at_build = static_cast<std::size_t>(inverted);
+  }
+  if (r.has_attribute("pore_water/initial_water")) {
+    pw.initial_water = r.number("pore_water/initial_water");
+    if (!(*pw.initial_water > 0.0) || !std::isfinite(*pw.initial_water))
+      r.fail("pore_water/initial_water", "a finite volume of water > 0 (m^3)");
+  }
+  if (r.has_dataset("pore_water/remesh_steps")) {
+    pw.remesh_steps = r.ints("pore_water/remesh_steps", -1);
+    if (pw.remesh_steps.empty() || !std::is_sorted(pw.remesh_steps.begin(), pw.remesh_steps.end()) ||
+        pw.remesh_steps.front() < 0)
+      r.fail("pore_water/remesh_steps", "one or more ascending steps >= 0");
+  }
+}
 
 // The drainage group of pore_water (write_drainage), checked against the mesh's parts.
 void read_drainage(Reader& r, PoreWaterRecord& pw) {
@@ -302,6 +326,7 @@ SavedState read_verified(const std::string& path) {
     for (const double v : {pw.kw, pw.stiffness_over_mass})
       if (!(v >= 0.0) || !std::isfinite(v))
         r.fail("pore_water", "a finite kw >= 0 and stiffness_over_mass >= 0");
+    read_remesh_history(r, pw, n_cells);
     if (H5Lexists(file, "pore_water/drainage", H5P_DEFAULT) > 0) read_drainage(r, pw);
     s.pore_water = std::move(pw);
   }

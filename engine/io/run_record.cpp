@@ -94,7 +94,7 @@ nlohmann::json final_measures(const Simulation& s) {
     const PoreMeasures m = pore_measures(s);
     j["pore_water"] = {{"eps_v_cells", m.eps_v_cells}, {"u_b", m.u_b},
                        {"inverted_cells", m.inverted_cells}, {"e_pore", m.energy},
-                       {"water", m.water}, {"drained", m.drained}};
+                       {"water", m.water}, {"drained", m.drained}, {"remeshes", m.remeshes}};
   }
   return j;
 }

@@ -43,7 +43,8 @@ SeriesRow measure_row(const Simulation& s) {
           static_cast<double>(pore.inverted_cells), e.kinetic, e.contact + e.wall, pore.energy,
           max_overlap_ratio(s), b.stress(0), b.stress(1), b.stress(2),
           b.stress(3), b.stress(4), b.stress(5), b.length(0), b.length(1), b.length(2),
-          b.cycle ? b.cycle->cycles(s.step, s.dt) : 0.0, pore.water, pore.drained};
+          b.cycle ? b.cycle->cycles(s.step, s.dt) : 0.0, pore.water, pore.drained,
+          static_cast<double>(pore.remeshes), pore.water_balance};
 }
 
 std::vector<SeriesRow> read_series_csv(const std::filesystem::path& path) {

@@ -24,13 +24,14 @@ struct SeriesColumn {
 // `water`: what the pore parts store (sum W_P, the layer's included; 0 dry), `drained`: what has
 // left through drained walls (negative where more came in): their sum stays the water at the
 // mesh's build.
-inline constexpr std::array<SeriesColumn, 29> kSeriesColumns{{
+inline constexpr std::array<SeriesColumn, 31> kSeriesColumns{{
     {"step", "1"}, {"time", "s"}, {"eps_z", "1"}, {"eps_v", "1"}, {"eps_v_cells", "1"},
     {"p", "Pa"}, {"q", "Pa"}, {"p_eff", "Pa"}, {"q_eff", "Pa"}, {"u_b", "Pa"}, {"cn", "1"},
     {"cn_mech", "1"}, {"inverted_cells", "1"}, {"e_kin", "J"}, {"e_contact", "J"}, {"e_pore", "J"},
     {"max_overlap_ratio", "1"}, {"sigma_x_min", "Pa"}, {"sigma_x_max", "Pa"}, {"sigma_y_min", "Pa"},
     {"sigma_y_max", "Pa"}, {"sigma_z_min", "Pa"}, {"sigma_z_max", "Pa"}, {"lx", "m"}, {"ly", "m"},
-    {"lz", "m"}, {"cycle", "1"}, {"water", "m^3"}, {"drained", "m^3"}}};
+    {"lz", "m"}, {"cycle", "1"}, {"water", "m^3"}, {"drained", "m^3"},
+    {"remeshes", "1"}, {"water_balance", "1"}}};
 
 std::string series_header();  // the column names, comma-separated
 

@@ -15,7 +15,9 @@ add_library(quicksand_pore STATIC
   drainage.cpp
   partition.cpp
   pore_constraint.cpp
-  pore_mesh.cpp)
+  pore_mesh.cpp
+  remesh.cpp
+  tet_overlap.cpp)
 target_include_directories(quicksand_pore PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(quicksand_pore PRIVATE ${METIS_INCLUDE_DIR})
 # Linking the object library adds its objects and CGAL's libraries (GMP, MPFR), not its flags.

@@ -127,7 +127,8 @@ nlohmann::json describe_pore_water(const Scene& scene, const Simulation& sim, nl
                {"drain_pressure", drain_pressures(water.drained_walls(), water.drain_pressure())},
                {"cells", water.constraint().n_cells()},
                {"parts", water.constraint().n_parts()},
-               {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)}});
+               {"stiffness_over_mass", water.max_stiffness_over_mass(sim.grains)},
+               {"remesh_inverted", spec.remesh_inverted ? nlohmann::json(*spec.remesh_inverted) : nlohmann::json()}});
   log << "quicksand: pore water: Kw = " << spec.kw << " Pa, " << water.constraint().n_cells()
       << " cells in " << water.constraint().n_parts() << " parts"
       << (info["source"] == "checkpoint" ? ", continued from the checkpoint" : "") << "\n";
@@ -224,6 +225,7 @@ class StageRun {
   bool stops_at(std::int64_t k);
   bool ended_at_checkpoint();
   bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
+  void remesh_if_degraded();   // pore_water.remesh_inverted
   bool reached_strain(std::int64_t k, double eps_z);
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
@@ -270,10 +272,11 @@ class StageRun {
   StageOrigin origin_;
   std::int64_t interval_ = 1;  // series rows, counted from the stage's start
   std::optional<RunFiles> files_;
-  std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once
+  std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once (no remeshing)
   SavedState last_good_;
   RunResult result_;
   bool warned_ = false;
+  bool remesh_failed_ = false;  // warned once that a remesh gave no mesh
   std::int64_t warned_at_ = 0;  // the step of the overlap warning
   std::int64_t first_ = 0;  // this invocation's first step, for its speed and ETA
   double eps_z0_ = 0.0;
@@ -293,7 +296,8 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   start_cycles();
   interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
   open_outputs();
-  inversions_.emplace(sim_);
+  // With remeshing on, an inverted cell is what triggers the next mesh, not a warning.
+  if (!scene_.pore_water || !scene_.pore_water->remesh_inverted) inversions_.emplace(sim_);
   last_good_ = checkpoint_state();
   first_ = sim_.step;
   eps_z0_ = axial_strain(sim_.box);
@@ -463,8 +467,9 @@ bool StageRun::check(std::int64_t k) {
             " times what the start and the walls' work supplied (" + digits(budget) + " J)");
     return false;
   }
+  remesh_if_degraded();
   last_good_ = checkpoint_state();
-  log_ << inversions_->check(sim_);
+  if (inversions_) log_ << inversions_->check(sim_);
   if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim_, scene_.equilibrium, e)) {
     result_.outcome = RunOutcome::equilibrium;
     result_.message = "at equilibrium (walls within " + digits(100 * scene_.equilibrium.stress_tolerance) +
@@ -472,6 +477,41 @@ bool StageRun::check(std::int64_t k) {
     return false;
   }
   return true;
+}
+
+// Before the check's good state is kept, so that a checkpoint written at this step holds the new
+// mesh and a continuation from it goes on as the uninterrupted run. The stored forces stay: the
+// next step evaluates the new mesh's.
+void StageRun::remesh_if_degraded() {
+  const PoreWaterTerm* water = find_pore_water(sim_);
+  if (!water || !scene_.pore_water->remesh_inverted || !water->degraded(*scene_.pore_water->remesh_inverted)) return;
+  const auto started = Clock::now();
+  pore::MeshReport report;
+  std::unique_ptr<PoreWaterTerm> fresh;
+  try {
+    fresh = water->remeshed(sim_.grains, sim_.box, sim_.step, &report);
+  } catch (const std::invalid_argument& e) {  // no mesh from these centres: keep the old one
+    if (!remesh_failed_)
+      log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
+           << "); the run goes on with the mesh it has\n";
+    remesh_failed_ = true;
+    return;
+  }
+  for (auto& term : sim_.force_terms)
+    if (term.get() == water) term = std::move(fresh);
+  const double dt = sim_.dt;
+  stable_ = choose_time_step(scene_, sim_);
+  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  nlohmann::json& info = pore_.info["remesh"];
+  if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}};
+  info["count"] = info["count"].get<int>() + 1;
+  info["seconds"] = info["seconds"].get<double>() + seconds;
+  info["last_step"] = sim_.step;
+  if (info["count"] == 1 || sim_.dt != dt)
+    log_ << "quicksand: at step " << sim_.step << " (eps_z = " << digits(axial_strain(sim_.box))
+         << ") the pore mesh was rebuilt (" << find_pore_water(sim_)->remeshes() << " so far, "
+         << report.n_cells << " cells, " << digits(seconds) << " s)"
+         << (sim_.dt != dt ? ", dt " + digits(dt) + " -> " + digits(sim_.dt) + " s" : std::string()) << "\n";
 }
 
 bool StageRun::cycles_ended() {

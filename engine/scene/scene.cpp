@@ -490,8 +490,15 @@ void read_pore_water(Section s, Scene& scene) {
   if (w.wall_cells_in_layer && !w.boundary_layer)
     s.fail("wall_cells", "'parts' with boundary_layer = false (the wall cells' water goes to the layer)");
   read_drainage(s, w);
-  // The one policy: build at the start of the run (see PoreWaterSpec for why there is no rebuild).
+  // The mesh is built at the start of the run; remesh_inverted rebuilds it later (PoreWaterSpec).
   s.text("build", "start", {"start"});
+  if (s.has("remesh_inverted"))
+    w.remesh_inverted = s.number("remesh_inverted", 0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
+                                 "a fraction of the cells in [0, 1]: remesh once more of them than that "
+                                 "have turned inside out (1: never)");
+  if (w.remesh_inverted && (scene.cycle || (scene.triaxial && scene.triaxial->cyclic)))
+    s.fail("remesh_inverted", "no remeshing in a cyclic stage ([shear] mode = \"cyclic\"): a remesh may "
+                              "lower dt, and the cycle's phase counts steps of one dt");
   s.finish();
   scene.pore_water = w;
 }

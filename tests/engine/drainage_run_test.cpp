@@ -72,8 +72,9 @@ TEST(Drainage, UndrainedResultsAreTheStoredOnes) {
     scene_text.insert(scene_text.find("cells_per_part = 33\n") + 20, extra);
     ASSERT_EQ(run_scene(parse_scene(scene_text, std::string(QUICKSAND_TEST_DATA) + "/tiny_pore.toml"), o, log).outcome,
               RunOutcome::completed);
-    // The series has gained columns since (water, drained): the stored ones compare to the bit,
-    // the new ones hold the undrained water (sum V0, constant) and nothing drained.
+    // The series has gained columns since (water, drained, remeshes, water_balance): the stored
+    // ones compare to the bit, the new ones hold the undrained water (sum V0, constant), nothing
+    // drained, no remesh and a water balance of exactly 0.
     std::ifstream got(out / "series.csv"), want(std::string(QUICKSAND_TEST_DATA) + "/undrained_series.csv");
     std::string a, b, water;
     std::size_t rows = 0;
@@ -81,14 +82,14 @@ TEST(Drainage, UndrainedResultsAreTheStoredOnes) {
       ASSERT_TRUE(std::getline(got, a)) << "row " << rows;
       ASSERT_EQ(a.substr(0, b.size() + 1), b + ",") << "row " << rows << " with '" << extra << "'";
       const std::string added = a.substr(b.size() + 1);
-      if (rows == 0) EXPECT_EQ(added, "water,drained");
+      if (rows == 0) EXPECT_EQ(added, "water,drained,remeshes,water_balance");
       else if (rows == 1) water = added;
       else EXPECT_EQ(added, water) << "row " << rows;
       ++rows;
     }
     EXPECT_GT(rows, 2u);
     EXPECT_FALSE(std::getline(got, a));
-    EXPECT_EQ(water.substr(water.find(',')), ",0");
+    EXPECT_EQ(water.substr(water.find(',')), ",0,0,0");
     EXPECT_GT(std::stod(water), 0.0);
   }
 }
