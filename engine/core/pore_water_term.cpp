@@ -99,12 +99,11 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Bo
                                                        pore::MeshReport* report) const {
   PoreWaterRecord r = record();
   const std::vector<std::uint8_t> walls = wall_cells_in_layer_ ? wall_grains(g, box) : std::vector<std::uint8_t>{};
-  pore::PoreMesh fresh = pore::build_pore_mesh(g.position, cells_per_part_, seed_, report, walls);
   const HeldWater held = held_water(constraint_);
-  pore::CarriedWater carried =
-      pore::carry_water({constraint_.mesh(), held.water, held.reference, held.layer}, fresh, g.position);
-  fresh.reference_volume = std::move(carried.cell_reference);
-  r.mesh = std::move(fresh);
+  pore::Remeshed fresh = pore::remesh({constraint_.mesh(), held.water, held.reference, held.layer}, g.position, walls);
+  if (report) *report = fresh.report;
+  r.mesh = std::move(fresh.mesh);
+  pore::CarriedWater& carried = fresh.water;
   if (carried.layer) r.layer_reference_volume = carried.layer->reference;
   if (constraint_.drains()) {
     r.network = pore::flow_network(r.mesh, g.position, hydraulic_conductivity_ / kWaterUnitWeight,

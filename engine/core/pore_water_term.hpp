@@ -105,9 +105,9 @@ class PoreWaterTerm final : public ForceTerm {
 
   // Whether more than `fraction` of the cells have turned inside out since the mesh was built.
   bool degraded(double fraction) const;
-  // The term on a new mesh of the grains' current centres (same Nc, seed, wall cells and
-  // drainage), holding the water this one holds now (pore::carry_water); `step` joins the remesh
-  // history. The pore stiffness bound is the larger of the two meshes', so that dt only falls and
+  // The term on a new mesh of the grains' current centres (the same wall cells and drainage; its
+  // parts inherited from this mesh's, pore::remesh), holding the water this one holds now; `step`
+  // joins the remesh history. The pore stiffness bound is the larger of the two meshes', so that dt only falls and
   // a restart, which picks dt from the stored bound, picks the same one. `report` may be null.
   std::unique_ptr<PoreWaterTerm> remeshed(const Grains& g, const Box& box, std::int64_t step,
                                           pore::MeshReport* report) const;

@@ -232,4 +232,39 @@ Partition partition_cells(std::span<const Cell> neighbours,
   return out;
 }
 
+Partition inherit_partition(std::span<const Cell> neighbours, std::span<const double> reference_volume,
+                            std::vector<std::int32_t> part, std::int32_t n_parts) {
+  const std::size_t n = neighbours.size();
+  if (n == 0 || reference_volume.size() != n || part.size() != n || n_parts < 1)
+    throw std::invalid_argument("pore mesh: inheriting parts needs one part and reference volume per cell");
+  // Sweeps over the unassigned cells, each taking the part it shares most faces with among its
+  // assigned neighbours; the cell graph is connected, so every sweep assigns some while any are left.
+  if (std::none_of(part.begin(), part.end(), [](std::int32_t p) { return p >= 0; })) part.assign(n, 0);
+  for (bool left = true; left;) {
+    left = false;
+    const std::vector<std::int32_t> before = part;
+    for (std::size_t c = 0; c < n; ++c) {
+      if (before[c] >= 0) continue;
+      std::pair<std::int32_t, int> best{-1, 0};
+      for (const std::int32_t d : neighbours[c]) {
+        if (d == kHull || before[static_cast<std::size_t>(d)] < 0) continue;
+        const std::int32_t q = before[static_cast<std::size_t>(d)];
+        int faces = 0;
+        for (const std::int32_t e : neighbours[c]) faces += e != kHull && before[static_cast<std::size_t>(e)] == q;
+        if (faces > best.second || (faces == best.second && q < best.first)) best = {q, faces};
+      }
+      part[c] = best.first;
+      left = left || best.first < 0;
+    }
+    if (left && part == before) throw std::invalid_argument("pore mesh: cells no part can reach");
+  }
+  Partition out;
+  out.part = std::move(part);
+  std::int32_t kept = renumber_parts(out.part, n_parts);
+  out.fragments_moved = move_fragments(neighbours, out.part, kept);
+  out.tiny_parts_merged = merge_tiny_parts(neighbours, reference_volume, out.part, kept);
+  out.n_parts = renumber_parts(out.part, kept);
+  return out;
+}
+
 }  // namespace quicksand::pore

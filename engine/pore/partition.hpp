@@ -26,4 +26,12 @@ Partition partition_cells(std::span<const Cell> neighbours,
                           std::span<const double> reference_volume, double cells_per_part,
                           int seed);
 
+// A remesh's parts (docs/physics.md section 3, "Remeshing"): `part` per cell the part it inherits
+// (an old part's index in [0, n_parts), or -1 where no old part covers the cell, which then takes
+// a face neighbour's, the one it shares most faces with), then the same repairs as
+// partition_cells: disconnected pieces join a neighbour, tiny parts merge, parts renumbered in
+// order of their first cell, empty ones dropped.
+Partition inherit_partition(std::span<const Cell> neighbours, std::span<const double> reference_volume,
+                            std::vector<std::int32_t> part, std::int32_t n_parts);
+
 }  // namespace quicksand::pore

@@ -173,80 +173,78 @@ PoreMesh make_pore_mesh(std::vector<Cell> cells, std::vector<std::int32_t> part,
   return mesh;
 }
 
+TriangulatedCells triangulate_cells(std::span<const Vec3> centres, std::span<const std::uint8_t> wall_grains) {
+  check_centres(centres);
+  const auto t0 = std::chrono::steady_clock::now();
+  TriangulatedCells out;
+  meshes_built.fetch_add(1, std::memory_order_relaxed);
+  if (!wall_grains.empty() && wall_grains.size() != centres.size())
+    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
+         std::to_string(centres.size()));
+  out.cells = delaunay_cells(centres);
+  for (Cell& c : out.cells) c = canonical(c);
+  // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
+  auto sorted_key = [](const Cell& c) {
+    return std::array{c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
+  };
+  std::sort(out.cells.begin(), out.cells.end(),
+            [&](const Cell& a, const Cell& b) { return sorted_key(a) < sorted_key(b); });
+  if (!wall_grains.empty()) {
+    const std::size_t all_cells = out.cells.size();
+    std::erase_if(out.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
+    out.wall_cells_left_out = all_cells - out.cells.size();
+    if (out.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
+    const std::size_t kept = out.cells.size();
+    out.cells = largest_piece(std::move(out.cells));
+    out.cut_off_cells_left_out = kept - out.cells.size();
+  }
+  out.volume.resize(out.cells.size());
+  for (std::size_t c = 0; c < out.cells.size(); ++c) {
+    const Cell& v = out.cells[c];
+    out.volume[c] = tet_volume(centres[v[0]], centres[v[1]], centres[v[2]], centres[v[3]]);
+  }
+  out.seconds = seconds_since(t0);
+  return out;
+}
+
+MeshReport describe_mesh(const PoreMesh& mesh, const TriangulatedCells& cells, const Partition& partition,
+                         double partition_seconds) {
+  const std::size_t n = mesh.cells.size();
+  const double mean_volume = std::accumulate(cells.volume.begin(), cells.volume.end(), 0.0) / static_cast<double>(n);
+  MeshReport r;
+  r.n_cells = n;
+  r.min_relative_volume = std::numeric_limits<double>::infinity();
+  for (const double v : cells.volume) {
+    if (v < kSliverFraction * mean_volume) ++r.n_slivers;
+    r.min_relative_volume = std::min(r.min_relative_volume, std::abs(v) / mean_volume);
+  }
+  r.n_parts = mesh.n_parts;
+  std::vector<double> count(static_cast<std::size_t>(mesh.n_parts), 0.0);
+  for (const std::int32_t p : mesh.part) count[p] += 1.0;
+  r.cells_per_part_mean = static_cast<double>(n) / mesh.n_parts;
+  double square_sum = 0.0;
+  for (const double k : count) square_sum += (k - r.cells_per_part_mean) * (k - r.cells_per_part_mean);
+  r.cells_per_part_std = std::sqrt(square_sum / mesh.n_parts);
+  r.fragments_moved = partition.fragments_moved;
+  r.tiny_parts_merged = partition.tiny_parts_merged;
+  r.wall_cells_left_out = cells.wall_cells_left_out;
+  r.cut_off_cells_left_out = cells.cut_off_cells_left_out;
+  r.triangulation_seconds = cells.seconds;
+  r.partition_seconds = partition_seconds;
+  return r;
+}
+
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
                          MeshReport* report, std::span<const std::uint8_t> wall_grains) {
   if (!(cells_per_part >= 1.0) || !std::isfinite(cells_per_part)) {
     fail("cells per part (Nc) must be a finite number >= 1, got " + std::to_string(cells_per_part));
   }
-  check_centres(centres);
-
-  const auto t0 = std::chrono::steady_clock::now();
-  PoreMesh mesh;
-  meshes_built.fetch_add(1, std::memory_order_relaxed);
-  if (!wall_grains.empty() && wall_grains.size() != centres.size())
-    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
-         std::to_string(centres.size()));
-  mesh.cells = delaunay_cells(centres);
-  for (Cell& c : mesh.cells) c = canonical(c);
-  // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
-  auto sorted_key = [](const Cell& c) {
-    return std::array{c[0], c[1], std::min(c[2], c[3]), std::max(c[2], c[3])};
-  };
-  std::sort(mesh.cells.begin(), mesh.cells.end(),
-            [&](const Cell& a, const Cell& b) { return sorted_key(a) < sorted_key(b); });
-  std::size_t wall_cells = 0, cut_off_cells = 0;
-  if (!wall_grains.empty()) {
-    const std::size_t all_cells = mesh.cells.size();
-    std::erase_if(mesh.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
-    wall_cells = all_cells - mesh.cells.size();
-    if (mesh.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
-    const std::size_t kept = mesh.cells.size();
-    mesh.cells = largest_piece(std::move(mesh.cells));
-    cut_off_cells = kept - mesh.cells.size();
-  }
-  mesh.reference_volume.resize(mesh.cells.size());
-  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
-    const Cell& v = mesh.cells[c];
-    mesh.reference_volume[c] =
-        tet_volume(centres[v[0]], centres[v[1]], centres[v[2]], centres[v[3]]);
-  }
-  const double triangulation_seconds = seconds_since(t0);
-
+  TriangulatedCells cells = triangulate_cells(centres, wall_grains);
   const auto t1 = std::chrono::steady_clock::now();
-  Partition partition =
-      partition_cells(face_neighbours(mesh.cells), mesh.reference_volume, cells_per_part, seed);
-  mesh.part = std::move(partition.part);
-  mesh.n_parts = partition.n_parts;
+  Partition partition = partition_cells(face_neighbours(cells.cells), cells.volume, cells_per_part, seed);
   const double partition_seconds = seconds_since(t1);
-
-  if (report != nullptr) {
-    const std::size_t n = mesh.cells.size();
-    const double mean_volume =
-        std::accumulate(mesh.reference_volume.begin(), mesh.reference_volume.end(), 0.0) /
-        static_cast<double>(n);
-    MeshReport r;
-    r.n_cells = n;
-    r.min_relative_volume = std::numeric_limits<double>::infinity();
-    for (const double v : mesh.reference_volume) {
-      if (v < kSliverFraction * mean_volume) ++r.n_slivers;
-      r.min_relative_volume = std::min(r.min_relative_volume, std::abs(v) / mean_volume);
-    }
-    r.n_parts = mesh.n_parts;
-    std::vector<double> count(static_cast<std::size_t>(mesh.n_parts), 0.0);
-    for (const std::int32_t p : mesh.part) count[p] += 1.0;
-    r.cells_per_part_mean = static_cast<double>(n) / mesh.n_parts;
-    double square_sum = 0.0;
-    for (const double k : count)
-      square_sum += (k - r.cells_per_part_mean) * (k - r.cells_per_part_mean);
-    r.cells_per_part_std = std::sqrt(square_sum / mesh.n_parts);
-    r.fragments_moved = partition.fragments_moved;
-    r.tiny_parts_merged = partition.tiny_parts_merged;
-    r.wall_cells_left_out = wall_cells;
-    r.cut_off_cells_left_out = cut_off_cells;
-    r.triangulation_seconds = triangulation_seconds;
-    r.partition_seconds = partition_seconds;
-    *report = r;
-  }
+  PoreMesh mesh{cells.cells, partition.part, cells.volume, partition.n_parts};
+  if (report != nullptr) *report = describe_mesh(mesh, cells, partition, partition_seconds);
   return mesh;
 }
 

@@ -41,7 +41,7 @@ struct MeshReport {
   std::size_t wall_cells_left_out = 0;     // cells with three corners on one wall's grains
   std::size_t cut_off_cells_left_out = 0;  // cells cut off from the rest by leaving those out
   double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0 (+ the wall cells' removal)
-  double partition_seconds = 0.0;      // cell graph + METIS + repairs
+  double partition_seconds = 0.0;      // cell graph + METIS + repairs (a remesh: carry + inherited parts)
 };
 
 // Throws std::invalid_argument naming the first inconsistency: array sizes, grain indices outside
@@ -71,6 +71,21 @@ inline constexpr int kWallBits = 6;
 // is left.
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
                          MeshReport* report, std::span<const std::uint8_t> wall_grains = {});
+
+// build_pore_mesh's first half: the Delaunay cells of the centres in canonical order, less the wall
+// cells and what they cut off, with their signed volumes at the centres. Throws as build_pore_mesh.
+struct TriangulatedCells {
+  std::vector<Cell> cells;
+  std::vector<double> volume;  // m^3, signed
+  std::size_t wall_cells_left_out = 0, cut_off_cells_left_out = 0;
+  double seconds = 0.0;
+};
+TriangulatedCells triangulate_cells(std::span<const Vec3> centres, std::span<const std::uint8_t> wall_grains = {});
+
+struct Partition;
+// The report of a mesh made of `cells` partitioned by `partition` (which took partition_seconds).
+MeshReport describe_mesh(const PoreMesh& mesh, const TriangulatedCells& cells, const Partition& partition,
+                         double partition_seconds);
 
 // How many meshes build_pore_mesh has triangulated in this process (any thread). A dry scene must
 // leave it unchanged: a stage the scene does not enable costs nothing (issue 6). Read by a test and

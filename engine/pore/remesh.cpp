@@ -1,12 +1,14 @@
 #include "engine/pore/remesh.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "engine/pore/cell_graph.hpp"
 #include "engine/pore/tet_geometry.hpp"
 #include "engine/pore/tet_overlap.hpp"
 
@@ -135,58 +137,92 @@ Densities densities(const WaterState& old, std::span<const Vec3> x) {
   return d;
 }
 
-void check_sizes(const WaterState& old, const PoreMesh& fresh, std::span<const Vec3> x) {
+void check_sizes(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> x) {
   const auto parts = static_cast<std::size_t>(old.mesh.n_parts);
   if (old.water.size() != parts || old.reference.size() != parts)
     throw std::invalid_argument("remesh: the old water has " + std::to_string(old.water.size()) + " and " +
                                 std::to_string(old.reference.size()) + " entries for " +
                                 std::to_string(parts) + " parts");
-  for (const PoreMesh* m : {&old.mesh, &fresh})
-    for (const Cell& c : m->cells)
+  for (const std::span<const Cell> m : {std::span<const Cell>(old.mesh.cells), cells})
+    for (const Cell& c : m)
       for (const std::int32_t v : c)
         if (v < 0 || static_cast<std::size_t>(v) >= x.size())
           throw std::invalid_argument("remesh: a cell's corner " + std::to_string(v) + " is not one of the " +
                                       std::to_string(x.size()) + " grains");
 }
 
+// The old part holding most of a new cell: (part, net volume) pairs, the largest, the lowest part
+// among equals.
+struct Shares {
+  std::vector<std::pair<std::int32_t, double>> part;
+  void add(std::int32_t p, double v) {
+    for (auto& [q, sum] : part)
+      if (q == p) {
+        sum += v;
+        return;
+      }
+    part.emplace_back(p, v);
+  }
+  std::int32_t largest() const {
+    std::pair<std::int32_t, double> best{-1, 0.0};
+    for (const auto& [q, v] : part)
+      if (v > best.second || (v == best.second && best.first >= 0 && q < best.first)) best = {q, v};
+    return best.first;
+  }
+};
+
 }  // namespace
 
-CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh, std::span<const Vec3> x) {
-  check_sizes(old, fresh, x);
+CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> x) {
+  check_sizes(old, cells, x);
   const Densities rho = densities(old, x);
   const CellGrid grid(old.mesh, x);
-  const auto n_new = static_cast<std::ptrdiff_t>(fresh.cells.size());
-  std::vector<double> water(fresh.cells.size()), reference(fresh.cells.size());
+  const auto n_new = static_cast<std::ptrdiff_t>(cells.size());
+  CellWater out;
+  out.water.resize(cells.size());
+  out.reference.resize(cells.size());
+  out.old_part.resize(cells.size());
 #pragma omp parallel
   {
     std::vector<std::int32_t> candidates;
+    Shares shares;
 #pragma omp for schedule(dynamic, 64)
     for (std::ptrdiff_t d = 0; d < n_new; ++d) {
-      const Tet t = corners(fresh.cells[d], x);
+      const Tet t = corners(cells[d], x);
       const Bounds b = bounds(t);
       grid.candidates(b, candidates);
+      shares.part.clear();
       double covered = 0.0, w = 0.0, v0 = 0.0;
       for (const std::int32_t c : candidates) {
         const Tet s = corners(old.mesh.cells[c], x);
         if (!overlapping(b, bounds(s))) continue;
         const double o = overlap_volume(s, t);
-        covered += tet_volume(s[0], s[1], s[2], s[3]) < 0.0 ? -o : o;
+        if (o == 0.0) continue;
+        const double net = tet_volume(s[0], s[1], s[2], s[3]) < 0.0 ? -o : o;
+        covered += net;
         w += rho.water[c] * o;
         v0 += rho.reference[c] * o;
+        shares.add(old.mesh.part[c], net);
       }
       // The mean density of what covers the cell, times its volume: the net cover of a mesh that
       // folded over is not always exactly once.
       const double size = std::abs(tet_volume(t[0], t[1], t[2], t[3]));
       const double rest = std::max(0.0, size - covered);
       const double scale = covered + rest > 0.0 ? size / (covered + rest) : 0.0;
-      water[d] = (w + rho.free_water * rest) * scale;
-      reference[d] = (v0 + rho.free_reference * rest) * scale;
+      out.water[d] = (w + rho.free_water * rest) * scale;
+      out.reference[d] = (v0 + rho.free_reference * rest) * scale;
+      out.old_part[d] = shares.largest();
     }
   }
+  return out;
+}
+
+CarriedWater collect_water(const WaterState& old, CellWater cells, std::span<const std::int32_t> part,
+                           std::int32_t n_parts) {
   CarriedWater out;
-  out.part_water.assign(static_cast<std::size_t>(fresh.n_parts), 0.0);
-  for (std::size_t d = 0; d < fresh.cells.size(); ++d) out.part_water[fresh.part[d]] += water[d];
-  out.cell_reference = std::move(reference);
+  out.part_water.assign(static_cast<std::size_t>(n_parts), 0.0);
+  for (std::size_t d = 0; d < part.size(); ++d) out.part_water[part[d]] += cells.water[d];
+  out.cell_reference = std::move(cells.reference);
   if (old.layer) {
     // Whatever the new parts did not take stays in the layer: the total is the old one.
     double total_water = old.layer->water, total_reference = old.layer->reference;
@@ -200,6 +236,24 @@ CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh, std::span
         total_reference - std::accumulate(out.cell_reference.begin(), out.cell_reference.end(), 0.0);
     out.layer = layer;
   }
+  return out;
+}
+
+CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh, std::span<const Vec3> x) {
+  return collect_water(old, carry_to_cells(old, fresh.cells, x), fresh.part, fresh.n_parts);
+}
+
+Remeshed remesh(const WaterState& old, std::span<const Vec3> x, std::span<const std::uint8_t> wall_grains) {
+  TriangulatedCells cells = triangulate_cells(x, wall_grains);
+  const auto started = std::chrono::steady_clock::now();
+  CellWater carried = carry_to_cells(old, cells.cells, x);
+  Partition partition = inherit_partition(face_neighbours(cells.cells), cells.volume, carried.old_part,
+                                          old.mesh.n_parts);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  Remeshed out;
+  out.water = collect_water(old, std::move(carried), partition.part, partition.n_parts);
+  out.mesh = {cells.cells, partition.part, out.water.cell_reference, partition.n_parts};
+  out.report = describe_mesh(out.mesh, cells, partition, seconds);
   return out;
 }
 

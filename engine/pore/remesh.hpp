@@ -3,12 +3,14 @@
 // a new Delaunay mesh is built, and each new cell takes the water of the old cells it overlaps.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "engine/core/vec3.hpp"
 #include "engine/pore/pore_mesh.hpp"
+#include "engine/pore/partition.hpp"
 
 namespace quicksand::pore {
 
@@ -34,6 +36,30 @@ struct CarriedWater {
   std::vector<double> part_water;
   std::optional<LayerWater> layer;  // volume unset (the constraint evaluates it)
 };
+
+// Per new cell: the water W and reference volume V0 it receives (as carry_water describes), and
+// the old part it shares the most volume with (-1: no old cell covers it).
+struct CellWater {
+  std::vector<double> water, reference;
+  std::vector<std::int32_t> old_part;
+};
+CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> positions);
+// The new parts' sums of their cells' water, and the layer's remainder.
+CarriedWater collect_water(const WaterState& old, CellWater cells, std::span<const std::int32_t> part,
+                           std::int32_t n_parts);
+
+// A remesh: the centres triangulated again (triangulate_cells, with the same wall-cell rule), the
+// water carried to the new cells, and each new cell in the old part it shares the most volume with
+// (inherit_partition), so a part stays the same pocket of water and keeps its pressure; only the
+// cells around the grains that moved through faces change hands. The mesh's reference volumes are
+// the carried V0. std::invalid_argument as build_pore_mesh.
+struct Remeshed {
+  PoreMesh mesh;
+  CarriedWater water;
+  MeshReport report;
+};
+Remeshed remesh(const WaterState& old, std::span<const Vec3> positions,
+                std::span<const std::uint8_t> wall_grains = {});
 
 // Each old cell c of part P holds W_P and V0_P spread over the part's cells by their signed volume
 // V_c at `positions`; a new cell d receives sum_c s_c |c ∩ d| W_P / V_P (s_c the sign of V_c, V_P

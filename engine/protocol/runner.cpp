@@ -503,9 +503,10 @@ void StageRun::remesh_if_degraded() {
   stable_ = choose_time_step(scene_, sim_);
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   nlohmann::json& info = pore_.info["remesh"];
-  if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}};
+  if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}, {"mesh_seconds", 0.0}};
   info["count"] = info["count"].get<int>() + 1;
   info["seconds"] = info["seconds"].get<double>() + seconds;
+  info["mesh_seconds"] = info["mesh_seconds"].get<double>() + report.triangulation_seconds + report.partition_seconds;
   info["last_step"] = sim_.step;
   if (info["count"] == 1 || sim_.dt != dt)
     log_ << "quicksand: at step " << sim_.step << " (eps_z = " << digits(axial_strain(sim_.box))

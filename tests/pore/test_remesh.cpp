@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -207,6 +208,36 @@ TEST(CarryWater, AveragesAFieldWithoutInventingPressures) {
   double diff = 0.0;
   for (std::size_t g = 0; g < a.size(); ++g) diff += std::abs(a[g] - b[g]);
   EXPECT_LT(diff / a.size(), 0.1 * 1e5);
+}
+
+// Remeshing grains that have not moved gives the same cells, each in its old part (numbered as
+// before), with its old V0 to round-off, and no water moves; after a shear, each new part keeps
+// most of its old part's volume (the inherited parts follow the water, METIS's would not).
+TEST(Remesh, InheritsTheOldPartsAndTheirWater) {
+  const Moved m = sheared(0.05, 0.002);
+  const PoreMesh old = build_pore_mesh(m.before, 12.0, 1, nullptr);
+  const Water w = undrained(old, 1e4, 1e7, m.before);
+  const Remeshed same = remesh({old, w.water, w.reference, std::nullopt}, m.before);
+  EXPECT_EQ(same.mesh.cells, old.cells);
+  EXPECT_EQ(same.mesh.part, old.part);
+  EXPECT_EQ(same.mesh.n_parts, old.n_parts);
+  for (std::int32_t p = 0; p < old.n_parts; ++p) EXPECT_NEAR(same.water.part_water[p], w.water[p], 1e-12 * w.water[p]);
+
+  const Water moved = undrained(old, 1e4, 1e7, m.after);
+  const Remeshed fresh = remesh({old, moved.water, moved.reference, std::nullopt}, m.after);
+  EXPECT_NE(fresh.mesh.cells, old.cells);
+  // By volume, how much of each new part lies in its main old part (the parts are renumbered).
+  const CellWater shares = carry_to_cells({old, moved.water, moved.reference, std::nullopt}, fresh.mesh.cells, m.after);
+  std::map<std::pair<std::int32_t, std::int32_t>, double> by_pair;  // (new, old) -> volume
+  double all = 0.0;
+  for (std::size_t d = 0; d < fresh.mesh.cells.size(); ++d) {
+    const double v = std::abs(test::det_volume(m.after, fresh.mesh.cells[d]));
+    by_pair[{fresh.mesh.part[d], shares.old_part[d]}] += v;
+    all += v;
+  }
+  std::vector<double> main_share(static_cast<std::size_t>(fresh.mesh.n_parts), 0.0);
+  for (const auto& [key, v] : by_pair) main_share[key.first] = std::max(main_share[key.first], v);
+  EXPECT_GT(sum(main_share) / all, 0.9);
 }
 
 TEST(CarryWater, RejectsWaterThatDoesNotFitTheMesh) {
