@@ -45,7 +45,8 @@ class CellGrid {
     lo_ = all.lo;
     const Vec3 span = all.hi - all.lo;
     const double volume = std::max(span.x * span.y * span.z, 1e-300);
-    bin_ = std::cbrt(8.0 * volume / static_cast<double>(std::max<std::size_t>(mesh.cells.size(), 1)));
+    bin_ =
+        std::cbrt(8.0 * volume / static_cast<double>(std::max<std::size_t>(mesh.cells.size(), 1)));
     for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil(span[a] / bin_)));
     std::vector<std::int32_t> count(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
     for_each_bin(mesh, x, [&](std::size_t bin, std::int32_t) { ++count[bin + 1]; });
@@ -140,15 +141,15 @@ Densities densities(const WaterState& old, std::span<const Vec3> x) {
 void check_sizes(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> x) {
   const auto parts = static_cast<std::size_t>(old.mesh.n_parts);
   if (old.water.size() != parts || old.reference.size() != parts)
-    throw std::invalid_argument("remesh: the old water has " + std::to_string(old.water.size()) + " and " +
-                                std::to_string(old.reference.size()) + " entries for " +
+    throw std::invalid_argument("remesh: the old water has " + std::to_string(old.water.size()) +
+                                " and " + std::to_string(old.reference.size()) + " entries for " +
                                 std::to_string(parts) + " parts");
   for (const std::span<const Cell> m : {std::span<const Cell>(old.mesh.cells), cells})
     for (const Cell& c : m)
       for (const std::int32_t v : c)
         if (v < 0 || static_cast<std::size_t>(v) >= x.size())
-          throw std::invalid_argument("remesh: a cell's corner " + std::to_string(v) + " is not one of the " +
-                                      std::to_string(x.size()) + " grains");
+          throw std::invalid_argument("remesh: a cell's corner " + std::to_string(v) +
+                                      " is not one of the " + std::to_string(x.size()) + " grains");
 }
 
 // The old part holding most of a new cell: (part, net volume) pairs, the largest, the lowest part
@@ -173,7 +174,8 @@ struct Shares {
 
 }  // namespace
 
-CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> x) {
+CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells,
+                         std::span<const Vec3> x) {
   check_sizes(old, cells, x);
   const Densities rho = densities(old, x);
   const CellGrid grid(old.mesh, x);
@@ -217,8 +219,8 @@ CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells, std
   return out;
 }
 
-CarriedWater collect_water(const WaterState& old, CellWater cells, std::span<const std::int32_t> part,
-                           std::int32_t n_parts) {
+CarriedWater collect_water(const WaterState& old, CellWater cells,
+                           std::span<const std::int32_t> part, std::int32_t n_parts) {
   CarriedWater out;
   out.part_water.assign(static_cast<std::size_t>(n_parts), 0.0);
   for (std::size_t d = 0; d < part.size(); ++d) out.part_water[part[d]] += cells.water[d];
@@ -232,8 +234,8 @@ CarriedWater collect_water(const WaterState& old, CellWater cells, std::span<con
     }
     LayerWater layer;
     layer.water = total_water - std::accumulate(out.part_water.begin(), out.part_water.end(), 0.0);
-    layer.reference =
-        total_reference - std::accumulate(out.cell_reference.begin(), out.cell_reference.end(), 0.0);
+    layer.reference = total_reference -
+                      std::accumulate(out.cell_reference.begin(), out.cell_reference.end(), 0.0);
     out.layer = layer;
   }
   return out;
@@ -243,13 +245,15 @@ CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh, std::span
   return collect_water(old, carry_to_cells(old, fresh.cells, x), fresh.part, fresh.n_parts);
 }
 
-Remeshed remesh(const WaterState& old, std::span<const Vec3> x, std::span<const std::uint8_t> wall_grains) {
+Remeshed remesh(const WaterState& old, std::span<const Vec3> x,
+                std::span<const std::uint8_t> wall_grains) {
   TriangulatedCells cells = triangulate_cells(x, wall_grains);
   const auto started = std::chrono::steady_clock::now();
   CellWater carried = carry_to_cells(old, cells.cells, x);
-  Partition partition = inherit_partition(face_neighbours(cells.cells), cells.volume, carried.old_part,
-                                          old.mesh.n_parts);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  Partition partition = inherit_partition(face_neighbours(cells.cells), cells.volume,
+                                          carried.old_part, old.mesh.n_parts);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   Remeshed out;
   out.water = collect_water(old, std::move(carried), partition.part, partition.n_parts);
   out.mesh = {cells.cells, partition.part, out.water.cell_reference, partition.n_parts};

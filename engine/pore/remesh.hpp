@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "engine/core/vec3.hpp"
-#include "engine/pore/pore_mesh.hpp"
 #include "engine/pore/partition.hpp"
+#include "engine/pore/pore_mesh.hpp"
 
 namespace quicksand::pore {
 
@@ -43,10 +43,11 @@ struct CellWater {
   std::vector<double> water, reference;
   std::vector<std::int32_t> old_part;
 };
-CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells, std::span<const Vec3> positions);
+CellWater carry_to_cells(const WaterState& old, std::span<const Cell> cells,
+                         std::span<const Vec3> positions);
 // The new parts' sums of their cells' water, and the layer's remainder.
-CarriedWater collect_water(const WaterState& old, CellWater cells, std::span<const std::int32_t> part,
-                           std::int32_t n_parts);
+CarriedWater collect_water(const WaterState& old, CellWater cells,
+                           std::span<const std::int32_t> part, std::int32_t n_parts);
 
 // A remesh: the centres triangulated again (triangulate_cells, with the same wall-cell rule), the
 // water carried to the new cells, and each new cell in the old part it shares the most volume with
@@ -69,6 +70,7 @@ Remeshed remesh(const WaterState& old, std::span<const Vec3> positions,
 // uniform field is carried exactly (every new part at the old u), any other is averaged over the
 // new parts.
 // Bitwise the same for any number of threads. std::invalid_argument when the sizes do not fit.
-CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh, std::span<const Vec3> positions);
+CarriedWater carry_water(const WaterState& old, const PoreMesh& fresh,
+                         std::span<const Vec3> positions);
 
 }  // namespace quicksand::pore

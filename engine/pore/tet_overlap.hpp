@@ -1,5 +1,6 @@
 // The volume two tetrahedra share (docs/physics.md section 3, "Remeshing"): a remesh hands each new
-// cell the water of the old cells it overlaps, so the water moves no farther than the geometry says.
+// cell the water of the old cells it overlaps, so the water moves no farther than the geometry
+// says.
 #pragma once
 
 #include <array>

@@ -50,13 +50,16 @@ void evaluate(Simulation& s, double dt = 0.0) {
   s.force_terms[0]->add_forces(s.grains, s.box, forces, kThreadedFrom, dt);
 }
 
-PoreWaterTerm& pore_water_of(Simulation& s) { return dynamic_cast<PoreWaterTerm&>(*s.force_terms[0]); }
+PoreWaterTerm& pore_water_of(Simulation& s) {
+  return dynamic_cast<PoreWaterTerm&>(*s.force_terms[0]);
+}
 
 // sum over the parts and the layer of u V0 (Pa m^3).
 double excess_water(Simulation& s) {
   const pore::PoreConstraint& c = pore_water_of(s).constraint();
   double sum = c.layer_pressure() * c.layer_reference_volume();
-  for (std::int32_t p = 0; p < c.n_parts(); ++p) sum += c.part_pressure(p) * c.part_reference_volume(p);
+  for (std::int32_t p = 0; p < c.n_parts(); ++p)
+    sum += c.part_pressure(p) * c.part_reference_volume(p);
   return sum;
 }
 
@@ -64,8 +67,9 @@ double excess_water(Simulation& s) {
 // rounds of a pure shear of 0.2% (x stretched, z shortened, grains and walls) with a jiggle of a
 // hundredth of a radius, each remeshed (22% of strain in all). The water the parts and the layer
 // store stays the first mesh's to 1e-12 (the series' water_balance), and every new part's
-// pressure lies within the old parts' range (to 1e-3 of it). The same with the water flowing between the parts
-// (K = 1e-3 m/s, 10 us of flow a round): the flow network is rebuilt on each new mesh.
+// pressure lies within the old parts' range (to 1e-3 of it). The same with the water flowing
+// between the parts (K = 1e-3 m/s, 10 us of flow a round): the flow network is rebuilt on each new
+// mesh.
 TEST(Remesh, WaterIsConservedThroughAHundredRemeshesOfAShearedSample) {
   for (const double conductivity : {0.0, 1e-3}) {
     SCOPED_TRACE("K = " + std::to_string(conductivity));
@@ -79,7 +83,8 @@ TEST(Remesh, WaterIsConservedThroughAHundredRemeshesOfAShearedSample) {
     // Grains and walls stretched about the centre by (sx, sy, sz).
     auto stretch = [&](double sx, double sy, double sz) {
       for (Vec3& x : s.grains.position)
-        x = {centre.x + (x.x - centre.x) * sx, centre.y + (x.y - centre.y) * sy, centre.z + (x.z - centre.z) * sz};
+        x = {centre.x + (x.x - centre.x) * sx, centre.y + (x.y - centre.y) * sy,
+             centre.z + (x.z - centre.z) * sz};
       for (int w = 0; w < Box::kWalls; ++w) {
         const double by = Box::axis(w) == 0 ? sx : (Box::axis(w) == 1 ? sy : sz);
         s.box.walls[w].position = middle + (s.box.walls[w].position - middle) * by;
@@ -136,7 +141,8 @@ TEST(Remesh, WaterIsConservedThroughAHundredRemeshesOfAShearedSample) {
     if (conductivity > 0.0) {  // the water did flow: the parts' water is no longer their V0
       const pore::PoreConstraint& c = pore_water_of(s).constraint();
       double moved = 0.0;
-      for (std::int32_t p = 0; p < c.n_parts(); ++p) moved += std::abs(c.water(p) - c.part_reference_volume(p));
+      for (std::int32_t p = 0; p < c.n_parts(); ++p)
+        moved += std::abs(c.water(p) - c.part_reference_volume(p));
       EXPECT_GT(moved, 1e-6 * water);
     }
   }
@@ -152,7 +158,8 @@ fs::path scratch(const std::string& name) {
 // the first meshes fold within tens of steps (the flat cells between grains at rest).
 std::string sheared_scene(int steps, const std::string& remesh) {
   return std::string("[grains]\nfile = \"") + QUICKSAND_TEST_DATA + "/packing5k_2000.txt\"\n" +
-         "[walls]\nall = { control = \"servo\", stress = 5.0e3 }\nz = { control = \"velocity\", strain_rate = 10.0 }\n" +
+         "[walls]\nall = { control = \"servo\", stress = 5.0e3 }\nz = { control = \"velocity\", "
+         "strain_rate = 10.0 }\n" +
          "[run]\nsteps = " + std::to_string(steps) + "\n[pore_water]\nkw = 10e6\n" + remesh +
          "[output]\ninterval = 10\n[limits]\ncheck_interval = 10\n";
 }
@@ -163,7 +170,9 @@ void run(const std::string& text, const fs::path& out, std::optional<fs::path> r
   o.out_dir = out;
   o.restart = restart;
   std::ostringstream log;
-  ASSERT_EQ(run_scene(parse_scene(text, out.string() + ".toml"), o, log).outcome, RunOutcome::completed) << log.str();
+  ASSERT_EQ(run_scene(parse_scene(text, out.string() + ".toml"), o, log).outcome,
+            RunOutcome::completed)
+      << log.str();
 }
 
 std::string file_text(const fs::path& p) {
@@ -173,9 +182,12 @@ std::string file_text(const fs::path& p) {
   return s.str();
 }
 
-nlohmann::json run_json(const fs::path& dir) { return nlohmann::json::parse(file_text(dir / "run.json")); }
+nlohmann::json run_json(const fs::path& dir) {
+  return nlohmann::json::parse(file_text(dir / "run.json"));
+}
 
-// remesh_inverted = 1 can never fire: the run is the fixed mesh's, series and checkpoint to the bit.
+// remesh_inverted = 1 can never fire: the run is the fixed mesh's, series and checkpoint to the
+// bit.
 TEST(Remesh, AThresholdThatNeverFiresKeepsTheFixedMeshResults) {
   const fs::path fixed = scratch("fixed"), never = scratch("never");
   run(sheared_scene(200, ""), fixed);
@@ -202,7 +214,8 @@ TEST(Remesh, ARestartThroughRemeshesIsBitIdentical) {
   ASSERT_GE(a.pore_water->remesh_steps.size(), 2u);
   EXPECT_EQ(a.pore_water->remesh_steps[0], 10);
   EXPECT_EQ(run_json(straight)["pore_water"]["remesh"]["count"], a.pore_water->remesh_steps.size());
-  EXPECT_EQ(run_json(straight)["final"]["pore_water"]["remeshes"], a.pore_water->remesh_steps.size());
+  EXPECT_EQ(run_json(straight)["final"]["pore_water"]["remeshes"],
+            a.pore_water->remesh_steps.size());
   for (const int split : {20, 10}) {
     SCOPED_TRACE("restart at step " + std::to_string(split));
     const fs::path second = scratch("second");

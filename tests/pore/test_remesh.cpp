@@ -33,10 +33,12 @@ TEST(TetOverlap, ShiftedSimplexMatchesTheClosedForm) {
   EXPECT_NEAR(overlap_volume(kCorner, kCorner), 1.0 / 6.0, 1e-15);
   const Tet flipped{kCorner[0], kCorner[1], kCorner[3], kCorner[2]};  // the other orientation
   EXPECT_NEAR(overlap_volume(kCorner, flipped), 1.0 / 6.0, 1e-15);
-  for (const Vec3 by : {Vec3{0.25, 0, 0}, Vec3{0.1, 0.2, 0.3}, Vec3{0, 0.5, 0.05}, Vec3{0.3, 0.3, 0.3}}) {
+  for (const Vec3 by :
+       {Vec3{0.25, 0, 0}, Vec3{0.1, 0.2, 0.3}, Vec3{0, 0.5, 0.05}, Vec3{0.3, 0.3, 0.3}}) {
     const double side = 1.0 - by.x - by.y - by.z;
     const double want = side * side * side / 6.0;
-    EXPECT_NEAR(overlap_volume(kCorner, shifted(kCorner, by)), want, 1e-15) << by.x << " " << by.y << " " << by.z;
+    EXPECT_NEAR(overlap_volume(kCorner, shifted(kCorner, by)), want, 1e-15)
+        << by.x << " " << by.y << " " << by.z;
     EXPECT_NEAR(overlap_volume(shifted(kCorner, by), kCorner), want, 1e-15);
   }
   EXPECT_EQ(overlap_volume(kCorner, shifted(kCorner, {0.4, 0.4, 0.4})), 0.0);  // apart
@@ -91,7 +93,8 @@ TEST(TetOverlap, ACellIsTiledByAnotherMeshOfTheSamePoints) {
   const PoreMesh mesh = build_pore_mesh(x, 1.0, 1, nullptr);
   const Tet probe{{{0.3, 0.3, 0.3}, {0.7, 0.35, 0.3}, {0.4, 0.7, 0.35}, {0.45, 0.4, 0.72}}};
   double sum = 0.0;
-  for (const Cell& c : mesh.cells) sum += overlap_volume({x[c[0]], x[c[1]], x[c[2]], x[c[3]]}, probe);
+  for (const Cell& c : mesh.cells)
+    sum += overlap_volume({x[c[0]], x[c[1]], x[c[2]], x[c[3]]}, probe);
   EXPECT_NEAR(sum, volume(probe), 1e-12 * volume(probe));
 }
 
@@ -106,7 +109,8 @@ Moved sheared(double strain, double jiggle) {
   m.before = random_points(400, 0.05, 11);
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0.0, jiggle);
-  for (const Vec3& p : m.before) m.after.push_back({p.x + strain * (p.z - 0.5) + n(rng), p.y + n(rng), p.z + n(rng)});
+  for (const Vec3& p : m.before)
+    m.after.push_back({p.x + strain * (p.z - 0.5) + n(rng), p.y + n(rng), p.z + n(rng)});
   return m;
 }
 
@@ -117,7 +121,8 @@ struct Water {
 Water undrained(const PoreMesh& mesh, double pressure, double kw, const std::vector<Vec3>& x) {
   // u = -Kw (V - V0) / V0 with V the part's volume at x: V0 = V / (1 - u / Kw).
   Water w;
-  for (const double v : test::part_volumes(mesh, x)) w.reference.push_back(v / (1.0 - pressure / kw));
+  for (const double v : test::part_volumes(mesh, x))
+    w.reference.push_back(v / (1.0 - pressure / kw));
   w.water = w.reference;
   return w;
 }
@@ -134,7 +139,8 @@ TEST(CarryWater, ConservesTheWaterAndKeepsAUniformPressure) {
   const Water w = undrained(old, u, kw, m.after);
   double cells = 0.0;
   for (const double v : test::part_volumes(old, m.after)) cells += v;
-  const LayerWater layer{(box - cells) / (1.0 - u / kw), (box - cells) / (1.0 - u / kw), box - cells};
+  const LayerWater layer{(box - cells) / (1.0 - u / kw), (box - cells) / (1.0 - u / kw),
+                         box - cells};
   const CarriedWater got = carry_water({old, w.water, w.reference, layer}, fresh, m.after);
   ASSERT_EQ(got.cell_reference.size(), fresh.cells.size());
   ASSERT_EQ(got.part_water.size(), static_cast<std::size_t>(fresh.n_parts));
@@ -221,13 +227,15 @@ TEST(Remesh, InheritsTheOldPartsAndTheirWater) {
   EXPECT_EQ(same.mesh.cells, old.cells);
   EXPECT_EQ(same.mesh.part, old.part);
   EXPECT_EQ(same.mesh.n_parts, old.n_parts);
-  for (std::int32_t p = 0; p < old.n_parts; ++p) EXPECT_NEAR(same.water.part_water[p], w.water[p], 1e-12 * w.water[p]);
+  for (std::int32_t p = 0; p < old.n_parts; ++p)
+    EXPECT_NEAR(same.water.part_water[p], w.water[p], 1e-12 * w.water[p]);
 
   const Water moved = undrained(old, 1e4, 1e7, m.after);
   const Remeshed fresh = remesh({old, moved.water, moved.reference, std::nullopt}, m.after);
   EXPECT_NE(fresh.mesh.cells, old.cells);
   // By volume, how much of each new part lies in its main old part (the parts are renumbered).
-  const CellWater shares = carry_to_cells({old, moved.water, moved.reference, std::nullopt}, fresh.mesh.cells, m.after);
+  const CellWater shares =
+      carry_to_cells({old, moved.water, moved.reference, std::nullopt}, fresh.mesh.cells, m.after);
   std::map<std::pair<std::int32_t, std::int32_t>, double> by_pair;  // (new, old) -> volume
   double all = 0.0;
   for (std::size_t d = 0; d < fresh.mesh.cells.size(); ++d) {
@@ -245,7 +253,8 @@ TEST(CarryWater, RejectsWaterThatDoesNotFitTheMesh) {
   const PoreMesh mesh = build_pore_mesh(x, 4.0, 1, nullptr);
   const std::vector<double> short_water(static_cast<std::size_t>(mesh.n_parts) - 1, 1.0);
   const std::vector<double> right(static_cast<std::size_t>(mesh.n_parts), 1.0);
-  EXPECT_THROW(carry_water({mesh, short_water, right, std::nullopt}, mesh, x), std::invalid_argument);
+  EXPECT_THROW(carry_water({mesh, short_water, right, std::nullopt}, mesh, x),
+               std::invalid_argument);
   const std::vector<Vec3> fewer(x.begin(), x.end() - 1);
   EXPECT_THROW(carry_water({mesh, right, right, std::nullopt}, mesh, fewer), std::invalid_argument);
 }
