@@ -109,6 +109,7 @@ py::object pore_of(const Simulation& s) {
   d["part_water"] = column<double>(parts, [&](std::size_t p) { return c.water(static_cast<std::int32_t>(p)); });
   d["part_inflow"] = column<double>(parts, [&](std::size_t p) { return c.inflow(static_cast<std::int32_t>(p)); });
   d["drained"] = c.drained_water();
+  d["remeshes"] = term->remeshes();
   d["kw"] = c.kw();
   if (c.has_boundary_layer())
     d["layer"] = py::dict(py::arg("pressure") = c.layer_pressure(), py::arg("volume") = c.layer_volume(),

@@ -18,6 +18,7 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
       cells_per_part_(record.cells_per_part),
       seed_(record.seed),
       stiffness_over_mass_(record.stiffness_over_mass),
+      mesh_stiffness_over_mass_(record.stiffness_over_mass),
       wall_cells_in_layer_(record.wall_cells_in_layer),
       hydraulic_conductivity_(record.hydraulic_conductivity),
       drained_walls_(record.drained_walls),
@@ -114,8 +115,7 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Bo
   r.remesh_steps.push_back(step);
   r.inverted_at_build.reset();  // counted on the new mesh by the constructor
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
-  term->stiffness_over_mass_ =
-      std::max(stiffness_over_mass_, term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass));
+  term->mesh_stiffness_over_mass_ = term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
   return term;
 }
 
@@ -152,6 +152,7 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
   term->stiffness_over_mass_ = term->constraint_.max_stiffness_over_mass(g.position, g.inv_mass);
+  term->mesh_stiffness_over_mass_ = term->stiffness_over_mass_;
   return term;
 }
 

@@ -107,10 +107,15 @@ class PoreWaterTerm final : public ForceTerm {
   bool degraded(double fraction) const;
   // The term on a new mesh of the grains' current centres (the same wall cells and drainage; its
   // parts inherited from this mesh's, pore::remesh), holding the water this one holds now; `step`
-  // joins the remesh history. The pore stiffness bound is the larger of the two meshes', so that dt only falls and
-  // a restart, which picks dt from the stored bound, picks the same one. `report` may be null.
+  // joins the remesh history. It keeps this term's pore stiffness bound, the one the stage's dt
+  // was chosen from, so that dt stays and a restart picks it again; the new mesh's own bound is
+  // mesh_stiffness_over_mass(), which the run loop checks dt against. `report` may be null.
   std::unique_ptr<PoreWaterTerm> remeshed(const Grains& g, const Box& box, std::int64_t step,
                                           pore::MeshReport* report) const;
+  // The bound of the mesh itself (the stored one unless remeshed in this process), and taking it as
+  // the bound that sets dt: for a run that stops because dt exceeds it, so its restart picks anew.
+  double mesh_stiffness_over_mass() const { return mesh_stiffness_over_mass_; }
+  void adopt_mesh_stiffness() { stiffness_over_mass_ = mesh_stiffness_over_mass_; }
   std::size_t remeshes() const { return remesh_steps_.size(); }
   double initial_water() const { return initial_water_; }
 
@@ -119,9 +124,9 @@ class PoreWaterTerm final : public ForceTerm {
   // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
   void add_forces(const Grains& g, Box& box, std::span<Vec3> force, std::size_t threaded_from,
                   double dt) override;
-  // The bound of the state the mesh was built on (after remeshes, the largest of the meshes'),
-  // not of g: the time step is chosen from it at the start and at each remesh, and a restart must
-  // choose the same one to continue bit-identically. The bound moves with the strain only as much
+  // The bound of the state the mesh was built on (after remeshes, the stage's first mesh's), not
+  // of g: the time step is chosen from it once per stage, and a restart must choose the same one
+  // to continue bit-identically. The bound moves with the strain only as much
   // as the cell volumes do (small, docs/physics.md section 3).
   double max_stiffness_over_mass(const Grains&) const override { return stiffness_over_mass_; }
   double energy() const override { return constraint_.energy(); }
@@ -140,6 +145,7 @@ class PoreWaterTerm final : public ForceTerm {
   double cells_per_part_;
   int seed_;
   double stiffness_over_mass_;
+  double mesh_stiffness_over_mass_;
   bool wall_cells_in_layer_;
   double hydraulic_conductivity_;
   std::uint8_t drained_walls_;

@@ -18,6 +18,7 @@
 #include "engine/core/format.hpp"
 #include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
+#include "engine/core/stability.hpp"
 #include "engine/core/random.hpp"
 #include "engine/core/team_choice.hpp"
 #include "engine/protocol/run_files.hpp"
@@ -225,7 +226,7 @@ class StageRun {
   bool stops_at(std::int64_t k);
   bool ended_at_checkpoint();
   bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
-  void remesh_if_degraded();   // pore_water.remesh_inverted
+  bool remesh_if_degraded();   // pore_water.remesh_inverted
   bool reached_strain(std::int64_t k, double eps_z);
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
@@ -467,7 +468,7 @@ bool StageRun::check(std::int64_t k) {
             " times what the start and the walls' work supplied (" + digits(budget) + " J)");
     return false;
   }
-  remesh_if_degraded();
+  if (!remesh_if_degraded()) return false;
   last_good_ = checkpoint_state();
   if (inversions_) log_ << inversions_->check(sim_);
   if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim_, scene_.equilibrium, e)) {
@@ -481,10 +482,13 @@ bool StageRun::check(std::int64_t k) {
 
 // Before the check's good state is kept, so that a checkpoint written at this step holds the new
 // mesh and a continuation from it goes on as the uninterrupted run. The stored forces stay: the
-// next step evaluates the new mesh's.
-void StageRun::remesh_if_degraded() {
+// next step evaluates the new mesh's. dt stays as the stage chose it (a cyclic stage's phase counts
+// steps of one dt) unless it exceeds the new mesh's stability limit: then the run stops, resumable,
+// and the restart picks dt from the new mesh. Returns false when it stops.
+bool StageRun::remesh_if_degraded() {
   const PoreWaterTerm* water = find_pore_water(sim_);
-  if (!water || !scene_.pore_water->remesh_inverted || !water->degraded(*scene_.pore_water->remesh_inverted)) return;
+  if (!water || !scene_.pore_water->remesh_inverted || !water->degraded(*scene_.pore_water->remesh_inverted))
+    return true;
   const auto started = Clock::now();
   pore::MeshReport report;
   std::unique_ptr<PoreWaterTerm> fresh;
@@ -495,12 +499,11 @@ void StageRun::remesh_if_degraded() {
       log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
            << "); the run goes on with the mesh it has\n";
     remesh_failed_ = true;
-    return;
+    return true;
   }
-  for (auto& term : sim_.force_terms)
-    if (term.get() == water) term = std::move(fresh);
-  const double dt = sim_.dt;
-  stable_ = choose_time_step(scene_, sim_);
+  PoreWaterTerm& term = *fresh;
+  for (auto& t : sim_.force_terms)
+    if (t.get() == water) t = std::move(fresh);
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   nlohmann::json& info = pore_.info["remesh"];
   if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}, {"mesh_seconds", 0.0}};
@@ -508,11 +511,20 @@ void StageRun::remesh_if_degraded() {
   info["seconds"] = info["seconds"].get<double>() + seconds;
   info["mesh_seconds"] = info["mesh_seconds"].get<double>() + report.triangulation_seconds + report.partition_seconds;
   info["last_step"] = sim_.step;
-  if (info["count"] == 1 || sim_.dt != dt)
+  if (info["count"] == 1)
     log_ << "quicksand: at step " << sim_.step << " (eps_z = " << digits(axial_strain(sim_.box))
-         << ") the pore mesh was rebuilt (" << find_pore_water(sim_)->remeshes() << " so far, "
-         << report.n_cells << " cells, " << digits(seconds) << " s)"
-         << (sim_.dt != dt ? ", dt " + digits(dt) + " -> " + digits(sim_.dt) + " s" : std::string()) << "\n";
+         << ") the pore mesh was rebuilt for the first time (" << report.n_cells << " cells, " << digits(seconds)
+         << " s); run.json counts the rebuilds\n";
+  const double omega2 =
+      sim_.force_terms_omega2() - term.max_stiffness_over_mass(sim_.grains) + term.mesh_stiffness_over_mass();
+  const double limit = stable_step(sim_.grains, sim_.material, omega2).dt_crit;
+  if (sim_.dt <= limit || scene_.stability_study) return true;
+  term.adopt_mesh_stiffness();
+  stop_resumably(RunOutcome::stopped, "the pore mesh rebuilt at step " + std::to_string(sim_.step) +
+                                          " is stiffer: its stability limit dt_crit = " + digits(limit, 6) +
+                                          " s is below the run's dt = " + digits(sim_.dt, 6) +
+                                          " s, so the run stopped (the restart chooses dt from the new mesh)");
+  return false;
 }
 
 bool StageRun::cycles_ended() {

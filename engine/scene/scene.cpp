@@ -496,9 +496,6 @@ void read_pore_water(Section s, Scene& scene) {
     w.remesh_inverted = s.number("remesh_inverted", 0.0, [](double v) { return v >= 0.0 && v <= 1.0; },
                                  "a fraction of the cells in [0, 1]: remesh once more of them than that "
                                  "have turned inside out (1: never)");
-  if (w.remesh_inverted && (scene.cycle || (scene.triaxial && scene.triaxial->cyclic)))
-    s.fail("remesh_inverted", "no remeshing in a cyclic stage ([shear] mode = \"cyclic\"): a remesh may "
-                              "lower dt, and the cycle's phase counts steps of one dt");
   s.finish();
   scene.pore_water = w;
 }

@@ -201,18 +201,13 @@ void apply_settings(const Scene& scene, Simulation& s) {
   s.box.servo.gain = scene.servo.gain;
 }
 
-StableStep choose_time_step(const Scene& scene, Simulation& s) {
+StableStep apply_time_step(const Scene& scene, Simulation& s) {
   const StableStep stable = stable_step(s.grains, s.material, s.force_terms_omega2());
   if (scene.dt && *scene.dt > stable.dt_crit && !scene.stability_study)
     throw SceneError(scene.path + ": key 'run.dt': expected at most the stability limit dt_crit = " +
                      digits(stable.dt_crit, 6) + " s (docs/physics.md section 2), got " + digits(*scene.dt, 6) +
                      " s; set run.stability_study = true to run it anyway");
   s.dt = scene.dt ? *scene.dt : scene.dt_safety * stable.dt_crit;
-  return stable;
-}
-
-StableStep apply_time_step(const Scene& scene, Simulation& s) {
-  const StableStep stable = choose_time_step(scene, s);
   s.box.servo.max_speed = scene.servo.max_speed > 0.0 ? scene.servo.max_speed : default_servo_speed(s);
   return stable;
 }

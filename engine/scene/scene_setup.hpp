@@ -24,8 +24,6 @@ void apply_settings(const Scene& scene, Simulation& s);
 // servo's default speed cap (which follows dt). The limit includes the force terms' stiffness
 // (pore water), so this comes after the force terms are attached. Returns the limit it checked.
 StableStep apply_time_step(const Scene& scene, Simulation& s);
-// The time step alone, as apply_time_step chooses it (a remeshed pore water's stiffness, mid-run).
-StableStep choose_time_step(const Scene& scene, Simulation& s);
 // The scene's pore water built on the grains (PoreWaterTerm::build); a mesh the grains cannot make
 // (too few, coplanar or duplicate centres, every cell a wall cell) is bad input: a SceneError
 // naming the scene file and [pore_water].

@@ -72,10 +72,6 @@ TEST(PoreWater, SceneKeys) {
   for (const char* bad : {"-0.1", "1.5", "\"often\"", "nan"})
     expect_error(std::string("[pore_water]\nremesh_inverted = ") + bad + "\n",
                  {"bad.toml:8:", "key 'pore_water.remesh_inverted'", "a fraction of the cells in [0, 1]"});
-  const std::string cyclic = error_of(test::kTenGrainTriaxial +
-                                      "mode = \"cyclic\"\ncsr = 0.1\nfrequency = 500\n[pore_water]\nremesh_inverted = 0\n");
-  EXPECT_NE(cyclic.find("key 'pore_water.remesh_inverted': expected no remeshing in a cyclic stage"), std::string::npos)
-      << cyclic;
   expect_error("[pore_water]\nkww = 1e7\n", {"bad.toml:8:", "unknown key 'pore_water.kww'", "kw"});
   const std::string not_a_table = error_of("pore_water = 1e7\n" + kTwoGrains);
   EXPECT_NE(not_a_table.find("bad.toml:1:"), std::string::npos) << not_a_table;

@@ -239,5 +239,38 @@ TEST(Remesh, ARestartThroughRemeshesIsBitIdentical) {
   }
 }
 
+// dt stays through remeshes; a run at dt = dt_crit stops, resumable, at the first remesh whose mesh
+// is stiffer (here at step 10), storing the new mesh's bound, so that its continuation, at the
+// scene's dt_safety, picks dt from the new mesh.
+TEST(Remesh, ARunThatTheNewMeshMakesUnstableStops) {
+  const fs::path first = scratch("limit");
+  run(sheared_scene(20, "remesh_inverted = 0\n"), first);
+  const double dt_crit = run_json(first)["run"]["dt_crit"].get<double>();
+  const double dt = run_json(first)["run"]["dt"].get<double>();
+  EXPECT_EQ(read_checkpoint((first / "checkpoint.h5").string()).dt, dt);  // kept through the remesh
+  std::string scene = sheared_scene(100, "remesh_inverted = 0\n");
+  std::ostringstream at_limit;
+  at_limit.precision(17);
+  at_limit << "\ndt = " << dt_crit << "\n";
+  scene.insert(scene.find("\n[pore_water]"), at_limit.str());
+  const fs::path out = scratch("unstable");
+  const test::SingleThread serial;
+  RunOptions o;
+  o.out_dir = out;
+  std::ostringstream log;
+  const RunResult r = run_scene(parse_scene(scene, out.string() + ".toml"), o, log);
+  ASSERT_EQ(r.outcome, RunOutcome::stopped) << log.str();
+  EXPECT_NE(r.message.find("the pore mesh rebuilt at step 10 is stiffer: its stability limit dt_crit = "),
+            std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("resume with --restart"), std::string::npos) << r.message;
+  const SavedState stopped = read_checkpoint((out / "checkpoint.h5").string());
+  EXPECT_EQ(stopped.step, 10);
+  const SavedState before = read_checkpoint((first / "checkpoint.h5").string());
+  EXPECT_GT(stopped.pore_water->stiffness_over_mass, before.pore_water->stiffness_over_mass);
+  run(sheared_scene(100, "remesh_inverted = 0\n"), out, out / "checkpoint.h5");
+  EXPECT_LT(read_checkpoint((out / "checkpoint.h5").string()).dt, dt);
+}
+
 }  // namespace
 }  // namespace quicksand

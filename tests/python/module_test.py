@@ -142,6 +142,7 @@ class Arrays(unittest.TestCase):
         # Undrained: every part stores its reference volume and nothing has left.
         np.testing.assert_array_equal(pore["part_water"], pore["part_reference_volume"])
         self.assertEqual(pore["drained"], 0.0)
+        self.assertEqual(pore["remeshes"], 0)
         self.assertIsNone(quicksand.Simulation(quicksand.Scene(data("tiny_compress.toml"))).pore())
 
     def test_measure_has_the_series_columns(self):
