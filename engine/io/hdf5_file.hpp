@@ -175,7 +175,15 @@ struct Reader {
   }
 };
 
-inline void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+// Quiet, and without HDF5's own close of its files at exit: a file whose last flush failed (a
+// full disk) stays half-closed in the library (HDF5 1.10), and that close crashed the process after
+// it had stopped cleanly (reliability.full_disk). Every file here is closed by its Handle. The
+// first HDF5 call of the process comes through here, as H5dont_atexit needs.
+inline void silence_hdf5() {
+  static const bool no_atexit = H5dont_atexit() >= 0;
+  (void)no_atexit;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 // Writes an HDF5 file so that no reader or crash sees half of it and a later change is detected:
 // `body(writer)` fills path.partial, every object gets its digest (seal), the data reach the disk,

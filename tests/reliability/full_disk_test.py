@@ -10,7 +10,8 @@ its cases (the three series.csv cases still run).
 The full disk is a file-size limit (RLIMIT_FSIZE, with SIGXFSZ ignored: a write past it fails
 with EFBIG as one past a full disk fails with ENOSPC), so no mount or root is needed. The cases
 (scene, limit) make different files the first that cannot grow: series.csv before any checkpoint,
-series.csv after some (tests/data/full_disk.toml writes a row every step), and a snapshot piece,
+series.csv after some (tests/data/full_disk.toml writes a row every step), series.h5 at a
+checkpoint (an HDF5 file whose flush fails: the library once crashed at exit on it), and a snapshot piece,
 contacts.vtp of step 0, with room left for the checkpoint (tests/data/kill_restart.toml, whose
 contacts.vtp is its largest file: 953 kB against the checkpoint's 917 kB). For each: exit code 5
 and a message naming what failed and the checkpoint to resume from (or that none could be
@@ -30,7 +31,7 @@ from run_dir_compare import differences, report
 
 # (scene, file-size limit in kB, the file expected to fail first)
 CASES = [("full_disk.toml", 20, "series.csv"), ("full_disk.toml", 120, "series.csv"),
-         ("full_disk.toml", 300, "series.csv"), ("kill_restart.toml", 930, "contacts.vtp")]
+         ("full_disk.toml", 300, "series.h5"), ("kill_restart.toml", 930, "contacts.vtp")]
 
 
 def limited(kb):
