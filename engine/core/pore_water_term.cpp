@@ -1,6 +1,5 @@
 #include "engine/core/pore_water_term.hpp"
 
-#include <algorithm>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
@@ -78,7 +77,7 @@ bool PoreWaterTerm::degraded(double fraction) const {
 
 namespace {
 
-// The water of the constraint's last evaluation, as carry_water takes it.
+// The water of the constraint's last evaluation, as pore::remesh takes it.
 struct HeldWater {
   std::vector<double> water, reference;
   std::optional<pore::LayerWater> layer;

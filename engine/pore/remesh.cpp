@@ -21,9 +21,9 @@ struct Bounds {
   Vec3 lo, hi;
 };
 
-Bounds bounds(const Tet& t) {
-  Bounds b{t[0], t[0]};
-  for (const Vec3& p : t)
+Bounds bounds(std::span<const Vec3> points) {
+  Bounds b{points[0], points[0]};
+  for (const Vec3& p : points)
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = std::min(b.lo[a], p[a]);
       b.hi[a] = std::max(b.hi[a], p[a]);
@@ -36,12 +36,7 @@ Bounds bounds(const Tet& t) {
 class CellGrid {
  public:
   CellGrid(const PoreMesh& mesh, std::span<const Vec3> x) {
-    Bounds all{x[0], x[0]};
-    for (const Vec3& p : x)
-      for (int a = 0; a < 3; ++a) {
-        all.lo[a] = std::min(all.lo[a], p[a]);
-        all.hi[a] = std::max(all.hi[a], p[a]);
-      }
+    const Bounds all = bounds(x);
     lo_ = all.lo;
     const Vec3 span = all.hi - all.lo;
     const double volume = std::max(span.x * span.y * span.z, 1e-300);
@@ -105,7 +100,8 @@ bool overlapping(const Bounds& a, const Bounds& b) {
   return true;
 }
 
-// W and V0 per unit of |V| in each old cell (its part's), and in space no old cell covers.
+// W and V0 per unit of volume in each old cell (its part's, with the sign of the cell's volume), and
+// in space no old cell covers.
 struct Densities {
   std::vector<double> water, reference;  // per old cell
   double free_water = 1.0, free_reference = 1.0;
