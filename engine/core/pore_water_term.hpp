@@ -41,8 +41,9 @@ struct PoreWaterSpec {
   std::uint8_t drained_walls = 0;
   std::array<double, 6> drain_pressure{};
   // Remeshing: at a check where more than this fraction of the cells have turned inside out
-  // (V <= 0) since the mesh was built, the centres are triangulated and partitioned again and each
-  // new cell takes the water of the old cells it overlaps (docs/physics.md section 3, "Remeshing").
+  // (V <= 0) since the mesh was built, the centres are triangulated again and each new cell takes
+  // the water of the old cells it overlaps and the part of the one it overlaps most (docs/physics.md
+  // section 3, "Remeshing").
   // Absent: never (the paper's model, and today's results to the bit).
   std::optional<double> remesh_inverted{};
 };

@@ -227,6 +227,7 @@ class StageRun {
   bool ended_at_checkpoint();
   bool check(std::int64_t k);  // the energy guard, the last good state, the rest condition
   bool remesh_if_degraded();   // pore_water.remesh_inverted
+  void count_remesh(const pore::MeshReport& report, double seconds);
   bool reached_strain(std::int64_t k, double eps_z);
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
@@ -504,17 +505,7 @@ bool StageRun::remesh_if_degraded() {
   PoreWaterTerm& term = *fresh;
   for (auto& t : sim_.force_terms)
     if (t.get() == water) t = std::move(fresh);
-  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-  nlohmann::json& info = pore_.info["remesh"];
-  if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}, {"mesh_seconds", 0.0}};
-  info["count"] = info["count"].get<int>() + 1;
-  info["seconds"] = info["seconds"].get<double>() + seconds;
-  info["mesh_seconds"] = info["mesh_seconds"].get<double>() + report.triangulation_seconds + report.partition_seconds;
-  info["last_step"] = sim_.step;
-  if (info["count"] == 1)
-    log_ << "quicksand: at step " << sim_.step << " (eps_z = " << digits(axial_strain(sim_.box))
-         << ") the pore mesh was rebuilt for the first time (" << report.n_cells << " cells, " << digits(seconds)
-         << " s); run.json counts the rebuilds\n";
+  count_remesh(report, std::chrono::duration<double>(Clock::now() - started).count());
   const double omega2 =
       sim_.force_terms_omega2() - term.max_stiffness_over_mass(sim_.grains) + term.mesh_stiffness_over_mass();
   const double limit = stable_step(sim_.grains, sim_.material, omega2).dt_crit;
@@ -525,6 +516,20 @@ bool StageRun::remesh_if_degraded() {
                                           " s is below the run's dt = " + digits(sim_.dt, 6) +
                                           " s, so the run stopped (the restart chooses dt from the new mesh)");
   return false;
+}
+
+// run.json's pore_water.remesh, and one log line for the first.
+void StageRun::count_remesh(const pore::MeshReport& report, double seconds) {
+  nlohmann::json& info = pore_.info["remesh"];
+  if (info.is_null()) info = {{"count", 0}, {"seconds", 0.0}, {"mesh_seconds", 0.0}};
+  info["count"] = info["count"].get<int>() + 1;
+  info["seconds"] = info["seconds"].get<double>() + seconds;
+  info["mesh_seconds"] = info["mesh_seconds"].get<double>() + report.triangulation_seconds + report.partition_seconds;
+  info["last_step"] = sim_.step;
+  if (info["count"] == 1)
+    log_ << "quicksand: at step " << sim_.step << " (eps_z = " << digits(axial_strain(sim_.box))
+         << ") the pore mesh was rebuilt for the first time (" << report.n_cells << " cells, " << digits(seconds)
+         << " s); run.json counts the rebuilds\n";
 }
 
 bool StageRun::cycles_ended() {
