@@ -278,7 +278,7 @@ class StageRun {
   SavedState last_good_;
   RunResult result_;
   bool warned_ = false;
-  bool remesh_failed_ = false;  // warned once that a remesh gave no mesh
+  bool remesh_failed_ = false;  // a remesh gave no mesh: no more tries this invocation
   std::int64_t warned_at_ = 0;  // the step of the overlap warning
   std::int64_t first_ = 0;  // this invocation's first step, for its speed and ETA
   double eps_z0_ = 0.0;
@@ -487,8 +487,11 @@ bool StageRun::check(std::int64_t k) {
 // steps of one dt) unless it exceeds the new mesh's stability limit: then the run stops, resumable,
 // and the restart picks dt from the new mesh. Returns false when it stops.
 bool StageRun::remesh_if_degraded() {
+  // After a remesh that gave no mesh the mesh stays degraded: trying again at every check would
+  // triangulate every check_interval steps for nothing.
   const PoreWaterTerm* water = find_pore_water(sim_);
-  if (!water || !scene_.pore_water->remesh_inverted || !water->degraded(*scene_.pore_water->remesh_inverted))
+  if (!water || remesh_failed_ || !scene_.pore_water->remesh_inverted ||
+      !water->degraded(*scene_.pore_water->remesh_inverted))
     return true;
   const auto started = Clock::now();
   pore::MeshReport report;
@@ -496,9 +499,8 @@ bool StageRun::remesh_if_degraded() {
   try {
     fresh = water->remeshed(sim_.grains, sim_.box, sim_.step, &report);
   } catch (const std::invalid_argument& e) {  // no mesh from these centres: keep the old one
-    if (!remesh_failed_)
-      log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
-           << "); the run goes on with the mesh it has\n";
+    log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
+         << "); the run goes on with the mesh it has, without remeshing\n";
     remesh_failed_ = true;
     return true;
   }
