@@ -176,7 +176,8 @@ std::string homogeneity_text(const quicksand::Homogeneity& h) {
        << "spreads " << ratio_text(h.window_spread(), "no stress in the windows") << " (std / mean), "
        << ratio_text(h.window_min() / h.window_mean(), "no stress in the windows") << " to "
        << ratio_text(h.window_max() / h.window_mean(), "no stress in the windows") << " of the mean "
-       << h.window_mean() << " Pa";
+       << h.window_mean() << " Pa; the band along the walls outside them " << h.band << " Pa = "
+       << h.band_ratio() << " of the whole sample's";
   return text.str();
 }
 

@@ -204,7 +204,12 @@ Homogeneity homogeneity(const Simulation& s) {
   // A box narrower than two largest diameters has no inner windows.
   const double volume = size.x > 0.0 && size.y > 0.0 && size.z > 0.0 ? size.x * size.y * size.z
                                                                      : std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t k = 0; k < h.windows.size(); ++k) h.windows[k] = mean_pressure(sums.m[k]) / volume;
+  double inside = 0.0;
+  for (std::size_t k = 0; k < h.windows.size(); ++k) {
+    h.windows[k] = mean_pressure(sums.m[k]) / volume;
+    inside += h.windows[k] * volume;
+  }
+  h.band = (h.whole * s.box.volume() - inside) / (s.box.volume() - 27.0 * volume);
   return h;
 }
 

@@ -53,10 +53,13 @@ Eigen::Matrix3d boundary_stress(const Simulation& s);
 // p' (Pa) of the whole sample (walls included), of the central cube of half the box's side, and of
 // the 27 windows tiling the box inset by one largest grain diameter from every wall (x fastest),
 // where the grain-grain sum alone sees the whole load; sub-volumes as contact_stress(s, region).
+// `band`: the rest, the band along the walls outside the windows (wall contacts included), over its
+// volume; it tells a wall effect (a soft band, every window alike) from an uneven interior.
 struct Homogeneity {
-  double whole = 0.0, centre = 0.0;
+  double whole = 0.0, centre = 0.0, band = 0.0;
   std::array<double, 27> windows{};
   double centre_ratio() const { return centre / whole; }
+  double band_ratio() const { return band / whole; }
   double window_mean() const;
   // Standard deviation over the mean of the windows' p'.
   double window_spread() const;

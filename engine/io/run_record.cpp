@@ -20,6 +20,7 @@ nlohmann::json describe_grading(const std::vector<double>& radii) {
 
 nlohmann::json describe(const Homogeneity& h) {
   return {{"p_eff", h.whole}, {"p_eff_centre", h.centre}, {"centre_ratio", h.centre_ratio()},
+          {"p_eff_band", h.band}, {"band_ratio", h.band_ratio()},
           {"window_p_eff", h.windows}, {"window_spread", h.window_spread()},
           {"window_min_ratio", h.window_min() / h.window_mean()},
           {"window_max_ratio", h.window_max() / h.window_mean()}};

@@ -124,7 +124,7 @@ TEST(Measure, BoundaryStressSeesWhereAWallIsLoaded) {
 // side) spans [7.75, 23.25] mm. Each window holds one pair of grains touching along x at its
 // centre, overlap delta_k: its p' = kn delta_k d_k / (3 V_w) (sigma_xx alone), the central cube's
 // that of the middle pair over its own volume, the whole sample's every pair over the box's. One
-// more pair near a wall counts for the whole sample and in no window.
+// more pair near a wall counts for the whole sample and in no window: the band's alone.
 TEST(Measure, HomogeneityOfAKnownField) {
   constexpr double L = 0.031, w = 0.009;
   const double centres[3] = {0.0065, 0.0155, 0.0245};
@@ -164,6 +164,10 @@ TEST(Measure, HomogeneityOfAKnownField) {
   EXPECT_NEAR(h.window_spread(), std::sqrt(var) / mean, 1e-8);
   EXPECT_NEAR(h.window_min(), pressure(delta[0], w * w * w), 1e-8 * mean);
   EXPECT_NEAR(h.window_max(), pressure(delta[4], w * w * w), 1e-8 * mean);
+  // The band outside the windows holds the pair near the wall alone.
+  const double band = pressure(kDelta, L * L * L - 27 * w * w * w);
+  EXPECT_NEAR(h.band, band, 1e-7 * band);
+  EXPECT_NEAR(h.band_ratio(), band / whole, 1e-7);
 }
 
 TEST(Measure, CoordinationWithAndWithoutRattlers) {
