@@ -78,21 +78,26 @@ void expect_stress_matches_walls(const fs::path& checkpoint) {
       EXPECT_NEAR(effective(r, c), boundary(r, c), 0.01 * p) << "component " << r << c << " of " << checkpoint;
 }
 
-// The compressed sample carries its stress evenly (docs/physics.md section 4, "Homogeneity"): the
-// central cube's p' within 25% of the whole sample's. At 2000 grains the ratio of an affine sample
-// lies 0.08 above 1 on average (the grains at the walls, fewer contacts, carry less) and varies by
-// about 0.07 from one realization to another: the same seeds computed with and without fused
-// multiply-add gave loose 1.038 / 1.143 / 0.993 and 1.118 / 1.166 / 0.979, dense 1.05 / 0.98 / 1.05
-// and 1.130 / 1.086 / 0.990 (docs/results.md, "Homogeneous samples"). 25% is 2.4 of those
-// deviations above the mean; the walls-driven compression's arching gives 0.41-0.50.
+// The compressed sample carries its stress evenly (docs/physics.md section 4, "Homogeneity"). Two
+// things move the central cube's p' off the whole sample's at 2000 grains: the band along the flat
+// walls, whose half-empty first layer carries less stress parallel to the wall (the band outside
+// the windows, half the box's volume here, carries 0.84-0.94 of the whole sample's p' on eleven
+// quick samples, loose and dense), and the few hundred grains' own scatter. On eight loose seeds
+// the ratio came out 0.95-1.28 (mean 1.10), the central cube over the windows' mean 0.89-1.10
+// (docs/results.md, "Homogeneous samples"). So the interior is held to 15% of its windows, the
+// band must carry less than the interior (0.75-1), and the ratio to 25%; the walls-driven
+// compression's arching gives 0.41-0.50 and fails all three.
 void expect_homogeneous(const fs::path& checkpoint) {
   const SavedState saved = read_checkpoint(checkpoint.string());
   Simulation s;
   restore(s, saved);
   const Homogeneity h = homogeneity(s);
+  EXPECT_NEAR(h.centre / h.window_mean(), 1.0, 0.15) << checkpoint;
+  EXPECT_GT(h.band_ratio(), 0.75) << checkpoint;
+  EXPECT_LT(h.band_ratio(), 1.0) << checkpoint;
   EXPECT_NEAR(h.centre_ratio(), 1.0, 0.25) << checkpoint;
-  std::printf("%s: central p' %.3f of the whole sample's; windows spread %.3f\n", checkpoint.c_str(),
-              h.centre_ratio(), h.window_spread());
+  std::printf("%s: central p' %.3f of the whole sample's, %.3f of the windows'; band %.3f; windows spread %.3f\n",
+              checkpoint.c_str(), h.centre_ratio(), h.centre / h.window_mean(), h.band_ratio(), h.window_spread());
 }
 
 // The cells' volumetric strain the run reports, 1 - sum V / sum V0, against the cells' volumes

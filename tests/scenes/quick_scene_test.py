@@ -27,9 +27,10 @@ Held (the compressed sample continued dry from its checkpoint for 6000 steps wit
 fixed, at the shear's friction mu = 0.2; docs/results.md, "Are the compressed samples static?"):
 mu0_0.1 is static, p' above 0.98 p'_0 [0.994]; mu0_0.15 nearly, above 0.85 p'_0 [0.947]; the
 loose sample, compressed at mu0 = mu, collapses, p' below 0.01 p'_0 [0.00002].
-Every triaxial scene: the compression at equilibrium with its central cube's p' within 25% of the
-whole sample's (at 2000 grains the ratio varies by about 0.07 between realizations about a mean
-0.08 above 1: tests/acceptance/triaxial_test.cpp, expect_homogeneous), the shear to eps_z = 1%.
+Every triaxial scene: the compression at equilibrium, its central cube's p' within 15% of the
+mean of the 3x3x3 windows' and within 25% of the whole sample's, and the band along the walls
+carrying 0.75-1 of the whole sample's p' (the flat walls' band carries less, so the interior more:
+tests/acceptance/triaxial_test.cpp, expect_homogeneous); the shear to eps_z = 1%.
 Exit 0 when all hold.
 """
 import csv
@@ -82,9 +83,15 @@ def triaxial_common(run_dir, centre_tolerance):
     shear = record(run_dir)
     compression = record(os.path.dirname(shear["triaxial"]["compressed_sample"]))  # own or --from
     check(compression["outcome"]["status"] == "equilibrium", f"compression: {compression['outcome']['message']}")
-    centre = compression["final"]["homogeneity"]["centre_ratio"]
+    homogeneity = compression["final"]["homogeneity"]
+    centre = homogeneity["centre_ratio"]
     check(centre is not None and abs(centre - 1.0) <= centre_tolerance,
           f"the central cube carries {centre} of the whole sample's p' (tolerance {centre_tolerance})")
+    # The interior against its own windows, apart from the walls' band (tests/acceptance/triaxial_test.cpp)
+    interior = homogeneity["p_eff_centre"] / (sum(homogeneity["window_p_eff"]) / len(homogeneity["window_p_eff"]))
+    check(abs(interior - 1.0) <= 0.15, f"the central cube carries {interior:.3f} of the windows' mean p' (tolerance 0.15)")
+    band = homogeneity["band_ratio"]
+    check(0.75 < band < 1.0, f"the band along the walls carries {band:.3f} of the whole sample's p' (expected 0.75-1)")
     check(shear["outcome"]["status"] == "axial_strain", f"shear: {shear['outcome']['message']}")
     series = rows(os.path.join(run_dir, "series.csv"))
     check(series[-1]["eps_z"] >= 0.01, f"the shear ended at eps_z = {series[-1]['eps_z']}")
