@@ -24,6 +24,7 @@
 #include "engine/protocol/runner.hpp"
 #include "engine/scene/scene_setup.hpp"
 #include "engine/core/saved_state.hpp"
+#include "engine/protocol/run.hpp"
 #include "engine/protocol/triaxial.hpp"
 #include "apps/plot_command.hpp"
 #include "apps/study_command.hpp"
@@ -110,11 +111,8 @@ int run_command(const RunArgs& args) {
 #endif
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  const quicksand::RunResult r =
-      scene.triaxial ? quicksand::run_triaxial(scene, options, from.empty() ? std::nullopt
-                                                                            : std::optional<std::filesystem::path>(from),
-                                               std::cerr)
-                     : quicksand::run_scene(scene, options, std::cerr);
+  const quicksand::RunResult r = quicksand::run(
+      scene, options, from.empty() ? std::nullopt : std::optional<std::filesystem::path>(from), std::cerr);
 #ifdef QUICKSAND_HAS_CATALYST
   if (catalyst && !catalyst->failure().empty()) {
     std::cerr << "quicksand: " << catalyst->failure() << "; " << r.message << "\n";

@@ -25,6 +25,7 @@ add_library(quicksand_engine STATIC
   io/series.cpp
   io/run_record.cpp
   protocol/equilibrium.cpp
+  protocol/run.cpp
   protocol/run_files.cpp
   protocol/runner.cpp
   protocol/triaxial.cpp

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "engine/protocol/runner.hpp"
-#include "engine/protocol/triaxial.hpp"
+#include "engine/protocol/run.hpp"
 #include "python/bindings.hpp"
 #include "python/interrupt.hpp"
 #include "python/state.hpp"
@@ -84,8 +84,7 @@ py::dict run_to_end(const Scene& scene, const std::string& out, const std::optio
   RunResult r;
   {
     py::gil_scoped_release release;
-    r = scene.triaxial ? run_triaxial(scene, options, from ? std::optional<std::filesystem::path>(*from) : std::nullopt, log)
-                       : run_scene(scene, options, log);
+    r = quicksand::run(scene, options, from ? std::optional<std::filesystem::path>(*from) : std::nullopt, log);
   }
   if (error) std::rethrow_exception(error);
   interrupt.raise_if_requested();

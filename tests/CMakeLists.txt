@@ -214,6 +214,13 @@ add_test(NAME reliability.kill_triaxial
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/kill_triaxial_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/kill_triaxial.toml
           ${CMAKE_CURRENT_BINARY_DIR}/reliability/kill_triaxial)
+# One writer per run directory: a second run into a directory being written (plain, --overwrite,
+# or started at the same moment) exits 2 naming the holder and leaves the first run's files byte
+# for byte; after the run ends or is killed the directory takes the next at once.
+add_test(NAME reliability.one_writer
+  COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/one_writer_test.py
+          $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data/kill_triaxial.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/reliability/one_writer)
 # A long wet run's resident memory stays flat (60000 steps of 2000 wet grains, rows, snapshots and
 # checkpoints): the last quarter's median within 2 MB of the second quarter's.
 add_test(NAME reliability.memory_flat
@@ -246,7 +253,7 @@ add_test(NAME reliability.scene_fuzz
 add_test(NAME reliability.key_limits
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/key_limits_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_BINARY_DIR}/reliability/key_limits)
-set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.memory_flat reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
+set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.one_writer reliability.memory_flat reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):
