@@ -206,8 +206,8 @@ Homogeneity homogeneity(const Simulation& s) {
                                                                      : std::numeric_limits<double>::quiet_NaN();
   double inside = 0.0;
   for (std::size_t k = 0; k < h.windows.size(); ++k) {
+    inside += mean_pressure(sums.m[k]);
     h.windows[k] = mean_pressure(sums.m[k]) / volume;
-    inside += h.windows[k] * volume;
   }
   h.band = (h.whole * s.box.volume() - inside) / (s.box.volume() - 27.0 * volume);
   return h;

@@ -25,7 +25,7 @@ import sys
 import time
 
 from kill_restart_test import finish, last_step
-from run_dir_compare import differences, report
+from run_dir_compare import report, triaxial_differences
 import subprocess
 
 
@@ -96,8 +96,7 @@ def main():
         rng = random.Random(seed)
         targets = kill_targets(rng, args.kills, switch, end)
         made = killed_run(args.quicksand, args.scene, out, targets, rng)
-        found = differences(os.path.join(reference, "compression"), os.path.join(out, "compression"))
-        found += differences(reference, out)
+        found = triaxial_differences(reference, out)
         if os.path.exists(os.path.join(out, "run.json")) and sample_of(out) != sample_of(reference):
             found.append(f"{out}/run.json: sheared {sample_of(out)}, expected {sample_of(reference)}")
         near = sum(switch <= t <= switch + 3000 for t in targets[:made])

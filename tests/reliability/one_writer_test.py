@@ -18,7 +18,7 @@ import subprocess
 import sys
 import time
 
-from run_dir_compare import differences, report
+from run_dir_compare import report, triaxial_differences
 
 
 def start(quicksand, scene, out, *flags):
@@ -43,11 +43,6 @@ def locked_by(proc, out, problems):
     return False
 
 
-def same_as(reference, out):
-    return differences(os.path.join(reference, "compression"), os.path.join(out, "compression")) + \
-        differences(reference, out)
-
-
 def refused_while_running(quicksand, scene, work, reference, problems):
     busy = os.path.join(work, "busy")
     first = start(quicksand, scene, busy)
@@ -64,7 +59,7 @@ def refused_while_running(quicksand, scene, work, reference, problems):
     rc, text = finish(first)
     if rc != 0:
         problems.append(f"the first run: rc {rc}\n{text}")
-    problems.extend(same_as(reference, busy))
+    problems.extend(triaxial_differences(reference, busy))
     rc, text = finish(start(quicksand, scene, busy, "--overwrite"))
     if rc != 0:
         problems.append(f"a run into {busy} after the first ended: rc {rc}\n{text}")
@@ -92,7 +87,7 @@ def one_of_two_at_once(quicksand, scene, work, reference, problems):
     loser = next(text for rc, text in results if rc == 2)
     if f"{twin} is being written by another quicksand process" not in loser:
         problems.append(f"the refused twin does not say why:\n{loser}")
-    problems.extend(same_as(reference, twin))
+    problems.extend(triaxial_differences(reference, twin))
 
 
 def main(argv):

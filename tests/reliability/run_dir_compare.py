@@ -38,6 +38,11 @@ def differences(reference, candidate):
     return found
 
 
+def triaxial_differences(reference, candidate):
+    """differences() of a triaxial run directory's two stages: compression/, then the shear's."""
+    return differences(os.path.join(reference, "compression"), os.path.join(candidate, "compression")) + \
+        differences(reference, candidate)
+
 
 def report(problems):
     """Prints the problems (FAIL) or PASS; the exit code."""
