@@ -3,7 +3,8 @@
 // prints `RESULT {json}` with the timed steps' seconds (set-up excluded). compare_peers.py runs it
 // beside LAMMPS, LIGGGHTS and YADE. With --pore-water KW the pore-water constraint (docs/physics.md
 // section 3) is built on the prepared packing (pore_build_s: triangulation + partition, which
-// setup_s includes) and the timed steps carry it.
+// setup_s includes) and the timed steps carry it. With --affine STRESS the six walls are servo walls
+// holding STRESS under the affine map, as in a sample's compression (docs/physics.md section 6).
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   int steps = 3000, threads = 1;
   bool rolling = false;
   double skin = 0.0, dt = 1e-7;
-  double kw = -1.0, cells_per_part = 33.0;
+  double kw = -1.0, cells_per_part = 33.0, affine_stress = 0.0;
   app.add_option("--packing", packing, "packing file (x y z r, header Lx= Ly= Lz=)")->required();
   app.add_option("--steps", steps, "timed steps")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--cells-per-part", cells_per_part, "Nc of the pore-water partition")
       ->check(CLI::Range(1.0, 1e9));
+  app.add_option("--affine", affine_stress,
+                 "servo walls holding this stress (Pa) under the affine map, as a compression does; default: fixed walls")
+      ->check(CLI::PositiveNumber);
   std::size_t threaded_from = quicksand::kTeamFrom;
   app.add_option("--threaded-from", threaded_from,
                  "grains from which a step's loops run on the team (default: the engine's)");
@@ -61,6 +65,14 @@ int main(int argc, char** argv) {
     r_min = std::min(r_min, file.grains[k].radius);
   }
   sim.box = quicksand::Box::around({0, 0, 0}, *file.box);
+  if (affine_stress > 0.0) {
+    for (quicksand::Wall& w : sim.box.walls) {
+      w.control = quicksand::WallControl::servo;
+      w.target_stress = affine_stress;
+    }
+    sim.box.affine = true;
+    sim.box.servo.max_speed = 0.1;  // m/s: the paper's compression caps at 0.19
+  }
   sim.dt = dt;
   sim.threaded_from = threaded_from;
   sim.skin = skin > 0 ? skin : 0.1 * r_min;
@@ -94,6 +106,7 @@ int main(int argc, char** argv) {
   r["threaded_from"] = threaded_from;
   r["kernel"] = quicksand::name(sim.contacts().kernel_level());
   r["rolling"] = rolling;
+  r["affine_stress"] = affine_stress;
   r["skin_m"] = sim.skin;
   r["loop_s"] = loop;
   r["dt_crit_s"] = dt_crit;
