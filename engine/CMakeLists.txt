@@ -10,6 +10,7 @@ add_library(quicksand_engine STATIC
   core/walls.cpp
   core/stability.cpp
   core/simulation.cpp
+  core/sample_response.cpp
   core/team_choice.cpp
   core/measure.cpp
   core/contact_records.cpp

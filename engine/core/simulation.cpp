@@ -10,6 +10,7 @@
 
 #include "engine/core/contact_geometry.hpp"
 #include "engine/core/reduce.hpp"
+#include "engine/core/sample_response.hpp"
 
 namespace quicksand {
 
@@ -19,10 +20,12 @@ namespace quicksand {
 // loading the wall it leaves.
 struct AffineMap {
   Vec3 centre, scale;
+  Vec3 shrink;  // 1 - 1 / scale, once per step rather than per grain
   AffineMap(const Bounds& before, const Bounds& after) {
     for (int a = 0; a < 3; ++a) {
       centre[a] = 0.5 * (before.lo[a] + before.hi[a]);
       scale[a] = (after.hi[a] - after.lo[a]) / (before.hi[a] - before.lo[a]);
+      shrink[a] = 1.0 - 1.0 / scale[a];
     }
   }
   // An axis that did not stretch is left alone: c + (x - c) would round x.
@@ -35,7 +38,7 @@ struct AffineMap {
   // The displacement the map gave the point now at y.
   Vec3 displacement(const Vec3& y) const {
     Vec3 d;
-    for (int a = 0; a < 3; ++a) d[a] = (y[a] - centre[a]) * (1.0 - 1.0 / scale[a]);
+    for (int a = 0; a < 3; ++a) d[a] = (y[a] - centre[a]) * shrink[a];
     return d;
   }
 };
@@ -102,55 +105,6 @@ double affine_work(const Grains& g, const AffineMap& map, std::size_t threaded_f
 }
 
 }  // namespace
-
-SampleResponse sample_response(const Simulation& s) {
-  struct Sums {
-    std::array<double, 3> stress{};
-    std::array<std::array<double, 3>, 3> modulus{};
-    Sums& operator+=(const Sums& o) {
-      for (int a = 0; a < 3; ++a) {
-        stress[a] += o.stress[a];
-        for (int b = 0; b < 3; ++b) modulus[a][b] += o.modulus[a][b];
-      }
-      return *this;
-    }
-  };
-  const double kn = s.material.kn;
-  const auto own = s.contacts().list().own_begin();
-  // Grain by grain, each adding its own pairs in list order: blocks of grains, not of listed
-  // pairs, so the sums do not depend on which untouching pairs the list holds (its skin, or when
-  // a restart relisted), and a continued run follows the same servo speeds bit for bit.
-  const Sums sum = deterministic_sum<Sums>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
-    Sums t;
-    for (std::int32_t p = own[i]; p < own[i + 1]; ++p) {
-      const PairContact c = pair_contact(s, static_cast<std::size_t>(p));
-      if (!c.touching) continue;
-      // A stretch eps_b shortens the branch's b-part by eps_b b_b: the overlap grows by
-      // eps_b b_b^2 / |b| and f_a b_a by kn eps_b b_a^2 b_b^2 / |b|^2.
-      const Vec3 f = c.force();
-      const double b2 = norm2(c.branch);
-      for (int a = 0; a < 3; ++a) {
-        t.stress[a] += f[a] * c.branch[a];
-        for (int b = 0; b < 3; ++b)
-          t.modulus[a][b] += kn * c.branch[a] * c.branch[a] * c.branch[b] * c.branch[b] / b2;
-      }
-    }
-    // The map moves the centre, not the wall's plane: the gap shrinks by eps_a gap.
-    for_each_wall_contact(s, i, [&](const WallContact& c) {
-      const int a = Box::axis(c.wall);
-      t.stress[a] += kn * c.overlap * c.gap;
-      t.modulus[a][a] += kn * c.gap * c.gap;
-    });
-    return t;
-  });
-  const double volume = s.box.volume();
-  SampleResponse out;
-  for (int a = 0; a < 3; ++a) {
-    out.stress[a] = sum.stress[a] / volume;
-    for (int b = 0; b < 3; ++b) out.modulus[a][b] = sum.modulus[a][b] / volume;
-  }
-  return out;
-}
 
 Bounds Simulation::list_bounds() const {
   // The walls bound the grains; a margin of one largest diameter keeps grains pressed into a
@@ -264,7 +218,7 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
 
 // The drift and the new forces by one team of threads (one parallel region; each thread's grains
 // the same in every pass), the pairs relisted between them when a grain has left its skin.
-void Simulation::drift_and_forces(const AffineMap* map) {
+std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map) {
   const std::size_t n = grains.size();
   ForcePass pass(*this, dt, dt);
   const auto work = [&](std::size_t begin, std::size_t end, auto& sink) {
@@ -272,6 +226,9 @@ void Simulation::drift_and_forces(const AffineMap* map) {
   };
   const int team = omp_get_max_threads();
   TeamBlockSums<Sum, double> work_before(map ? n : 0, team), work_after(map ? n : 0, team);
+  // The sample's response in the same fixed blocks as sample_response: the same bits, while this
+  // thread's grains and pairs are in its cache.
+  TeamBlockSums<ResponseSums, ResponseSums> response(map ? n : 0, team);
   bool stale = false;
 #pragma omp parallel if (n > threaded_from)
   {
@@ -289,6 +246,12 @@ void Simulation::drift_and_forces(const AffineMap* map) {
     if (!relist_first) {
       pass.share();
       if (map && pass.walls_last()) work_after.add_range(t, mine, work);
+      if (map)
+        response.add_range(t, mine, [&](std::size_t begin, std::size_t end, auto& sink) {
+          ResponseSums block[kReductionBlock];
+          grain_responses(*this, begin, end, block);
+          for (std::size_t i = begin; i < end; ++i) sink.add(block[i - begin]);
+        });
     }
   }
   report_.relisted = stale;
@@ -300,8 +263,10 @@ void Simulation::drift_and_forces(const AffineMap* map) {
   } else {
     report_.contacts = pass.finish();
   }
-  if (map)
-    wall_work += 0.5 * (stale || !pass.walls_last() ? affine_work(grains, *map, threaded_from) : work_after.total().value);
+  if (!map) return std::nullopt;
+  wall_work += 0.5 * (stale || !pass.walls_last() ? affine_work(grains, *map, threaded_from) : work_after.total().value);
+  if (stale) return std::nullopt;
+  return per_volume(response.total(), box.volume());
 }
 
 StepReport Simulation::advance() {
@@ -312,7 +277,7 @@ StepReport Simulation::advance() {
   const std::array<double, Box::kWalls> moves = box.advance(dt);
   const std::optional<AffineMap> map =
       box.affine ? std::optional<AffineMap>(std::in_place, walls_before, box.bounds()) : std::nullopt;
-  drift_and_forces(map ? &*map : nullptr);
+  const std::optional<SampleResponse> response = drift_and_forces(map ? &*map : nullptr);
   // The walls' work on the grains and the water (they push out, a wall moves in) by the trapezoid
   // rule: the force before the move alone undercounts a stiff push by k dx^2 / 2 every step, and
   // the servo's step-to-step moves on the boundary layer (k = Kw A^2 / V_L) made that several times
@@ -321,7 +286,7 @@ StepReport Simulation::advance() {
     wall_work += 0.5 * (force_before[w] + box.walls[w].force) * moves[w];
   if (box.cycle) box.follow_cycle(step + 1, dt);
   if (box.affine) {
-    const SampleResponse sample = sample_response(*this);
+    const SampleResponse sample = response ? *response : sample_response(*this);
     box.update_speeds(material.kn, dt, &sample);
   } else {
     box.update_speeds(material.kn, dt);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "engine/core/contacts.hpp"
@@ -70,15 +71,13 @@ class Simulation {
   // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step), and
   // with kick_dt > 0 the velocities then take the half kick of velocity Verlet.
   ContactStats evaluate_forces(double spring_dt, double kick_dt);
-  // The half kick, drift and new forces of a step (relisting between them when stale).
-  void drift_and_forces(const AffineMap* map);
+  // The half kick, drift and new forces of a step (relisting between them when stale). Under a map
+  // it returns the sample's response (sample_response) as the team made it beside the forces,
+  // unless the pairs were relisted.
+  std::optional<SampleResponse> drift_and_forces(const AffineMap* map);
   class ForcePass;  // simulation.cpp: one evaluation of the forces by a team of threads
   Contacts contacts_;
   StepReport report_;
 };
-
-// The whole sample's contact stress and affine stiffness along the axes (SampleResponse), which
-// the servo walls of an affine step hold.
-SampleResponse sample_response(const Simulation& s);
 
 }  // namespace quicksand

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/format.hpp"
+#include "engine/core/sample_response.hpp"
 
 namespace quicksand {
 namespace {

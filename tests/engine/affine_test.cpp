@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "engine/core/measure.hpp"
+#include "engine/core/sample_response.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
 #include "engine_test_support.hpp"
@@ -136,6 +137,60 @@ TEST(Affine, ServoClosesGainTimesTheExcessPerStep) {
     std::printf("target %.0f Pa: one step closed %.3f of the excess %.1f Pa\n", target, closed, before);
     EXPECT_GT(closed, 0.4);
     EXPECT_LT(closed, 0.6);
+  }
+}
+
+// Stretches axis b of the state by 1 - eps about the box's centre, walls and free centres alike
+// (what the map and the servo do to the sample over a step).
+void stretch_axis(Simulation& s, int b, double eps) {
+  const double c = 0.5 * (s.box.walls[2 * b].position + s.box.walls[2 * b + 1].position);
+  for (Vec3& x : s.grains.position) x[b] = c + (x[b] - c) * (1.0 - eps);
+  for (int w : {2 * b, 2 * b + 1}) s.box.walls[w].position = c + (s.box.walls[w].position - c) * (1.0 - eps);
+}
+
+// What the servo holds, against two independent computations on the 2000-grain packing at 5 kPa:
+// sigma_aa is the whole-sample Christoffersen stress with the wall contacts (measure.cpp; 1e-12,
+// the sums' order differs), and M_ab the central difference of sigma_aa under a stretch of axis b
+// (eps = +-1e-7): the normal springs' term is its leading part, the rest (the branches' and the
+// box's own shortening) is smaller by the overlap over the branch, about 1e-4, so the tolerance is
+// 2e-3 of M_ab (measured: up to 6e-4). The walls carry a share of each M_aa (printed) that fails it if left out.
+TEST(Affine, SampleResponseIsTheSampleStressAndItsStiffness) {
+  test::SingleThread one;
+  Simulation s;
+  test::load_packing(s, test::paper_material(0.2, 0.2), 0.3);
+  s.prepare();
+  const SampleResponse r = sample_response(s);
+  const Eigen::Matrix3d sigma = contact_stress(s, true);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(r.stress[a], sigma(a, a), 1e-12 * sigma(a, a)) << a;
+    EXPECT_GT(r.stress[a], 4e3) << a;  // the packing's 5 kPa
+  }
+  const double eps = 1e-7;
+  for (int b = 0; b < 3; ++b) {
+    const std::vector<Vec3> positions = s.grains.position;
+    const Box box = s.box;
+    const auto stretched = [&](double e) {
+      stretch_axis(s, b, e);
+      const SampleResponse out = sample_response(s);
+      s.grains.position = positions;
+      s.box = box;
+      return out;
+    };
+    const SampleResponse rp = stretched(eps), rm = stretched(-eps);
+    for (int a = 0; a < 3; ++a) {
+      const double measured = (rp.stress[a] - rm.stress[a]) / (2 * eps);
+      EXPECT_NEAR(r.modulus[a][b], measured, 2e-3 * r.modulus[a][b]) << "M_" << a << b;
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    double walls = 0.0;
+    for (std::size_t i = 0; i < s.grains.size(); ++i)
+      for (int w : {2 * a, 2 * a + 1}) {
+        const double gap = s.box.gap(w, s.grains.position[i]);
+        if (s.grains.radius[i] - gap > 0.0) walls += s.material.kn * gap * gap;
+      }
+    std::printf("M_%d%d = %.4e Pa, of which the walls %.2f%%\n", a, a, r.modulus[a][a],
+                100.0 * walls / s.box.volume() / r.modulus[a][a]);
   }
 }
 

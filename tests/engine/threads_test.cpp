@@ -117,17 +117,22 @@ TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
 }
 
 // Every level this build has and this CPU runs gives the bits of the lowest, with rolling resistance
-// and without (two kernels). Fused multiply-add in the x86-64-v3/v4 code (no -ffp-contract=off)
-// fails this test.
+// and without (two contact kernels), and under the affine stretch (the sample-response kernel).
+// Fused multiply-add in the x86-64-v3/v4 code (no -ffp-contract=off) fails this test.
 TEST(KernelLevels, RunIsBitwiseIndependentOfKernelLevel) {
   const std::vector<KernelLevel> levels = runnable_kernel_levels();
   if (levels.size() < 2)
     GTEST_SKIP() << "this build or CPU has one kernel level only (" << name(levels.front()) << ")";
-  for (const bool rolling : {true, false}) {
-    const State lowest = run(1, rolling, levels.front());
+  struct Case {
+    bool rolling;
+    Path path;
+    const char* name;
+  };
+  for (const Case c : {Case{true, Path::plain, ", rolling"}, Case{false, Path::plain, ", no rolling"},
+                       Case{true, Path::affine, ", affine"}}) {
+    const State lowest = run(1, c.rolling, levels.front(), c.path);
     for (std::size_t k = 1; k < levels.size(); ++k)
-      expect_same_bits(run(1, rolling, levels[k]), lowest,
-                       std::string(name(levels[k])) + (rolling ? ", rolling" : ", no rolling"));
+      expect_same_bits(run(1, c.rolling, levels[k], c.path), lowest, std::string(name(levels[k])) + c.name);
   }
 }
 
