@@ -246,12 +246,13 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
     if (!relist_first) {
       pass.share();
       if (map && pass.walls_last()) work_after.add_range(t, mine, work);
-      if (map)
+      if (map) {
+        std::array<ResponseSums, kReductionBlock> grains_of_block;  // zeroed once a step, not per block
         response.add_range(t, mine, [&](std::size_t begin, std::size_t end, auto& sink) {
-          ResponseSums block[kReductionBlock];
-          grain_responses(*this, begin, end, block);
-          for (std::size_t i = begin; i < end; ++i) sink.add(block[i - begin]);
+          grain_responses(*this, begin, end, grains_of_block.data());
+          for (std::size_t i = begin; i < end; ++i) sink.add(grains_of_block[i - begin]);
         });
+      }
     }
   }
   report_.relisted = stale;
