@@ -69,11 +69,14 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::PositiveNumber);
   app.add_option("--csv", csv, "output CSV");
   app.add_option("--cases", only, "configurations to run (default: all)")->delimiter(',');
+  std::vector<double> grid = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0};
+  app.add_option("--grid", grid, "dt / dt_crit values before the bisection (default 0.05 ... 5; "
+                                 "a large packing may start at 1)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
   packing = fs::absolute(packing).string();
 
-  const std::vector<double> grid = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0};
   const fs::path dir = fs::temp_directory_path() / "quicksand-stability-sweep";
   std::ofstream out(csv);
   out << "configuration,kw,cells_per_part,phase,dt_over_dt_crit,dt,dt_crit,dt_crit_dry,stable,steps,"
