@@ -43,9 +43,7 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
     const double inv_sum = g.inv_mass[first[p]] + g.inv_mass[second[p]];
     dashpot_[p] = inv_sum > 0.0 ? factor * std::sqrt(m.kn / inv_sum) : 0.0;
   }
-  force_i_.assign(pairs, Vec3{});
-  torque_i_.assign(pairs, Vec3{});
-  torque_j_.assign(pairs, Vec3{});
+  crossing_at_.resize(pairs);
 }
 
 // Pairs are listed by (first, second), so a grain's contributions, in pair order, are: the pairs
@@ -190,24 +188,30 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
 
   // 1. Crossing pairs (second grain beyond this range): evaluated and stored for that grain.
   // Only the earlier ranges have them, so all threads share their evaluation evenly.
+  // Their results go to the team's list of crossing pairs (every range's in turn), at the place
+  // crossing_at_ records: no per-pair arrays for the few pairs that need them.
   auto store = [&](std::int64_t p, int lane) QUICKSAND_INLINE {
     if (lane < 0) return;  // (phase 1 queues no stored pair)
-    self.force_i_[p] = batch.force(lane);
-    self.torque_i_[p] = batch.torque_i(lane);
-    self.torque_j_[p] = batch.torque_j(lane);
+    self.crossing_results_[self.crossing_at_[p]] = {batch.force(lane), batch.torque_i(lane), batch.torque_j(lane)};
   };
   std::vector<std::int64_t>& mine = self.crossing_[t].pairs;
   mine.clear();
   for (std::int64_t i = begin; i < end; ++i)
     for (std::int64_t p = own[i + 1] - 1; p >= own[i] && second[p] >= end; --p) mine.push_back(p);
+  const std::size_t room = self.crossing_results_.size();  // read by all before anyone grows it
 #pragma omp barrier
   std::size_t total = 0;
   for (int k = 0; k < threads; ++k) total += self.crossing_[k].pairs.size();
+  if (total > room) {
+#pragma omp single
+    self.crossing_results_.resize(total);
+  }
   const std::size_t from = total * t / threads, to = total * (t + 1) / threads;
   for (std::size_t at = 0, k = 0; k < static_cast<std::size_t>(threads) && at < to; ++k) {
     const auto& list = self.crossing_[k].pairs;
     for (std::size_t q = 0; q < list.size(); ++q, ++at) {
       if (at < from || at >= to) continue;
+      self.crossing_at_[list[q]] = static_cast<std::int32_t>(at);
       enqueue(list[q], false);
       if (batch.full()) flush(store);
     }
@@ -220,8 +224,9 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
     for (std::int32_t k = partner_begin[i]; k < partner_begin[i + 1]; ++k) {
       const std::int32_t p = partner[k];
       if (first[p] >= begin) break;
-      f -= self.force_i_[p];
-      tq += self.torque_j_[p];
+      const Contacts::CrossingResult& result = self.crossing_results_[self.crossing_at_[p]];
+      f -= result.force_i;
+      tq += result.torque_j;
     }
     g.force[i] = f;
     g.torque[i] = tq;
@@ -232,8 +237,9 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
   auto scatter = [&, pf, ps, force, torque](std::int64_t p, int lane) QUICKSAND_INLINE {
     const std::int32_t i = pf[p], j = ps[p];
     if (lane < 0) {
-      force[i] += self.force_i_[p];
-      torque[i] += self.torque_i_[p];
+      const Contacts::CrossingResult& result = self.crossing_results_[self.crossing_at_[p]];
+      force[i] += result.force_i;
+      torque[i] += result.torque_i;
       return;
     }
     const Vec3 f = batch.force(lane);
@@ -260,7 +266,8 @@ void Contacts::use_kernel_level(KernelLevel level) {
 
 std::size_t Contacts::bytes() const {
   return list_.bytes() + (tangential_.size() + rolling_.size()) * sizeof(Vec3) +
-         dashpot_.size() * sizeof(double) + 3 * force_i_.size() * sizeof(Vec3);
+         dashpot_.size() * sizeof(double) + crossing_at_.size() * sizeof(std::int32_t) +
+         crossing_results_.size() * sizeof(CrossingResult);
 }
 
 std::vector<SpringRecord> Contacts::records(const Grains& g) const {

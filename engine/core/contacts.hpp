@@ -70,8 +70,13 @@ class Contacts {
   NeighbourList list_;
   std::vector<Vec3> tangential_, rolling_;
   std::vector<double> dashpot_;  // m_e gamma_n per pair, N s/m
-  // Results of the pairs that cross thread ranges (only those are written, see contacts.cpp).
-  std::vector<Vec3> force_i_, torque_i_, torque_j_;
+  // Results of the pairs that cross thread ranges, in the team's list of them, and each such
+  // pair's place in it (written for those pairs only, every evaluation; see contacts.cpp).
+  struct CrossingResult {
+    Vec3 force_i, torque_i, torque_j;
+  };
+  std::vector<CrossingResult> crossing_results_;
+  std::vector<std::int32_t> crossing_at_;
   // Per thread range, rebuilt every evaluation; a cache line each, or every thread's push_back
   // would take the line of its neighbours' lists from their cores.
   struct alignas(64) CrossingPairs {
