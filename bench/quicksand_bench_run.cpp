@@ -70,13 +70,13 @@ int main(int argc, char** argv) {
       w.control = quicksand::WallControl::servo;
       w.target_stress = affine_stress;
     }
-    sim.box.affine = true;
     sim.box.servo.max_speed = 0.1;  // m/s: the paper's compression caps at 0.19
   }
   sim.dt = dt;
   sim.threaded_from = threaded_from;
   sim.skin = skin > 0 ? skin : 0.1 * r_min;
   sim.prepare();
+  if (affine_stress > 0.0) sim.set_affine(true);
   // After prepare(): the mesh holds the sorted grains' local indices.
   const bool pore = kw >= 0.0;
   quicksand::pore::MeshReport mesh;

@@ -1,6 +1,6 @@
-// The grain-grain contacts: the neighbour list, each listed pair's springs (its history) and the
-// forces of the last evaluation, in pair-indexed arrays. Forces are computed per pair, then gathered
-// per grain in a fixed order, so the result is bitwise the same for any number of threads.
+// The grain-grain contacts: the neighbour list and each listed pair's springs (its history), in
+// pair-indexed arrays. Forces are computed per pair and added to each grain in a fixed order, so
+// the result is bitwise the same for any number of threads.
 #pragma once
 
 #include <cstdint>

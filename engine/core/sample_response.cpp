@@ -1,5 +1,6 @@
 #include "engine/core/sample_response.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 
@@ -141,6 +142,7 @@ ResponsesFunction responses_at(KernelLevel level) {
 }  // namespace
 
 void grain_responses(const Simulation& s, std::size_t begin, std::size_t end, ResponseSums* out) {
+  assert(end - begin <= kReductionBlock);  // the callers' buffers
   responses_at(s.contacts().kernel_level())(s, begin, end, out);
 }
 

@@ -1,7 +1,8 @@
 // The whole sample's contact stress and affine stiffness along the axes (SampleResponse, walls.hpp),
 // which the servo walls of an affine step hold (docs/physics.md section 6). A step's team makes it
-// beside the forces (Simulation::drift_and_forces), the at-rest check on its own; both sum the same
-// per-grain terms in the same fixed blocks, so they give the same bits.
+// beside the forces (Simulation::drift_and_forces); a step that relisted and the at-rest check make
+// it on their own (sample_response); both sum the same per-grain terms in the same fixed blocks, so
+// they give the same bits.
 #pragma once
 
 #include <array>

@@ -8,7 +8,6 @@
 #include <numeric>
 #include <optional>
 
-#include "engine/core/contact_geometry.hpp"
 #include "engine/core/reduce.hpp"
 #include "engine/core/sample_response.hpp"
 
@@ -247,7 +246,8 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
       pass.share();
       if (map && pass.walls_last()) work_after.add_range(t, mine, work);
       if (map) {
-        std::array<ResponseSums, kReductionBlock> grains_of_block;  // zeroed once a step, not per block
+        // One buffer a thread and step (its member initialisers zero it), not one per block.
+        std::array<ResponseSums, kReductionBlock> grains_of_block;
         response.add_range(t, mine, [&](std::size_t begin, std::size_t end, auto& sink) {
           grain_responses(*this, begin, end, grains_of_block.data());
           for (std::size_t i = begin; i < end; ++i) sink.add(grains_of_block[i - begin]);
