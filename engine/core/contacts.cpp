@@ -248,8 +248,23 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
     force[j] -= f;
     torque[j] += batch.torque_j(lane);
   };
+  // A listed pair that does not touch (a quarter of them in a packing at rest) would add +0 or -0
+  // to its grains' sums, which leaves a sum started at +0 unchanged, and lose its history: it
+  // skips the batch, decided by the batch's own test (the same operations in the same order).
+  auto apart = [x, r, pf, ps](std::int64_t p) QUICKSAND_INLINE {
+    const std::int32_t i = pf[p], j = ps[p];
+    const double bx = x[j].x - x[i].x, by = x[j].y - x[i].y, bz = x[j].z - x[i].z;
+    const double reach = r[i] + r[j];
+    return !(bx * bx + by * by + bz * bz < reach * reach);
+  };
   for (std::int64_t p = own[begin]; p < own[end]; ++p) {
-    enqueue(p, second[p] >= end);
+    const bool is_stored = second[p] >= end;
+    if (!is_stored && apart(p)) {
+      spring_t[p] = Vec3{};
+      if constexpr (Rolling) spring_r[p] = Vec3{};
+      continue;
+    }
+    enqueue(p, is_stored);
     if (batch.full() || queued == 2 * ContactBatch<Rolling>::kLanes) flush(scatter);
   }
   flush(scatter);
