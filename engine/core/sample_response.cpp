@@ -161,10 +161,9 @@ SampleResponse sample_response(const Simulation& s) {
   // a restart relisted), and a continued run follows the same servo speeds bit for bit.
   const ResponseSums sum = deterministic_block_sum<ResponseSums>(
       s.grains.size(), s.threaded_from, [&](std::size_t begin, std::size_t end) {
-        ResponseSums grains[kReductionBlock];
-        grain_responses(s, begin, end, grains);
+        ResponseBuffer buffer;
         ResponseSums block;
-        for (std::size_t i = begin; i < end; ++i) block += grains[i - begin];
+        add_grain_responses(s, begin, end, buffer, block);
         return block;
       });
   return per_volume(sum, s.box.volume());

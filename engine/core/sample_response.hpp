@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 
+#include "engine/core/reduce.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace quicksand {
@@ -30,6 +31,16 @@ struct ResponseSums {
 // Grains [begin, end) one by one, in order, at most kReductionBlock of them: out[k] is grain
 // begin + k's share. The pair loop runs in SIMD at the contacts' kernel level (kernel_level.hpp).
 void grain_responses(const Simulation& s, std::size_t begin, std::size_t end, ResponseSums* out);
+
+// The same grains' shares given to sink.add in order (a ResponseSums, or a TeamBlockSums head),
+// made in `buffer`.
+using ResponseBuffer = std::array<ResponseSums, kReductionBlock>;
+template <class Sink>
+void add_grain_responses(const Simulation& s, std::size_t begin, std::size_t end, ResponseBuffer& buffer,
+                         Sink& sink) {
+  grain_responses(s, begin, end, buffer.data());
+  for (std::size_t i = begin; i < end; ++i) sink.add(buffer[i - begin]);
+}
 
 SampleResponse per_volume(const ResponseSums& sum, double volume);
 

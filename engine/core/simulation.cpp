@@ -247,10 +247,9 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
       if (map && pass.walls_last()) work_after.add_range(t, mine, work);
       if (map) {
         // One buffer a thread and step (its member initialisers zero it), not one per block.
-        std::array<ResponseSums, kReductionBlock> grains_of_block;
+        ResponseBuffer buffer;
         response.add_range(t, mine, [&](std::size_t begin, std::size_t end, auto& sink) {
-          grain_responses(*this, begin, end, grains_of_block.data());
-          for (std::size_t i = begin; i < end; ++i) sink.add(grains_of_block[i - begin]);
+          add_grain_responses(*this, begin, end, buffer, sink);
         });
       }
     }
