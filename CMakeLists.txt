@@ -59,6 +59,19 @@ if(HDF5_IS_PARALLEL)
   target_link_libraries(quicksand_hdf5 INTERFACE MPI::MPI_C)
 endif()
 
+# Distributed runs (`mpirun -np K quicksand ...`, docs/architecture.md "Ranks") on the MPI found
+# (Debian's OpenMPI, the one ParaView's HDF5 links); without it every part but engine/mpi builds.
+option(QUICKSAND_WITH_MPI "Build the MPI parts where MPI is found" ON)
+set(QUICKSAND_USES_MPI OFF)
+if(QUICKSAND_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(QUICKSAND_USES_MPI ON)
+  else()
+    message(STATUS "MPI not found: building without distributed runs")
+  endif()
+endif()
+
 if(QUICKSAND_WITH_PARAVIEW)
   # Without COMPONENTS: ParaView's config then finds every dependency of its VTK modules itself
   # (the -dev packages of scripts/packages.txt), and defines the VTK:: targets.

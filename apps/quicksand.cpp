@@ -27,6 +27,9 @@
 #include "engine/protocol/run.hpp"
 #include "engine/protocol/triaxial.hpp"
 #include "apps/plot_command.hpp"
+#ifdef QUICKSAND_HAS_MPI
+#include "engine/mpi/mpi_comm.hpp"
+#endif
 #include "apps/study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK
 #include "apps/render_command.hpp"
@@ -67,7 +70,12 @@ void attach_catalyst(quicksand::catalyst::CatalystPipeline& catalyst, bool triax
 }
 #endif
 
-int run_command(const RunArgs& args) {
+// The ranks mpirun started (null in one process). Only the first writes the run directory and
+// talks; the others step their share of the sample.
+int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
+  const bool first = !ranks || ranks->rank() == 0;
+  std::ostream null_log(nullptr);
+  std::ostream& log = first ? std::cerr : null_log;
   const std::string& scene_path = args.scene;
   const std::string& out = args.out;
   const std::string& restart = args.restart;
@@ -87,12 +95,13 @@ int run_command(const RunArgs& args) {
   quicksand::RunOptions options;
   options.out_dir = out;
   if (!restart.empty()) options.restart = restart;
-  options.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
+  options.progress = first && isatty(STDERR_FILENO) && !std::getenv("CI");
+  options.ranks = ranks;
   options.stop = &stop_requested;
   options.overwrite = args.overwrite;
 #ifdef QUICKSAND_HAS_VTK
-  quicksand::vtk_export::RunSnapshots snapshots(out, options.restart);
-  snapshots.attach(options);
+  std::optional<quicksand::vtk_export::RunSnapshots> snapshots;
+  if (first) snapshots.emplace(out, options.restart).attach(options);
 #endif
 #ifdef QUICKSAND_HAS_CATALYST
   std::optional<quicksand::catalyst::CatalystPipeline> catalyst;
@@ -112,24 +121,25 @@ int run_command(const RunArgs& args) {
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   const quicksand::RunResult r = quicksand::run(
-      scene, options, from.empty() ? std::nullopt : std::optional<std::filesystem::path>(from), std::cerr);
+      scene, options, from.empty() ? std::nullopt : std::optional<std::filesystem::path>(from), log);
 #ifdef QUICKSAND_HAS_CATALYST
   if (catalyst && !catalyst->failure().empty()) {
     std::cerr << "quicksand: " << catalyst->failure() << "; " << r.message << "\n";
     return 2;
   }
 #endif
-  std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
+  if (first)
+    std::cout << "quicksand: " << r.message << " (" << r.seconds << " s)\n"
             << "output in " << out << "/: checkpoint.h5 (final state, resumable), grains.csv "
             << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
             << "timing)"
 #ifdef QUICKSAND_HAS_VTK
-            << ", run.pvd (" << snapshots.run_snapshots() << " VTK snapshots in snapshots/)"
+            << ", run.pvd (" << snapshots->run_snapshots() << " VTK snapshots in snapshots/)"
 #endif
             << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
 #ifdef QUICKSAND_HAS_VTK
-            << (snapshots.compression_snapshots() > 0
-                    ? " (" + std::to_string(snapshots.compression_snapshots()) + " VTK snapshots)"
+            << (snapshots->compression_snapshots() > 0
+                    ? " (" + std::to_string(snapshots->compression_snapshots()) + " VTK snapshots)"
                     : std::string())
 #endif
             << "\n";
@@ -217,6 +227,25 @@ int measure_command(const std::string& checkpoint) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef QUICKSAND_HAS_MPI
+  std::optional<quicksand::MpiSession> mpi;
+  std::optional<quicksand::MpiComm> world;
+  if (quicksand::launched_ranks() > 1) {
+    mpi.emplace(&argc, &argv);
+    world.emplace();
+  }
+  const quicksand::Comm* ranks = world ? &*world : nullptr;
+#else
+  // Without MPI the launcher's copies would each run the whole scene into one directory.
+  const quicksand::Comm* ranks = nullptr;
+  if (quicksand::launched_ranks() > 1) {
+    std::cerr << "quicksand: started by a launcher (mpirun) as one of " << quicksand::launched_ranks()
+              << " ranks, but this build has no "
+              << "MPI (QUICKSAND_WITH_MPI, and MPI found at build time): the copies would all run the "
+              << "same scene; run it without mpirun\n";
+    return 2;
+  }
+#endif
   CLI::App app{"Quicksand: grain-scale simulation of soil liquefaction (DEM with pore water)"};
   app.require_subcommand(1);
   int threads = 0;
@@ -280,15 +309,19 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (threads > 0) omp_set_num_threads(threads);
+  // Every rank meets the same errors: the first says them.
+  std::ostream null_err(nullptr);
+  std::ostream& err = ranks && ranks->rank() > 0 ? null_err : std::cerr;
   try {
-    if (run->parsed()) return run_command(run_args);
+    if (run->parsed()) return run_command(run_args, ranks);
+    if (ranks && ranks->rank() > 0) return 0;  // every command but `run` is the first rank's alone
     if (check->parsed()) return check_command(scene_path);
     if (measure->parsed()) return measure_command(checkpoint);
     if (plot->parsed()) return quicksand::apps::plot_command(plot_dir, plotted);
     if (study->parsed()) {
       std::vector<std::string> rest = study->remaining();
       if (rest.empty()) {
-        std::cerr << "quicksand study: name the study: quicksand study speed-accuracy --help\n";
+        err << "quicksand study: name the study: quicksand study speed-accuracy --help\n";
         return 2;
       }
       return quicksand::apps::study_command(rest.front(), {rest.begin() + 1, rest.end()});
@@ -301,20 +334,23 @@ int main(int argc, char** argv) {
 #endif
 #ifdef QUICKSAND_HAS_VTK
   } catch (const quicksand::render::RunReadError& e) {
-    std::cerr << "quicksand: " << e.what() << "\n";
+    err << "quicksand: " << e.what() << "\n";
     return 2;
 #endif
   } catch (const quicksand::SceneError& e) {
-    std::cerr << "quicksand: scene error: " << e.what() << "\n";
+    err << "quicksand: scene error: " << e.what() << "\n";
+    return 2;
+  } catch (const quicksand::DistributedRunError& e) {
+    err << "quicksand: " << e.what() << "\n";
     return 2;
   } catch (const quicksand::RunDirectoryError& e) {
-    std::cerr << "quicksand: " << e.what() << "\n";
+    err << "quicksand: " << e.what() << "\n";
     return 2;
   } catch (const quicksand::CheckpointError& e) {
-    std::cerr << "quicksand: checkpoint error: " << e.what() << "\n";
+    err << "quicksand: checkpoint error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "quicksand: error: " << e.what() << "\n";
+    err << "quicksand: error: " << e.what() << "\n";
     return 1;
   }
   return 0;

@@ -1,8 +1,9 @@
 # The engine: grains, contacts, walls, integrator, measurements, scenes, checkpoints.
 # It knows no VTK and no Qt (docs/architecture.md).
-# One library in four folders, each depending only on those before it (tests/structure/layers_test.py):
-# core (the physics of a step and its measures), scene (scene files and the initial state), io
-# (checkpoints, series, run.json), protocol (the run loop and the triaxial protocol).
+# One library in five folders, each depending only on those before it (tests/structure/layers_test.py):
+# core (the physics of a step and its measures), parallel (a rank's share of a distributed run, on
+# core's Comm interface), scene (scene files and the initial state), io (checkpoints, series,
+# run.json), protocol (the run loop and the triaxial protocol).
 add_library(quicksand_engine STATIC
   core/neighbour_list.cpp
   core/kernel_level.cpp
@@ -16,6 +17,7 @@ add_library(quicksand_engine STATIC
   core/contact_records.cpp
   core/saved_state.cpp
   core/pore_water_term.cpp
+  parallel/domain.cpp
   scene/packing_file.cpp
   scene/scene.cpp
   scene/generator.cpp
@@ -47,3 +49,12 @@ target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT
 # compiler may evaluate both sides of a select (no floating-point traps are used). Values are
 # unchanged: IEEE results, no reassociation, no fast-math.
 target_compile_options(quicksand_engine PUBLIC -fno-math-errno -fno-trapping-math)
+
+# The engine's Comm on MPI (engine/mpi), for the apps and tests that start a distributed run;
+# built where MPI is found. Nothing else in the engine knows MPI.
+if(QUICKSAND_USES_MPI)
+  add_library(quicksand_mpi STATIC mpi/mpi_comm.cpp)
+  target_link_libraries(quicksand_mpi PUBLIC quicksand_engine MPI::MPI_C PRIVATE quicksand_warnings)
+  # The C interface from C++: without these mpi.h brings the deprecated C++ bindings' symbols.
+  target_compile_definitions(quicksand_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

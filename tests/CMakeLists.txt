@@ -343,3 +343,27 @@ if(QUICKSAND_WITH_PYTHON)
   set_tests_properties(python.example_liquefaction PROPERTIES PASS_REGULAR_EXPRESSION "example_test: passed"
     FIXTURES_REQUIRED quick_loose TIMEOUT 1200)
 endif()
+
+# Distributed steps against one process, on 1 to 4 ranks (oversubscribed on a 2-core machine;
+# OpenMPI refuses root, as CI runs, unless told).
+if(QUICKSAND_USES_MPI)
+  add_executable(test_mpi_domain mpi/domain_test.cpp)
+  target_link_libraries(test_mpi_domain PRIVATE quicksand_test_support quicksand_mpi GTest::gtest
+                                                quicksand_warnings)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME Mpi.DomainOn${ranks}Ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                     $<TARGET_FILE:test_mpi_domain> --ranks=${ranks})
+    set_tests_properties(Mpi.DomainOn${ranks}Ranks PROPERTIES
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+      PROCESSORS ${ranks})
+  endforeach()
+endif()
+if(QUICKSAND_USES_MPI)
+  # `mpiexec -n K quicksand run` against one process: the files byte for byte, a signal to one
+  # rank, a continuation on other ranks, a refusal.
+  add_test(NAME Mpi.RunOnRanks COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_ranks_test.py
+    $<TARGET_FILE:quicksand> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs)
+  set_tests_properties(Mpi.RunOnRanks PROPERTIES PROCESSORS 2
+    PASS_REGULAR_EXPRESSION "run_ranks_test: passed" FAIL_REGULAR_EXPRESSION "FAIL")
+endif()

@@ -142,6 +142,9 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
   double max_ratio = 0.0;
   const GrainRange range = self.thread_range(threads, t);
   const auto begin = static_cast<std::int64_t>(range.begin), end = static_cast<std::int64_t>(range.end);
+  const std::size_t grains = own.empty() ? 0 : own.size() - 1;
+  const std::int64_t counted_from = own.empty() ? 0 : own[std::min(self.counted_.begin, grains)];
+  const std::int64_t counted_to = own.empty() ? 0 : own[std::min(self.counted_.end, grains)];
 
   // A queue of pairs in pair order; `stored` ones (crossing pairs, already evaluated) are not
   // evaluated again but still take their place in the order of the sums.
@@ -178,7 +181,7 @@ ContactStats ContactKernel::share(Contacts& self, Grains& g, const ContactConsta
       }
       spring_t[p] = batch.tangential(lane);
       if constexpr (Rolling) spring_r[p] = batch.rolling(lane);
-      touching += batch.touching(lane);
+      touching += (p >= counted_from && p < counted_to) ? batch.touching(lane) : 0;
       max_ratio = std::max(max_ratio, batch.overlap_ratio[lane]);
       use(p, lane++);
     }

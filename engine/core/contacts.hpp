@@ -53,6 +53,9 @@ class Contacts {
   // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
   std::span<const double> dashpots() const { return dashpot_; }
   std::size_t listed() const { return list_.size(); }
+  // The pairs compute_share() counts as touching: those whose first grain is in `first` (a
+  // rank's own grains: a pair shared with a ghost is counted by one rank). All by default.
+  void count_pairs_of(GrainRange first) { counted_ = first; }
   // The instruction-set level compute_share() runs at (kernel_level.hpp); every level gives the same bits.
   KernelLevel kernel_level() const { return level_; }
   void use_kernel_level(KernelLevel level);  // std::invalid_argument if this CPU cannot run it
@@ -66,6 +69,7 @@ class Contacts {
   friend struct ContactKernel;  // contacts.cpp: one thread's share of compute_share(), at each level
 
   KernelLevel level_ = default_kernel_level();
+  GrainRange counted_{0, static_cast<std::size_t>(-1)};
 
   NeighbourList list_;
   std::vector<Vec3> tangential_, rolling_;

@@ -1,11 +1,15 @@
 // Reductions whose result does not depend on the number of threads: fixed blocks summed in order.
-// This is the one place where a distributed build adds its allreduce over ranks.
+// This is the one place where a distributed build adds its allreduce over ranks: each rank owns
+// whole blocks (engine/parallel/domain.hpp), so the ranks' partial sums, gathered in rank order,
+// are the blocks of one process in block order.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <utility>
 #include <vector>
+
+#include "engine/core/comm.hpp"
 
 namespace quicksand {
 
@@ -36,16 +40,35 @@ T sum_in_order(const std::vector<T>& partial) {
   return total;
 }
 
-// Sums block(begin, end) over fixed blocks covering [0, n), in block order, threaded when n
-// exceeds threaded_from; T needs a value-initialised zero and +=.
+// The same over every rank's blocks (each rank's in block order, the ranks in rank order).
+template <class T>
+T sum_in_order(const std::vector<T>& partial, const Comm* ranks) {
+  return ranks ? sum_in_order(all_gather(*ranks, partial)) : sum_in_order(partial);
+}
+
+// block(begin, end) of each fixed block covering `grains` (from its first), in block order,
+// threaded when they exceed threaded_from.
 template <class T, class Block>
-T deterministic_block_sum(std::size_t n, std::size_t threaded_from, Block&& block) {
-  const std::size_t blocks = reduction_blocks(n);
+std::vector<T> block_partials(GrainRange grains, std::size_t threaded_from, Block&& block) {
+  const std::size_t n = grains.end - grains.begin, blocks = reduction_blocks(n);
   std::vector<T> partial(blocks, T{});
 #pragma omp parallel for schedule(static) if (n > threaded_from)
   for (std::size_t b = 0; b < blocks; ++b)
-    partial[b] = block(b * kReductionBlock, std::min(n, (b + 1) * kReductionBlock));
-  return sum_in_order(partial);
+    partial[b] = block(grains.begin + b * kReductionBlock, grains.begin + std::min(n, (b + 1) * kReductionBlock));
+  return partial;
+}
+
+// Their sum over [0, n) in one process; T needs a value-initialised zero and +=.
+template <class T, class Block>
+T deterministic_block_sum(std::size_t n, std::size_t threaded_from, Block&& block) {
+  return sum_in_order(block_partials<T>(GrainRange{0, n}, threaded_from, std::forward<Block>(block)));
+}
+
+// The same over `grains` and, with `ranks`, over every rank's (a distributed run's own grains:
+// Simulation::owned()); T trivially copyable too.
+template <class T, class Block>
+T deterministic_block_sum(GrainRange grains, std::size_t threaded_from, const Comm* ranks, Block&& block) {
+  return sum_in_order(block_partials<T>(grains, threaded_from, std::forward<Block>(block)), ranks);
 }
 
 // The fixed-block sums of deterministic_block_sum made by a team whose threads each own a range of
@@ -55,33 +78,37 @@ T deterministic_block_sum(std::size_t n, std::size_t threaded_from, Block&& bloc
 // to an earlier block (its head) it keeps item by item, and total() adds those, in thread order,
 // to their block: every block is summed in grain order. A block function is
 // block(begin, end, sink), giving each grain's terms to sink.add(Item); T needs add(Item) and +=.
+// The blocks count from grain `origin` (a rank's first own grain, whose global index starts a
+// block; 0 in one process), and the grains summed are [origin, origin + n).
 template <class T, class Item>
 class TeamBlockSums {
  public:
-  TeamBlockSums(std::size_t n, int threads) : partial_(reduction_blocks(n)), heads_(threads) {}
+  TeamBlockSums(std::size_t n, int threads, std::size_t origin = 0)
+      : partial_(reduction_blocks(n)), heads_(threads), origin_(origin), end_(origin + n) {}
 
   template <class Block>
   void add_range(int t, GrainRange range, Block&& block) {
     Head& head = heads_[t];
-    std::size_t i = range.begin;
-    if (i < range.end && i % kReductionBlock != 0) {
+    std::size_t i = std::max(range.begin, origin_) - origin_;
+    const std::size_t end = std::max(std::min(range.end, end_), origin_) - origin_;
+    if (i < end && i % kReductionBlock != 0) {
       head.block = i / kReductionBlock;
-      const std::size_t stop = std::min(range.end, (head.block + 1) * kReductionBlock);
-      block(i, stop, head);
+      const std::size_t stop = std::min(end, (head.block + 1) * kReductionBlock);
+      block(origin_ + i, origin_ + stop, head);
       i = stop;
     }
-    for (; i < range.end; i += kReductionBlock) {
+    for (; i < end; i += kReductionBlock) {
       T sum{};
-      block(i, std::min(range.end, i + kReductionBlock), sum);
+      block(origin_ + i, origin_ + std::min(end, i + kReductionBlock), sum);
       partial_[i / kReductionBlock] = sum;
     }
   }
 
-  // After the team.
-  T total() {
+  // After the team; with `ranks`, the sum over every rank's blocks.
+  T total(const Comm* ranks = nullptr) {
     for (const Head& head : heads_)
       for (const Item& item : head.items) partial_[head.block].add(item);
-    return sum_in_order(partial_);
+    return sum_in_order(partial_, ranks);
   }
 
  private:
@@ -92,6 +119,7 @@ class TeamBlockSums {
   };
   std::vector<T> partial_;
   std::vector<Head> heads_;
+  std::size_t origin_, end_;
 };
 
 // A sum of doubles as TeamBlockSums makes it.

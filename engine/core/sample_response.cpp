@@ -160,7 +160,7 @@ SampleResponse sample_response(const Simulation& s) {
   // pairs, so the sums do not depend on which untouching pairs the list holds (its skin, or when
   // a restart relisted), and a continued run follows the same servo speeds bit for bit.
   const ResponseSums sum = deterministic_block_sum<ResponseSums>(
-      s.grains.size(), s.threaded_from, [&](std::size_t begin, std::size_t end) {
+      s.owned(), s.threaded_from, s.ranks(), [&](std::size_t begin, std::size_t end) {
         ResponseBuffer buffer;
         ResponseSums block;
         add_grain_responses(s, begin, end, buffer, block);

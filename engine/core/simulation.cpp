@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 
 #include "engine/core/reduce.hpp"
 #include "engine/core/sample_response.hpp"
@@ -69,10 +70,10 @@ void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
 }
 
 // The first half kick and the drift in one pass over the grains of `range` (the arrays are read
-// once), the free centres then carried by `map` if given; returns whether one of them has left
-// its neighbour-list reference (NaN counts).
+// once), the free centres then carried by `map` if given; returns whether one of `owned` has left
+// its neighbour-list reference (NaN counts). (A ghost's drift is overwritten by its owner's.)
 bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const AffineMap* map,
-                    GrainRange range) {
+                    GrainRange range, GrainRange owned) {
   const auto reference = list.reference();
   const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
@@ -81,7 +82,8 @@ bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const Affin
     half_kick(g, i, dt);
     g.position[i] += dt * g.velocity[i];
     if (map && !g.fixed(i)) g.position[i] = (*map)(g.position[i]);
-    stale = stale || !listed || !(norm2(g.position[i] - reference[i]) <= limit2);
+    const bool own = i >= owned.begin && i < owned.end;
+    stale = stale || !listed || (own && !(norm2(g.position[i] - reference[i]) <= limit2));
   }
   return stale;
 }
@@ -94,11 +96,11 @@ void add_affine_work(const Grains& g, const AffineMap& map, std::size_t begin, s
     sink.add(g.fixed(i) ? 0.0 : -dot(g.force[i], map.displacement(g.position[i])));
 }
 
-// Their sum over the grains.
-double affine_work(const Grains& g, const AffineMap& map, std::size_t threaded_from) {
-  return deterministic_block_sum<Sum>(g.size(), threaded_from, [&](std::size_t begin, std::size_t end) {
+// Their sum over the sample's grains.
+double affine_work(const Simulation& s, const AffineMap& map) {
+  return deterministic_block_sum<Sum>(s.owned(), s.threaded_from, s.ranks(), [&](std::size_t begin, std::size_t end) {
            Sum sum;
-           add_affine_work(g, map, begin, end, sum);
+           add_affine_work(s.grains, map, begin, end, sum);
            return sum;
          }).value;
 }
@@ -145,7 +147,8 @@ void Simulation::set_affine(bool on) {
 }
 
 void Simulation::relist() {
-  contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
+  if (halo) halo->relist(*this);
+  else contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
   report_ = {};
 }
 
@@ -159,13 +162,15 @@ class Simulation::ForcePass {
         spring_dt_(spring_dt),
         kick_dt_(kick_dt),
         walls_last_(s.force_terms.empty()),
-        walls_(s.grains.size(), omp_get_max_threads()),
+        owned_(s.owned()),
+        walls_(owned_.end - owned_.begin, omp_get_max_threads(), owned_.begin),
         stats_(static_cast<std::size_t>(omp_get_max_threads())) {
     s.contacts_.prepare_team(s.material.rolling(), omp_get_max_threads());
   }
 
   // This thread's grains: their contacts, then their walls and, walls being the last forces
-  // (no force terms), each grain's damping and half kick as soon as it has them.
+  // (no force terms), each grain's damping and half kick as soon as it has them (a rank's own
+  // grains only: the walls' totals count each grain once, and a ghost's motion comes from its owner).
   void share() {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     stats_[t].value = s_.contacts_.compute_share(s_.grains, constants_, s_.material.rolling(), threads, t);
@@ -184,7 +189,9 @@ class Simulation::ForcePass {
       total.touching += s.value.touching;
       total.max_overlap_ratio = std::max(total.max_overlap_ratio, s.value.max_overlap_ratio);
     }
-    s_.box.record(walls_.total());
+    const Comm* ranks = s_.ranks();
+    if (ranks) total = {ranks->sum(total.touching), ranks->max(total.max_overlap_ratio)};
+    s_.box.record(walls_.total(ranks));
     if (walls_last_) return total;
     for (auto& term : s_.force_terms) term->add_forces(s_.grains, s_.box, s_.grains.force, s_.threaded_from, spring_dt_);
     const std::int64_t n = static_cast<std::int64_t>(s_.grains.size());
@@ -203,6 +210,7 @@ class Simulation::ForcePass {
   const ContactConstants constants_;
   const double spring_dt_, kick_dt_;
   const bool walls_last_;
+  const GrainRange owned_;
   TeamBlockSums<WallSums, WallPush> walls_;
   std::vector<Stats> stats_;
 };
@@ -219,26 +227,36 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
 // the same in every pass), the pairs relisted between them when a grain has left its skin.
 std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map) {
   const std::size_t n = grains.size();
+  if (halo && !force_terms.empty())
+    throw std::logic_error("simulation: a distributed step has no force terms yet");
+  const GrainRange owned_grains = owned();
+  const std::size_t own = owned_grains.end - owned_grains.begin;
   ForcePass pass(*this, dt, dt);
   const auto work = [&](std::size_t begin, std::size_t end, auto& sink) {
     add_affine_work(grains, *map, begin, end, sink);
   };
   const int team = omp_get_max_threads();
-  TeamBlockSums<Sum, double> work_before(map ? n : 0, team), work_after(map ? n : 0, team);
+  TeamBlockSums<Sum, double> work_before(map ? own : 0, team, owned_grains.begin),
+      work_after(map ? own : 0, team, owned_grains.begin);
   // The sample's response in the same fixed blocks as sample_response: the same bits, while this
   // thread's grains and pairs are in its cache.
-  TeamBlockSums<ResponseSums, ResponseSums> response(map ? n : 0, team);
+  TeamBlockSums<ResponseSums, ResponseSums> response(map ? own : 0, team, owned_grains.begin);
   bool stale = false;
 #pragma omp parallel if (n > threaded_from)
   {
     const int t = omp_get_thread_num();
     const GrainRange mine = contacts_.thread_range(omp_get_num_threads(), t);
-    if (kick_and_drift(grains, dt, contacts_.list(), map, mine)) {
+    if (kick_and_drift(grains, dt, contacts_.list(), map, mine, owned_grains)) {
 #pragma omp atomic write
       stale = true;
     }
     if (map) work_before.add_range(t, mine, work);
 #pragma omp barrier
+    if (halo) {
+#pragma omp master
+      stale = halo->exchange(*this, stale);
+#pragma omp barrier
+    }
     bool relist_first;
 #pragma omp atomic read
     relist_first = stale;
@@ -254,19 +272,19 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
       }
     }
   }
-  report_.relisted = stale;
   // The map's work by the trapezoid rule, as the walls' (advance()).
-  if (map) wall_work += 0.5 * work_before.total().value;
+  if (map) wall_work += 0.5 * work_before.total(ranks()).value;
   if (stale) {
-    contacts_.relist(grains, list_bounds(), skin, material, threaded_from);
+    relist();
     evaluate_forces(dt, dt);
   } else {
     report_.contacts = pass.finish();
   }
+  report_.relisted = stale;
   if (!map) return std::nullopt;
-  wall_work += 0.5 * (stale || !pass.walls_last() ? affine_work(grains, *map, threaded_from) : work_after.total().value);
+  wall_work += 0.5 * (stale || !pass.walls_last() ? affine_work(*this, *map) : work_after.total(ranks()).value);
   if (stale) return std::nullopt;
-  return per_volume(response.total(), box.volume());
+  return per_volume(response.total(ranks()), box.volume());
 }
 
 StepReport Simulation::advance() {

@@ -10,6 +10,7 @@
 
 #include "engine/core/contacts.hpp"
 #include "engine/core/grains.hpp"
+#include "engine/core/halo.hpp"
 #include "engine/core/material.hpp"
 #include "engine/core/reduce.hpp"
 #include "engine/core/force_term.hpp"
@@ -44,6 +45,8 @@ class Simulation {
   std::vector<std::unique_ptr<ForceTerm>> force_terms;
   // Loops over fewer grains run on one thread (reduce.hpp); results do not depend on it.
   std::size_t threaded_from = kTeamFrom;
+  // One rank's share of a distributed run (halo.hpp), set by its Domain; null in one process.
+  Halo* halo = nullptr;
 
   // Sorts the grains spatially (once, before any history exists), lists the contacts and
   // evaluates the forces of the initial state, which the first half-kick needs.
@@ -65,9 +68,14 @@ class Simulation {
   const StepReport& last_report() const { return report_; }
   std::size_t bytes() const { return grains.bytes() + contacts_.bytes(); }
   double force_terms_omega2() const;
+  // The neighbour grid's extent: the box and a margin.
+  Bounds list_bounds() const;
+  // The grains this process owns: all of them, or a rank's own (Halo::owned); and the ranks whose
+  // sums a reduction over them joins (null in one process).
+  GrainRange owned() const { return halo ? halo->owned() : GrainRange{0, grains.size()}; }
+  const Comm* ranks() const { return halo ? &halo->ranks() : nullptr; }
 
  private:
-  Bounds list_bounds() const;
   // Forces at the current positions; springs advance by v_t * spring_dt (dt inside a step), and
   // with kick_dt > 0 the velocities then take the half kick of velocity Verlet.
   ContactStats evaluate_forces(double spring_dt, double kick_dt);

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -69,7 +70,19 @@ RunResult run(const Scene& scene, const RunOptions& options, const std::optional
               std::ostream& log) {
   if (from && !scene.triaxial)
     throw std::invalid_argument("run: a compressed sample to shear needs a triaxial scene");
-  const RunDirectoryLock lock(options.out_dir);
+  // What the ranks cannot do yet is refused before any stage runs.
+  if (options.ranks && options.ranks->size() > 1) {
+    const bool wet = scene.triaxial ? stage_scenes(scene).shear.pore_water.has_value() : scene.pore_water.has_value();
+    if (wet)
+      throw DistributedRunError("a run on " + std::to_string(options.ranks->size()) +
+                                " ranks: the scene has pore water ([pore_water]), which runs on one rank only "
+                                "so far; run it without mpirun");
+  }
+  // The first rank writes the directory (RunFiles): it alone holds the lock.
+  std::optional<RunDirectoryLock> lock;
+  on_every_rank(options.ranks, [&] {
+    if (!options.ranks || options.ranks->rank() == 0) lock.emplace(options.out_dir);
+  });
   return scene.triaxial ? run_triaxial(scene, options, from, log) : run_scene(scene, options, log);
 }
 

@@ -27,9 +27,10 @@ void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
 }
 
 RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-                   std::optional<SeriesResume> resume)
-    : dir_(dir), hooks_(hooks) {
+                   std::optional<SeriesResume> resume, bool writes)
+    : dir_(dir), hooks_(hooks), writes_(writes) {
   if (resume) checkpoint_step_ = resume->step;
+  if (!writes) return;
   std::filesystem::create_directories(dir);
   series_.emplace(dir, resume);  // throws before the run starts: nothing is computed yet
 }
@@ -46,25 +47,29 @@ bool RunFiles::guarded(const std::string& what, Write write) {
 }
 
 void RunFiles::resume_snapshots(const Simulation& s, double time, bool due) {
-  if (!hooks_.resume) return;
+  if (!writes_ || !hooks_.resume) return;
   bool kept = false;
   guarded("the snapshots", [&] { kept = hooks_.resume(time, due); });
   if (due && !kept) snapshot(s);
 }
 
 void RunFiles::row(const Simulation& s) {
-  if (series_failed_) return;
+  if (!writes_ || series_failed_) return;
   series_failed_ = !guarded("the series row of step " + std::to_string(s.step), [&] { series_->write(s); });
 }
 
 void RunFiles::snapshot(const Simulation& s) {
-  if (!hooks_.snapshot || s.step == snapped_ || snapshot_failed_) return;
+  if (!writes_ || !hooks_.snapshot || s.step == snapped_ || snapshot_failed_) return;
   snapped_ = s.step;
   snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s); });
 }
 
 void RunFiles::checkpoint(const SavedState& saved) {
   if (series_failed_) return;  // a continuation from here would lack the row that failed
+  if (!writes_) {
+    checkpoint_step_ = saved.step;
+    return;
+  }
   if (guarded("the checkpoint of step " + std::to_string(saved.step),
               [&] { write_checkpoint(checkpoint_path().string(), saved); }))
     checkpoint_step_ = saved.step;
@@ -72,7 +77,7 @@ void RunFiles::checkpoint(const SavedState& saved) {
 }
 
 void RunFiles::grains(const Grains& g) {
-  guarded("grains.csv", [&] { write_grains_csv(dir_ / "grains.csv", g); });
+  if (writes_) guarded("grains.csv", [&] { write_grains_csv(dir_ / "grains.csv", g); });
 }
 
 }  // namespace quicksand

@@ -19,9 +19,10 @@ namespace quicksand {
 class RunFiles {
  public:
   // `resume`: a continuation of the directory's own checkpoint, whose outputs are first cut back
-  // to it (SeriesWriter, StageOutputs::resume).
+  // to it (SeriesWriter, StageOutputs::resume). Without `writes` (the ranks of a distributed run
+  // but the first) nothing is written or touched.
   RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-           std::optional<SeriesResume> resume);
+           std::optional<SeriesResume> resume, bool writes = true);
 
   // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
   // write failed when the run stopped there), is written again.
@@ -44,6 +45,7 @@ class RunFiles {
 
   std::filesystem::path dir_;
   const StageOutputs& hooks_;
+  bool writes_;
   std::optional<SeriesWriter> series_;
   std::int64_t snapped_ = -1;
   std::optional<std::int64_t> checkpoint_step_;

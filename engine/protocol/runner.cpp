@@ -25,8 +25,36 @@
 #include "engine/io/run_record.hpp"
 #include "engine/scene/scene_setup.hpp"
 #include "engine/io/series.hpp"
+#include "engine/parallel/domain.hpp"
 
 namespace quicksand {
+
+void on_every_rank(const Comm* ranks, const std::function<void()>& set_up) {
+  std::exception_ptr failure;
+  std::string message;
+  try {
+    set_up();
+  } catch (const std::exception& e) {
+    failure = std::current_exception();
+    message = e.what();
+  }
+  if (!ranks || !ranks->any(static_cast<bool>(failure))) {
+    if (failure) std::rethrow_exception(failure);
+    return;
+  }
+  // Every rank's message, the first rank's that failed said by the others.
+  const std::vector<int> failed = all_gather(*ranks, std::vector<int>{failure ? 1 : 0});
+  const std::vector<char> text = all_gather(*ranks, std::vector<char>(message.begin(), message.end()));
+  const std::vector<int> lengths = all_gather(*ranks, std::vector<int>{static_cast<int>(message.size())});
+  if (failure) std::rethrow_exception(failure);
+  std::size_t at = 0;
+  int first = 0;
+  while (!failed[first]) at += static_cast<std::size_t>(lengths[first++]);
+  throw DistributedRunError("rank " + std::to_string(first) + " of " + std::to_string(ranks->size()) +
+                            " stopped: " + std::string(text.begin() + static_cast<std::ptrdiff_t>(at),
+                                                       text.begin() + static_cast<std::ptrdiff_t>(at + lengths[first])));
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -215,12 +243,19 @@ class StageRun {
 
  private:
   void check_run_directory() const;
+  void distribute();
   void start_cycles();
   void set_up_fresh();
   void restore_checkpoint();
   void open_outputs();
   // One step and what follows it; false once the run stops.
   bool step();
+  StepReport advance();
+  // The whole sample's state: in a distributed run gathered from the ranks into sim_ when a step
+  // has moved it on (a collective: every rank asks at the same steps, as their logic is the same).
+  Simulation& whole();
+  bool output_failed();  // on any rank (only the first writes)
+  bool writes() const { return !ranks_ || ranks_->rank() == 0; }
   bool overlaps_allowed(const StepReport& rep);
   // Whether the stage stops at its step k: a blow-up, at rest, or the axial strain reached.
   bool stops_at(std::int64_t k);
@@ -258,12 +293,15 @@ class StageRun {
 
   const Scene& scene_;
   const RunOptions& options_;
+  const Comm* const ranks_;  // a distributed run's (more than one rank), or null
   std::ostream& log_;
   // A run that continues its own directory's checkpoint is the same stage going on: it keeps the
   // stage's reference box and appends to its series. From any other checkpoint a new stage starts.
   const bool continuation_;
   const Clock::time_point started_ = Clock::now();
   Simulation sim_;
+  std::optional<Domain> domain_;  // this rank's share of a distributed run
+  bool synced_ = true;            // sim_ holds the domain's state (whole())
   TeamChoice team_;  // the steps on the team of threads or on one, as timed
   Rng rng_;
   StableStep stable_;
@@ -288,6 +326,7 @@ class StageRun {
 StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& log)
     : scene_(scene),
       options_(options),
+      ranks_(options.ranks && options.ranks->size() > 1 ? options.ranks : nullptr),
       log_(log),
       continuation_(options.restart && continues_run(*options.restart, options.out_dir)),
       rng_(scene.seed) {
@@ -297,7 +336,8 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   origin_ = stored_origin_ ? *stored_origin_ : StageOrigin{sim_.step, energies(sim_).total() - sim_.wall_work};
   start_cycles();
   interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
-  open_outputs();
+  distribute();
+  on_every_rank(ranks_, [&] { open_outputs(); });
   // With remeshing on, an inverted cell is what triggers the next mesh, not a warning.
   if (!scene_.pore_water || !scene_.pore_water->remesh_inverted) inversions_.emplace(sim_);
   last_good_ = checkpoint_state();
@@ -311,6 +351,42 @@ void StageRun::check_run_directory() const {
                             "a new directory, its own checkpoint to continue (--restart " +
                             (options_.out_dir / "checkpoint.h5").string() + "), or --overwrite");
 }
+
+// Each rank takes its share of the set-up state, which every rank built alike.
+void StageRun::distribute() {
+  if (!ranks_) return;
+  const std::string on = "a run on " + std::to_string(ranks_->size()) + " ranks: ";
+  if (options_.outputs.callback)
+    throw DistributedRunError(on + "a stage's callback (Catalyst, the Python module) runs on one rank only so far");
+  try {
+    domain_.emplace(sim_, *ranks_);
+  } catch (const std::invalid_argument& e) {
+    throw DistributedRunError(on + e.what() + "; run it without mpirun");
+  }
+}
+
+StepReport StageRun::advance() {
+  if (!domain_) return team_.advance(sim_);
+  const StepReport report = team_.advance(domain_->local());
+  const Simulation& local = domain_->local();
+  sim_.box = local.box;  // the walls are the same on every rank
+  sim_.step = local.step;
+  sim_.time = local.time;
+  sim_.wall_work = local.wall_work;
+  synced_ = false;
+  return report;
+}
+
+Simulation& StageRun::whole() {
+  if (domain_ && !synced_) {
+    sim_.grains = domain_->gather_grains();
+    relist_with_springs(sim_, domain_->gather_springs());
+    synced_ = true;
+  }
+  return sim_;
+}
+
+bool StageRun::output_failed() { return ranks_ ? ranks_->any(files_->failed()) : files_->failed(); }
 
 // The cycle's phase counts from the stage's first step; its first move is set here, the rest
 // by each step (Simulation::advance), so a continuation moves the walls as the uninterrupted run.
@@ -366,7 +442,7 @@ void StageRun::restore_checkpoint() {
 // A continuation first cuts its outputs back to the checkpoint (a killed run wrote past it).
 void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
-                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt);
+                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt, writes());
   if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step));
   else files_->row(sim_);
 }
@@ -377,7 +453,7 @@ RunResult StageRun::run() {
        << " s), " << stop_condition(scene_) << "\n";
   if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
   if (!ended_at_checkpoint()) {
-    while (sim_.step - start() < scene_.steps && !files_->failed() && step()) {
+    while (sim_.step - start() < scene_.steps && !output_failed() && step()) {
     }
   }
   if (options_.progress) log_ << "\n";
@@ -387,18 +463,21 @@ RunResult StageRun::run() {
 }
 
 bool StageRun::step() {
-  const StepReport& rep = team_.advance(sim_);
+  const StepReport rep = advance();
   const std::int64_t k = sim_.step - start();  // the stage's step count
   if (!overlaps_allowed(rep)) return false;
   if (stops_at(k)) {
-    if (result_.outcome != RunOutcome::blew_up) files_->row(sim_);  // the state it stopped at
+    if (result_.outcome != RunOutcome::blew_up) files_->row(whole());  // the state it stopped at
     return false;
   }
-  if (sim_.step % scene_.check_interval == 0) settle(sim_, scene_, log_);
+  if (sim_.step % scene_.check_interval == 0) {
+    settle(whole(), scene_, log_);
+    if (domain_) domain_->local().damping = sim_.damping;
+  }
   write_due_outputs(k);
   if (stop_requested() || callback_stops(k)) return false;
-  if (files_->failed()) {
-    if (!series_due()) files_->row(sim_);  // the step it stopped at, as an interrupt does
+  if (output_failed()) {
+    if (!series_due()) files_->row(whole());  // the step it stopped at, as an interrupt does
     return false;
   }
   report_progress(axial_strain(sim_.box));
@@ -457,7 +536,7 @@ bool StageRun::overlaps_allowed(const StepReport& rep) {
 }
 
 bool StageRun::check(std::int64_t k) {
-  const Energies e = energies(sim_);
+  const Energies e = energies(whole());
   const double mechanical = e.total();
   const double budget = origin_.energy_reference + sim_.wall_work;
   if (!std::isfinite(mechanical)) {
@@ -555,9 +634,12 @@ bool StageRun::reached_strain(std::int64_t k, double eps_z) {
 // continues from an earlier checkpoint and writes them again (the continuation keeps only what
 // lies at or before its checkpoint).
 void StageRun::write_due_outputs(std::int64_t k) {
-  if (series_due()) files_->row(sim_);
-  if (snapshot_due(sim_.step)) files_->snapshot(sim_);
-  if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) files_->checkpoint(checkpoint_state());
+  if (series_due()) files_->row(whole());
+  if (snapshot_due(sim_.step)) files_->snapshot(whole());
+  if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) {
+    whole();
+    files_->checkpoint(checkpoint_state());
+  }
 }
 
 // The stage stops after this step with the row of the step it stopped at; finish() writes the
@@ -566,11 +648,14 @@ void StageRun::stop_resumably(RunOutcome outcome, const std::string& what) {
   result_.outcome = outcome;
   result_.message = what + " at step " + std::to_string(sim_.step) + "; resume with --restart " +
                     files_->checkpoint_path().string();
-  if (!series_due()) files_->row(sim_);
+  if (!series_due()) files_->row(whole());
 }
 
+// Every rank stops at the same step (a signal may reach only some).
 bool StageRun::stop_requested() {
-  if (!options_.stop || !options_.stop->load()) return false;
+  bool stop = options_.stop && options_.stop->load();
+  if (ranks_) stop = ranks_->any(stop);
+  if (!stop) return false;
   stop_resumably(RunOutcome::interrupted, "interrupted");
   return true;
 }
@@ -601,6 +686,7 @@ void StageRun::report_progress(double eps_z) {
 // The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up
 // of the last good state (restored with its own pore water to be looked at).
 void StageRun::finish() {
+  whole();
   result_.steps = sim_.step - start();
   result_.seconds = std::chrono::duration<double>(Clock::now() - started_).count();
   if (result_.outcome == RunOutcome::completed)
@@ -622,6 +708,7 @@ void StageRun::finish() {
 // run.json: the final measures are those of the state it stopped at (after a blow-up, the
 // failing one).
 void StageRun::write_run_json() {
+  if (!writes()) return;
   nlohmann::json info = describe_run(scene_, sim_, stable_);
   info["outcome"] = {{"status", to_string(result_.outcome)}, {"message", result_.message},
                      {"steps", result_.steps}, {"final_step", sim_.step}, {"time", sim_.time},
@@ -632,7 +719,8 @@ void StageRun::write_run_json() {
   const double ran = static_cast<double>(sim_.step - first_);  // by this invocation, in result.seconds
   info["timing"] = {{"seconds", result_.seconds},
                     {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0},
-                    {"threads", omp_get_max_threads()},
+                    {"threads", omp_get_max_threads()},  // per rank
+                    {"ranks", ranks_ ? ranks_->size() : 1},
                     {"team_steps", team_.team_steps()},
                     {"kernel", name(sim_.contacts().kernel_level())}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};

@@ -12,6 +12,7 @@
 
 #include "engine/scene/scene.hpp"
 #include "engine/io/series.hpp"
+#include "engine/core/comm.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace quicksand {
@@ -55,6 +56,9 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
   StageOutputs outputs;
   StageOutputs compression_outputs;  // a triaxial run's compression stage (its own DIR/compression)
+  // The ranks of a distributed run (apps: MPI's, under mpirun): each steps its share of the sample
+  // (engine/parallel/domain.hpp) and the first writes the files; null or one rank: one process.
+  const Comm* ranks = nullptr;
 };
 
 // output_failed: a file of the run could not be written (a full disk, an unwritable folder): the
@@ -77,6 +81,18 @@ class RunDirectoryError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A distributed run that cannot start: what the scene asks that its ranks do not do yet, or what
+// failed on one of them (with that rank's message).
+class DistributedRunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs `set_up` on every rank of `ranks` (null: just runs it) and lets each go on only if it
+// succeeded on all: the rank that failed rethrows its exception, the others a DistributedRunError
+// with its message, so no rank waits in a collective for one that stopped.
+void on_every_rank(const Comm* ranks, const std::function<void()>& set_up);
 
 // Whether `checkpoint` lies in `run_dir` (both existing): a restart from there continues that run
 // (same stage: its reference box, its series and run.pvd appended to) rather than starting one.

@@ -16,13 +16,18 @@ import sys
 # folder: (project folders it may include from, library header patterns it must not include).
 # The longest matching folder applies.
 NO_VTK_QT = [r"^vtk", r"^Q[A-Z]", r"^Qt", r"^QVTK"]
+NO_MPI = [r"^mpi"]
 RULES = {
-    "engine/pore": (["engine/pore/", "engine/core/vec3.hpp"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/"]),
+    "engine/pore": (["engine/pore/", "engine/core/vec3.hpp"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/"]),
     # The engine's folders, each on those before it: core, scene, io, protocol.
-    "engine/core": (["engine/core/", "engine/pore/"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/", r"^toml"]),
-    "engine/scene": (["engine/core/", "engine/pore/", "engine/scene/"], NO_VTK_QT + [r"^hdf5"]),
-    "engine/io": (["engine/core/", "engine/pore/", "engine/scene/", "engine/io/"], NO_VTK_QT),
-    "engine/protocol": (["engine/"], NO_VTK_QT),
+    "engine/core": (["engine/core/", "engine/pore/"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/", r"^toml"]),
+    "engine/scene": (["engine/core/", "engine/pore/", "engine/scene/"], NO_VTK_QT + NO_MPI + [r"^hdf5"]),
+    "engine/io": (["engine/core/", "engine/pore/", "engine/scene/", "engine/io/"], NO_VTK_QT + NO_MPI),
+    "engine/protocol": (["engine/core/", "engine/pore/", "engine/parallel/", "engine/scene/", "engine/io/", "engine/protocol/"], NO_VTK_QT + NO_MPI),
+    # A distributed run: the decomposition on the engine's Comm interface (no MPI), and that
+    # interface on MPI, which nothing else in the engine includes.
+    "engine/parallel": (["engine/core/", "engine/parallel/"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/", r"^toml"]),
+    "engine/mpi": (["engine/core/comm.hpp", "engine/mpi/"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/", r"^toml"]),
     "export": (["engine/", "export/"], [r"^Q[A-Z]", r"^Qt"]),
     "render": (["render/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),

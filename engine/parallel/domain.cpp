@@ -1,0 +1,233 @@
+#include "engine/parallel/domain.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+namespace quicksand {
+
+namespace {
+
+// A grain as it travels between ranks.
+struct GrainRecord {
+  std::int64_t global, id;
+  Vec3 position, velocity, angular_velocity, force, torque;
+  double radius, inv_mass, inv_inertia;
+};
+
+// What a ghost takes from its owner after every drift.
+struct Motion {
+  Vec3 position, velocity, angular_velocity;
+};
+
+GrainRecord record_of(const Grains& g, std::size_t i, std::int64_t global) {
+  return {global, g.id[i], g.position[i], g.velocity[i], g.angular_velocity[i], g.force[i], g.torque[i],
+          g.radius[i], g.inv_mass[i], g.inv_inertia[i]};
+}
+
+void append(Grains& g, const GrainRecord& r) {
+  g.id.push_back(r.id);
+  g.position.push_back(r.position);
+  g.velocity.push_back(r.velocity);
+  g.angular_velocity.push_back(r.angular_velocity);
+  g.force.push_back(r.force);
+  g.torque.push_back(r.torque);
+  g.radius.push_back(r.radius);
+  g.inv_mass.push_back(r.inv_mass);
+  g.inv_inertia.push_back(r.inv_inertia);
+}
+
+// Rank k's grains start at the first block boundary past k / K of the listed pairs (a rank owns
+// whole reduction blocks; with fewer blocks than ranks some own none).
+std::vector<std::size_t> split(const Simulation& whole, int ranks) {
+  const auto own = whole.contacts().list().own_begin();
+  const std::size_t n = whole.grains.size();
+  const auto pairs = static_cast<std::int64_t>(whole.contacts().listed());
+  std::vector<std::size_t> starts(static_cast<std::size_t>(ranks) + 1, n);
+  starts[0] = 0;
+  for (int k = 1; k < ranks; ++k) {
+    const auto at = static_cast<std::size_t>(
+        std::lower_bound(own.begin(), own.end(), pairs * k / ranks) - own.begin());
+    const std::size_t block = (std::min(at, n) + kReductionBlock / 2) / kReductionBlock * kReductionBlock;
+    starts[k] = std::clamp(block, starts[k - 1], n);
+  }
+  return starts;
+}
+
+struct Extent {
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = -1.0 * lo;
+  // Squared distance from x to the box (0 inside; infinite for an empty one).
+  double distance2(const Vec3& x) const {
+    double d2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      if (!(lo[a] <= hi[a])) return std::numeric_limits<double>::infinity();
+      const double d = std::max({lo[a] - x[a], 0.0, x[a] - hi[a]});
+      d2 += d * d;
+    }
+    return d2;
+  }
+};
+
+}  // namespace
+
+Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
+  if (!whole.force_terms.empty())
+    throw std::invalid_argument("force terms (pore water) run on one rank only so far");
+  starts_ = split(whole, ranks.size());
+  const double r_max = whole.grains.size() ? *std::max_element(whole.grains.radius.begin(), whole.grains.radius.end()) : 0.0;
+  reach_ = 2.0 * r_max + whole.skin;
+
+  local_.box = whole.box;
+  local_.material = whole.material;
+  local_.dt = whole.dt;
+  local_.skin = whole.skin;
+  local_.step = whole.step;
+  local_.time = whole.time;
+  local_.wall_work = whole.wall_work;
+  local_.damping = whole.damping;
+  local_.threaded_from = whole.threaded_from;
+  local_.contacts().use_kernel_level(whole.contacts().kernel_level());
+  local_.halo = this;
+  // Own grains with their forces (the first half kick needs them), then the ghosts around them.
+  const auto me = static_cast<std::size_t>(ranks.rank());
+  for (std::size_t i = starts_[me]; i < starts_[me + 1]; ++i) {
+    append(local_.grains, record_of(whole.grains, i, static_cast<std::int64_t>(i)));
+    global_.push_back(static_cast<std::int64_t>(i));
+  }
+  owned_ = {0, local_.grains.size()};
+  take_ghosts(local_);
+  list_contacts(local_, whole.contacts().records(whole.grains));
+}
+
+// This rank's own grains stay; each other rank sends those of its own within reach_ of this
+// rank's own grains' bounding box (as it stands now), in global order.
+void Domain::take_ghosts(Simulation& s) {
+  const int ranks = ranks_.size(), me = ranks_.rank();
+  Extent mine;
+  for (std::size_t i = owned_.begin; i < owned_.end; ++i)
+    for (int a = 0; a < 3; ++a) {
+      mine.lo[a] = std::min(mine.lo[a], s.grains.position[i][a]);
+      mine.hi[a] = std::max(mine.hi[a], s.grains.position[i][a]);
+    }
+  const std::vector<Extent> extents = all_gather(ranks_, std::vector<Extent>{mine});
+  std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(ranks));
+  std::vector<std::vector<std::int32_t>> sent(static_cast<std::size_t>(ranks));  // from the first own grain
+  for (int r = 0; r < ranks; ++r) {
+    if (r == me) continue;
+    std::vector<GrainRecord> records;
+    for (std::size_t i = owned_.begin; i < owned_.end; ++i) {
+      if (!(extents[r].distance2(s.grains.position[i]) <= reach_ * reach_)) continue;
+      records.push_back(record_of(s.grains, i, global_[i]));
+      records.back().force = records.back().torque = Vec3{};  // a ghost's are never read
+      sent[r].push_back(static_cast<std::int32_t>(i - owned_.begin));
+    }
+    const auto bytes = as_bytes_of(records);
+    out[r].assign(bytes.begin(), bytes.end());
+  }
+  const std::vector<std::vector<std::byte>> in = ranks_.exchange(out);
+
+  // Ranks own ascending runs of the global order: the lower ranks' ghosts, the own grains, the
+  // higher ranks' ghosts is that order.
+  Grains g;
+  std::vector<std::int64_t> global;
+  receive_.assign(static_cast<std::size_t>(ranks), {});
+  auto take = [&](int r) {
+    for (const GrainRecord& rec : values_of<GrainRecord>(in[r])) {
+      receive_[r].push_back(static_cast<std::int32_t>(g.size()));
+      append(g, rec);
+      global.push_back(rec.global);
+    }
+  };
+  for (int r = 0; r < me; ++r) take(r);
+  const std::size_t begin = g.size();
+  for (std::size_t i = owned_.begin; i < owned_.end; ++i) {
+    append(g, record_of(s.grains, i, global_[i]));
+    global.push_back(global_[i]);
+  }
+  owned_ = {begin, g.size()};
+  for (int r = me + 1; r < ranks; ++r) take(r);
+  s.grains = std::move(g);
+  global_ = std::move(global);
+  send_ = std::move(sent);
+  for (auto& list : send_)
+    for (std::int32_t& i : list) i += static_cast<std::int32_t>(owned_.begin);
+}
+
+void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs) {
+  const KernelLevel level = s.contacts().kernel_level();
+  s.contacts() = Contacts{};  // no merge: the old list's indices are not these grains'
+  s.contacts().use_kernel_level(level);
+  s.contacts().relist(s.grains, s.list_bounds(), s.skin, s.material, s.threaded_from);
+  const std::unordered_set<std::int64_t> here(s.grains.id.begin(), s.grains.id.end());
+  std::vector<SpringRecord> kept;
+  for (const SpringRecord& r : springs)
+    if (here.count(r.id_i) && here.count(r.id_j)) kept.push_back(r);
+  s.contacts().restore(s.grains, kept);
+}
+
+void Domain::list_contacts(Simulation& s, const std::vector<SpringRecord>& springs) {
+  relist_with_springs(s, springs);
+  s.contacts().count_pairs_of(owned_);
+}
+
+void Domain::relist(Simulation& s) {
+  const std::vector<SpringRecord> springs = s.contacts().records(s.grains);
+  take_ghosts(s);
+  list_contacts(s, springs);
+}
+
+bool Domain::exchange(Simulation& s, bool stale) {
+  std::vector<std::vector<std::byte>> out(send_.size());
+  for (std::size_t r = 0; r < send_.size(); ++r) {
+    std::vector<Motion> motion;
+    motion.reserve(send_[r].size());
+    for (const std::int32_t i : send_[r])
+      motion.push_back({s.grains.position[i], s.grains.velocity[i], s.grains.angular_velocity[i]});
+    const auto bytes = as_bytes_of(motion);
+    out[r].assign(bytes.begin(), bytes.end());
+  }
+  const std::vector<std::vector<std::byte>> in = ranks_.exchange(out);
+  for (std::size_t r = 0; r < receive_.size(); ++r) {
+    const std::vector<Motion> motion = values_of<Motion>(in[r]);
+    if (motion.size() != receive_[r].size())
+      throw std::logic_error("domain: rank " + std::to_string(r) + " sent " + std::to_string(motion.size()) +
+                             " ghosts' motion, expected " + std::to_string(receive_[r].size()));
+    for (std::size_t k = 0; k < motion.size(); ++k) {
+      const std::int32_t i = receive_[r][k];
+      s.grains.position[i] = motion[k].position;
+      s.grains.velocity[i] = motion[k].velocity;
+      s.grains.angular_velocity[i] = motion[k].angular_velocity;
+    }
+  }
+  return ranks_.any(stale);
+}
+
+Grains Domain::gather_grains() const {
+  std::vector<GrainRecord> mine;
+  for (std::size_t i = owned_.begin; i < owned_.end; ++i) mine.push_back(record_of(local_.grains, i, global_[i]));
+  Grains whole;
+  for (const GrainRecord& r : all_gather(ranks_, mine)) append(whole, r);
+  return whole;
+}
+
+std::vector<SpringRecord> Domain::gather_springs() const {
+  // Each pair once: by the rank that owns its first grain, in pair order (the global one).
+  const Contacts& c = local_.contacts();
+  const auto first = c.first(), second = c.second();
+  const auto tangential = c.tangential_springs(), rolling = c.rolling_springs();
+  std::vector<SpringRecord> mine;
+  for (std::size_t p = 0; p < c.listed(); ++p) {
+    const auto i = static_cast<std::size_t>(first[p]);
+    if (i < owned_.begin || i >= owned_.end) continue;
+    const ContactSprings springs{tangential[p], rolling.empty() ? Vec3{} : rolling[p]};
+    if (springs == ContactSprings{}) continue;
+    mine.push_back({local_.grains.id[i], local_.grains.id[second[p]], springs});
+  }
+  return all_gather(ranks_, mine);
+}
+
+}  // namespace quicksand

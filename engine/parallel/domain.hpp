@@ -1,0 +1,63 @@
+// One rank's share of a distributed run (docs/architecture.md, "Ranks"). The grains keep the global
+// order one process gives them (Simulation::prepare's spatial sort), and each rank owns a run of
+// that order made of whole reduction blocks, balanced on the listed pairs: so a rank's own grains
+// sum their pairs, and the ranks' blocks their reductions, exactly as one process does, and a
+// run gives the same bits on any number of ranks. Each rank also holds ghost copies of the other
+// ranks' grains within reach of a pair with its own (two largest radii and the skin from their
+// bounding box), chosen anew at every relist and updated after every drift.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/comm.hpp"
+#include "engine/core/contacts.hpp"
+#include "engine/core/halo.hpp"
+#include "engine/core/simulation.hpp"
+
+namespace quicksand {
+
+// A fresh contact list on the grains as they now stand, with the springs of the pairs it holds
+// (by grain ids; those naming a grain not held are dropped).
+void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs);
+
+class Domain final : public Halo {
+ public:
+  // `whole`: the whole sample prepared (sorted, listed, its forces evaluated), alike on every rank;
+  // std::invalid_argument for what a distributed step does not do yet (force terms: pore water).
+  Domain(const Simulation& whole, const Comm& ranks);
+  Domain(const Domain&) = delete;
+  Domain& operator=(const Domain&) = delete;
+
+  // This rank's simulation: step it with advance() on every rank alike.
+  Simulation& local() { return local_; }
+  const Simulation& local() const { return local_; }
+  // The global index where each rank's grains start, and the end (size ranks + 1).
+  const std::vector<std::size_t>& starts() const { return starts_; }
+  std::size_t ghosts() const { return local_.grains.size() - (owned_.end - owned_.begin); }
+
+  // Collectives: the whole sample's grains in global order, and its springs (every pair with
+  // history once, as Contacts::records gives them, ordered by the pair's global indices).
+  Grains gather_grains() const;
+  std::vector<SpringRecord> gather_springs() const;
+
+  GrainRange owned() const override { return owned_; }
+  const Comm& ranks() const override { return ranks_; }
+  bool exchange(Simulation& s, bool stale) override;
+  void relist(Simulation& s) override;
+
+ private:
+  void take_ghosts(Simulation& s);
+  void list_contacts(Simulation& s, const std::vector<SpringRecord>& springs);
+
+  const Comm& ranks_;
+  std::vector<std::size_t> starts_;
+  double reach_ = 0.0;  // m: two largest radii and the skin
+  Simulation local_;
+  std::vector<std::int64_t> global_;  // each local grain's global index
+  GrainRange owned_;
+  // Per rank: the local indices of this rank's grains it holds as ghosts, and of the ghosts it owns.
+  std::vector<std::vector<std::int32_t>> send_, receive_;
+};
+
+}  // namespace quicksand

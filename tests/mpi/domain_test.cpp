@@ -1,0 +1,188 @@
+// A distributed step gives the bits of one process (engine/parallel/domain.hpp): run under
+// `mpiexec -n K` (tests/CMakeLists.txt runs K = 1 to 4), every rank steps the same scene both as one
+// process and as its share of K ranks, gathers the shares and compares every grain's state, every
+// spring and the walls bit for bit.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/simulation.hpp"
+#include "engine/mpi/mpi_comm.hpp"
+#include "engine/parallel/domain.hpp"
+#include "engine_test_support.hpp"
+
+namespace quicksand {
+namespace {
+
+int expected_ranks = 0;  // --ranks=K: the test fails unless it runs on K ranks
+
+const MpiComm& world() {
+  static const MpiComm comm;
+  return comm;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+void expect_same_state(const Simulation& one, const Domain& domain, const std::string& what) {
+  const Grains g = domain.gather_grains();
+  EXPECT_EQ(g.id, one.grains.id) << what;
+  EXPECT_TRUE(same_bits(g.position, one.grains.position)) << what << ": positions";
+  EXPECT_TRUE(same_bits(g.velocity, one.grains.velocity)) << what << ": velocities";
+  EXPECT_TRUE(same_bits(g.angular_velocity, one.grains.angular_velocity)) << what << ": spins";
+  EXPECT_TRUE(same_bits(g.force, one.grains.force)) << what << ": forces";
+  EXPECT_TRUE(same_bits(g.torque, one.grains.torque)) << what << ": torques";
+  const std::vector<SpringRecord> springs = domain.gather_springs(), expected = one.contacts().records(one.grains);
+  EXPECT_TRUE(same_bits(springs, expected)) << what << ": springs (" << springs.size() << " against " << expected.size() << ")";
+  const Simulation& local = domain.local();
+  for (int w = 0; w < kWalls; ++w) {
+    EXPECT_TRUE(same_bits(local.box.walls[w].position, one.box.walls[w].position)) << what << ": wall " << w;
+    EXPECT_TRUE(same_bits(local.box.walls[w].force, one.box.walls[w].force)) << what << ": wall force " << w;
+    EXPECT_TRUE(same_bits(local.box.walls[w].inward_speed, one.box.walls[w].inward_speed)) << what << ": wall speed " << w;
+    EXPECT_EQ(local.box.walls[w].contacts, one.box.walls[w].contacts) << what << ": wall contacts " << w;
+  }
+  EXPECT_TRUE(same_bits(local.wall_work, one.wall_work)) << what << ": the walls' work";
+  EXPECT_EQ(local.step, one.step) << what;
+}
+
+// The packing of tests/data with friction, rolling resistance, random velocities and spins, the
+// top wall servo-controlled at 5 kPa; `first` grains of it (all if 0), the box and the centres
+// stretched by `spread` (1: the packing as it is).
+Simulation packing(std::size_t first = 0, double speed = 0.3, double spread = 1.0) {
+  Simulation s;
+  s.threaded_from = 0;  // thread every loop when a test asks for threads
+  test::load_packing(s, test::paper_material(/*mu=*/0.2, /*e=*/0.2, /*beta=*/0.12), 0.3);
+  Grains kept;
+  for (std::size_t i = 0; i < (first ? first : s.grains.size()); ++i)
+    kept.add(s.grains.id[i], spread * s.grains.position[i], s.grains.radius[i], test::kDensity);
+  s.grains = kept;
+  s.box = Box::around({0.0, 0.0, 0.0}, {spread * s.box.length(0), spread * s.box.length(1), spread * s.box.length(2)});
+  Wall& top = s.box.walls[kZMax];
+  top.control = WallControl::servo;
+  top.target_stress = 5.0e3;
+  s.box.servo.max_speed = 1e-4 * test::min_radius(s.grains) / s.dt;
+  s.prepare();
+  test::randomise_velocities(s.grains, speed, speed / 0.6e-3, 4242);
+  s.refresh_forces();
+  return s;
+}
+
+struct Counts {
+  int relists = 0;
+  std::int64_t touching = 0;
+};
+
+// Steps both `steps` times; the step reports must agree too (relists, touching pairs, overlaps).
+Counts step_both(Simulation& one, Domain& domain, int steps) {
+  Counts c;
+  for (int k = 0; k < steps; ++k) {
+    const StepReport a = one.advance(), b = domain.local().advance();
+    EXPECT_EQ(a.relisted, b.relisted) << "step " << one.step;
+    EXPECT_EQ(a.contacts.touching, b.contacts.touching) << "step " << one.step;
+    EXPECT_TRUE(same_bits(a.contacts.max_overlap_ratio, b.contacts.max_overlap_ratio)) << "step " << one.step;
+    c.relists += a.relisted;
+    c.touching = a.contacts.touching;
+  }
+  return c;
+}
+
+TEST(Domain, RunsOnTheRanksItWasStartedOn) {
+  ASSERT_GT(expected_ranks, 0) << "run with --ranks=K (tests/CMakeLists.txt)";
+  EXPECT_EQ(world().size(), expected_ranks);
+}
+
+TEST(Domain, DryPackingGivesTheBitsOfOneProcess) {
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation one = packing();
+    Domain domain(one, world());
+    expect_same_state(one, domain, "start");
+    const Counts c = step_both(one, domain, 600);
+    expect_same_state(one, domain, std::to_string(threads) + " threads per rank");
+    EXPECT_GT(c.relists, 0);
+    EXPECT_GT(c.touching, 1000);
+    EXPECT_NE(one.box.walls[kZMax].inward_speed, 0.0);  // the servo wall moved
+    if (world().rank() == 0)
+      std::printf("%d ranks, %d threads: 600 steps, %d relists, %lld touching pairs; rank 0 holds %zu ghosts\n",
+                  world().size(), threads, c.relists, static_cast<long long>(c.touching), domain.ghosts());
+  }
+  omp_set_num_threads(1);
+}
+
+// The grains as a gas at 10 m/s (the packing spread to twice its size, a solid fraction of 0.08):
+// in 1500 steps each travels several radii, through the other ranks' regions, so that every relist
+// hands the ghosts over anew.
+TEST(Domain, GrainsTravellingThroughOtherRanksKeepTheBits) {
+  Simulation one = packing(0, 10.0, 2.0);
+  Domain domain(one, world());
+  const std::vector<Vec3> start = one.grains.position;
+  const Counts c = step_both(one, domain, 1500);
+  expect_same_state(one, domain, "gas");
+  double travel = 0.0;
+  for (std::size_t i = 0; i < start.size(); ++i) travel += norm(one.grains.position[i] - start[i]);
+  travel /= static_cast<double>(start.size());
+  EXPECT_GT(travel, 4.0 * test::min_radius(one.grains));
+  EXPECT_GT(c.relists, 20);
+  if (world().rank() == 0)
+    std::printf("%d ranks: mean travel %.2f smallest radii, %d relists\n", world().size(),
+                travel / test::min_radius(one.grains), c.relists);
+}
+
+// 600 grains are two reduction blocks: on three or four ranks some own none.
+TEST(Domain, RanksWithoutGrainsTakePart) {
+  Simulation one = packing(600);
+  Domain domain(one, world());
+  const auto& starts = domain.starts();
+  int empty = 0;
+  for (std::size_t r = 0; r + 1 < starts.size(); ++r) empty += starts[r] == starts[r + 1];
+  if (world().size() >= 3) {
+    EXPECT_GT(empty, 0);
+  }
+  step_both(one, domain, 400);
+  expect_same_state(one, domain, "600 grains");
+}
+
+// A compression under the affine stretch: six servo walls hold the sample's stress (its response
+// summed over the ranks' blocks), the map's work, a background damping.
+TEST(Domain, AffineCompressionGivesTheBitsOfOneProcess) {
+  Simulation one = packing();
+  for (Wall& wall : one.box.walls) {
+    wall.control = WallControl::servo;
+    wall.target_stress = 6.0e3;
+  }
+  one.set_affine(true);
+  one.damping = 200.0;
+  one.refresh_forces();
+  Domain domain(one, world());
+  const Counts c = step_both(one, domain, 600);
+  expect_same_state(one, domain, "affine");
+  EXPECT_GT(c.relists, 0);
+  EXPECT_NE(one.box.walls[kXMin].inward_speed, 0.0);
+}
+
+TEST(Domain, RefusesWhatItDoesNotDistributeYet) {
+  Simulation one = packing(600);
+  one.force_terms.push_back(PoreWaterTerm::build({1e7, 33, 1}, one.grains, one.box, nullptr));
+  EXPECT_THROW(Domain(one, world()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quicksand
+
+int main(int argc, char** argv) {
+  quicksand::MpiSession mpi(&argc, &argv);
+  testing::InitGoogleTest(&argc, argv);
+  for (int k = 1; k < argc; ++k)
+    if (std::strncmp(argv[k], "--ranks=", 8) == 0) quicksand::expected_ranks = std::atoi(argv[k] + 8);
+  return RUN_ALL_TESTS();
+}
