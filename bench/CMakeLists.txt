@@ -1,6 +1,11 @@
 # Benchmarks: never run as tests (tests never fail because a machine is slow).
 add_executable(quicksand_bench_run quicksand_bench_run.cpp)
 target_link_libraries(quicksand_bench_run PRIVATE quicksand_engine CLI11::CLI11 nlohmann_json::nlohmann_json quicksand_warnings)
+if(QUICKSAND_USES_MPI)
+  # `mpiexec -n K quicksand_bench_run`: the packing on K ranks (bench/compare_peers.py --ranks).
+  target_link_libraries(quicksand_bench_run PRIVATE quicksand_mpi)
+  target_compile_definitions(quicksand_bench_run PRIVATE QUICKSAND_HAS_MPI)
+endif()
 
 find_package(benchmark REQUIRED)
 add_executable(quicksand_micro_benchmarks micro_benchmarks.cpp)

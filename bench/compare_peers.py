@@ -8,7 +8,7 @@ setup excluded for every code).
 
 Usage (from anywhere; default paths are relative to the repository root):
   bench/compare_peers.py [--N 14000|2000] [--steps 3000] [--runs 5] [--peers lammps,liggghts,yade|none]
-                         [--rolling] [--quicksand PATH] [--packing FILE] [--skin METRES]
+                         [--rolling] [--ranks K] [--quicksand PATH] [--packing FILE] [--skin METRES]
                          [--results-dir DIR] [--out FILE.json]
 Examples:
   bench/compare_peers.py                                   # N=14000, 3000 steps, 5 rounds, all peers
@@ -16,6 +16,8 @@ Examples:
   bench/compare_peers.py --peers none --rolling            # Quicksand only, plain + rolling resistance
 
 Configurations: Quicksand 1 thread, Quicksand 2 threads, each installed peer (1 thread, 'plain' variant);
+with --ranks K also Quicksand and LAMMPS on K MPI ranks of one thread (mpiexec -n K: strong scaling,
+docs/scaling.md), their parallel efficiency (K ranks / 1 rank / K) side by side;
 with --rolling also Quicksand 1 thread with rolling resistance and LAMMPS's 'rolling' variant (granular +
 SDS rolling: a different law, a cost comparison only).
 
@@ -55,6 +57,18 @@ def tail(text, n=15):
     return '\n'.join(text.rstrip().splitlines()[-n:])
 
 
+def on_ranks(cmd, ranks):
+    """cmd under mpiexec on `ranks` ranks of one thread (as itself for one rank)."""
+    if ranks == 1:
+        return cmd
+    return ['mpiexec', '-n', str(ranks), '--bind-to', 'core', '-x', 'OMP_NUM_THREADS=1'] + cmd
+
+
+def mpi_env():
+    # OpenMPI refuses root (as CI and this project's machines run) unless told.
+    return dict(os.environ, OMP_NUM_THREADS='1', OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1')
+
+
 def run_group(cmd, timeout, env=None, stderr=subprocess.PIPE):
     """Run cmd in its own process group; on timeout kill the whole group.
     Returns (rc, stdout, stderr); rc is -1 on timeout."""
@@ -74,9 +88,9 @@ def run_group(cmd, timeout, env=None, stderr=subprocess.PIPE):
 class Config:
     """One timed configuration: a Quicksand thread count / variant, or a peer code / variant."""
 
-    def __init__(self, key, label, kind, code=None, variant='plain', threads=1, rolling=False):
+    def __init__(self, key, label, kind, code=None, variant='plain', threads=1, rolling=False, ranks=1):
         self.key, self.label, self.kind, self.code = key, label, kind, code
-        self.variant, self.threads, self.rolling = variant, threads, rolling
+        self.variant, self.threads, self.rolling, self.ranks = variant, threads, rolling, ranks
         self.records, self.failed = [], None
 
 
@@ -86,8 +100,9 @@ def run_quicksand(cfg, a, packing):
         cmd.append('--rolling')
     if a.skin is not None:
         cmd += ['--skin', repr(a.skin)]
+    cmd = on_ranks(cmd, cfg.ranks)
     t0 = time.perf_counter()
-    rc, out, err = run_group(cmd, a.timeout)
+    rc, out, err = run_group(cmd, a.timeout, env=mpi_env() if cfg.ranks > 1 else None)
     wall = time.perf_counter() - t0
     lines = [l for l in out.splitlines() if l.startswith('RESULT ')]
     if rc != 0 or len(lines) != 1:
@@ -98,7 +113,8 @@ def run_quicksand(cfg, a, packing):
         loop = float(res['loop_s'])
     except (ValueError, KeyError, TypeError) as e:
         die('cannot parse Quicksand RESULT line (%s): %s' % (e, lines[0]))
-    for k, want in (('N', a.N), ('steps', a.steps), ('threads', cfg.threads), ('rolling', cfg.rolling)):
+    for k, want in (('N', a.N), ('steps', a.steps), ('threads', cfg.threads), ('rolling', cfg.rolling),
+                    ('ranks', cfg.ranks)):
         if k in res and res[k] != want:
             note('Quicksand RESULT has %s=%r, asked for %r (%s)' % (k, res[k], want, cfg.label))
     if loop <= 0:
@@ -149,8 +165,8 @@ def peer_command(cfg, a, packing, data, sides):
         box += ['-var', axis, side]
     common = ['-var', 'data', data] + box + ['-var', 'nsteps', str(a.steps), '-log', 'none']
     if cfg.code == 'lammps':
-        return ['lmp', '-in', os.path.join(PEERS_DIR, 'lammps.in'),
-                '-var', 'rolling', '1' if cfg.variant == 'rolling' else '0'] + common
+        return on_ranks(['lmp', '-in', os.path.join(PEERS_DIR, 'lammps.in'),
+                         '-var', 'rolling', '1' if cfg.variant == 'rolling' else '0'] + common, cfg.ranks)
     return ['liggghts', '-in', os.path.join(PEERS_DIR, 'liggghts.in')] + common
 
 
@@ -159,15 +175,14 @@ def run_peer(cfg, a, packing, data, sides, resdir, rnd):
     and LIGGGHTS, a clock around O.run in YADE) is the record."""
     cmd = peer_command(cfg, a, packing, data, sides)
     t0 = time.perf_counter()
-    rc, out, _ = run_group(cmd, a.timeout, env=dict(os.environ, OMP_NUM_THREADS='1'),
-                           stderr=subprocess.STDOUT)
+    rc, out, _ = run_group(cmd, a.timeout, env=mpi_env(), stderr=subprocess.STDOUT)
     wall = time.perf_counter() - t0
     with open(os.path.join(resdir, '%s.round%d.log' % (cfg.key, rnd + 1)), 'w') as f:
         f.write(' '.join(cmd) + '\n' + out)
     if cfg.code == 'yade':
         timed = re.findall(r'^TIMED_SECONDS (\S+)', out, re.M)
     else:
-        timed = [t for t, n in re.findall(r'Loop time of (\S+) on 1 procs for (\d+) steps', out)
+        timed = [t for t, n in re.findall(r'Loop time of (\S+) on %d procs for (\d+) steps' % cfg.ranks, out)
                  if int(n) == a.steps]
     contacts = re.findall(r'^CONTACTS_PER_GRAIN (\S+)', out, re.M)
     if rc != 0 or not timed or not contacts:
@@ -198,6 +213,8 @@ def main():
                     help="comma list of lammps,liggghts,yade, or 'none' (default: all three)")
     ap.add_argument('--rolling', action='store_true',
                     help="also time Quicksand with rolling resistance and LAMMPS's 'rolling' variant (cost only)")
+    ap.add_argument('--ranks', type=int, default=1,
+                    help='also Quicksand and LAMMPS on this many MPI ranks of one thread (mpiexec; default 1: none)')
     ap.add_argument('--skin', type=float, default=None, help='pass --skin METRES to Quicksand')
     ap.add_argument('--results-dir', default=None,
                     help='peers write into a new folder peers-DATE-PID inside this one (default: a new temp dir)')
@@ -240,8 +257,14 @@ def main():
             Config('qs%d' % MT_THREADS, 'Quicksand %d threads' % MT_THREADS, 'quicksand', threads=MT_THREADS)]
     if a.rolling:
         cfgs.append(Config('qs1_rolling', 'Quicksand 1 thread rolling', 'quicksand', threads=1, rolling=True))
+    if a.ranks > 1:
+        if shutil.which('mpiexec') is None:
+            die('--ranks needs mpiexec on PATH (Debian: openmpi-bin)')
+        cfgs.append(Config('qs_ranks', 'Quicksand %d ranks' % a.ranks, 'quicksand', ranks=a.ranks))
     for p in avail:
         cfgs.append(Config(p, PEER_NAMES[p], 'peer', code=p))
+        if a.ranks > 1 and p == 'lammps':
+            cfgs.append(Config('lammps_ranks', 'LAMMPS %d ranks' % a.ranks, 'peer', code='lammps', ranks=a.ranks))
         if a.rolling and p == 'lammps':
             cfgs.append(Config('lammps_rolling', 'LAMMPS rolling (SDS)', 'peer', code='lammps', variant='rolling'))
 
@@ -318,6 +341,10 @@ def main():
               ('qs1', 'liggghts', 'Quicksand 1 thread / LIGGGHTS'),
               ('qs1', 'yade', 'Quicksand 1 thread / YADE'),
               (mt, 'qs1', 'Quicksand %d threads / Quicksand 1 thread' % MT_THREADS)]
+    if a.ranks > 1:
+        wanted += [('qs_ranks', 'qs1', 'Quicksand %d ranks / Quicksand 1 thread' % a.ranks),
+                   ('lammps_ranks', 'lammps', 'LAMMPS %d ranks / LAMMPS 1 rank' % a.ranks),
+                   ('qs_ranks', 'lammps_ranks', 'Quicksand %d ranks / LAMMPS %d ranks' % (a.ranks, a.ranks))]
     if a.rolling:
         wanted += [('qs1_rolling', 'lammps_rolling', 'Quicksand rolling / LAMMPS rolling (1 thread, cost only)'),
                    ('qs1_rolling', 'qs1', 'Quicksand rolling / Quicksand plain (1 thread)'),

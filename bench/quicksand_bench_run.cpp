@@ -5,11 +5,14 @@
 // section 3) is built on the prepared packing (pore_build_s: triangulation + partition, which
 // setup_s includes) and the timed steps carry it. With --affine STRESS the six walls are servo walls
 // holding STRESS under the affine map, as in a sample's compression (docs/physics.md section 6).
+// Under `mpiexec -n K` the packing is split among K ranks (engine/parallel/domain.hpp), each
+// stepping its share; the timed seconds are the slowest rank's.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -17,8 +20,25 @@
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
+#ifdef QUICKSAND_HAS_MPI
+#include "engine/mpi/mpi_comm.hpp"
+#include "engine/parallel/domain.hpp"
+#endif
 
 int main(int argc, char** argv) {
+#ifdef QUICKSAND_HAS_MPI
+  std::optional<quicksand::MpiSession> mpi;
+  std::optional<quicksand::MpiComm> world;
+  if (quicksand::launched_ranks() > 1) {
+    mpi.emplace(&argc, &argv);
+    world.emplace();
+  }
+#else
+  if (quicksand::launched_ranks() > 1) {
+    std::cerr << "quicksand_bench_run: started on several ranks, but this build has no MPI\n";
+    return 2;
+  }
+#endif
   CLI::App app{"Quicksand on the peers' benchmark scene"};
   std::string packing;
   int steps = 3000, threads = 1;
@@ -92,17 +112,37 @@ int main(int argc, char** argv) {
               << " s of this scene\n";
     return 2;
   }
+  std::size_t ranks = 1, ghosts = 0, rank_bytes = sim.bytes();
+  quicksand::Simulation* stepped = &sim;
+#ifdef QUICKSAND_HAS_MPI
+  std::optional<quicksand::Domain> domain;
+  if (world) {
+    domain.emplace(sim, *world);  // std::invalid_argument for what the ranks do not do yet
+    stepped = &domain->local();
+    ranks = static_cast<std::size_t>(world->size());
+    ghosts = static_cast<std::size_t>(world->sum(static_cast<std::int64_t>(domain->ghosts())));
+    rank_bytes = static_cast<std::size_t>(world->max(static_cast<double>(stepped->bytes())));
+    world->any(false);  // every rank starts the clock together
+  }
+#endif
   const auto t1 = std::chrono::steady_clock::now();
   std::int64_t relists = 0;
-  for (int s = 0; s < steps; ++s) relists += sim.advance().relisted;
+  for (int s = 0; s < steps; ++s) relists += stepped->advance().relisted;
   const auto t2 = std::chrono::steady_clock::now();
-
-  const double loop = std::chrono::duration<double>(t2 - t1).count();
+  double loop = std::chrono::duration<double>(t2 - t1).count();
+#ifdef QUICKSAND_HAS_MPI
+  if (world) {
+    loop = world->max(loop);
+    if (world->rank() > 0) return 0;
+  }
+#endif
   const double n = static_cast<double>(sim.grains.size());
   nlohmann::json r;
   r["N"] = sim.grains.size();
   r["steps"] = steps;
   r["threads"] = threads;
+  r["ranks"] = ranks;
+  r["ghosts_per_rank"] = static_cast<double>(ghosts) / static_cast<double>(ranks);
   r["threaded_from"] = threaded_from;
   r["kernel"] = quicksand::name(sim.contacts().kernel_level());
   r["rolling"] = rolling;
@@ -122,11 +162,11 @@ int main(int argc, char** argv) {
     r["pore_inverted_cells"] = quicksand::pore_measures(sim).inverted_cells;
   }
   r["grain_steps_per_s"] = n * steps / loop;
-  r["contacts_per_grain"] = 2.0 * sim.last_report().contacts.touching / n;
+  r["contacts_per_grain"] = 2.0 * stepped->last_report().contacts.touching / n;
   r["listed_pairs_per_grain"] = sim.contacts().listed() / n;
   r["relists"] = relists;
-  r["engine_bytes"] = sim.bytes();
-  r["engine_bytes_per_grain"] = sim.bytes() / n;
+  r["engine_bytes"] = rank_bytes;  // under mpiexec the largest rank's
+  r["engine_bytes_per_grain"] = static_cast<double>(rank_bytes * ranks) / n;
   std::cout << "RESULT " << r.dump() << std::endl;
   return 0;
 }

@@ -24,8 +24,11 @@ class Comm {
   virtual std::int64_t sum(std::int64_t mine) const = 0;
   // Every rank's bytes, concatenated in rank order, on every rank.
   virtual std::vector<std::byte> all_gather(std::span<const std::byte> mine) const = 0;
-  // send[r] goes to rank r; returns what each rank sent to this one (by rank).
-  virtual std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>& send) const = 0;
+  // send[r] goes to rank r; returns what each rank sent to this one (by rank). `expected`, when
+  // given, holds those sizes in bytes (known to both sides: the ghosts' motion), which saves
+  // telling them.
+  virtual std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>& send,
+                                                       std::span<const std::size_t> expected = {}) const = 0;
 };
 
 // How many ranks a launcher (mpirun, srun) started this process as one of: 1 when it was not

@@ -13,14 +13,14 @@
 namespace quicksand {
 
 void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Material& m,
-                      std::size_t threaded_from) {
+                      std::size_t threaded_from, GrainRange kept) {
   // Keep the old pairs' springs to merge: both lists are sorted by (first, second).
   const std::vector<std::int32_t> old_first(list_.first().begin(), list_.first().end());
   const std::vector<std::int32_t> old_second(list_.second().begin(), list_.second().end());
   std::vector<Vec3> old_tangential = std::move(tangential_);
   std::vector<Vec3> old_rolling = std::move(rolling_);
 
-  list_.build(g.position, g.radius, bounds, skin, threaded_from);
+  list_.build(g.position, g.radius, bounds, skin, threaded_from, kept);
   const std::size_t pairs = list_.size();
   const auto first = list_.first();
   const auto second = list_.second();

@@ -28,9 +28,10 @@ struct ContactStats {
 
 class Contacts {
  public:
-  // Relists the pairs within `skin`, carrying every existing spring over to the new list.
+  // Relists the pairs within `skin` that have a grain in `kept` (NeighbourList::build), carrying
+  // every existing spring over to the new list.
   void relist(const Grains& g, Bounds bounds, double skin, const Material& m,
-              std::size_t threaded_from);
+              std::size_t threaded_from, GrainRange kept = {0, static_cast<std::size_t>(-1)});
   const NeighbourList& list() const { return list_; }
 
   // Evaluates every listed pair (updating springs; a pair that no longer overlaps loses its

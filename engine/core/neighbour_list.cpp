@@ -61,7 +61,7 @@ struct CellGrid {
 }  // namespace
 
 void NeighbourList::build(std::span<const Vec3> position, std::span<const double> radius,
-                          Bounds bounds, double skin, std::size_t threaded_from) {
+                          Bounds bounds, double skin, std::size_t threaded_from, GrainRange kept) {
   const std::size_t n = position.size();
   if (n > static_cast<std::size_t>(INT32_MAX)) throw std::length_error("too many grains");
   const double r_max = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
@@ -70,7 +70,9 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
   // Two passes over the same candidate search, count then fill, so that threads write disjoint
   // ranges and the list comes out identical for any thread count.
   std::vector<std::int32_t> count(n + 1, 0);
+  const auto is_kept = [&](std::size_t i) { return i >= kept.begin && i < kept.end; };
   auto for_each_neighbour = [&](std::size_t i, auto&& emit) {
+    const bool i_kept = is_kept(i);
     const auto c = grid.coords(position[i]);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
@@ -82,7 +84,7 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
           const int cell = grid.index(o);
           for (std::int32_t k = grid.start[cell]; k < grid.start[cell + 1]; ++k) {
             const std::int32_t j = grid.members[k];
-            if (static_cast<std::size_t>(j) <= i) continue;
+            if (static_cast<std::size_t>(j) <= i || !(i_kept || is_kept(static_cast<std::size_t>(j)))) continue;
             const double reach = radius[i] + radius[j] + skin;
             if (norm2(position[j] - position[i]) < reach * reach) emit(j);
           }

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/reduce.hpp"
 #include "engine/core/vec3.hpp"
 
 namespace quicksand {
@@ -18,10 +19,11 @@ struct Bounds {
 class NeighbourList {
  public:
   // Lists the pairs of `position` (radii `radius`) inside `bounds` (grains outside are clamped to
-  // the border cells, so a stray grain is still found by its neighbours).
+  // the border cells, so a stray grain is still found by its neighbours) that have a grain in
+  // `kept` (a rank's own grains: its ghosts' pairs among themselves are not its to sum).
   // Threaded from threaded_from grains on (reduce.hpp); the list does not depend on it.
   void build(std::span<const Vec3> position, std::span<const double> radius, Bounds bounds,
-             double skin, std::size_t threaded_from);
+             double skin, std::size_t threaded_from, GrainRange kept = {0, static_cast<std::size_t>(-1)});
   // Positions at the last build: the list is stale once a grain has moved more than half the skin
   // from its reference (the integrator checks that while it moves the grains).
   std::span<const Vec3> reference() const { return reference_; }

@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -40,6 +41,11 @@ std::size_t offsets(const std::vector<int>& counts, std::vector<int>& displaceme
 }  // namespace
 
 MpiSession::MpiSession(int* argc, char*** argv) {
+  // OpenMPI's shared-memory transport copies messages over its eager size (the ghosts' motion:
+  // tens of kB a step) by a system call into the other process (CMA); through its shared segment
+  // the 14000-grain step on 2 ranks took 1.39 s against 1.49 s (docs/scaling.md). A user's own
+  // setting stays.
+  setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   int provided = 0;
   check(MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_FUNNELED) {
@@ -86,15 +92,19 @@ std::vector<std::byte> MpiComm::all_gather(std::span<const std::byte> mine) cons
   return all;
 }
 
-std::vector<std::vector<std::byte>> MpiComm::exchange(const std::vector<std::vector<std::byte>>& send) const {
+std::vector<std::vector<std::byte>> MpiComm::exchange(const std::vector<std::vector<std::byte>>& send,
+                                                      std::span<const std::size_t> expected) const {
   const auto n = static_cast<std::size_t>(size_);
-  if (send.size() != n)
-    throw std::logic_error("MPI: exchange needs one buffer per rank (" + std::to_string(n) + "), got " +
-                           std::to_string(send.size()));
+  if (send.size() != n || !(expected.empty() || expected.size() == n))
+    throw std::logic_error("MPI: exchange needs one buffer (and expected size) per rank (" + std::to_string(n) +
+                           "), got " + std::to_string(send.size()) + " (" + std::to_string(expected.size()) + ")");
   std::vector<int> send_counts(n), receive_counts(n), send_at, receive_at;
   for (std::size_t r = 0; r < n; ++r) send_counts[r] = count_of(send[r].size());
-  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
-        "MPI_Alltoall (counts)");
+  if (expected.empty())
+    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+          "MPI_Alltoall (counts)");
+  else
+    for (std::size_t r = 0; r < n; ++r) receive_counts[r] = count_of(expected[r]);
   std::vector<std::byte> out(offsets(send_counts, send_at)), in(offsets(receive_counts, receive_at));
   for (std::size_t r = 0; r < n; ++r)
     std::copy(send[r].begin(), send[r].end(), out.begin() + send_at[r]);

@@ -79,7 +79,7 @@ Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
     throw std::invalid_argument("force terms (pore water) run on one rank only so far");
   starts_ = split(whole, ranks.size());
   const double r_max = whole.grains.size() ? *std::max_element(whole.grains.radius.begin(), whole.grains.radius.end()) : 0.0;
-  reach_ = 2.0 * r_max + whole.skin;
+  reach_ = r_max + whole.skin;
 
   local_.box = whole.box;
   local_.material = whole.material;
@@ -120,7 +120,8 @@ void Domain::take_ghosts(Simulation& s) {
     if (r == me) continue;
     std::vector<GrainRecord> records;
     for (std::size_t i = owned_.begin; i < owned_.end; ++i) {
-      if (!(extents[r].distance2(s.grains.position[i]) <= reach_ * reach_)) continue;
+      const double reach = s.grains.radius[i] + reach_;
+      if (!(extents[r].distance2(s.grains.position[i]) <= reach * reach)) continue;
       records.push_back(record_of(s.grains, i, global_[i]));
       records.back().force = records.back().torque = Vec3{};  // a ghost's are never read
       sent[r].push_back(static_cast<std::int32_t>(i - owned_.begin));
@@ -157,20 +158,20 @@ void Domain::take_ghosts(Simulation& s) {
     for (std::int32_t& i : list) i += static_cast<std::int32_t>(owned_.begin);
 }
 
-void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs) {
+void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs, GrainRange kept) {
   const KernelLevel level = s.contacts().kernel_level();
   s.contacts() = Contacts{};  // no merge: the old list's indices are not these grains'
   s.contacts().use_kernel_level(level);
-  s.contacts().relist(s.grains, s.list_bounds(), s.skin, s.material, s.threaded_from);
+  s.contacts().relist(s.grains, s.list_bounds(), s.skin, s.material, s.threaded_from, kept);
   const std::unordered_set<std::int64_t> here(s.grains.id.begin(), s.grains.id.end());
-  std::vector<SpringRecord> kept;
+  std::vector<SpringRecord> held;
   for (const SpringRecord& r : springs)
-    if (here.count(r.id_i) && here.count(r.id_j)) kept.push_back(r);
-  s.contacts().restore(s.grains, kept);
+    if (here.count(r.id_i) && here.count(r.id_j)) held.push_back(r);
+  s.contacts().restore(s.grains, held);
 }
 
 void Domain::list_contacts(Simulation& s, const std::vector<SpringRecord>& springs) {
-  relist_with_springs(s, springs);
+  relist_with_springs(s, springs, owned_);
   s.contacts().count_pairs_of(owned_);
 }
 
@@ -190,7 +191,9 @@ bool Domain::exchange(Simulation& s, bool stale) {
     const auto bytes = as_bytes_of(motion);
     out[r].assign(bytes.begin(), bytes.end());
   }
-  const std::vector<std::vector<std::byte>> in = ranks_.exchange(out);
+  std::vector<std::size_t> expected(receive_.size());
+  for (std::size_t r = 0; r < receive_.size(); ++r) expected[r] = receive_[r].size() * sizeof(Motion);
+  const std::vector<std::vector<std::byte>> in = ranks_.exchange(out, expected);
   for (std::size_t r = 0; r < receive_.size(); ++r) {
     const std::vector<Motion> motion = values_of<Motion>(in[r]);
     if (motion.size() != receive_[r].size())

@@ -3,8 +3,9 @@
 // that order made of whole reduction blocks, balanced on the listed pairs: so a rank's own grains
 // sum their pairs, and the ranks' blocks their reductions, exactly as one process does, and a
 // run gives the same bits on any number of ranks. Each rank also holds ghost copies of the other
-// ranks' grains within reach of a pair with its own (two largest radii and the skin from their
-// bounding box), chosen anew at every relist and updated after every drift.
+// ranks' grains within reach of a pair with its own (their own radius, the largest radius and the
+// skin from their bounding box), chosen anew at every relist and updated after every drift; a
+// rank lists only the pairs with a grain of its own.
 #pragma once
 
 #include <cstdint>
@@ -17,9 +18,10 @@
 
 namespace quicksand {
 
-// A fresh contact list on the grains as they now stand, with the springs of the pairs it holds
-// (by grain ids; those naming a grain not held are dropped).
-void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs);
+// A fresh contact list on the grains as they now stand (the pairs with a grain in `kept`), with
+// the springs of the pairs it holds (by grain ids; those naming a grain not held are dropped).
+void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs,
+                         GrainRange kept = {0, static_cast<std::size_t>(-1)});
 
 class Domain final : public Halo {
  public:
@@ -52,7 +54,7 @@ class Domain final : public Halo {
 
   const Comm& ranks_;
   std::vector<std::size_t> starts_;
-  double reach_ = 0.0;  // m: two largest radii and the skin
+  double reach_ = 0.0;  // m: the largest radius and the skin (a ghost's own radius added)
   Simulation local_;
   std::vector<std::int64_t> global_;  // each local grain's global index
   GrainRange owned_;
