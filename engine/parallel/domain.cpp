@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 
 namespace quicksand {
 
@@ -163,10 +163,14 @@ void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs
   s.contacts() = Contacts{};  // no merge: the old list's indices are not these grains'
   s.contacts().use_kernel_level(level);
   s.contacts().relist(s.grains, s.list_bounds(), s.skin, s.material, s.threaded_from, kept);
-  const std::unordered_set<std::int64_t> here(s.grains.id.begin(), s.grains.id.end());
+  std::unordered_map<std::int64_t, std::size_t> here;
+  for (std::size_t i = 0; i < s.grains.size(); ++i) here.emplace(s.grains.id[i], i);
+  const auto is_kept = [&](std::size_t i) { return i >= kept.begin && i < kept.end; };
   std::vector<SpringRecord> held;
-  for (const SpringRecord& r : springs)
-    if (here.count(r.id_i) && here.count(r.id_j)) held.push_back(r);
+  for (const SpringRecord& r : springs) {
+    const auto a = here.find(r.id_i), b = here.find(r.id_j);
+    if (a != here.end() && b != here.end() && (is_kept(a->second) || is_kept(b->second))) held.push_back(r);
+  }
   s.contacts().restore(s.grains, held);
 }
 

@@ -19,7 +19,7 @@
 namespace quicksand {
 
 // A fresh contact list on the grains as they now stand (the pairs with a grain in `kept`), with
-// the springs of the pairs it holds (by grain ids; those naming a grain not held are dropped).
+// the springs of the pairs it holds (by grain ids; the others are dropped).
 void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs,
                          GrainRange kept = {0, static_cast<std::size_t>(-1)});
 

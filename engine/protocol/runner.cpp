@@ -459,6 +459,11 @@ RunResult StageRun::run() {
   if (options_.progress) log_ << "\n";
   finish();
   write_run_json();
+  if (ranks_) {
+    // No rank reads the stage's files (a triaxial run's next stage starts from its checkpoint)
+    // before the first has written them, and a write that failed there ends the run on every rank.
+    if (ranks_->any(result_.outcome == RunOutcome::output_failed)) result_.outcome = RunOutcome::output_failed;
+  }
   return result_;
 }
 

@@ -211,6 +211,7 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
   stage.restart = sample;
   stage.outputs = options.outputs;
   const RunResult sheared = run_scene(stages.shear, stage, log);
+  if (options.ranks && options.ranks->rank() > 0) return sheared;  // the first rank writes the files
   nlohmann::json info = read_json(dir / "run.json");
   info["triaxial"] = describe_shear(*scene.triaxial, info);
   info["triaxial"]["compressed_sample"] = fs::absolute(sample).lexically_normal().string();

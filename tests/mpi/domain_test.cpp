@@ -119,6 +119,19 @@ TEST(Domain, DryPackingGivesTheBitsOfOneProcess) {
   omp_set_num_threads(1);
 }
 
+// A domain started from a state with history (a continuation, a triaxial run's shear): the
+// springs go to the ranks whose pairs hold them.
+TEST(Domain, StartsFromAStateWithSprings) {
+  Simulation one = packing();
+  for (int k = 0; k < 300; ++k) one.advance();
+  ASSERT_GT(one.contacts().records(one.grains).size(), 1000u);
+  one.relist();  // as the run loop's state is when it starts its ranks: the next relists fall alike
+  Domain domain(one, world());
+  expect_same_state(one, domain, "started at step 300");
+  step_both(one, domain, 300);
+  expect_same_state(one, domain, "300 steps on");
+}
+
 // The grains as a gas at 10 m/s (the packing spread to twice its size, a solid fraction of 0.08):
 // in 1500 steps each travels several radii, through the other ranks' regions, so that every relist
 // hands the ghosts over anew.

@@ -4,7 +4,8 @@
 usage: run_ranks_test.py QUICKSAND MPIEXEC WORKDIR
 
 A dry scene (tests/data/ranks_compress.toml) run by one process, then on 1, 2, 3 and 4 ranks:
-series.csv and grains.csv byte for byte the same, run.json naming the ranks. A continuation across
+series.csv and grains.csv byte for byte the same, run.json naming the ranks; a dry triaxial run
+(tests/data/ranks_triaxial.toml) on 2 ranks, both stages' files the same. A continuation across
 ranks: the run stopped by a signal to one rank of two (both stop at one step, the checkpoint
 whole, exit 130), continued on three, gives the same files. What the ranks do not do yet (pore
 water) is refused before a step, naming it. Prints
@@ -71,6 +72,14 @@ def main():
             timing = json.load(f)['timing']
         if timing.get('ranks') != ranks or timing.get('threads') != 1:
             fail(f'{ranks} ranks: run.json timing says ranks {timing.get("ranks")}, threads {timing.get("threads")}')
+
+    # A dry triaxial run (affine compression to rest, constant-volume shear): both stages' files.
+    triaxial = os.path.join(DATA, 'ranks_triaxial.toml')
+    run(command(quicksand, mpiexec, 0, triaxial, '-o', os.path.join(work, 'triaxial_one')), 0)
+    run(command(quicksand, mpiexec, 2, triaxial, '-o', os.path.join(work, 'triaxial_ranks')), 0)
+    for stage in ('compression', ''):
+        same_files(os.path.join(work, 'triaxial_one', stage), os.path.join(work, 'triaxial_ranks', stage),
+                   'the triaxial run on 2 ranks' + (', its compression' if stage else ', its shear'))
 
     # Stopped by SIGINT to one rank of two after its first checkpoint, continued on three.
     out = os.path.join(work, 'continued')
