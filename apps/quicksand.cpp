@@ -228,13 +228,8 @@ int measure_command(const std::string& checkpoint) {
 
 int main(int argc, char** argv) {
 #ifdef QUICKSAND_HAS_MPI
-  std::optional<quicksand::MpiSession> mpi;
-  std::optional<quicksand::MpiComm> world;
-  if (quicksand::launched_ranks() > 1) {
-    mpi.emplace(&argc, &argv);
-    world.emplace();
-  }
-  const quicksand::Comm* ranks = world ? &*world : nullptr;
+  const quicksand::LaunchedRanks launched(&argc, &argv);
+  const quicksand::Comm* ranks = launched.comm();
 #else
   // Without MPI the launcher's copies would each run the whole scene into one directory.
   const quicksand::Comm* ranks = nullptr;

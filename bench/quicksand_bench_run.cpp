@@ -27,12 +27,8 @@
 
 int main(int argc, char** argv) {
 #ifdef QUICKSAND_HAS_MPI
-  std::optional<quicksand::MpiSession> mpi;
-  std::optional<quicksand::MpiComm> world;
-  if (quicksand::launched_ranks() > 1) {
-    mpi.emplace(&argc, &argv);
-    world.emplace();
-  }
+  const quicksand::LaunchedRanks launched(&argc, &argv);
+  const quicksand::Comm* world = launched.comm();
 #else
   if (quicksand::launched_ranks() > 1) {
     std::cerr << "quicksand_bench_run: started on several ranks, but this build has no MPI\n";

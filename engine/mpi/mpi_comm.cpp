@@ -58,6 +58,12 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
+LaunchedRanks::LaunchedRanks(int* argc, char*** argv) {
+  if (launched_ranks() <= 1) return;
+  session_.emplace(argc, argv);
+  world_.emplace();
+}
+
 MpiComm::MpiComm() {
   check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
   check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");

@@ -3,6 +3,8 @@
 // master thread of an OpenMP team calls it (Simulation's halo exchange).
 #pragma once
 
+#include <optional>
+
 #include "engine/core/comm.hpp"
 
 namespace quicksand {
@@ -29,6 +31,18 @@ class MpiComm final : public Comm {
 
  private:
   int rank_ = 0, size_ = 1;
+};
+
+// MPI for a program a launcher may have started as one of several ranks (launched_ranks): started,
+// and its world's Comm made, only then, so that a program run alone needs no MPI runtime.
+class LaunchedRanks {
+ public:
+  LaunchedRanks(int* argc, char*** argv);
+  const Comm* comm() const { return world_ ? &*world_ : nullptr; }  // null: one process
+
+ private:
+  std::optional<MpiSession> session_;
+  std::optional<MpiComm> world_;
 };
 
 }  // namespace quicksand
