@@ -345,6 +345,13 @@ int main(int argc, char** argv) {
     err << "quicksand: checkpoint error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    if (ranks && ranks->size() > 1) {
+      // Not an error every rank met alike at set-up (those are above): the other ranks would wait
+      // for this one in a step's collectives, so it ends the job; the last checkpoint stays.
+      std::cerr << "quicksand: error on rank " << ranks->rank() << " of " << ranks->size() << ": " << e.what()
+                << "\n";
+      ranks->abort(1);
+    }
     err << "quicksand: error: " << e.what() << "\n";
     return 1;
   }

@@ -24,6 +24,9 @@ class Comm {
   virtual std::int64_t sum(std::int64_t mine) const = 0;
   // Every rank's bytes, concatenated in rank order, on every rank.
   virtual std::vector<std::byte> all_gather(std::span<const std::byte> mine) const = 0;
+  // Ends every rank's process with `code`: for an error one rank met alone, which would leave the
+  // others waiting in a collective.
+  [[noreturn]] virtual void abort(int code) const = 0;
   // send[r] goes to rank r; returns what each rank sent to this one (by rank). `expected`, when
   // given, holds those sizes in bytes (known to both sides: the ghosts' motion), which saves
   // telling them.

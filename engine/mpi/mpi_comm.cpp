@@ -87,6 +87,11 @@ std::int64_t MpiComm::sum(std::int64_t mine) const {
   return out;
 }
 
+void MpiComm::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; this keeps [[noreturn]] true if it did
+}
+
 std::vector<std::byte> MpiComm::all_gather(std::span<const std::byte> mine) const {
   const int count = count_of(mine.size());
   std::vector<int> counts(static_cast<std::size_t>(size_)), displacements;

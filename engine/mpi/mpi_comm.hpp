@@ -26,6 +26,7 @@ class MpiComm final : public Comm {
   double max(double mine) const override;
   std::int64_t sum(std::int64_t mine) const override;
   std::vector<std::byte> all_gather(std::span<const std::byte> mine) const override;
+  [[noreturn]] void abort(int code) const override;
   std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>& send,
                                                std::span<const std::size_t> expected) const override;
 
