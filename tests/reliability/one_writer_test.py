@@ -49,6 +49,9 @@ def refused_while_running(quicksand, scene, work, reference, problems):
     if not locked_by(first, busy, problems):
         finish(first)
         return
+    # Held stopped while the others try: a run of a few seconds could end before they start on a
+    # loaded machine (seen in CI beside a build), and a stopped process keeps its lock.
+    first.send_signal(signal.SIGSTOP)
     for flags in ([], ["--overwrite"]):
         rc, text = finish(start(quicksand, scene, busy, *flags))
         expected = f"{busy} is being written by another quicksand process (pid {first.pid})"
@@ -56,6 +59,7 @@ def refused_while_running(quicksand, scene, work, reference, problems):
             problems.append(f"a second run {flags} into {busy}: rc {rc}, expected 2 with '{expected}':\n{text}")
     if first.poll() is not None:
         problems.append("the first run ended before the second ones were refused: the test proved nothing")
+    first.send_signal(signal.SIGCONT)
     rc, text = finish(first)
     if rc != 0:
         problems.append(f"the first run: rc {rc}\n{text}")
