@@ -27,9 +27,9 @@ class RunDirectoryLock {
 };
 
 // A triaxial scene by its two stages (run_triaxial; `from`: shear that run's compressed sample),
-// any other by run_scene, with options.out_dir locked for the whole run: a second writer (another
-// shell, a --restart or --overwrite of a run still going, the copies `mpirun -np K` starts) is
-// refused before it touches a file. `from` with a scene that is not triaxial: std::invalid_argument
+// any other by run_scene, with options.out_dir locked for the whole run (by the first rank of a
+// distributed one): a second writer (another shell, a --restart or --overwrite of a run still
+// going, two copies started at once) is refused before it touches a file. `from` with a scene that is not triaxial: std::invalid_argument
 // (the callers refuse it first, naming their own option).
 RunResult run(const Scene& scene, const RunOptions& options,
               const std::optional<std::filesystem::path>& from, std::ostream& log);

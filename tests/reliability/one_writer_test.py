@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One writer per run directory (docs/reliability.md): while a run writes DIR, a second
-`quicksand run ... -o DIR` (plain, with --overwrite, or started at the same moment as the first, as
-`mpirun -np 2` starts two copies of this one-process build) exits 2 naming DIR and the holder's
+`quicksand run ... -o DIR` (plain, with --overwrite, or started at the same moment as the first)
+exits 2 naming DIR and the holder's
 pid, and touches none of its files: the first run's two stages equal an undisturbed run's byte for
 byte. A run that ended, or was killed (SIGKILL), leaves no lock behind: the directory takes the
 next run at once.
