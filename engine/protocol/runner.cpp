@@ -42,14 +42,15 @@ void on_every_rank(const Comm* ranks, const std::function<void()>& set_up) {
     if (failure) std::rethrow_exception(failure);
     return;
   }
-  // Every rank's message, the first rank's that failed said by the others.
-  const std::vector<int> failed = all_gather(*ranks, std::vector<int>{failure ? 1 : 0});
+  // Every rank's message (-1 long: it did not fail), the first rank's that failed said by the others.
   const std::vector<char> text = all_gather(*ranks, std::vector<char>(message.begin(), message.end()));
-  const std::vector<int> lengths = all_gather(*ranks, std::vector<int>{static_cast<int>(message.size())});
+  const std::vector<int> lengths = all_gather(*ranks, std::vector<int>{failure ? static_cast<int>(message.size()) : -1});
   if (failure) std::rethrow_exception(failure);
   std::size_t at = 0;
   int first = 0;
-  while (!failed[first]) at += static_cast<std::size_t>(lengths[first++]);
+  for (; lengths[first] < 0; ++first) {
+  }
+  for (int r = 0; r < first; ++r) at += static_cast<std::size_t>(std::max(lengths[r], 0));
   throw DistributedRunError("rank " + std::to_string(first) + " of " + std::to_string(ranks->size()) +
                             " stopped: " + std::string(text.begin() + static_cast<std::ptrdiff_t>(at),
                                                        text.begin() + static_cast<std::ptrdiff_t>(at + lengths[first])));
@@ -452,8 +453,9 @@ RunResult StageRun::run() {
        << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
        << " s), " << stop_condition(scene_) << "\n";
   if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
-  if (!ended_at_checkpoint()) {
-    while (sim_.step - start() < scene_.steps && !output_failed() && step()) {
+  // step() stops the loop once a write has failed; before the first, the opening writes may have.
+  if (!ended_at_checkpoint() && !output_failed()) {
+    while (sim_.step - start() < scene_.steps && step()) {
     }
   }
   if (options_.progress) log_ << "\n";
