@@ -28,10 +28,39 @@ PoreWaterTerm::PoreWaterTerm(PoreWaterRecord record, const Grains& g, const Box&
   // The contacts' kernel level (QUICKSAND_KERNEL) sets the pore loops': the same bits either way.
   const KernelLevel level = default_kernel_level();
   constraint_.use_avx2(level == KernelLevel::x86_64_v3 || level == KernelLevel::x86_64_v4);
-  std::vector<Vec3> discarded(g.size());
-  constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
+  evaluate(g, box);
   inverted_at_build_ = record.inverted_at_build.value_or(constraint_.inverted_cells());
   initial_water_ = record.initial_water.value_or(constraint_.stored_water() + constraint_.drained_water());
+}
+
+PoreWaterTerm::PoreWaterTerm(const PoreWaterTerm& whole, pore::PoreConstraint share)
+    : constraint_(std::move(share)),
+      cells_per_part_(whole.cells_per_part_),
+      seed_(whole.seed_),
+      stiffness_over_mass_(whole.stiffness_over_mass_),
+      mesh_stiffness_over_mass_(whole.mesh_stiffness_over_mass_),
+      wall_cells_in_layer_(whole.wall_cells_in_layer_),
+      hydraulic_conductivity_(whole.hydraulic_conductivity_),
+      drained_walls_(whole.drained_walls_),
+      drain_pressure_(whole.drain_pressure_),
+      remesh_steps_(whole.remesh_steps_),
+      inverted_at_build_(whole.inverted_at_build_),
+      initial_water_(whole.initial_water_) {}
+
+std::unique_ptr<PoreWaterTerm> PoreWaterTerm::share(std::vector<std::int32_t> parts, std::size_t own_begin,
+                                                    std::size_t own_end, pore::PoreConstraint::PartGather gather) const {
+  return std::unique_ptr<PoreWaterTerm>(
+      new PoreWaterTerm(*this, constraint_.share(std::move(parts), own_begin, own_end, std::move(gather))));
+}
+
+void PoreWaterTerm::evaluate(const Grains& g, const Box& box) {
+  std::vector<Vec3> discarded(g.size());
+  constraint_.add_forces(g.position, box.volume(), discarded, kThreadedFrom);
+}
+
+void PoreWaterTerm::follow(const PoreWaterTerm& share, const Grains& g, const Box& box) {
+  constraint_.take_water(share.constraint_);
+  evaluate(g, box);
 }
 
 void PoreWaterTerm::add_forces(const Grains& g, Box& box, std::span<Vec3> force,
@@ -159,6 +188,10 @@ const PoreWaterTerm* find_pore_water(const Simulation& s) {
   for (const auto& term : s.force_terms)
     if (const auto* p = dynamic_cast<const PoreWaterTerm*>(term.get())) return p;
   return nullptr;
+}
+
+PoreWaterTerm* find_pore_water(Simulation& s) {
+  return const_cast<PoreWaterTerm*>(find_pore_water(std::as_const(s)));
 }
 
 PoreMeasures pore_measures(const Simulation& s) {

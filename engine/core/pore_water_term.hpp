@@ -120,6 +120,17 @@ class PoreWaterTerm final : public ForceTerm {
   std::size_t remeshes() const { return remesh_steps_.size(); }
   double initial_water() const { return initial_water_; }
 
+  // This rank's share of the term (engine/parallel/domain.hpp; pore::PoreConstraint::share): the
+  // same settings, bound and history; relocate_share() before its first add_forces.
+  std::unique_ptr<PoreWaterTerm> share(std::vector<std::int32_t> parts, std::size_t own_begin, std::size_t own_end,
+                                       pore::PoreConstraint::PartGather gather) const;
+  void relocate_share(std::span<const std::int64_t> global_of_local, std::pair<std::size_t, std::size_t> own) {
+    constraint_.relocate(global_of_local, own);
+  }
+  // The whole sample's term after the ranks' steps: the share's water, the volumes and pressures at g
+  // (the same bits as the ranks': the same sums of the same positions).
+  void follow(const PoreWaterTerm& share, const Grains& g, const Box& box);
+
   const char* name() const override { return "pore_water"; }
   // The grains' pore forces, and the boundary layer's push u_L A on every wall: a static push, so
   // the servo balances it with the contacts' elastic part (the walls' stress is the total stress).
@@ -142,6 +153,9 @@ class PoreWaterTerm final : public ForceTerm {
   PoreWaterRecord record() const;
 
  private:
+  PoreWaterTerm(const PoreWaterTerm& whole, pore::PoreConstraint share);
+  void evaluate(const Grains& g, const Box& box);  // the state at g, its forces discarded
+
   pore::PoreConstraint constraint_;
   double cells_per_part_;
   int seed_;
@@ -158,6 +172,7 @@ class PoreWaterTerm final : public ForceTerm {
 
 // The simulation's pore-water term, or null for a dry run.
 const PoreWaterTerm* find_pore_water(const Simulation& s);
+PoreWaterTerm* find_pore_water(Simulation& s);
 
 // The pore-water measures of docs/physics.md section 4 after the last force evaluation; all zero for a
 // dry run (series.csv has no blanks).

@@ -227,8 +227,6 @@ ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
 // the same in every pass), the pairs relisted between them when a grain has left its skin.
 std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map) {
   const std::size_t n = grains.size();
-  if (halo && !force_terms.empty())
-    throw std::logic_error("simulation: a distributed step has no force terms yet");
   const GrainRange owned_grains = owned();
   const std::size_t own = owned_grains.end - owned_grains.begin;
   ForcePass pass(*this, dt, dt);

@@ -75,8 +75,9 @@ struct Extent {
 }  // namespace
 
 Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
-  if (!whole.force_terms.empty())
-    throw std::invalid_argument("force terms (pore water) run on one rank only so far");
+  const PoreWaterTerm* water = find_pore_water(whole);
+  if (whole.force_terms.size() > (water ? 1u : 0u))
+    throw std::invalid_argument("force terms other than the pore water run on one rank only");
   starts_ = split(whole, ranks.size());
   const double r_max = whole.grains.size() ? *std::max_element(whole.grains.radius.begin(), whole.grains.radius.end()) : 0.0;
   reach_ = r_max + whole.skin;
@@ -99,8 +100,63 @@ Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
     global_.push_back(static_cast<std::int64_t>(i));
   }
   owned_ = {0, local_.grains.size()};
+  if (water) share_pore_water(*water);
   take_ghosts(local_);
+  if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
   list_contacts(local_, whole.contacts().records(whole.grains));
+}
+
+// A part goes to the rank owning its lowest grain. The share reads grains of other ranks (its
+// parts' corners, its faces' other corners): those ranks learn which, and send them as ghosts.
+void Domain::share_pore_water(const PoreWaterTerm& whole) {
+  const pore::PoreMesh& mesh = whole.constraint().mesh();
+  const auto rank_of = [&](std::int64_t g) {
+    return static_cast<int>(std::upper_bound(starts_.begin(), starts_.end(), static_cast<std::size_t>(g)) - starts_.begin()) - 1;
+  };
+  std::vector<std::int32_t> lowest(static_cast<std::size_t>(mesh.n_parts), std::numeric_limits<std::int32_t>::max());
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c)
+    for (const std::int32_t g : mesh.cells[c]) lowest[mesh.part[c]] = std::min(lowest[mesh.part[c]], g);
+  const int ranks = ranks_.size(), me = ranks_.rank();
+  for (int r = 0; r < ranks; ++r)
+    for (std::int32_t p = 0; p < mesh.n_parts; ++p)
+      if (rank_of(lowest[p]) == r) {
+        parts_by_rank_.push_back(p);
+        if (r == me) my_parts_.push_back(p);
+      }
+  const auto first = starts_[me], last = starts_[me + 1];
+  std::unique_ptr<PoreWaterTerm> share = whole.share(my_parts_, first, last, [this](std::span<double> v, std::span<double> u) {
+    gather_parts(v, u);
+  });
+
+  std::vector<std::vector<std::int32_t>> needed(static_cast<std::size_t>(ranks));
+  for (const std::int32_t g : share->constraint().grains_read())
+    if (static_cast<std::size_t>(g) < first || static_cast<std::size_t>(g) >= last) needed[rank_of(g)].push_back(g);
+  std::vector<std::vector<std::byte>> out(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) {
+    const auto bytes = as_bytes_of(needed[r]);
+    out[r].assign(bytes.begin(), bytes.end());
+  }
+  const std::vector<std::vector<std::byte>> in = ranks_.exchange(out);
+  wanted_.assign(static_cast<std::size_t>(ranks), std::vector<char>(last - first, 0));
+  for (int r = 0; r < ranks; ++r)
+    for (const std::int32_t g : values_of<std::int32_t>(in[r])) wanted_[r][static_cast<std::size_t>(g) - first] = 1;
+  pore_ = share.get();
+  local_.force_terms.push_back(std::move(share));
+}
+
+// Each rank's parts' volumes and pressures, in rank order, into every rank's.
+void Domain::gather_parts(std::span<double> volume, std::span<double> pressure) const {
+  std::vector<double> mine;
+  mine.reserve(2 * my_parts_.size());
+  for (const std::int32_t p : my_parts_) mine.insert(mine.end(), {volume[p], pressure[p]});
+  const std::vector<double> all = all_gather(ranks_, mine);
+  if (all.size() != 2 * parts_by_rank_.size())
+    throw std::logic_error("domain: the ranks sent " + std::to_string(all.size() / 2) + " parts' volumes, expected " +
+                           std::to_string(parts_by_rank_.size()));
+  for (std::size_t k = 0; k < parts_by_rank_.size(); ++k) {
+    volume[parts_by_rank_[k]] = all[2 * k];
+    pressure[parts_by_rank_[k]] = all[2 * k + 1];
+  }
 }
 
 // This rank's own grains stay; each other rank sends those of its own within reach_ of this
@@ -121,7 +177,7 @@ void Domain::take_ghosts(Simulation& s) {
     std::vector<GrainRecord> records;
     for (std::size_t i = owned_.begin; i < owned_.end; ++i) {
       const double reach = s.grains.radius[i] + reach_;
-      if (!(extents[r].distance2(s.grains.position[i]) <= reach * reach)) continue;
+      if (!(extents[r].distance2(s.grains.position[i]) <= reach * reach) && !wanted(r, i - owned_.begin)) continue;
       records.push_back(record_of(s.grains, i, global_[i]));
       records.back().force = records.back().torque = Vec3{};  // a ghost's are never read
       sent[r].push_back(static_cast<std::int32_t>(i - owned_.begin));
@@ -182,6 +238,7 @@ void Domain::list_contacts(Simulation& s, const std::vector<SpringRecord>& sprin
 void Domain::relist(Simulation& s) {
   const std::vector<SpringRecord> springs = s.contacts().records(s.grains);
   take_ghosts(s);
+  if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
   list_contacts(s, springs);
 }
 

@@ -6,14 +6,21 @@
 // ranks' grains within reach of a pair with its own (their own radius, the largest radius and the
 // skin from their bounding box), chosen anew at every relist and updated after every drift; a
 // rank lists only the pairs with a grain of its own.
+//
+// With pore water each rank sums the volumes of the parts whose lowest grain it owns and evaluates
+// the faces at its own grains, from its share of the term (pore::PoreConstraint::share), holding
+// the grains those read as ghosts too; every step the ranks gather the parts' volumes and
+// pressures (every rank then holds all of them, and steps a drained network alike).
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/core/comm.hpp"
 #include "engine/core/contacts.hpp"
 #include "engine/core/halo.hpp"
+#include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace quicksand {
@@ -26,7 +33,7 @@ void relist_with_springs(Simulation& s, const std::vector<SpringRecord>& springs
 class Domain final : public Halo {
  public:
   // `whole`: the whole sample prepared (sorted, listed, its forces evaluated), alike on every rank;
-  // std::invalid_argument for what a distributed step does not do yet (force terms: pore water).
+  // std::invalid_argument for what a distributed step does not do (a force term but pore water).
   Domain(const Simulation& whole, const Comm& ranks);
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
@@ -37,6 +44,8 @@ class Domain final : public Halo {
   // The global index where each rank's grains start, and the end (size ranks + 1).
   const std::vector<std::size_t>& starts() const { return starts_; }
   std::size_t ghosts() const { return local_.grains.size() - (owned_.end - owned_.begin); }
+  // The local simulation's share of the pore water (null: a dry run).
+  const PoreWaterTerm* pore_water() const { return pore_; }
 
   // Collectives: the whole sample's grains in global order, and its springs (every pair with
   // history once, as Contacts::records gives them, ordered by the pair's global indices).
@@ -49,6 +58,9 @@ class Domain final : public Halo {
   void relist(Simulation& s) override;
 
  private:
+  void share_pore_water(const PoreWaterTerm& whole);
+  void gather_parts(std::span<double> volume, std::span<double> pressure) const;
+  bool wanted(int rank, std::size_t own) const { return !wanted_.empty() && wanted_[rank][own]; }
   void take_ghosts(Simulation& s);
   void list_contacts(Simulation& s, const std::vector<SpringRecord>& springs);
 
@@ -60,6 +72,11 @@ class Domain final : public Halo {
   GrainRange owned_;
   // Per rank: the local indices of this rank's grains it holds as ghosts, and of the ghosts it owns.
   std::vector<std::vector<std::int32_t>> send_, receive_;
+  // Pore water: the local term, this rank's parts and every rank's in rank order (the order of
+  // the gather), and per rank which of this rank's grains (from its first) its share reads.
+  PoreWaterTerm* pore_ = nullptr;
+  std::vector<std::int32_t> my_parts_, parts_by_rank_;
+  std::vector<std::vector<char>> wanted_;
 };
 
 }  // namespace quicksand

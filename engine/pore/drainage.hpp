@@ -74,6 +74,8 @@ class Drainage {
   const FlowNetwork& network() const { return network_; }
   // Each part's net inflow over the last step (m^3/s; the outlets' outflow included).
   std::span<const double> inflow() const { return inflow_; }
+  // Another's last inflows, for a copy that did not step (a distributed run's whole state).
+  void take_inflow(std::span<const double> inflow) { inflow_.assign(inflow.begin(), inflow.end()); }
 
  private:
   struct System;  // the step's linear system and its solvers (drainage.cpp: Eigen stays there)

@@ -35,9 +35,9 @@ std::vector<double> part_reference_volumes(const PoreMesh& mesh) {
   return v0;
 }
 
-// Thread t's share of n items: contiguous, in order. Every loop of add_forces computes each item
+// Thread t's slice of n items: contiguous, in order. Every loop of add_forces computes each item
 // from the inputs alone, so how the items are shared changes no bit.
-std::pair<std::ptrdiff_t, std::ptrdiff_t> share(std::ptrdiff_t n, int t, int threads) {
+std::pair<std::ptrdiff_t, std::ptrdiff_t> slice(std::ptrdiff_t n, int t, int threads) {
   return {n * t / threads, n * (t + 1) / threads};
 }
 
@@ -283,6 +283,8 @@ PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains,
     ++part_begin_[mesh_.part[c] + 1];
   }
   std::partial_sum(part_begin_.begin(), part_begin_.end(), part_begin_.begin());
+  parts_.resize(n_parts);
+  std::iota(parts_.begin(), parts_.end(), 0);
   v0_part_ = part_reference_volumes(mesh_);
   v_part_ = v0_part_;
   u_part_.assign(n_parts + 1, 0.0);
@@ -290,25 +292,109 @@ PoreConstraint::PoreConstraint(PoreMesh mesh, double kw, std::size_t n_grains,
 
   faces_ = boundary_faces(mesh_, order);
   face_force_.assign(faces_.size() + 1, Padded{});
-  grain_sum_.assign(n_grains, Padded{});
+  list_grain_faces(n_grains, 0, n_grains);
+  avx2_ = avx2_runnable();
+}
 
-  std::vector<std::int32_t> count(n_grains, 0);
-  for (const Face& f : faces_) {
-    ++count[f.a];
-    ++count[f.b];
-    ++count[f.c];
-  }
-  grain_begin_.assign(n_grains + 1, 0);
-  for (std::size_t g = 0; g < n_grains; ++g)
+void PoreConstraint::list_grain_faces(std::size_t n, std::size_t first, std::size_t last) {
+  const auto listed = [&](std::int32_t g) { return static_cast<std::size_t>(g) >= first && static_cast<std::size_t>(g) < last; };
+  std::vector<std::int32_t> count(n, 0);
+  for (const Face& f : faces_)
+    for (const std::int32_t g : {f.a, f.b, f.c})
+      if (listed(g)) ++count[g];
+  grain_begin_.assign(n + 1, 0);
+  for (std::size_t g = 0; g < n; ++g)
     grain_begin_[g + 1] = grain_begin_[g] + (count[g] + 1) / 2 * 2;  // even: add_forces takes pairs
   const auto pad = static_cast<std::int32_t>(faces_.size());
   grain_faces_.assign(static_cast<std::size_t>(grain_begin_.back()), pad);
   std::vector<std::int32_t> fill(grain_begin_.begin(), grain_begin_.end() - 1);
-  for (std::size_t f = 0; f < faces_.size(); ++f) {
+  for (std::size_t f = 0; f < faces_.size(); ++f)
     for (const std::int32_t g : {faces_[f].a, faces_[f].b, faces_[f].c})
-      grain_faces_[fill[g]++] = static_cast<std::int32_t>(f);
+      if (listed(g)) grain_faces_[fill[g]++] = static_cast<std::int32_t>(f);
+  grain_sum_.assign(n, Padded{});
+}
+
+PoreConstraint PoreConstraint::share(std::vector<std::int32_t> parts, std::size_t own_begin, std::size_t own_end,
+                                     PartGather gather) const {
+  if (share_) throw std::logic_error("pore constraint: a share of a share");
+  PoreConstraint s(mesh_, kw_, n_grains_, layer_v0_);
+  if (drainage_) {
+    s.drain(drainage_->network(), water_, drained_);
+    s.drainage_->take_inflow(drainage_->inflow());
   }
-  avx2_ = avx2_runnable();
+  s.avx2_ = avx2_;
+  s.v_part_ = v_part_;
+  s.u_part_ = u_part_;
+  s.layer_v_ = layer_v_;
+  std::vector<Cell> cells;
+  std::vector<double> volumes;
+  std::vector<std::int32_t> begin{0};
+  std::int32_t previous = -1;
+  for (const std::int32_t p : parts) {
+    if (p <= previous || p >= mesh_.n_parts)
+      throw std::invalid_argument("pore constraint: a share's parts must be ascending parts of the mesh");
+    for (std::int32_t i = part_begin_[p]; i < part_begin_[p + 1]; ++i) {
+      cells.push_back(cells_[i]);
+      volumes.push_back(cell_volume_[i]);
+    }
+    begin.push_back(static_cast<std::int32_t>(cells.size()));
+    previous = p;
+  }
+  const auto own = [&](std::int32_t g) { return static_cast<std::size_t>(g) >= own_begin && static_cast<std::size_t>(g) < own_end; };
+  std::vector<Face> faces;
+  for (const Face& f : faces_)
+    if (own(f.a) || own(f.b) || own(f.c)) faces.push_back(f);
+  s.parts_ = std::move(parts);
+  s.cells_ = cells;
+  s.cell_volume_ = std::move(volumes);
+  s.part_begin_ = std::move(begin);
+  s.slot_of_cell_.clear();
+  s.faces_ = faces;
+  s.face_force_.assign(faces.size() + 1, Padded{});
+  s.share_ = std::make_unique<Share>(
+      Share{std::move(cells), std::move(faces), n_grains_, std::move(gather)});
+  s.list_grain_faces(0, 0, 0);  // relocate() lists them
+  s.n_grains_ = 0;
+  return s;
+}
+
+std::vector<std::int32_t> PoreConstraint::grains_read() const {
+  if (!share_) throw std::logic_error("pore constraint: grains_read() of the whole constraint");
+  std::vector<std::int32_t> grains;
+  for (const Cell& c : share_->cells) grains.insert(grains.end(), c.begin(), c.end());
+  for (const Face& f : share_->faces) grains.insert(grains.end(), {f.a, f.b, f.c});
+  std::sort(grains.begin(), grains.end());
+  grains.erase(std::unique(grains.begin(), grains.end()), grains.end());
+  return grains;
+}
+
+void PoreConstraint::relocate(std::span<const std::int64_t> global_of_local, std::pair<std::size_t, std::size_t> own) {
+  if (!share_) throw std::logic_error("pore constraint: relocate() of the whole constraint");
+  std::vector<std::int32_t> local(share_->whole_grains, -1);
+  for (std::size_t i = 0; i < global_of_local.size(); ++i) {
+    const std::int64_t g = global_of_local[i];
+    if (g >= 0 && static_cast<std::size_t>(g) < local.size()) local[static_cast<std::size_t>(g)] = static_cast<std::int32_t>(i);
+  }
+  const auto at = [&](std::int32_t g) {
+    if (local[static_cast<std::size_t>(g)] < 0)
+      throw std::invalid_argument("pore constraint: the rank does not hold grain " + std::to_string(g) + ", which its share reads");
+    return local[static_cast<std::size_t>(g)];
+  };
+  for (std::size_t i = 0; i < cells_.size(); ++i)
+    for (int k = 0; k < 4; ++k) cells_[i][k] = at(share_->cells[i][k]);
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const Face& face = share_->faces[f];
+    faces_[f] = {at(face.a), at(face.b), at(face.c), face.inside, face.outside};
+  }
+  n_grains_ = global_of_local.size();
+  list_grain_faces(n_grains_, own.first, own.second);
+}
+
+void PoreConstraint::take_water(const PoreConstraint& share) {
+  if (!drainage_) return;
+  water_ = share.water_;
+  drained_ = share.drained_;
+  drainage_->take_inflow(share.drainage_->inflow());
 }
 
 bool PoreConstraint::avx2_runnable() {
@@ -407,45 +493,57 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volu
   check_size("forces", forces.size(), n_grains_);
   const Vec3* x = positions.data();
   const auto n_cells = static_cast<std::ptrdiff_t>(cells_.size());
-  const auto n_parts = static_cast<std::ptrdiff_t>(mesh_.n_parts);
-  const auto n_faces = static_cast<std::ptrdiff_t>(faces_.size());
+  const auto n_parts = static_cast<std::ptrdiff_t>(parts_.size());
   const auto n_grains = static_cast<std::ptrdiff_t>(n_grains_);
   const Kernel::Loops loops = Kernel::at(avx2_);
+  const bool threaded = n_grains > static_cast<std::ptrdiff_t>(threaded_from);
   // Each loop writes only its own entries, each sum runs in a fixed order: no atomics and no
-  // reduction whose result depends on the number of threads.
-#pragma omp parallel if (n_grains > static_cast <std::ptrdiff_t>(threaded_from))
+  // reduction whose result depends on the number of threads. A share learns the other parts'
+  // volumes between two teams (the ranks' collective runs on one thread).
+#pragma omp parallel if (threaded)
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    const auto [first_cell, last_cell] = share(n_cells, t, threads);
+    const auto [first_cell, last_cell] = slice(n_cells, t, threads);
     loops.volumes(*this, x, first_cell, last_cell);
 #pragma omp barrier
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t p = 0; p < n_parts; ++p) {
-      const double volume = std::accumulate(cell_volume_.begin() + part_begin_[p],
-                                            cell_volume_.begin() + part_begin_[p + 1], 0.0);
+    for (std::ptrdiff_t i = 0; i < n_parts; ++i) {
+      const std::int32_t p = parts_[i];
+      const double volume = std::accumulate(cell_volume_.begin() + part_begin_[i],
+                                            cell_volume_.begin() + part_begin_[i + 1], 0.0);
       v_part_[p] = volume;
       if (!drainage_) u_part_[p] = -kw_ * (volume - v0_part_[p]) / v0_part_[p];
     }
-    // The layer's volume sums the parts' in part order, as boundary_layer_volume sums the V0_P.
-    if (layer_v0_ || drainage_) {
+    if (!share_) add_face_forces(x, box_volume, forces.data(), dt);
+  }
+  if (!share_) return;
+  share_->gather(std::span(v_part_), std::span(u_part_).first(v_part_.size()));
+#pragma omp parallel if (threaded)
+  add_face_forces(x, box_volume, forces.data(), dt);
+}
+
+void PoreConstraint::add_face_forces(const Vec3* x, double box_volume, Vec3* forces, double dt) {
+  const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+  // The layer's volume sums the parts' in part order, as boundary_layer_volume sums the V0_P.
+  if (layer_v0_ || drainage_) {
 #pragma omp single
-      {
-        if (layer_v0_) {
-          layer_v_ = box_volume - std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
-          if (!drainage_) u_part_[n_parts] = -kw_ * (layer_v_ - *layer_v0_) / *layer_v0_;
-        }
-        if (drainage_) drained_pressures(dt);
+    {
+      if (layer_v0_) {
+        layer_v_ = box_volume - std::accumulate(v_part_.begin(), v_part_.end(), 0.0);
+        if (!drainage_) u_part_[mesh_.n_parts] = -kw_ * (layer_v_ - *layer_v0_) / *layer_v0_;
       }
+      if (drainage_) drained_pressures(dt);
     }
-    if (threads == 1) {
-      loops.scatter(*this, x, forces.data());
-    } else {
-      const auto [first_face, last_face] = share(n_faces, t, threads);
-      loops.face_forces(*this, x, first_face, last_face);
+  }
+  const Kernel::Loops loops = Kernel::at(avx2_);
+  if (threads == 1) {
+    loops.scatter(*this, x, forces);
+  } else {
+    const auto [first_face, last_face] = slice(static_cast<std::ptrdiff_t>(faces_.size()), t, threads);
+    loops.face_forces(*this, x, first_face, last_face);
 #pragma omp barrier
-      const auto [first_grain, last_grain] = share(n_grains, t, threads);
-      loops.gather(*this, forces.data(), first_grain, last_grain);
-    }
+    const auto [first_grain, last_grain] = slice(static_cast<std::ptrdiff_t>(n_grains_), t, threads);
+    loops.gather(*this, forces, first_grain, last_grain);
   }
 }
 

@@ -11,9 +11,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "engine/pore/drainage.hpp"
@@ -58,6 +60,26 @@ class PoreConstraint {
   void use_avx2(bool on);
   bool uses_avx2() const { return avx2_; }
 
+  // A rank's share of the constraint (engine/parallel/domain.hpp): a copy in this state that sums
+  // the volumes of `parts` only (their cells in the order this one sums them) and adds the forces on
+  // the grains [own_begin, own_end) (this constraint's indices) only, from their faces in the order
+  // this one adds them, so each of those is bitwise this one's. Between the two, `gather` gives it
+  // every part's V_P and u_P (undrained: u_P of its own parts is set; the others' come from their
+  // ranks); with drainage every share steps the whole network alike. Before its first add_forces,
+  // relocate() gives it the rank's grain indices.
+  using PartGather = std::function<void(std::span<double> volume, std::span<double> pressure)>;
+  PoreConstraint share(std::vector<std::int32_t> parts, std::size_t own_begin, std::size_t own_end,
+                       PartGather gather) const;
+  // A share's grains, ascending in this constraint's indices: its cells' corners and its faces'.
+  std::vector<std::int32_t> grains_read() const;
+  // A share's grains as the rank holds them now: global_of_local[i] is the index the whole
+  // constraint knows local grain i by; its own grains are the local [own.first, own.second).
+  // std::invalid_argument when one it reads is not held.
+  void relocate(std::span<const std::int64_t> global_of_local, std::pair<std::size_t, std::size_t> own);
+  // The water a share has stored and drained (drainage only) and its last inflows, so that this
+  // whole constraint's next add_forces (dt = 0) describes the ranks' state.
+  void take_water(const PoreConstraint& share);
+
   // An upper bound on the largest omega^2 (1/s^2) of the pore stiffness K = sum_P Kw/V0_P g_P g_P^T
   // (g_P = dV_P/dx) on the grains' masses, for the stable time step; inv_mass = 0 for fixed grains.
   // With one grain free it is Kw |n|^2 / (36 V_P m) (docs/physics.md); a part's grains move together,
@@ -81,6 +103,7 @@ class PoreConstraint {
   double part_pressure(std::int32_t part) const { return u_part_[part]; }  // u_P, Pa
   double part_volume(std::int32_t part) const { return v_part_[part]; }    // V_P, m^3
   double part_reference_volume(std::int32_t part) const { return v0_part_[part]; }
+  // A whole constraint's (a share has only its parts' cells).
   double cell_volume(std::size_t cell) const { return cell_volume_[slot_of_cell_[cell]]; }
   // The boundary layer's u_L (Pa), V_L and V0_L (m^3); u_L = 0 without a layer.
   double layer_pressure() const { return u_part_.back(); }
@@ -107,6 +130,11 @@ class PoreConstraint {
   void drained_pressures(double dt);
   double reference_volume(std::size_t p) const { return p < v0_part_.size() ? v0_part_[p] : *layer_v0_; }
   std::span<const std::int32_t> faces_of(std::size_t grain) const;  // ascending, no padding
+  // grain_begin_ and grain_faces_ for n grains, the faces of [first, last) listed (the others none).
+  void list_grain_faces(std::size_t n, std::size_t first, std::size_t last);
+  // add_forces after the volumes: the layer's and drained pressures (one thread), the face forces.
+  // Called by every thread of a team.
+  void add_face_forces(const Vec3* x, double box_volume, Vec3* forces, double dt);
 
   struct Kernel;  // add_forces' loops at each instruction-set level (pore_constraint.cpp)
 
@@ -124,9 +152,12 @@ class PoreConstraint {
   PoreMesh mesh_;
   double kw_;
   std::size_t n_grains_;
-  // Cells sorted by part (then mesh index), so each part's volume is one contiguous sum.
+  // The parts whose volumes it sums (every part, but in a share), their cells sorted by part (then
+  // mesh index), so each part's volume is one contiguous sum: parts_[i]'s cells are
+  // cells_[part_begin_[i], part_begin_[i + 1]).
+  std::vector<std::int32_t> parts_;
   std::vector<Cell> cells_;
-  std::vector<std::int32_t> slot_of_cell_;  // mesh cell -> position in cells_
+  std::vector<std::int32_t> slot_of_cell_;  // mesh cell -> position in cells_ (a whole constraint's)
   std::vector<std::int32_t> part_begin_;
   std::vector<double> cell_volume_;
   std::vector<double> v0_part_, v_part_, u_part_;  // u_part_ has a trailing u_L (0: no layer)
@@ -151,6 +182,15 @@ class PoreConstraint {
   // One thread's loop: each grain's sum of its faces' forces, zero between steps.
   std::vector<Padded> grain_sum_;
   bool avx2_ = false;
+  // A share's cells and faces in the whole constraint's grain indices (relocate() maps them to the
+  // rank's), how many grains that has, and how it learns the other parts' volumes and pressures.
+  struct Share {
+    std::vector<Cell> cells;
+    std::vector<Face> faces;
+    std::size_t whole_grains;
+    PartGather gather;
+  };
+  std::unique_ptr<Share> share_;  // null: the whole constraint
 };
 
 }  // namespace quicksand::pore

@@ -382,6 +382,7 @@ Simulation& StageRun::whole() {
   if (domain_ && !synced_) {
     sim_.grains = domain_->gather_grains();
     relist_with_springs(sim_, domain_->gather_springs());
+    if (PoreWaterTerm* water = find_pore_water(sim_)) water->follow(*domain_->pore_water(), sim_.grains, sim_.box);
     synced_ = true;
   }
   return sim_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,6 +14,7 @@
 
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/core/stability.hpp"
 #include "engine/mpi/mpi_comm.hpp"
 #include "engine/parallel/domain.hpp"
 #include "engine_test_support.hpp"
@@ -183,10 +185,76 @@ TEST(Domain, AffineCompressionGivesTheBitsOfOneProcess) {
   EXPECT_NE(one.box.walls[kXMin].inward_speed, 0.0);
 }
 
-TEST(Domain, RefusesWhatItDoesNotDistributeYet) {
-  Simulation one = packing(600);
-  one.force_terms.push_back(PoreWaterTerm::build({1e7, 33, 1}, one.grains, one.box, nullptr));
-  EXPECT_THROW(Domain(one, world()), std::invalid_argument);
+// The packing with pore water, at the time step its stiffness allows; the servo wall compresses it,
+// so the parts' pressures build up.
+Simulation wet_packing(const PoreWaterSpec& spec, std::size_t first = 0) {
+  Simulation s = packing(first);
+  s.force_terms.push_back(PoreWaterTerm::build(spec, s.grains, s.box, nullptr));
+  s.dt = 0.5 * stable_step(s.grains, s.material, s.force_terms_omega2()).dt_crit;
+  s.refresh_forces();
+  return s;
+}
+
+// Every part's volume, pressure and water alike on every rank, and returns the largest |u_P| (Pa).
+double expect_same_water(const Simulation& one, const Domain& domain, const std::string& what) {
+  const pore::PoreConstraint& a = find_pore_water(one)->constraint();
+  const pore::PoreConstraint& b = domain.pore_water()->constraint();
+  EXPECT_EQ(a.water_parts(), b.water_parts()) << what;
+  double largest = 0.0;
+  int differing = 0;
+  for (std::int32_t p = 0; p < a.water_parts(); ++p) {
+    const bool same = same_bits(a.part_pressure(p), b.part_pressure(p)) && same_bits(a.water(p), b.water(p)) &&
+                      (p == a.n_parts() || same_bits(a.part_volume(p), b.part_volume(p)));
+    differing += !same;
+    largest = std::max(largest, std::abs(a.part_pressure(p)));
+  }
+  EXPECT_EQ(differing, 0) << what << ": parts whose volume, pressure or water differ";
+  EXPECT_TRUE(same_bits(a.layer_volume(), b.layer_volume())) << what << ": the boundary layer";
+  EXPECT_TRUE(same_bits(a.drained_water(), b.drained_water())) << what << ": the drained water";
+  EXPECT_TRUE(same_bits(a.energy(), b.energy())) << what << ": the water's energy";
+  return largest;
+}
+
+// The paper's water (Kw = 10 MPa, Nc = 33) with the boundary layer, and finer parts without it.
+TEST(Domain, WetPackingGivesTheBitsOfOneProcess) {
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    for (const PoreWaterSpec& spec : {PoreWaterSpec{}, PoreWaterSpec{.cells_per_part = 10.0, .boundary_layer = false}}) {
+      Simulation one = wet_packing(spec);
+      Domain domain(one, world());
+      const std::string what = std::to_string(threads) + " threads, Nc = " + std::to_string(spec.cells_per_part);
+      const Counts c = step_both(one, domain, 500);
+      expect_same_state(one, domain, what);
+      const double u = expect_same_water(one, domain, what);
+      EXPECT_GT(c.relists, 0) << what;
+      EXPECT_GT(u, 100.0) << what << ": the parts' pressures built up";
+      if (world().rank() == 0)
+        std::printf("%d ranks, %s: largest |u_P| %.0f Pa, rank 0 holds %zu ghosts\n", world().size(), what.c_str(), u,
+                    domain.ghosts());
+    }
+  }
+  omp_set_num_threads(1);
+}
+
+// Drainage through the top wall: the water flows between the parts and out, every rank stepping the
+// network of every part alike.
+TEST(Domain, DrainingWaterGivesTheBitsOfOneProcess) {
+  PoreWaterSpec spec{.boundary_layer = false, .hydraulic_conductivity = 1e-2, .drained_walls = 1u << kZMax};
+  Simulation one = wet_packing(spec);
+  Domain domain(one, world());
+  step_both(one, domain, 400);
+  expect_same_state(one, domain, "draining");
+  expect_same_water(one, domain, "draining");
+  EXPECT_NE(find_pore_water(one)->constraint().drained_water(), 0.0);
+}
+
+// 600 wet grains on three or four ranks: ranks without grains own no parts.
+TEST(Domain, WetRanksWithoutGrainsTakePart) {
+  Simulation one = wet_packing({}, 600);
+  Domain domain(one, world());
+  step_both(one, domain, 300);
+  expect_same_state(one, domain, "600 wet grains");
+  expect_same_water(one, domain, "600 wet grains");
 }
 
 }  // namespace

@@ -7,11 +7,13 @@ A dry scene (tests/data/ranks_compress.toml) run by one process, then on 1, 2, 3
 series.csv and grains.csv byte for byte the same, run.json naming the ranks; a dry triaxial run
 (tests/data/ranks_triaxial.toml) on 2 ranks, both stages' files the same. A continuation across
 ranks: the run stopped by a signal to one rank of two (both stop at one step, the checkpoint
-whole, exit 130), continued on three, gives the same files. What the ranks do not do yet (pore
-water) is refused before a step, naming it. Prints
+whole, exit 130), continued on three, gives the same files. The wet shear
+(tests/data/ranks_wet_triaxial.toml) of one process's compressed sample on 1-4 ranks, a draining
+shear of it stopped on 2 and continued on 3: the same files. What the ranks do not do yet
+(remeshing) is refused before a step, naming it. Prints
 "run_ranks_test: passed" or what failed.
 """
-import json, os, shutil, signal, subprocess, sys, time
+import csv, json, os, shutil, signal, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(os.path.dirname(HERE), 'data')
@@ -55,6 +57,60 @@ def same_files(reference, other, what):
             fail(f'{what}: {name} differs from the one-process run')
 
 
+def interrupt_one_rank(cmd, out):
+    """Runs cmd (2 ranks) and, once it has written a checkpoint, signals one of its ranks: stopped
+    first, so the run cannot end before the signal lands, then SIGINT and continued. Both ranks
+    must stop at one step with exit 130."""
+    job = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env())
+    checkpoint = os.path.join(out, 'checkpoint.h5')
+    deadline = time.time() + 300
+    while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    ranks_of_job = subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split()
+    if job.poll() is None and ranks_of_job:
+        rank = int(ranks_of_job[-1])
+        os.kill(rank, signal.SIGSTOP)
+        os.kill(rank, signal.SIGINT)
+        os.kill(rank, signal.SIGCONT)
+    log = job.communicate(timeout=300)[0]
+    if job.returncode != 130 or 'interrupted at step' not in log:
+        fail(f'{" ".join(cmd)} signalled on one rank: exit {job.returncode}, expected 130 and "interrupted at step"\n{log}')
+
+
+def wet_runs(quicksand, mpiexec, work):
+    """The wet shear (tests/data/ranks_wet_triaxial.toml) of one process's compressed sample on 1-4
+    ranks; a draining shear of it on 2 ranks, stopped by a signal and continued on 3."""
+    wet = os.path.join(DATA, 'ranks_wet_triaxial.toml')
+    compressed = os.path.join(work, 'wet_one')
+    run(command(quicksand, mpiexec, 0, wet, '-o', compressed), 0)
+    with open(os.path.join(compressed, 'series.csv')) as f:
+        rows = list(csv.DictReader(f))
+    if len(rows) < 8 or float(rows[-1]['u_b']) < 1000.0:
+        fail(f'the wet shear: {len(rows)} rows, u_b = {rows[-1]["u_b"] if rows else None} Pa at the end; expected '
+             '8 rows or more and a pore pressure above 1 kPa')
+    for ranks in (1, 2, 3, 4):
+        out = os.path.join(work, f'wet_ranks{ranks}')
+        run(command(quicksand, mpiexec, ranks, wet, '--from', compressed, '-o', out), 0)
+        same_files(compressed, out, f'the wet shear on {ranks} ranks')
+
+    draining = os.path.join(work, 'draining.toml')
+    with open(draining, 'w') as f:
+        f.write(read(wet).decode().replace('[pore_water]\n', '[pore_water]\nboundary_layer = false\n'
+                                           'hydraulic_conductivity = 1.0e-2\ndrained = ["z_max"]\n')
+                .replace('[output]\n', '[output]\ncheckpoint_interval = 500\n'))
+    drained_one = os.path.join(work, 'draining_one')
+    run(command(quicksand, mpiexec, 0, draining, '--from', compressed, '-o', drained_one), 0)
+    with open(os.path.join(drained_one, 'series.csv')) as f:
+        drained = float(list(csv.DictReader(f))[-1]['drained'])
+    if not drained > 0.0:
+        fail(f'the draining shear drained {drained} m^3, expected some water out')
+    out = os.path.join(work, 'draining_continued')
+    interrupt_one_rank(command(quicksand, mpiexec, 2, draining, '--from', compressed, '-o', out), out)
+    run(command(quicksand, mpiexec, 3, draining, '--from', compressed, '-o', out, '--restart',
+                os.path.join(out, 'checkpoint.h5')), 0)
+    same_files(drained_one, out, 'the draining shear stopped on 2 ranks, continued on 3')
+
+
 def main():
     quicksand, mpiexec, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
@@ -83,26 +139,22 @@ def main():
 
     # Stopped by SIGINT to one rank of two after its first checkpoint, continued on three.
     out = os.path.join(work, 'continued')
-    job = subprocess.Popen(command(quicksand, mpiexec, 2, SCENE, '-o', out), stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, text=True, env=env())
-    checkpoint = os.path.join(out, 'checkpoint.h5')
-    deadline = time.time() + 300
-    while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
-    ranks_of_job = subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split()
-    if job.poll() is None and ranks_of_job:
-        os.kill(int(ranks_of_job[-1]), signal.SIGINT)  # one rank only
-    log = job.communicate(timeout=300)[0]
-    if job.returncode != 130 or 'interrupted at step' not in log:
-        fail(f'the run signalled on one rank: exit {job.returncode}, expected 130 and "interrupted at step"\n{log}')
-    run(command(quicksand, mpiexec, 3, SCENE, '-o', out, '--restart', checkpoint), 0)
+    interrupt_one_rank(command(quicksand, mpiexec, 2, SCENE, '-o', out), out)
+    run(command(quicksand, mpiexec, 3, SCENE, '-o', out, '--restart', os.path.join(out, 'checkpoint.h5')), 0)
     same_files(one, out, 'stopped on 2 ranks, continued on 3')
 
-    # Refused before a step, nothing written: the triaxial scene's pore water.
+    wet_runs(quicksand, mpiexec, work)
+
+    # Refused before a step, nothing written: a scene whose pore mesh is rebuilt.
+    remeshing = os.path.join(work, 'remeshing.toml')
+    with open(remeshing, 'w') as f:
+        f.write(read(os.path.join(DATA, 'ranks_wet_triaxial.toml')).decode().replace(
+            '[pore_water]\n', '[pore_water]\nremesh_inverted = 0.01\n'))
     refused_dir = os.path.join(work, 'refused')
-    refused = run(command(quicksand, mpiexec, 2, os.path.join(DATA, 'tiny_triaxial.toml'), '-o', refused_dir), 2)
-    if 'a run on 2 ranks: the scene has pore water ([pore_water]), which runs on one rank only so far' not in refused.stderr:
-        fail(f'the wet triaxial scene on 2 ranks: expected the refusal naming the pore water, got\n{refused.stderr}')
+    refused = run(command(quicksand, mpiexec, 2, remeshing, '-o', refused_dir), 2)
+    if ('a run on 2 ranks: the scene\'s pore water remeshes (pore_water.remesh_inverted), which runs on one rank '
+            'only so far') not in refused.stderr:
+        fail(f'the remeshing scene on 2 ranks: expected the refusal naming remesh_inverted, got\n{refused.stderr}')
     if os.path.exists(os.path.join(refused_dir, 'compression')):
         fail('the refused triaxial run started its compression')
     if refused.stderr.count('a run on 2 ranks') != 1:

@@ -237,6 +237,81 @@ TEST(PoreConstraint, SameBitsForAnyThreadCount) {
   }
 }
 
+// Three ranks' shares of a constraint, each holding its own grains (a run of the grain order) and
+// the ones it reads, in grain order as a rank does: each own part's volume and each own grain's
+// force bitwise the whole constraint's at the same positions, threaded or not; with drainage, the
+// water after a step too. The gather hands a share the whole constraint's values (the ranks'
+// gather gives them from the owners: engine/parallel/domain.cpp, tests/mpi).
+TEST(PoreConstraint, SharesGiveTheWholeConstraintsBitsOnTheirGrains) {
+  const std::vector<Vec3> x0 = test::packing2000();
+  const PoreMesh mesh = build_pore_mesh(x0, 33, 1, nullptr);
+  const double box = std::pow(0.0168, 3), dt = 1e-7;
+  const std::vector<Vec3> x = test::jiggled(x0, 1e-5, 9);
+  const std::size_t cuts[] = {0, 700, 1400, x0.size()};
+  std::vector<std::int32_t> lowest(static_cast<std::size_t>(mesh.n_parts), static_cast<std::int32_t>(x0.size()));
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c)
+    for (const std::int32_t g : mesh.cells[c]) lowest[mesh.part[c]] = std::min(lowest[mesh.part[c]], g);
+  const int threads = omp_get_max_threads();
+  for (const bool drains : {false, true}) {
+    for (const int team : {1, 4}) {
+      omp_set_num_threads(team);
+      PoreConstraint whole(mesh, 1e7, x0.size(),
+                           drains ? std::nullopt : std::optional(PoreConstraint::boundary_layer_volume(mesh, box)));
+      if (drains) whole.drain(flow_network(mesh, x0, 1e-6, 1u << 5, false), {}, 0.0);
+      std::vector<PoreConstraint> shares;
+      std::vector<std::vector<std::int32_t>> own_parts(3);
+      for (int r = 0; r < 3; ++r) {
+        for (std::int32_t p = 0; p < mesh.n_parts; ++p)
+          if (static_cast<std::size_t>(lowest[p]) >= cuts[r] && static_cast<std::size_t>(lowest[p]) < cuts[r + 1])
+            own_parts[r].push_back(p);
+        shares.push_back(whole.share(own_parts[r], cuts[r], cuts[r + 1], [&, r](std::span<double> v, std::span<double> u) {
+          for (const std::int32_t p : own_parts[r]) {
+            EXPECT_EQ(v[p], whole.part_volume(p)) << "part " << p << " of share " << r;  // bitwise
+            if (!drains) EXPECT_EQ(u[p], whole.part_pressure(p)) << "part " << p << " of share " << r;
+          }
+          for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
+            v[p] = whole.part_volume(p);
+            u[p] = whole.part_pressure(p);
+          }
+        }));
+      }
+      std::vector<Vec3> f(x.size());
+      whole.add_forces(x, 0.999 * box, f, 0, dt);
+      for (int r = 0; r < 3; ++r) {
+        std::vector<std::int32_t> held = shares[r].grains_read();
+        for (std::size_t g = cuts[r]; g < cuts[r + 1]; ++g) held.push_back(static_cast<std::int32_t>(g));
+        std::sort(held.begin(), held.end());
+        held.erase(std::unique(held.begin(), held.end()), held.end());
+        const std::vector<std::int64_t> global(held.begin(), held.end());
+        const auto first = static_cast<std::size_t>(std::lower_bound(held.begin(), held.end(), cuts[r]) - held.begin());
+        shares[r].relocate(global, {first, first + cuts[r + 1] - cuts[r]});
+        std::vector<Vec3> local_x, local_f(held.size());
+        for (const std::int32_t g : held) local_x.push_back(x[g]);
+        shares[r].add_forces(local_x, 0.999 * box, local_f, 0, dt);
+        int differing = 0;
+        for (std::size_t i = first; i < first + cuts[r + 1] - cuts[r]; ++i) differing += !(local_f[i] == f[held[i]]);
+        EXPECT_EQ(differing, 0) << "own grains of share " << r << " whose forces differ, " << team << " threads, drains " << drains;
+        EXPECT_EQ(shares[r].layer_pressure(), whole.layer_pressure());
+        for (std::int32_t p = 0; p < whole.water_parts(); ++p) ASSERT_EQ(shares[r].water(p), whole.water(p)) << p;
+        EXPECT_EQ(shares[r].energy(), whole.energy());
+        EXPECT_LT(held.size(), x0.size()) << "a share holds fewer grains than the whole";
+      }
+      if (drains) EXPECT_NE(whole.water(0), whole.part_reference_volume(0));  // the water moved
+      if (drains) {  // what a whole constraint takes from a share: its water, and then its state
+        PoreConstraint follower(mesh, 1e7, x0.size(), std::nullopt);
+        follower.drain(flow_network(mesh, x0, 1e-6, 1u << 5, false), {}, 0.0);
+        follower.take_water(shares[1]);
+        std::vector<Vec3> g(x.size());
+        follower.add_forces(x, 0.999 * box, g, 0, 0.0);
+        EXPECT_EQ(follower.energy(), whole.energy());
+        EXPECT_EQ(follower.inflow(3), whole.inflow(3));
+      }
+    }
+  }
+  omp_set_num_threads(threads);
+  EXPECT_THROW(PoreConstraint(mesh, 1e7, x0.size()).share({5, 3}, 0, 10, {}), std::invalid_argument);
+}
+
 // The AVX2 loops do the x86-64 loops' operations: the same forces, cell volumes and pressures, to
 // the bit, threaded or not.
 TEST(PoreConstraint, SameBitsWithAndWithoutAvx2) {
