@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::size_t ranks = 1, ghosts = 0, rank_bytes = sim.bytes();
+  int rebalances = 0;
   quicksand::Simulation* stepped = &sim;
 #ifdef QUICKSAND_HAS_MPI
   std::optional<quicksand::Domain> domain;
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
 #ifdef QUICKSAND_HAS_MPI
   if (world) {
     loop = world->max(loop);
+    rebalances = domain->rebalances();
     if (world->rank() > 0) return 0;
   }
 #endif
@@ -139,6 +141,7 @@ int main(int argc, char** argv) {
   r["threads"] = threads;
   r["ranks"] = ranks;
   r["ghosts_per_rank"] = static_cast<double>(ghosts) / static_cast<double>(ranks);
+  r["rebalances"] = rebalances;
   r["threaded_from"] = threaded_from;
   r["kernel"] = quicksand::name(sim.contacts().kernel_level());
   r["rolling"] = rolling;

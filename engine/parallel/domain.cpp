@@ -1,7 +1,9 @@
 #include "engine/parallel/domain.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -39,21 +41,40 @@ void append(Grains& g, const GrainRecord& r) {
   g.inv_inertia.push_back(r.inv_inertia);
 }
 
-// Rank k's grains start at the first block boundary past k / K of the listed pairs (a rank owns
-// whole reduction blocks; with fewer blocks than ranks some own none).
-std::vector<std::size_t> split(const Simulation& whole, int ranks) {
-  const auto own = whole.contacts().list().own_begin();
-  const std::size_t n = whole.grains.size();
-  const auto pairs = static_cast<std::int64_t>(whole.contacts().listed());
+// A rank's load, block by block: the listed pairs (those whose first grain is in the block) and the
+// grains, each counted as one, so that a region without contacts (a gas) is shared too. For the
+// grains [first, last) (first at a block boundary) of a list's own_begin.
+std::vector<std::int64_t> load_by_block(std::span<const std::int32_t> own_begin, std::size_t first, std::size_t last) {
+  std::vector<std::int64_t> load;
+  for (std::size_t b = first; b < last; b += kReductionBlock) {
+    const std::size_t end = std::min(b + kReductionBlock, last);
+    load.push_back(own_begin[end] - own_begin[b] + static_cast<std::int64_t>(end - b));
+  }
+  return load;
+}
+
+// Rank k's grains start at the block boundary nearest k / K of the load (a rank owns whole
+// reduction blocks; with fewer blocks than ranks some own none).
+std::vector<std::size_t> split(const std::vector<std::int64_t>& block_load, int ranks, std::size_t n) {
+  std::vector<std::int64_t> before(block_load.size() + 1, 0);  // the load of the blocks before block b
+  for (std::size_t b = 0; b < block_load.size(); ++b) before[b + 1] = before[b] + block_load[b];
   std::vector<std::size_t> starts(static_cast<std::size_t>(ranks) + 1, n);
   starts[0] = 0;
+  std::size_t b = 0;
   for (int k = 1; k < ranks; ++k) {
-    const auto at = static_cast<std::size_t>(
-        std::lower_bound(own.begin(), own.end(), pairs * k / ranks) - own.begin());
-    const std::size_t block = (std::min(at, n) + kReductionBlock / 2) / kReductionBlock * kReductionBlock;
-    starts[k] = std::clamp(block, starts[k - 1], n);
+    const std::int64_t target = before.back() * k / ranks;
+    while (b + 1 < before.size() && std::abs(before[b + 1] - target) <= std::abs(before[b] - target)) ++b;
+    starts[k] = std::min(b * kReductionBlock, n);
   }
   return starts;
+}
+
+// Each rank's load under `starts`.
+std::vector<std::int64_t> load_by_rank(const std::vector<std::int64_t>& block_load, const std::vector<std::size_t>& starts) {
+  std::vector<std::int64_t> load(starts.size() - 1, 0);
+  for (std::size_t r = 0; r + 1 < starts.size(); ++r)
+    for (std::size_t b = starts[r] / kReductionBlock; b * kReductionBlock < starts[r + 1]; ++b) load[r] += block_load[b];
+  return load;
 }
 
 struct Extent {
@@ -74,11 +95,20 @@ struct Extent {
 
 }  // namespace
 
-Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
+Domain::Domain(const Simulation& whole, const Comm& ranks, std::vector<std::size_t> starts)
+    : ranks_(ranks), starts_(std::move(starts)) {
   const PoreWaterTerm* water = find_pore_water(whole);
   if (whole.force_terms.size() > (water ? 1u : 0u))
     throw std::invalid_argument("force terms other than the pore water run on one rank only");
-  starts_ = split(whole, ranks.size());
+  const std::size_t n = whole.grains.size();
+  if (starts_.empty()) starts_ = split(load_by_block(whole.contacts().list().own_begin(), 0, n), ranks.size(), n);
+  const bool cuts = starts_.size() == static_cast<std::size_t>(ranks.size()) + 1 && starts_.front() == 0 &&
+                    starts_.back() == n && std::is_sorted(starts_.begin(), starts_.end()) &&
+                    std::all_of(starts_.begin(), starts_.end(), [&](std::size_t k) { return k % kReductionBlock == 0 || k == n; });
+  if (!cuts)
+    throw std::invalid_argument("domain: the cuts must be " + std::to_string(ranks.size() + 1) +
+                                " ascending grain indices from 0 to " + std::to_string(n) + ", each a multiple of " +
+                                std::to_string(kReductionBlock) + " or " + std::to_string(n));
   const double r_max = whole.grains.size() ? *std::max_element(whole.grains.radius.begin(), whole.grains.radius.end()) : 0.0;
   reach_ = r_max + whole.skin;
 
@@ -106,10 +136,11 @@ Domain::Domain(const Simulation& whole, const Comm& ranks) : ranks_(ranks) {
   list_contacts(local_, whole.contacts().records(whole.grains));
 }
 
-// A part goes to the rank owning its lowest grain. The share reads grains of other ranks (its
+// A part goes to the rank owning its lowest grain (`from`: the whole term, or the share this
+// rank held under the cuts before). The share reads grains of other ranks (its
 // parts' corners, its faces' other corners): those ranks learn which, and send them as ghosts.
-void Domain::share_pore_water(const PoreWaterTerm& whole) {
-  const pore::PoreMesh& mesh = whole.constraint().mesh();
+void Domain::share_pore_water(const PoreWaterTerm& from) {
+  const pore::PoreMesh& mesh = from.constraint().mesh();
   const auto rank_of = [&](std::int64_t g) {
     return static_cast<int>(std::upper_bound(starts_.begin(), starts_.end(), static_cast<std::size_t>(g)) - starts_.begin()) - 1;
   };
@@ -117,6 +148,8 @@ void Domain::share_pore_water(const PoreWaterTerm& whole) {
   for (std::size_t c = 0; c < mesh.cells.size(); ++c)
     for (const std::int32_t g : mesh.cells[c]) lowest[mesh.part[c]] = std::min(lowest[mesh.part[c]], g);
   const int ranks = ranks_.size(), me = ranks_.rank();
+  parts_by_rank_.clear();
+  my_parts_.clear();
   for (int r = 0; r < ranks; ++r)
     for (std::int32_t p = 0; p < mesh.n_parts; ++p)
       if (rank_of(lowest[p]) == r) {
@@ -124,7 +157,7 @@ void Domain::share_pore_water(const PoreWaterTerm& whole) {
         if (r == me) my_parts_.push_back(p);
       }
   const auto first = starts_[me], last = starts_[me + 1];
-  std::unique_ptr<PoreWaterTerm> share = whole.share(my_parts_, first, last, [this](std::span<double> v, std::span<double> u) {
+  std::unique_ptr<PoreWaterTerm> share = from.share(my_parts_, first, last, [this](std::span<double> v, std::span<double> u) {
     gather_parts(v, u);
   });
 
@@ -141,6 +174,7 @@ void Domain::share_pore_water(const PoreWaterTerm& whole) {
   for (int r = 0; r < ranks; ++r)
     for (const std::int32_t g : values_of<std::int32_t>(in[r])) wanted_[r][static_cast<std::size_t>(g) - first] = 1;
   pore_ = share.get();
+  local_.force_terms.clear();  // the only term: the share it replaces goes
   local_.force_terms.push_back(std::move(share));
 }
 
@@ -236,10 +270,47 @@ void Domain::list_contacts(Simulation& s, const std::vector<SpringRecord>& sprin
 }
 
 void Domain::relist(Simulation& s) {
+  if (rebalance(s)) return;
   const std::vector<SpringRecord> springs = s.contacts().records(s.grains);
   take_ghosts(s);
   if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
   list_contacts(s, springs);
+}
+
+// When the largest rank's load exceeds the mean by kImbalance and the cuts at the blocks nearest an
+// even share would lower it, the grains go to their new owners (the whole sample through every
+// rank, at a relist: rare) with their springs, and the ghosts and lists are made anew. Which rank
+// owns a grain changes no bit.
+bool Domain::rebalance(Simulation& s) {
+  const std::vector<std::int64_t> blocks =
+      all_gather(ranks_, load_by_block(s.contacts().list().own_begin(), owned_.begin, owned_.end));
+  const std::vector<std::int64_t> now = load_by_rank(blocks, starts_);
+  const std::int64_t total = std::accumulate(now.begin(), now.end(), std::int64_t{0});
+  const std::int64_t largest = *std::max_element(now.begin(), now.end());
+  if (!(static_cast<double>(largest) * static_cast<double>(now.size()) > (1.0 + kImbalance) * static_cast<double>(total)))
+    return false;
+  std::vector<std::size_t> starts = split(blocks, ranks_.size(), starts_.back());
+  const std::vector<std::int64_t> then = load_by_rank(blocks, starts);
+  if (*std::max_element(then.begin(), then.end()) >= largest) return false;
+
+  const Grains whole = gather_grains();
+  const std::vector<SpringRecord> springs = gather_springs();
+  starts_ = std::move(starts);
+  const auto me = static_cast<std::size_t>(ranks_.rank());
+  Grains own;
+  global_.clear();
+  for (std::size_t i = starts_[me]; i < starts_[me + 1]; ++i) {
+    append(own, record_of(whole, i, static_cast<std::int64_t>(i)));
+    global_.push_back(static_cast<std::int64_t>(i));
+  }
+  s.grains = std::move(own);
+  owned_ = {0, s.grains.size()};
+  if (pore_) share_pore_water(*pore_);
+  take_ghosts(s);
+  if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
+  list_contacts(s, springs);
+  ++rebalances_;
+  return true;
 }
 
 bool Domain::exchange(Simulation& s, bool stale) {

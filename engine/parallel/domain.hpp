@@ -1,11 +1,12 @@
 // One rank's share of a distributed run (docs/architecture.md, "Ranks"). The grains keep the global
 // order one process gives them (Simulation::prepare's spatial sort), and each rank owns a run of
-// that order made of whole reduction blocks, balanced on the listed pairs: so a rank's own grains
-// sum their pairs, and the ranks' blocks their reductions, exactly as one process does, and a
-// run gives the same bits on any number of ranks. Each rank also holds ghost copies of the other
+// that order made of whole reduction blocks, balanced on the load (the listed pairs and the grains,
+// each counted as one): so a rank's own grains sum their pairs, and the ranks' blocks their
+// reductions, exactly as one process does, and a run gives the same bits on any number of ranks. Each rank also holds ghost copies of the other
 // ranks' grains within reach of a pair with its own (their own radius, the largest radius and the
 // skin from their bounding box), chosen anew at every relist and updated after every drift; a
-// rank lists only the pairs with a grain of its own.
+// rank lists only the pairs with a grain of its own. When the ranks' loads drift apart, a relist
+// moves the cuts (rebalance()).
 //
 // With pore water each rank sums the volumes of the parts whose lowest grain it owns and evaluates
 // the faces at its own grains, from its share of the term (pore::PoreConstraint::share), holding
@@ -34,7 +35,9 @@ class Domain final : public Halo {
  public:
   // `whole`: the whole sample prepared (sorted, listed, its forces evaluated), alike on every rank;
   // std::invalid_argument for what a distributed step does not do (a force term but pore water).
-  Domain(const Simulation& whole, const Comm& ranks);
+  // `starts`: the cuts to start from (see starts(); at block boundaries), empty: balanced on the
+  // load.
+  Domain(const Simulation& whole, const Comm& ranks, std::vector<std::size_t> starts = {});
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
 
@@ -44,6 +47,10 @@ class Domain final : public Halo {
   // The global index where each rank's grains start, and the end (size ranks + 1).
   const std::vector<std::size_t>& starts() const { return starts_; }
   std::size_t ghosts() const { return local_.grains.size() - (owned_.end - owned_.begin); }
+  // The largest rank's load over the mean past which a relist moves the ownership cuts,
+  // where that evens them (Domain::rebalance), and how often it has.
+  static constexpr double kImbalance = 0.10;
+  int rebalances() const { return rebalances_; }
   // The local simulation's share of the pore water (null: a dry run).
   const PoreWaterTerm* pore_water() const { return pore_; }
 
@@ -58,7 +65,8 @@ class Domain final : public Halo {
   void relist(Simulation& s) override;
 
  private:
-  void share_pore_water(const PoreWaterTerm& whole);
+  void share_pore_water(const PoreWaterTerm& from);
+  bool rebalance(Simulation& s);
   void gather_parts(std::span<double> volume, std::span<double> pressure) const;
   bool wanted(int rank, std::size_t own) const { return !wanted_.empty() && wanted_[rank][own]; }
   void take_ghosts(Simulation& s);
@@ -77,6 +85,7 @@ class Domain final : public Halo {
   PoreWaterTerm* pore_ = nullptr;
   std::vector<std::int32_t> my_parts_, parts_by_rank_;
   std::vector<std::vector<char>> wanted_;
+  int rebalances_ = 0;
 };
 
 }  // namespace quicksand

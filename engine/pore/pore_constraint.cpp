@@ -316,8 +316,9 @@ void PoreConstraint::list_grain_faces(std::size_t n, std::size_t first, std::siz
 
 PoreConstraint PoreConstraint::share(std::vector<std::int32_t> parts, std::size_t own_begin, std::size_t own_end,
                                      PartGather gather) const {
-  if (share_) throw std::logic_error("pore constraint: a share of a share");
-  PoreConstraint s(mesh_, kw_, n_grains_, layer_v0_);
+  // The whole constraint anew from the mesh (a share holds only its own cells and faces), in this
+  // one's state: a share has every part's volume and pressure, and all the water, too.
+  PoreConstraint s(mesh_, kw_, share_ ? share_->whole_grains : n_grains_, layer_v0_);
   if (drainage_) {
     s.drain(drainage_->network(), water_, drained_);
     s.drainage_->take_inflow(drainage_->inflow());
@@ -333,16 +334,16 @@ PoreConstraint PoreConstraint::share(std::vector<std::int32_t> parts, std::size_
   for (const std::int32_t p : parts) {
     if (p <= previous || p >= mesh_.n_parts)
       throw std::invalid_argument("pore constraint: a share's parts must be ascending parts of the mesh");
-    for (std::int32_t i = part_begin_[p]; i < part_begin_[p + 1]; ++i) {
-      cells.push_back(cells_[i]);
-      volumes.push_back(cell_volume_[i]);
+    for (std::int32_t i = s.part_begin_[p]; i < s.part_begin_[p + 1]; ++i) {
+      cells.push_back(s.cells_[i]);
+      volumes.push_back(s.cell_volume_[i]);
     }
     begin.push_back(static_cast<std::int32_t>(cells.size()));
     previous = p;
   }
   const auto own = [&](std::int32_t g) { return static_cast<std::size_t>(g) >= own_begin && static_cast<std::size_t>(g) < own_end; };
   std::vector<Face> faces;
-  for (const Face& f : faces_)
+  for (const Face& f : s.faces_)
     if (own(f.a) || own(f.b) || own(f.c)) faces.push_back(f);
   s.parts_ = std::move(parts);
   s.cells_ = cells;
@@ -352,7 +353,7 @@ PoreConstraint PoreConstraint::share(std::vector<std::int32_t> parts, std::size_
   s.faces_ = faces;
   s.face_force_.assign(faces.size() + 1, Padded{});
   s.share_ = std::make_unique<Share>(
-      Share{std::move(cells), std::move(faces), n_grains_, std::move(gather)});
+      Share{std::move(cells), std::move(faces), s.n_grains_, std::move(gather)});
   s.list_grain_faces(0, 0, 0);  // relocate() lists them
   s.n_grains_ = 0;
   return s;

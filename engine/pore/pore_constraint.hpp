@@ -66,7 +66,8 @@ class PoreConstraint {
   // this one adds them, so each of those is bitwise this one's. Between the two, `gather` gives it
   // every part's V_P and u_P (undrained: u_P of its own parts is set; the others' come from their
   // ranks); with drainage every share steps the whole network alike. Before its first add_forces,
-  // relocate() gives it the rank's grain indices.
+  // relocate() gives it the rank's grain indices. A share's share is the share of the whole
+  // constraint in the share's state (for new cuts between the ranks).
   using PartGather = std::function<void(std::span<double> volume, std::span<double> pressure)>;
   PoreConstraint share(std::vector<std::int32_t> parts, std::size_t own_begin, std::size_t own_end,
                        PartGather gather) const;

@@ -729,6 +729,7 @@ void StageRun::write_run_json() {
                     {"grain_steps_per_s", result_.seconds > 0 ? sim_.grains.size() * ran / result_.seconds : 0.0},
                     {"threads", omp_get_max_threads()},  // per rank
                     {"ranks", ranks_ ? ranks_->size() : 1},
+                    {"rebalances", domain_ ? domain_->rebalances() : 0},  // the ownership cuts moved
                     {"team_steps", team_.team_steps()},
                     {"kernel", name(sim_.contacts().kernel_level())}};
   info["version"] = {{"quicksand", QUICKSAND_VERSION}, {"checkpoint_format", kCheckpointVersion}};

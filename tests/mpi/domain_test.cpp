@@ -149,8 +149,8 @@ TEST(Domain, GrainsTravellingThroughOtherRanksKeepTheBits) {
   EXPECT_GT(travel, 4.0 * test::min_radius(one.grains));
   EXPECT_GT(c.relists, 20);
   if (world().rank() == 0)
-    std::printf("%d ranks: mean travel %.2f smallest radii, %d relists\n", world().size(),
-                travel / test::min_radius(one.grains), c.relists);
+    std::printf("%d ranks: mean travel %.2f smallest radii, %d relists, %d rebalances\n", world().size(),
+                travel / test::min_radius(one.grains), c.relists, domain.rebalances());
 }
 
 // 600 grains are two reduction blocks: on three or four ranks some own none.
@@ -255,6 +255,29 @@ TEST(Domain, WetRanksWithoutGrainsTakePart) {
   step_both(one, domain, 300);
   expect_same_state(one, domain, "600 wet grains");
   expect_same_water(one, domain, "600 wet grains");
+}
+
+// Every grain on the last rank: the first relist moves the cuts to even the ranks' pairs, and the
+// bits stay, dry and wet (each rank's share of the water made anew from the one it held).
+TEST(Domain, UnevenCutsMoveAtARelist) {
+  for (const bool wet : {false, true}) {
+    Simulation one = wet ? wet_packing({}) : packing();
+    const std::vector<std::size_t> uneven(static_cast<std::size_t>(world().size()), 0);
+    std::vector<std::size_t> starts = uneven;
+    starts.push_back(one.grains.size());
+    Domain domain(one, world(), starts);
+    const Counts c = step_both(one, domain, 600);
+    const std::string what = wet ? "wet" : "dry";
+    expect_same_state(one, domain, what);
+    if (wet) expect_same_water(one, domain, what);
+    ASSERT_GT(c.relists, 0) << what;
+    if (world().size() > 1) {
+      EXPECT_GE(domain.rebalances(), 1) << what;
+      EXPECT_NE(domain.starts(), starts) << what;
+      EXPECT_LT(domain.starts()[world().size()] - domain.starts()[world().size() - 1], one.grains.size()) << what;
+    }
+  }
+  EXPECT_THROW(Domain(packing(), world(), {0, 7}), std::invalid_argument);
 }
 
 }  // namespace

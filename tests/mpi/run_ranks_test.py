@@ -126,8 +126,9 @@ def main():
         same_files(one, out, f'{ranks} ranks')
         with open(os.path.join(out, 'run.json')) as f:
             timing = json.load(f)['timing']
-        if timing.get('ranks') != ranks or timing.get('threads') != 1:
-            fail(f'{ranks} ranks: run.json timing says ranks {timing.get("ranks")}, threads {timing.get("threads")}')
+        if timing.get('ranks') != ranks or timing.get('threads') != 1 or not isinstance(timing.get('rebalances'), int):
+            fail(f'{ranks} ranks: run.json timing says ranks {timing.get("ranks")}, threads {timing.get("threads")}, '
+                 f'rebalances {timing.get("rebalances")}')
 
     # A dry triaxial run (affine compression to rest, constant-volume shear): both stages' files.
     triaxial = os.path.join(DATA, 'ranks_triaxial.toml')

@@ -267,7 +267,9 @@ TEST(PoreConstraint, SharesGiveTheWholeConstraintsBitsOnTheirGrains) {
         shares.push_back(whole.share(own_parts[r], cuts[r], cuts[r + 1], [&, r](std::span<double> v, std::span<double> u) {
           for (const std::int32_t p : own_parts[r]) {
             EXPECT_EQ(v[p], whole.part_volume(p)) << "part " << p << " of share " << r;  // bitwise
-            if (!drains) EXPECT_EQ(u[p], whole.part_pressure(p)) << "part " << p << " of share " << r;
+            if (!drains) {
+              EXPECT_EQ(u[p], whole.part_pressure(p)) << "part " << p << " of share " << r;
+            }
           }
           for (std::int32_t p = 0; p < mesh.n_parts; ++p) {
             v[p] = whole.part_volume(p);
@@ -296,7 +298,9 @@ TEST(PoreConstraint, SharesGiveTheWholeConstraintsBitsOnTheirGrains) {
         EXPECT_EQ(shares[r].energy(), whole.energy());
         EXPECT_LT(held.size(), x0.size()) << "a share holds fewer grains than the whole";
       }
-      if (drains) EXPECT_NE(whole.water(0), whole.part_reference_volume(0));  // the water moved
+      if (drains) {
+        EXPECT_NE(whole.water(0), whole.part_reference_volume(0));  // the water moved
+      }
       if (drains) {  // what a whole constraint takes from a share: its water, and then its state
         PoreConstraint follower(mesh, 1e7, x0.size(), std::nullopt);
         follower.drain(flow_network(mesh, x0, 1e-6, 1u << 5, false), {}, 0.0);
