@@ -35,15 +35,29 @@ Eigen::Matrix3d outer(const Vec3& a, const Vec3& b) {
   return m;
 }
 
+// Sums term(i) over the sample's grains: a distributed run's share sums its own and gathers the
+// ranks' blocks (the whole sample's sum, to the bit, on every rank), for the sums whose blocks
+// travel as bytes; the others (tensors) are measured on the whole sample only.
+template <class T, class Term>
+T grain_sum(const Simulation& s, Term&& term) {
+  if constexpr (std::is_trivially_copyable_v<T>) {
+    return deterministic_sum<T>(s.owned(), s.threaded_from, s.ranks(), std::forward<Term>(term));
+  } else {
+    if (s.ranks()) throw std::logic_error("measure: a tensor sum over a rank's share (measure the whole sample)");
+    return deterministic_sum<T>(s.grains.size(), s.threaded_from, std::forward<Term>(term));
+  }
+}
+
 // Sums term(p) over the listed pairs grain by grain (each grain's own pairs in (i, j) order, in
 // blocks of grains), so the bits depend on the touching pairs alone and not on which others the
 // list holds: a continued run, whose list was built at another step, measures what the
-// uninterrupted run measures. Terms of pairs not touching must be zero.
+// uninterrupted run measures, and a rank's share (which lists every pair of its own grains) the
+// whole sample's. Terms of pairs not touching must be zero.
 template <class T, class Term>
 T pair_sum(const Simulation& s, Term&& term) {
   const auto own = s.contacts().list().own_begin();
   if (own.size() != s.grains.size() + 1) return T{};  // not listed yet
-  return deterministic_sum<T>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
+  return grain_sum<T>(s, [&](std::size_t i) {
     T sum{};
     for (auto p = own[i]; p < own[i + 1]; ++p) sum += term(static_cast<std::size_t>(p));
     return sum;
@@ -60,8 +74,7 @@ double kinetic_energy(const Grains& g, std::size_t i) {
 Energies energies(const Simulation& s) {
   const Grains& g = s.grains;
   Energies e;
-  e.kinetic = deterministic_sum<double>(g.size(), s.threaded_from,
-                                        [&](std::size_t i) { return kinetic_energy(g, i); });
+  e.kinetic = grain_sum<double>(s, [&](std::size_t i) { return kinetic_energy(g, i); });
   const Material& m = s.material;
   e.contact = pair_sum<double>(s, [&](std::size_t p) {
     const PairContact c = pair_contact(s, p);
@@ -80,7 +93,7 @@ Energies energies(const Simulation& s) {
     return 0.5 * (m.kn * c.overlap * c.overlap + m.kt * norm2(s.contacts().tangential_springs()[p]) +
                   roll);
   });
-  e.wall = s.box.elastic_energy(g, m);
+  e.wall = s.box.elastic_energy(g, m, s.owned(), s.ranks());
   for (const auto& term : s.force_terms) e.force_terms += term->energy();
   return e;
 }
@@ -250,9 +263,7 @@ std::vector<bool> rattlers(const ContactCounts& n) {
 
 double skeleton_kinetic_energy(const Simulation& s) {
   const std::vector<bool> rattler = rattlers(contact_counts(s));
-  return deterministic_sum<double>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
-    return rattler[i] ? 0.0 : kinetic_energy(s.grains, i);
-  });
+  return grain_sum<double>(s, [&](std::size_t i) { return rattler[i] ? 0.0 : kinetic_energy(s.grains, i); });
 }
 
 MobilisedContacts mobilised_contacts(const Simulation& s) {
@@ -325,7 +336,7 @@ double unbalanced_force_ratio(const Simulation& s) {
       return *this;
     }
   };
-  const Mean resultant = deterministic_sum<Mean>(g.size(), s.threaded_from, [&](std::size_t i) {
+  const Mean resultant = grain_sum<Mean>(s, [&](std::size_t i) {
     return g.fixed(i) ? Mean{} : Mean{norm(g.force[i]), 1};
   });
   const Mean contact = pair_sum<Mean>(s, [&](std::size_t p) {

@@ -213,7 +213,9 @@ InversionWatch::InversionWatch(const Simulation& s) {
 
 std::string InversionWatch::check(const Simulation& s) {
   if (done_) return {};
-  const std::size_t now = find_pore_water(s)->constraint().inverted_cells();
+  // A rank's share counts the cells of its own parts: every cell on one rank.
+  const std::size_t inverted = find_pore_water(s)->constraint().inverted_cells();
+  const std::size_t now = s.ranks() ? static_cast<std::size_t>(s.ranks()->sum(static_cast<std::int64_t>(inverted))) : inverted;
   if (now <= at_start_) return {};
   done_ = true;
   std::ostringstream w;

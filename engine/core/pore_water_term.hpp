@@ -204,7 +204,8 @@ PoreMeasures pore_measures(const Simulation& s);
 class InversionWatch {
  public:
   explicit InversionWatch(const Simulation& s);
-  // The warning, once; empty before, after and in a dry run.
+  // The warning, once; empty before, after and in a dry run. `s` may be a rank's share (the ranks'
+  // counts summed: a collective).
   std::string check(const Simulation& s);
 
  private:

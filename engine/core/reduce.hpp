@@ -132,14 +132,27 @@ struct Sum {
   }
 };
 
-// Sums term(i) for i in [0, n).
+// deterministic_block_sum's block function that sums term(i) item by item.
 template <class T, class Term>
-T deterministic_sum(std::size_t n, std::size_t threaded_from, Term&& term) {
-  return deterministic_block_sum<T>(n, threaded_from, [&](std::size_t begin, std::size_t end) {
+auto item_sums(Term& term) {
+  return [&term](std::size_t begin, std::size_t end) {
     T s{};
     for (std::size_t i = begin; i < end; ++i) s += term(i);
     return s;
-  });
+  };
+}
+
+// Sums term(i) for i in [0, n).
+template <class T, class Term>
+T deterministic_sum(std::size_t n, std::size_t threaded_from, Term&& term) {
+  return deterministic_block_sum<T>(n, threaded_from, item_sums<T>(term));
+}
+
+// The same over `grains` and, with `ranks`, over every rank's (a distributed run's own grains:
+// Simulation::owned()).
+template <class T, class Term>
+T deterministic_sum(GrainRange grains, std::size_t threaded_from, const Comm* ranks, Term&& term) {
+  return deterministic_block_sum<T>(grains, threaded_from, ranks, item_sums<T>(term));
 }
 
 // The same with the default threshold, for measurements outside a simulation's step.

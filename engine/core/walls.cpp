@@ -227,8 +227,8 @@ std::array<double, Box::kWalls> Box::advance(double dt) {
   return moves;
 }
 
-double Box::elastic_energy(const Grains& g, const Material& m) const {
-  return deterministic_sum<double>(g.size(), [&](std::size_t i) {
+double Box::elastic_energy(const Grains& g, const Material& m, GrainRange grains, const Comm* ranks) const {
+  return deterministic_sum<double>(grains, kThreadedFrom, ranks, [&](std::size_t i) {
     double s = 0.0;
     for (int w = 0; w < kWalls; ++w) {
       const double overlap = g.radius[i] - gap(w, g.position[i]);

@@ -195,8 +195,9 @@ class Box {
   // Moves the walls over dt; returns each wall's inward move (m, 0 for a fixed wall), from which
   // the simulation takes the walls' work for the energy budget.
   std::array<double, kWalls> advance(double dt);
-  // Elastic energy of the wall contacts, 1/2 kn overlap^2 summed, J.
-  double elastic_energy(const Grains& g, const Material& m) const;
+  // Elastic energy of the wall contacts of the grains `grains`, 1/2 kn overlap^2 summed, J; with
+  // `ranks`, over every rank's own grains (Simulation::owned).
+  double elastic_energy(const Grains& g, const Material& m, GrainRange grains, const Comm* ranks = nullptr) const;
 };
 
 template <class Sink, class Then>

@@ -349,6 +349,24 @@ Grains Domain::gather_grains() const {
   return whole;
 }
 
+SavedState Domain::gather_saved(const SavedState& share, GrainRange owned) const {
+  SavedState whole = share;
+  std::vector<GrainRecord> mine;
+  std::unordered_map<std::int64_t, std::size_t> local;
+  for (std::size_t i = 0; i < share.grains.size(); ++i) local.emplace(share.grains.id[i], i);
+  for (std::size_t i = owned.begin; i < owned.end; ++i) mine.push_back(record_of(share.grains, i, 0));
+  whole.grains = Grains{};
+  for (const GrainRecord& r : all_gather(ranks_, mine)) append(whole.grains, r);
+  // Each pair once, by the rank owning its first grain: the records of the shares' lists in list order.
+  std::vector<SpringRecord> springs;
+  for (const SpringRecord& r : share.springs) {
+    const std::size_t i = local.at(r.id_i);
+    if (i >= owned.begin && i < owned.end) springs.push_back(r);
+  }
+  whole.springs = all_gather(ranks_, springs);
+  return whole;
+}
+
 std::vector<SpringRecord> Domain::gather_springs() const {
   // Each pair once: by the rank that owns its first grain, in pair order (the global one).
   const Contacts& c = local_.contacts();

@@ -22,6 +22,7 @@
 #include "engine/core/contacts.hpp"
 #include "engine/core/halo.hpp"
 #include "engine/core/pore_water_term.hpp"
+#include "engine/core/saved_state.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace quicksand {
@@ -58,6 +59,9 @@ class Domain final : public Halo {
   // history once, as Contacts::records gives them, ordered by the pair's global indices).
   Grains gather_grains() const;
   std::vector<SpringRecord> gather_springs() const;
+  // A collective: the whole sample's saved state from each rank's capture of its share (`share`,
+  // its own grains `owned` then), as capture() of the whole sample would have made it.
+  SavedState gather_saved(const SavedState& share, GrainRange owned) const;
 
   GrainRange owned() const override { return owned_; }
   const Comm& ranks() const override { return ranks_; }

@@ -255,6 +255,14 @@ class StageRun {
   // The whole sample's state: in a distributed run gathered from the ranks into sim_ when a step
   // has moved it on (a collective: every rank asks at the same steps, as their logic is the same).
   Simulation& whole();
+  // The simulation the ranks step: a distributed run's share, or the whole one.
+  Simulation& stepped() { return domain_ ? domain_->local() : sim_; }
+  // The state the blow-up guard falls back to: of the whole sample, or of this rank's share
+  // (good_owned_: its own grains), gathered only when it is written.
+  void keep_good_state() {
+    last_good_ = state_of(stepped());
+    if (domain_) good_owned_ = domain_->owned();
+  }
   bool output_failed();  // on any rank (only the first writes)
   bool writes() const { return !ranks_ || ranks_->rank() == 0; }
   bool overlaps_allowed(const StepReport& rep);
@@ -283,8 +291,9 @@ class StageRun {
   bool snapshot_due(std::int64_t step) const {
     return scene_.snapshot_interval && (step == start() || step % scene_.snapshot_interval == 0);
   }
-  SavedState checkpoint_state() const {
-    SavedState saved = capture(sim_, rng_.state());
+  SavedState checkpoint_state() const { return state_of(sim_); }
+  SavedState state_of(const Simulation& s) const {
+    SavedState saved = capture(s, rng_.state());
     saved.stage = origin_;
     if (cycles_) saved.cycle = cycles_->progress();
     return saved;
@@ -315,6 +324,7 @@ class StageRun {
   std::optional<RunFiles> files_;
   std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once (no remeshing)
   SavedState last_good_;
+  GrainRange good_owned_;  // a distributed run's: the own grains of last_good_.grains
   RunResult result_;
   bool warned_ = false;
   bool remesh_failed_ = false;  // a remesh gave no mesh: no more tries this invocation
@@ -341,7 +351,7 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   on_every_rank(ranks_, [&] { open_outputs(); });
   // With remeshing on, an inverted cell is what triggers the next mesh, not a warning.
   if (!scene_.pore_water || !scene_.pore_water->remesh_inverted) inversions_.emplace(sim_);
-  last_good_ = checkpoint_state();
+  keep_good_state();
   first_ = sim_.step;
   eps_z0_ = axial_strain(sim_.box);
 }
@@ -479,8 +489,8 @@ bool StageRun::step() {
     return false;
   }
   if (sim_.step % scene_.check_interval == 0) {
-    settle(whole(), scene_, log_);
-    if (domain_) domain_->local().damping = sim_.damping;
+    settle(stepped(), scene_, log_);
+    sim_.damping = stepped().damping;
   }
   write_due_outputs(k);
   if (stop_requested() || callback_stops(k)) return false;
@@ -543,8 +553,10 @@ bool StageRun::overlaps_allowed(const StepReport& rep) {
   return true;
 }
 
+// The checks read the ranks' shares (energies, rest: sums over every rank's own grains, the same
+// bits) rather than gathering the whole sample, and keep each rank's share of the good state.
 bool StageRun::check(std::int64_t k) {
-  const Energies e = energies(whole());
+  const Energies e = energies(stepped());
   const double mechanical = e.total();
   const double budget = origin_.energy_reference + sim_.wall_work;
   if (!std::isfinite(mechanical)) {
@@ -557,9 +569,9 @@ bool StageRun::check(std::int64_t k) {
     return false;
   }
   if (!remesh_if_degraded()) return false;
-  last_good_ = checkpoint_state();
-  if (inversions_) log_ << inversions_->check(sim_);
-  if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(sim_, scene_.equilibrium, e)) {
+  keep_good_state();
+  if (inversions_) log_ << inversions_->check(stepped());
+  if (scene_.until.is(StopCondition::Kind::equilibrium) && at_equilibrium(stepped(), scene_.equilibrium, e)) {
     result_.outcome = RunOutcome::equilibrium;
     result_.message = "at equilibrium (walls within " + digits(100 * scene_.equilibrium.stress_tolerance) +
                       "% of their targets, at rest) after " + std::to_string(k) + " steps";
@@ -623,7 +635,7 @@ void StageRun::count_remesh(const pore::MeshReport& report, double seconds) {
 
 bool StageRun::cycles_ended() {
   if (!cycles_) return false;
-  const std::optional<CycleEnd> end = cycles_->check(sim_);
+  const std::optional<CycleEnd> end = cycles_->check(whole());  // p' (a tensor sum) of the whole sample
   if (!end) return false;
   result_.outcome = end->liquefied ? RunOutcome::liquefied : RunOutcome::cycles;
   result_.message = end->message;
@@ -701,14 +713,19 @@ void StageRun::finish() {
     result_.message = "completed " + std::to_string(result_.steps) + " steps" +
                       (scene_.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim_, scene_) : "");
   const bool good = result_.outcome != RunOutcome::blew_up;
-  files_->checkpoint(good ? checkpoint_state() : last_good_);
-  files_->grains(good ? sim_.grains : last_good_.grains);
   if (good) {
+    files_->checkpoint(checkpoint_state());
+    files_->grains(sim_.grains);
     files_->snapshot(sim_);
-  } else if (options_.outputs.snapshot) {
-    Simulation kept;
-    restore_with_pore_water(kept, last_good_);
-    files_->snapshot(kept);
+  } else {
+    const SavedState last = domain_ ? domain_->gather_saved(last_good_, good_owned_) : last_good_;
+    files_->checkpoint(last);
+    files_->grains(last.grains);
+    if (options_.outputs.snapshot) {
+      Simulation kept;
+      restore_with_pore_water(kept, last);
+      files_->snapshot(kept);
+    }
   }
   if (files_->failed()) report_output_failure(*files_, sim_.step, result_);
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/measure.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
@@ -55,6 +56,13 @@ void expect_same_state(const Simulation& one, const Domain& domain, const std::s
   }
   EXPECT_TRUE(same_bits(local.wall_work, one.wall_work)) << what << ": the walls' work";
   EXPECT_EQ(local.step, one.step) << what;
+  // What the run loop's checks measure on the ranks' shares (sums over every rank's own grains).
+  const Energies a = energies(one), b = energies(local);
+  EXPECT_TRUE(same_bits(a.kinetic, b.kinetic) && same_bits(a.contact, b.contact) && same_bits(a.wall, b.wall) &&
+              same_bits(a.force_terms, b.force_terms))
+      << what << ": energies " << a.total() << " against " << b.total();
+  EXPECT_TRUE(same_bits(skeleton_kinetic_energy(one), skeleton_kinetic_energy(local))) << what;
+  EXPECT_TRUE(same_bits(unbalanced_force_ratio(one), unbalanced_force_ratio(local))) << what;
 }
 
 // The packing of tests/data with friction, rolling resistance, random velocities and spins, the

@@ -8,8 +8,10 @@ series.csv and grains.csv byte for byte the same, run.json naming the ranks; a d
 (tests/data/ranks_triaxial.toml) on 2 ranks, both stages' files the same. A continuation across
 ranks: the run stopped by a signal to one rank of two (both stop at one step, the checkpoint
 whole, exit 130), continued on three, gives the same files. The wet shear
-(tests/data/ranks_wet_triaxial.toml) of one process's compressed sample on 1-4 ranks, a draining
-shear of it stopped on 2 and continued on 3: the same files. What the ranks do not do yet
+(tests/data/ranks_wet_triaxial.toml) and the quick loose scene's (scenes/quick/loose.toml) of one
+process's compressed sample on 1-4 ranks, a draining shear of the first stopped on 2 and continued
+on 3: the same files. A blow-up on 2 and 3 ranks writes the one-process run's last good state.
+Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. What the ranks do not do yet
 (remeshing) is refused before a step, naming it. Prints
 "run_ranks_test: passed" or what failed.
 """
@@ -17,6 +19,7 @@ import csv, json, os, shutil, signal, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(os.path.dirname(HERE), 'data')
+REPO = os.path.dirname(os.path.dirname(HERE))
 SCENE = os.path.join(DATA, 'ranks_compress.toml')
 FAILURES = []
 
@@ -49,7 +52,7 @@ def read(path):
 
 
 def same_files(reference, other, what):
-    for name in ('series.csv', 'grains.csv'):
+    for name in ('series.csv', 'grains.csv', 'checkpoint.h5'):
         a, b = os.path.join(reference, name), os.path.join(other, name)
         if not os.path.exists(b):
             fail(f'{what}: no {name}')
@@ -77,21 +80,29 @@ def interrupt_one_rank(cmd, out):
         fail(f'{" ".join(cmd)} signalled on one rank: exit {job.returncode}, expected 130 and "interrupted at step"\n{log}')
 
 
-def wet_runs(quicksand, mpiexec, work):
-    """The wet shear (tests/data/ranks_wet_triaxial.toml) of one process's compressed sample on 1-4
-    ranks; a draining shear of it on 2 ranks, stopped by a signal and continued on 3."""
-    wet = os.path.join(DATA, 'ranks_wet_triaxial.toml')
-    compressed = os.path.join(work, 'wet_one')
-    run(command(quicksand, mpiexec, 0, wet, '-o', compressed), 0)
+def wet_shears(quicksand, mpiexec, work, scene, name, min_rows):
+    """A triaxial scene run by one process, then its wet shear of that compressed sample (--from)
+    on 1-4 ranks: the one-process files. Returns the one-process run directory."""
+    compressed = os.path.join(work, name + '_one')
+    run(command(quicksand, mpiexec, 0, scene, '-o', compressed), 0)
     with open(os.path.join(compressed, 'series.csv')) as f:
         rows = list(csv.DictReader(f))
-    if len(rows) < 8 or float(rows[-1]['u_b']) < 1000.0:
-        fail(f'the wet shear: {len(rows)} rows, u_b = {rows[-1]["u_b"] if rows else None} Pa at the end; expected '
-             '8 rows or more and a pore pressure above 1 kPa')
+    if len(rows) < min_rows or float(rows[-1]['u_b']) < 1000.0:
+        fail(f'{name}: {len(rows)} rows, u_b = {rows[-1]["u_b"] if rows else None} Pa at the end; expected '
+             f'{min_rows} rows or more and a pore pressure above 1 kPa')
     for ranks in (1, 2, 3, 4):
-        out = os.path.join(work, f'wet_ranks{ranks}')
-        run(command(quicksand, mpiexec, ranks, wet, '--from', compressed, '-o', out), 0)
-        same_files(compressed, out, f'the wet shear on {ranks} ranks')
+        out = os.path.join(work, f'{name}_ranks{ranks}')
+        run(command(quicksand, mpiexec, ranks, scene, '--from', compressed, '-o', out), 0)
+        same_files(compressed, out, f'the wet shear of {name} on {ranks} ranks')
+    return compressed
+
+
+def wet_runs(quicksand, mpiexec, work):
+    """The wet shears of tests/data/ranks_wet_triaxial.toml and of the quick loose scene on 1-4
+    ranks; a draining shear of the first on 2 ranks, stopped by a signal and continued on 3."""
+    wet_shears(quicksand, mpiexec, work, os.path.join(REPO, 'scenes', 'quick', 'loose.toml'), 'loose', 50)
+    wet = os.path.join(DATA, 'ranks_wet_triaxial.toml')
+    compressed = wet_shears(quicksand, mpiexec, work, wet, 'wet', 8)
 
     draining = os.path.join(work, 'draining.toml')
     with open(draining, 'w') as f:
@@ -109,6 +120,30 @@ def wet_runs(quicksand, mpiexec, work):
     run(command(quicksand, mpiexec, 3, draining, '--from', compressed, '-o', out, '--restart',
                 os.path.join(out, 'checkpoint.h5')), 0)
     same_files(drained_one, out, 'the draining shear stopped on 2 ranks, continued on 3')
+
+
+def blow_up(quicksand, mpiexec, work):
+    """A step too long for the packing (tests/data/blow_up.toml at dt = 1.2 us, a check every 3
+    steps): the energy guard stops it at step 18 with the last good state of step 15, which each
+    rank kept its share of; on 2 and 3 ranks the same files (that state's checkpoint, grains and
+    snapshot) and exit 3, said once."""
+    scene = os.path.join(work, 'blow_up.toml')
+    with open(scene, 'w') as f:
+        f.write(read(os.path.join(DATA, 'blow_up.toml')).decode()
+                .replace('dt = 5e-6', 'dt = 1.2e-6').replace('check_interval = 10', 'check_interval = 3')
+                .replace('"packing5k_2000.txt"', json.dumps(os.path.join(DATA, 'packing5k_2000.txt'))))
+    one = os.path.join(work, 'blow_up_one')
+    done = run(command(quicksand, mpiexec, 0, scene, '-o', one), 3)
+    if 'The last good state (step 15)' not in done.stderr + done.stdout:
+        fail(f'the blow-up scene: expected its last good state at step 15, got\n{done.stderr}')
+    for ranks in (2, 3):
+        out = os.path.join(work, f'blow_up_ranks{ranks}')
+        done = run(command(quicksand, mpiexec, ranks, scene, '-o', out), 3)
+        same_files(one, out, f'the blow-up on {ranks} ranks')
+        if (done.stderr + done.stdout).count('the run blew up at step 18') != 1:
+            fail(f'the blow-up on {ranks} ranks: expected "the run blew up at step 18" once, got\n{done.stderr}')
+        if sorted(os.listdir(os.path.join(out, 'snapshots'))) != sorted(os.listdir(os.path.join(one, 'snapshots'))):
+            fail(f'the blow-up on {ranks} ranks: its snapshots differ from the one-process run\'s')
 
 
 def main():
@@ -145,6 +180,7 @@ def main():
     same_files(one, out, 'stopped on 2 ranks, continued on 3')
 
     wet_runs(quicksand, mpiexec, work)
+    blow_up(quicksand, mpiexec, work)
 
     # Refused before a step, nothing written: a scene whose pore mesh is rebuilt.
     remeshing = os.path.join(work, 'remeshing.toml')
