@@ -124,12 +124,7 @@ Domain::Domain(const Simulation& whole, const Comm& ranks, std::vector<std::size
   local_.contacts().use_kernel_level(whole.contacts().kernel_level());
   local_.halo = this;
   // Own grains with their forces (the first half kick needs them), then the ghosts around them.
-  const auto me = static_cast<std::size_t>(ranks.rank());
-  for (std::size_t i = starts_[me]; i < starts_[me + 1]; ++i) {
-    append(local_.grains, record_of(whole.grains, i, static_cast<std::int64_t>(i)));
-    global_.push_back(static_cast<std::int64_t>(i));
-  }
-  owned_ = {0, local_.grains.size()};
+  take_own(local_, whole.grains);
   if (water) share_pore_water(*water);
   take_ghosts(local_);
   if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
@@ -191,6 +186,18 @@ void Domain::gather_parts(std::span<double> volume, std::span<double> pressure) 
     volume[parts_by_rank_[k]] = all[2 * k];
     pressure[parts_by_rank_[k]] = all[2 * k + 1];
   }
+}
+
+// The grains this rank owns under starts_, of the whole sample's, and nothing else yet.
+void Domain::take_own(Simulation& s, const Grains& whole) {
+  const auto me = static_cast<std::size_t>(ranks_.rank());
+  s.grains = Grains{};
+  global_.clear();
+  for (std::size_t i = starts_[me]; i < starts_[me + 1]; ++i) {
+    append(s.grains, record_of(whole, i, static_cast<std::int64_t>(i)));
+    global_.push_back(static_cast<std::int64_t>(i));
+  }
+  owned_ = {0, s.grains.size()};
 }
 
 // This rank's own grains stay; each other rank sends those of its own within reach_ of this
@@ -296,15 +303,7 @@ bool Domain::rebalance(Simulation& s) {
   const Grains whole = gather_grains();
   const std::vector<SpringRecord> springs = gather_springs();
   starts_ = std::move(starts);
-  const auto me = static_cast<std::size_t>(ranks_.rank());
-  Grains own;
-  global_.clear();
-  for (std::size_t i = starts_[me]; i < starts_[me + 1]; ++i) {
-    append(own, record_of(whole, i, static_cast<std::int64_t>(i)));
-    global_.push_back(static_cast<std::int64_t>(i));
-  }
-  s.grains = std::move(own);
-  owned_ = {0, s.grains.size()};
+  take_own(s, whole);
   if (pore_) share_pore_water(*pore_);
   take_ghosts(s);
   if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
@@ -341,9 +340,11 @@ bool Domain::exchange(Simulation& s, bool stale) {
   return ranks_.any(stale);
 }
 
-Grains Domain::gather_grains() const {
+Grains Domain::gather_grains() const { return gather_own(local_.grains, owned_); }
+
+Grains Domain::gather_own(const Grains& g, GrainRange own) const {
   std::vector<GrainRecord> mine;
-  for (std::size_t i = owned_.begin; i < owned_.end; ++i) mine.push_back(record_of(local_.grains, i, global_[i]));
+  for (std::size_t i = own.begin; i < own.end; ++i) mine.push_back(record_of(g, i, 0));
   Grains whole;
   for (const GrainRecord& r : all_gather(ranks_, mine)) append(whole, r);
   return whole;
@@ -351,12 +352,9 @@ Grains Domain::gather_grains() const {
 
 SavedState Domain::gather_saved(const SavedState& share, GrainRange owned) const {
   SavedState whole = share;
-  std::vector<GrainRecord> mine;
+  whole.grains = gather_own(share.grains, owned);
   std::unordered_map<std::int64_t, std::size_t> local;
   for (std::size_t i = 0; i < share.grains.size(); ++i) local.emplace(share.grains.id[i], i);
-  for (std::size_t i = owned.begin; i < owned.end; ++i) mine.push_back(record_of(share.grains, i, 0));
-  whole.grains = Grains{};
-  for (const GrainRecord& r : all_gather(ranks_, mine)) append(whole.grains, r);
   // Each pair once, by the rank owning its first grain: the records of the shares' lists in list order.
   std::vector<SpringRecord> springs;
   for (const SpringRecord& r : share.springs) {

@@ -69,6 +69,8 @@ class Domain final : public Halo {
   void relist(Simulation& s) override;
 
  private:
+  void take_own(Simulation& s, const Grains& whole);
+  Grains gather_own(const Grains& g, GrainRange own) const;
   void share_pore_water(const PoreWaterTerm& from);
   bool rebalance(Simulation& s);
   void gather_parts(std::span<double> volume, std::span<double> pressure) const;
