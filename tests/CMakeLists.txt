@@ -194,6 +194,14 @@ quicksand_cli(cli.too_big 2
   "too_big.toml: key 'grains.count': 1000000000 grains need about [0-9.]+ TB of memory \\(4.5 kB per grain with pore water\\), and [0-9.]+ [kMGT]B is available: expected at most about [0-9]+ grains on this machine"
   check too_big.toml)
 set_tests_properties(cli.too_big PROPERTIES TIMEOUT 20)
+# A run refused before it writes anything leaves no trace: not the directory it made, nor its lock
+# in a directory that was there.
+add_test(NAME cli.refused_run_leaves_nothing COMMAND sh -c
+  "rm -rf \"$1\"; \"$0\" run too_big.toml -o \"$1\" 2>/dev/null; echo \"exit code $?\"; test -e \"$1\" || echo 'no directory'; mkdir \"$1\" && \"$0\" run too_big.toml -o \"$1\" 2>/dev/null; test -d \"$1\" && ! test -e \"$1/run.lock\" && echo 'directory kept, no lock'"
+  $<TARGET_FILE:quicksand> ${cli_out}/refused
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli.refused_run_leaves_nothing PROPERTIES TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "exit code 2\nno directory\ndirectory kept, no lock\n")
 # Exit code 2 for grains that give no pore mesh (every cell a wall cell), naming the scene.
 quicksand_cli(cli.no_pore_mesh 2
   "no_pore_mesh.toml: \\[pore_water\\]: the grains give no pore mesh: .*no cell is left: expected at least 4 grains"

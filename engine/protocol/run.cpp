@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -30,8 +31,10 @@ std::string holder_of(int fd) {
 
 }  // namespace
 
-RunDirectoryLock::RunDirectoryLock(const fs::path& dir) {
+RunDirectoryLock::RunDirectoryLock(const fs::path& dir) : dir_(dir) {
   std::error_code made;
+  made_dir_ = !fs::exists(dir, made);
+  made_lock_ = !fs::exists(dir / "run.lock", made);
   fs::create_directories(dir, made);
   if (made)
     throw RunDirectoryError(dir.string() + ": cannot make the run directory (" + made.message() +
@@ -62,8 +65,18 @@ RunDirectoryLock::RunDirectoryLock(const fs::path& dir) {
   (void)written;
 }
 
+// A run refused before it wrote anything (a scene too large for the memory) leaves no trace: the
+// lock it made, and the directory it made, go. The lock goes while it is still held, so that a run
+// starting meanwhile locks either this file (and is refused) or a new one.
 RunDirectoryLock::~RunDirectoryLock() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  std::error_code ignored;
+  const bool only_the_lock = std::distance(fs::directory_iterator(dir_, ignored), fs::directory_iterator()) == 1;
+  if (made_lock_ && only_the_lock) {
+    fs::remove(dir_ / "run.lock", ignored);
+    if (made_dir_) fs::remove(dir_, ignored);
+  }
+  ::close(fd_);
 }
 
 RunResult run(const Scene& scene, const RunOptions& options, const std::optional<fs::path>& from,

@@ -23,6 +23,8 @@ class RunDirectoryLock {
   RunDirectoryLock& operator=(const RunDirectoryLock&) = delete;
 
  private:
+  std::filesystem::path dir_;
+  bool made_dir_ = false, made_lock_ = false;  // by this run
   int fd_ = -1;
 };
 
