@@ -353,30 +353,24 @@ Grains Domain::gather_own(const Grains& g, GrainRange own) const {
 SavedState Domain::gather_saved(const SavedState& share, GrainRange owned) const {
   SavedState whole = share;
   whole.grains = gather_own(share.grains, owned);
-  std::unordered_map<std::int64_t, std::size_t> local;
-  for (std::size_t i = 0; i < share.grains.size(); ++i) local.emplace(share.grains.id[i], i);
-  // Each pair once, by the rank owning its first grain: the records of the shares' lists in list order.
-  std::vector<SpringRecord> springs;
-  for (const SpringRecord& r : share.springs) {
-    const std::size_t i = local.at(r.id_i);
-    if (i >= owned.begin && i < owned.end) springs.push_back(r);
-  }
-  whole.springs = all_gather(ranks_, springs);
+  whole.springs = gather_own_springs(share.springs, share.grains, owned);
   return whole;
 }
 
 std::vector<SpringRecord> Domain::gather_springs() const {
-  // Each pair once: by the rank that owns its first grain, in pair order (the global one).
-  const Contacts& c = local_.contacts();
-  const auto first = c.first(), second = c.second();
-  const auto tangential = c.tangential_springs(), rolling = c.rolling_springs();
+  return gather_own_springs(local_.contacts().records(local_.grains), local_.grains, owned_);
+}
+
+// Each pair once: by the rank that owns its first grain, from its list's records (in list order),
+// so the ranks' in rank order are the pairs in the global order.
+std::vector<SpringRecord> Domain::gather_own_springs(const std::vector<SpringRecord>& records, const Grains& g,
+                                                     GrainRange own) const {
+  std::unordered_map<std::int64_t, std::size_t> local;
+  for (std::size_t i = 0; i < g.size(); ++i) local.emplace(g.id[i], i);
   std::vector<SpringRecord> mine;
-  for (std::size_t p = 0; p < c.listed(); ++p) {
-    const auto i = static_cast<std::size_t>(first[p]);
-    if (i < owned_.begin || i >= owned_.end) continue;
-    const ContactSprings springs{tangential[p], rolling.empty() ? Vec3{} : rolling[p]};
-    if (springs == ContactSprings{}) continue;
-    mine.push_back({local_.grains.id[i], local_.grains.id[second[p]], springs});
+  for (const SpringRecord& r : records) {
+    const std::size_t i = local.at(r.id_i);
+    if (i >= own.begin && i < own.end) mine.push_back(r);
   }
   return all_gather(ranks_, mine);
 }

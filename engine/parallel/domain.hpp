@@ -2,11 +2,11 @@
 // order one process gives them (Simulation::prepare's spatial sort), and each rank owns a run of
 // that order made of whole reduction blocks, balanced on the load (the listed pairs and the grains,
 // each counted as one): so a rank's own grains sum their pairs, and the ranks' blocks their
-// reductions, exactly as one process does, and a run gives the same bits on any number of ranks. Each rank also holds ghost copies of the other
-// ranks' grains within reach of a pair with its own (their own radius, the largest radius and the
-// skin from their bounding box), chosen anew at every relist and updated after every drift; a
-// rank lists only the pairs with a grain of its own. When the ranks' loads drift apart, a relist
-// moves the cuts (rebalance()).
+// reductions, exactly as one process does, and a run gives the same bits on any number of ranks.
+// Each rank also holds ghost copies of the other ranks' grains within reach of a pair with its own
+// (their own radius, the largest radius and the skin from their bounding box), chosen anew at
+// every relist and updated after every drift; a rank lists only the pairs with a grain of its own.
+// When the ranks' loads drift apart, a relist moves the cuts (rebalance()).
 //
 // With pore water each rank sums the volumes of the parts whose lowest grain it owns and evaluates
 // the faces at its own grains, from its share of the term (pore::PoreConstraint::share), holding
@@ -71,6 +71,8 @@ class Domain final : public Halo {
  private:
   void take_own(Simulation& s, const Grains& whole);
   Grains gather_own(const Grains& g, GrainRange own) const;
+  std::vector<SpringRecord> gather_own_springs(const std::vector<SpringRecord>& records, const Grains& g,
+                                               GrainRange own) const;
   void share_pore_water(const PoreWaterTerm& from);
   bool rebalance(Simulation& s);
   void gather_parts(std::span<double> volume, std::span<double> pressure) const;
