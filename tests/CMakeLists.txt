@@ -369,7 +369,7 @@ if(QUICKSAND_USES_MPI)
 endif()
 if(QUICKSAND_USES_MPI)
   # `mpiexec -n K quicksand run` against one process: the files byte for byte, a signal to one
-  # rank, a continuation on other ranks, a refusal.
+  # rank, a continuation on other ranks, a pore mesh rebuilt on ranks.
   add_test(NAME Mpi.RunOnRanks COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_ranks_test.py
     $<TARGET_FILE:quicksand> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs)
   set_tests_properties(Mpi.RunOnRanks PROPERTIES PROCESSORS 2

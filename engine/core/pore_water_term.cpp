@@ -98,8 +98,9 @@ PoreWaterRecord PoreWaterTerm::record() const {
   return r;
 }
 
-bool PoreWaterTerm::degraded(double fraction) const {
-  const std::size_t inverted = constraint_.inverted_cells();
+bool PoreWaterTerm::degraded(double fraction, const Comm* ranks) const {
+  const std::size_t own = constraint_.inverted_cells();
+  const std::size_t inverted = ranks ? static_cast<std::size_t>(ranks->sum(static_cast<std::int64_t>(own))) : own;
   return inverted > inverted_at_build_ &&
          static_cast<double>(inverted - inverted_at_build_) > fraction * static_cast<double>(constraint_.n_cells());
 }

@@ -105,7 +105,8 @@ class PoreWaterTerm final : public ForceTerm {
                                           const Box& box, pore::MeshReport* report);
 
   // Whether more than `fraction` of the cells have turned inside out since the mesh was built.
-  bool degraded(double fraction) const;
+  // On a rank's share (its own parts' cells) with the `ranks`: their counts summed, a collective.
+  bool degraded(double fraction, const Comm* ranks = nullptr) const;
   // The term on a new mesh of the grains' current centres (the same wall cells and drainage; its
   // parts inherited from this mesh's, pore::remesh), holding the water this one holds now; `step`
   // joins the remesh history. It keeps this term's pore stiffness bound, the one the stage's dt

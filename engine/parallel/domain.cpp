@@ -277,8 +277,19 @@ void Domain::list_contacts(Simulation& s, const std::vector<SpringRecord>& sprin
 }
 
 void Domain::relist(Simulation& s) {
-  if (rebalance(s)) return;
+  if (!rebalance(s)) renew(s, nullptr);
+}
+
+// The pore share is taken from the new whole term before the ghosts are chosen: its parts' corners
+// and its faces' grains are ghosts too. Relisting here, off the one process's relist steps, changes
+// no bit (a restart relists too): the same touching pairs, summed in the same order.
+void Domain::replace_pore_water(const PoreWaterTerm& whole) { renew(local_, &whole); }
+
+// The own grains stay; their ghosts and list anew, with every spring, and with `water` the pore
+// share taken anew from it.
+void Domain::renew(Simulation& s, const PoreWaterTerm* water) {
   const std::vector<SpringRecord> springs = s.contacts().records(s.grains);
+  if (water) share_pore_water(*water);
   take_ghosts(s);
   if (pore_) pore_->relocate_share(global_, {owned_.begin, owned_.end});
   list_contacts(s, springs);

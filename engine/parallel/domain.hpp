@@ -63,6 +63,10 @@ class Domain final : public Halo {
   // its own grains `owned` then), as capture() of the whole sample would have made it.
   SavedState gather_saved(const SavedState& share, GrainRange owned) const;
 
+  // A collective: the pore water becomes `whole`'s (the whole sample's term, built alike on every
+  // rank from the same state: a remesh), this rank's share of it taken under the present cuts.
+  void replace_pore_water(const PoreWaterTerm& whole);
+
   GrainRange owned() const override { return owned_; }
   const Comm& ranks() const override { return ranks_; }
   bool exchange(Simulation& s, bool stale) override;
@@ -75,6 +79,7 @@ class Domain final : public Halo {
                                                GrainRange own) const;
   void share_pore_water(const PoreWaterTerm& from);
   bool rebalance(Simulation& s);
+  void renew(Simulation& s, const PoreWaterTerm* water);
   void gather_parts(std::span<double> volume, std::span<double> pressure) const;
   bool wanted(int rank, std::size_t own) const { return !wanted_.empty() && wanted_[rank][own]; }
   void take_ghosts(Simulation& s);

@@ -83,14 +83,6 @@ RunResult run(const Scene& scene, const RunOptions& options, const std::optional
               std::ostream& log) {
   if (from && !scene.triaxial)
     throw std::invalid_argument("run: a compressed sample to shear needs a triaxial scene");
-  // What the ranks cannot do yet is refused before any stage runs.
-  if (options.ranks && options.ranks->size() > 1) {
-    const std::optional<PoreWaterSpec>& water = scene.triaxial ? stage_scenes(scene).shear.pore_water : scene.pore_water;
-    if (water && water->remesh_inverted)
-      throw DistributedRunError("a run on " + std::to_string(options.ranks->size()) +
-                                " ranks: the scene's pore water remeshes (pore_water.remesh_inverted), which runs "
-                                "on one rank only so far; run it without mpirun");
-  }
   // The first rank writes the directory (RunFiles): it alone holds the lock.
   std::optional<RunDirectoryLock> lock;
   on_every_rank(options.ranks, [&] {

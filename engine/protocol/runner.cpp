@@ -588,30 +588,36 @@ bool StageRun::check(std::int64_t k) {
 bool StageRun::remesh_if_degraded() {
   // After a remesh that gave no mesh the mesh stays degraded: trying again at every check would
   // triangulate every check_interval steps for nothing.
-  const PoreWaterTerm* water = find_pore_water(sim_);
-  if (!water || remesh_failed_ || !scene_.pore_water->remesh_inverted ||
-      !water->degraded(*scene_.pore_water->remesh_inverted))
+  const PoreWaterTerm* share = find_pore_water(stepped());
+  if (!share || remesh_failed_ || !scene_.pore_water->remesh_inverted ||
+      !share->degraded(*scene_.pore_water->remesh_inverted, ranks_))
     return true;
+  // On ranks every rank remeshes the whole sample alike (the same centres give the same mesh) and
+  // takes its share of the new term.
+  Simulation& all = whole();
+  const PoreWaterTerm* water = find_pore_water(all);
   const auto started = Clock::now();
   pore::MeshReport report;
   std::unique_ptr<PoreWaterTerm> fresh;
   try {
-    fresh = water->remeshed(sim_.grains, sim_.box, sim_.step, &report);
+    fresh = water->remeshed(all.grains, all.box, all.step, &report);
   } catch (const std::invalid_argument& e) {  // no mesh from these centres: keep the old one
-    log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
+    log_ << "quicksand: warning: at step " << all.step << " the pore mesh could not be rebuilt (" << e.what()
          << "); the run goes on with the mesh it has, without remeshing\n";
     remesh_failed_ = true;
     return true;
   }
   PoreWaterTerm& term = *fresh;
-  for (auto& t : sim_.force_terms)
+  for (auto& t : all.force_terms)
     if (t.get() == water) t = std::move(fresh);
   count_remesh(report, std::chrono::duration<double>(Clock::now() - started).count());
   const double omega2 =
-      sim_.force_terms_omega2() - term.max_stiffness_over_mass(sim_.grains) + term.mesh_stiffness_over_mass();
-  const double limit = stable_step(sim_.grains, sim_.material, omega2).dt_crit;
-  if (sim_.dt <= limit || scene_.stability_study) return true;
-  term.adopt_mesh_stiffness();
+      all.force_terms_omega2() - term.max_stiffness_over_mass(all.grains) + term.mesh_stiffness_over_mass();
+  const double limit = stable_step(all.grains, all.material, omega2).dt_crit;
+  const bool stiffer = !(all.dt <= limit || scene_.stability_study);
+  if (stiffer) term.adopt_mesh_stiffness();
+  if (domain_) domain_->replace_pore_water(term);
+  if (!stiffer) return true;
   stop_resumably(RunOutcome::stopped, "the pore mesh rebuilt at step " + std::to_string(sim_.step) +
                                           " is stiffer: its stability limit dt_crit = " + digits(limit, 6) +
                                           " s is below the run's dt = " + digits(sim_.dt, 6) +

@@ -10,9 +10,9 @@ ranks: the run stopped by a signal to one rank of two (both stop at one step, th
 whole, exit 130), continued on three, gives the same files. The wet shear
 (tests/data/ranks_wet_triaxial.toml) and the quick loose scene's (scenes/quick/loose.toml) of one
 process's compressed sample on 1-4 ranks, a draining shear of the first stopped on 2 and continued
-on 3: the same files. A blow-up on 2 and 3 ranks writes the one-process run's last good state.
-Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. What the ranks do not do yet
-(remeshing) is refused before a step, naming it. Prints
+on 3, and a shear whose pore mesh is rebuilt three times on 1-4 ranks and stopped on 2 after a
+rebuild, continued on 3: the same files. A blow-up on 2 and 3 ranks writes the one-process run's
+last good state. Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. Prints
 "run_ranks_test: passed" or what failed.
 """
 import csv, json, os, shutil, signal, subprocess, sys, time
@@ -120,6 +120,37 @@ def wet_runs(quicksand, mpiexec, work):
     run(command(quicksand, mpiexec, 3, draining, '--from', compressed, '-o', out, '--restart',
                 os.path.join(out, 'checkpoint.h5')), 0)
     same_files(drained_one, out, 'the draining shear stopped on 2 ranks, continued on 3')
+    remeshing(quicksand, mpiexec, work, wet, compressed)
+
+
+def remeshing(quicksand, mpiexec, work, wet, compressed):
+    """The wet shear with its pore mesh rebuilt whenever a cell turns inside out (three rebuilds)
+    on 1-4 ranks, and stopped on 2 ranks after the first rebuild, continued on 3: the one-process
+    files, the same rebuilds in run.json."""
+    scene = os.path.join(work, 'remeshing.toml')
+    with open(scene, 'w') as f:
+        f.write(read(wet).decode().replace('[pore_water]\n', '[pore_water]\nremesh_inverted = 0.0\n')
+                .replace('[output]\n', '[output]\ncheckpoint_interval = 4000\n'))
+    one = os.path.join(work, 'remeshing_one')
+    run(command(quicksand, mpiexec, 0, scene, '--from', compressed, '-o', one), 0)
+
+    def rebuilds(out):
+        with open(os.path.join(out, 'run.json')) as f:
+            remesh = json.load(f)['pore_water'].get('remesh') or {}
+        return remesh.get('count'), remesh.get('last_step')
+    if not (rebuilds(one)[0] or 0) >= 2:
+        fail(f'the remeshing shear rebuilt its mesh {rebuilds(one)[0]} times, expected 2 or more')
+    for ranks in (1, 2, 3, 4):
+        out = os.path.join(work, f'remeshing_ranks{ranks}')
+        run(command(quicksand, mpiexec, ranks, scene, '--from', compressed, '-o', out), 0)
+        same_files(one, out, f'the remeshing shear on {ranks} ranks')
+        if rebuilds(out) != rebuilds(one):
+            fail(f'the remeshing shear on {ranks} ranks: rebuilds {rebuilds(out)}, one process {rebuilds(one)}')
+    out = os.path.join(work, 'remeshing_continued')
+    interrupt_one_rank(command(quicksand, mpiexec, 2, scene, '--from', compressed, '-o', out), out)
+    run(command(quicksand, mpiexec, 3, scene, '--from', compressed, '-o', out, '--restart',
+                os.path.join(out, 'checkpoint.h5')), 0)
+    same_files(one, out, 'the remeshing shear stopped on 2 ranks, continued on 3')
 
 
 def blow_up(quicksand, mpiexec, work):
@@ -181,21 +212,6 @@ def main():
 
     wet_runs(quicksand, mpiexec, work)
     blow_up(quicksand, mpiexec, work)
-
-    # Refused before a step, nothing written: a scene whose pore mesh is rebuilt.
-    remeshing = os.path.join(work, 'remeshing.toml')
-    with open(remeshing, 'w') as f:
-        f.write(read(os.path.join(DATA, 'ranks_wet_triaxial.toml')).decode().replace(
-            '[pore_water]\n', '[pore_water]\nremesh_inverted = 0.01\n'))
-    refused_dir = os.path.join(work, 'refused')
-    refused = run(command(quicksand, mpiexec, 2, remeshing, '-o', refused_dir), 2)
-    if ('a run on 2 ranks: the scene\'s pore water remeshes (pore_water.remesh_inverted), which runs on one rank '
-            'only so far') not in refused.stderr:
-        fail(f'the remeshing scene on 2 ranks: expected the refusal naming remesh_inverted, got\n{refused.stderr}')
-    if os.path.exists(os.path.join(refused_dir, 'compression')):
-        fail('the refused triaxial run started its compression')
-    if refused.stderr.count('a run on 2 ranks') != 1:
-        fail(f'the refusal is said once (by the first rank), got\n{refused.stderr}')
 
     print('run_ranks_test: ' + ('passed' if not FAILURES else f'{len(FAILURES)} failed'))
     return 1 if FAILURES else 0
