@@ -100,8 +100,9 @@ int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
   options.stop = &stop_requested;
   options.overwrite = args.overwrite;
 #ifdef QUICKSAND_HAS_VTK
-  std::optional<quicksand::vtk_export::RunSnapshots> snapshots;
-  if (first) snapshots.emplace(out, options.restart).attach(options);
+  // On every rank: each writes its piece of a snapshot.
+  quicksand::vtk_export::RunSnapshots snapshots(out, options.restart);
+  snapshots.attach(options);
 #endif
 #ifdef QUICKSAND_HAS_CATALYST
   std::optional<quicksand::catalyst::CatalystPipeline> catalyst;
@@ -134,12 +135,12 @@ int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
             << "(grains by id), series.csv and series.h5 (time series), run.json (resolved scene, "
             << "timing)"
 #ifdef QUICKSAND_HAS_VTK
-            << ", run.pvd (" << snapshots->run_snapshots() << " VTK snapshots in snapshots/)"
+            << ", run.pvd (" << snapshots.run_snapshots() << " VTK snapshots in snapshots/)"
 #endif
             << (scene.triaxial && from.empty() ? "; compression/ holds the compression stage" : "")
 #ifdef QUICKSAND_HAS_VTK
-            << (snapshots->compression_snapshots() > 0
-                    ? " (" + std::to_string(snapshots->compression_snapshots()) + " VTK snapshots)"
+            << (snapshots.compression_snapshots() > 0
+                    ? " (" + std::to_string(snapshots.compression_snapshots()) + " VTK snapshots)"
                     : std::string())
 #endif
             << "\n";

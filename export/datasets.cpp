@@ -13,6 +13,8 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
+#include <numeric>
 #include <string>
 
 #include "engine/core/contact_records.hpp"
@@ -54,6 +56,8 @@ vtkSmartPointer<vtkPoints> points(std::size_t n) {
   return p;
 }
 
+bool holds(GrainRange piece, std::size_t i) { return i >= piece.begin && i < piece.end; }
+
 void add_field_data(vtkDataObject* data, const Simulation& s) {
   vtkFieldData* f = data->GetFieldData();
   auto time = doubles("TimeValue", 1, 1);
@@ -70,9 +74,9 @@ void add_field_data(vtkDataObject* data, const Simulation& s) {
 
 }  // namespace
 
-vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s) {
+vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s, GrainRange piece) {
   const Grains& g = s.grains;
-  const std::size_t n = g.size();
+  const std::size_t first = std::min(piece.begin, g.size()), n = std::min(piece.end, g.size()) - first;
   const ContactCounts counts = contact_counts(s);
   auto xyz = points(n);
   auto id = integers<vtkTypeInt64Array>("id", n);
@@ -83,15 +87,16 @@ vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s) {
   auto wall_contacts = integers<vtkIntArray>("wall_contacts", n);
   vtkNew<vtkCellArray> vertices;
   vertices->AllocateExact(static_cast<vtkIdType>(n), static_cast<vtkIdType>(n));
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto k = static_cast<vtkIdType>(i);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::size_t i = first + p;
+    const auto k = static_cast<vtkIdType>(p);
     xyz->SetPoint(k, g.position[i].x, g.position[i].y, g.position[i].z);
     id->SetValue(k, g.id[i]);
     radius->SetValue(k, g.radius[i]);
-    set(velocity, i, g.velocity[i]);
-    set(spin, i, g.angular_velocity[i]);
-    set(force, i, g.force[i]);
-    set(torque, i, g.torque[i]);
+    set(velocity, p, g.velocity[i]);
+    set(spin, p, g.angular_velocity[i]);
+    set(force, p, g.force[i]);
+    set(torque, p, g.torque[i]);
     coordination->SetValue(k, counts.grains[i]);
     wall_contacts->SetValue(k, counts.walls[i]);
     vertices->InsertNextCell(1, &k);
@@ -104,8 +109,9 @@ vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s) {
   return data;
 }
 
-vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s) {
-  const std::vector<ContactRecord> records = contact_records(s);
+vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s, GrainRange piece) {
+  std::vector<ContactRecord> records = contact_records(s);
+  std::erase_if(records, [&](const ContactRecord& r) { return !holds(piece, r.i); });
   const std::size_t n = records.size();
   auto xyz = points(2 * n);
   auto point = doubles("contact_point", 3, n), branch = doubles("branch", 3, n),
@@ -147,14 +153,36 @@ vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s) {
   return data;
 }
 
-vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
+vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s, GrainRange piece) {
   if (!find_pore_water(s)) return nullptr;
-  const std::vector<PoreCellRecord> cells = pore_records(s);
-  const std::size_t n = cells.size();
+  std::vector<PoreCellRecord> cells = pore_records(s);
   const Grains& g = s.grains;
-  auto xyz = points(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i)
-    xyz->SetPoint(static_cast<vtkIdType>(i), g.position[i].x, g.position[i].y, g.position[i].z);
+  const bool whole = piece.begin == 0 && piece.end >= g.size();
+  std::erase_if(cells, [&](const PoreCellRecord& c) {
+    return !holds(piece, static_cast<std::size_t>(*std::min_element(c.grains.begin(), c.grains.end())));
+  });
+  const std::size_t n = cells.size();
+  // A piece's points: its cells' corners in grain order, renumbered.
+  std::vector<std::int32_t> point_of(whole ? 0 : g.size(), -1), corners;
+  if (whole) {
+    corners.resize(g.size());
+    std::iota(corners.begin(), corners.end(), 0);
+  } else {
+    for (const PoreCellRecord& c : cells)
+      for (const std::int32_t i : c.grains) point_of[i] = 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (point_of[i] == 0) {
+        point_of[i] = static_cast<std::int32_t>(corners.size());
+        corners.push_back(static_cast<std::int32_t>(i));
+      }
+    for (PoreCellRecord& c : cells)
+      for (std::int32_t& i : c.grains) i = point_of[i];
+  }
+  auto xyz = points(corners.size());
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const Vec3& x = g.position[corners[k]];
+    xyz->SetPoint(static_cast<vtkIdType>(k), x.x, x.y, x.z);
+  }
   auto partition = integers<vtkIntArray>("partition", n);
   auto pressure = doubles("pore_pressure", 1, n), strain = doubles("volumetric_strain", 1, n),
        volume = doubles("volume", 1, n), reference_volume = doubles("reference_volume", 1, n);
@@ -179,6 +207,11 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s) {
   }
   add_arrays(data->GetCellData(), partition, pressure, strain, volume, reference_volume, inverted,
              water_change, inflow);
+  if (!whole) {
+    auto id = integers<vtkTypeInt64Array>("id", corners.size());
+    for (std::size_t k = 0; k < corners.size(); ++k) id->SetValue(static_cast<vtkIdType>(k), g.id[corners[k]]);
+    data->GetPointData()->AddArray(id);
+  }
   add_field_data(data, s);
   // The water between the mesh's hull and the walls is no cell: its pressure and volumes go with
   // the pores as field data (zeros without the layer), so u_b can be recomputed from the files.
@@ -223,6 +256,12 @@ vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s) {
   add_arrays(data->GetCellData(), force, stress, index);
   add_field_data(data, s);
   return data;
+}
+
+std::vector<SnapshotBlock> piece_blocks(const Simulation& s, GrainRange piece) {
+  std::vector<SnapshotBlock> blocks{{"grains", grains_dataset(s, piece)}, {"contacts", contacts_dataset(s, piece)}};
+  if (auto pores = pores_dataset(s, piece)) blocks.push_back({"pores", pores});
+  return blocks;
 }
 
 std::vector<SnapshotBlock> snapshot_blocks(const Simulation& s) {

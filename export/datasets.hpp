@@ -18,10 +18,15 @@ class vtkUnstructuredGrid;
 
 namespace quicksand::vtk_export {
 
-vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s);
-vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s);
+// `piece`: a run of the grains (a rank's piece of a distributed run's snapshot): those grains, the
+// contacts whose first grain is one of them, the pore cells whose lowest corner is. A piece's pores
+// hold as points only their cells' corners, each with the grain's `id` (render::read_snapshot
+// joins the pieces on it); the whole sample's, every grain in order.
+inline constexpr GrainRange kAllGrains{0, static_cast<std::size_t>(-1)};
+vtkSmartPointer<vtkPolyData> grains_dataset(const Simulation& s, GrainRange piece = kAllGrains);
+vtkSmartPointer<vtkPolyData> contacts_dataset(const Simulation& s, GrainRange piece = kAllGrains);
 // Null for a dry run (no pore-water term).
-vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s);
+vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s, GrainRange piece = kAllGrains);
 vtkSmartPointer<vtkPolyData> walls_dataset(const Simulation& s);
 
 // A snapshot's blocks in their order and with their names: grains, contacts, pores (not in a dry
@@ -31,5 +36,7 @@ struct SnapshotBlock {
   vtkSmartPointer<vtkDataSet> data;
 };
 std::vector<SnapshotBlock> snapshot_blocks(const Simulation& s);
+// A piece's blocks: grains, contacts, pores (not in a dry run); the walls are whole, not pieces.
+std::vector<SnapshotBlock> piece_blocks(const Simulation& s, GrainRange piece);
 
 }  // namespace quicksand::vtk_export

@@ -9,7 +9,7 @@ bool continues(const std::optional<std::filesystem::path>& restart, const std::f
 }
 
 void hook(StageOutputs& outputs, SnapshotWriter& writer) {
-  outputs.snapshot = [&writer](const Simulation& s) { writer.write(s); };
+  outputs.snapshot = [&writer](const Simulation& s, const SnapshotPiece& piece) { writer.write(s, piece); };
   outputs.resume = [&writer](double time, bool keep) { return writer.resume(time, keep); };
 }
 

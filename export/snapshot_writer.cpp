@@ -1,6 +1,9 @@
 #include "export/snapshot_writer.hpp"
 
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -58,6 +61,59 @@ std::string xml_header(const char* type) {
          "\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
 }
 
+// Writes one block's dataset as `base`.vtu or .vtp in `dir`; returns the file's name.
+std::string write_dataset(const fs::path& dir, const std::string& base, vtkDataSet* data) {
+  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data)) {
+    write_xml<vtkXMLUnstructuredGridWriter>(dir / (base + ".vtu"), grid);
+    return base + ".vtu";
+  }
+  write_xml<vtkXMLPolyDataWriter>(dir / (base + ".vtp"), vtkPolyData::SafeDownCast(data));
+  return base + ".vtp";
+}
+
+// A rank's piece of a block: grains_2.vtp, pores_0.vtu.
+std::string piece_file(const std::string& block, int rank, bool grid) {
+  return block + "_" + std::to_string(rank) + (grid ? ".vtu" : ".vtp");
+}
+
+// The XML type of the arrays the datasets hold.
+const char* xml_type(vtkDataArray* a) {
+  switch (a->GetDataType()) {
+    case VTK_DOUBLE: return "Float64";
+    case VTK_INT: return "Int32";
+    case VTK_UNSIGNED_CHAR: return "UInt8";
+    case VTK_LONG:
+    case VTK_LONG_LONG: return "Int64";
+    default: throw std::logic_error(std::string("snapshot: no XML type for the array ") + a->GetName());
+  }
+}
+
+void declare_arrays(std::ostream& out, const char* element, vtkFieldData* arrays) {
+  out << "    <" << element << ">\n";
+  for (int k = 0; k < arrays->GetNumberOfArrays(); ++k) {
+    vtkDataArray* a = arrays->GetArray(k);
+    out << "      <PDataArray type=\"" << xml_type(a) << "\" Name=\"" << a->GetName()
+        << "\" NumberOfComponents=\"" << a->GetNumberOfComponents() << "\"/>\n";
+  }
+  out << "    </" << element << ">\n";
+}
+
+// The summary of a block written in pieces (.pvtp / .pvtu): the arrays as `data` (the first
+// rank's piece) holds them, then every rank's piece file. The field data (time, step, box) is in
+// every piece; the readers take it from the first.
+std::string piece_summary(const SnapshotBlock& block, int ranks) {
+  const bool grid = vtkUnstructuredGrid::SafeDownCast(block.data) != nullptr;
+  const char* type = grid ? "PUnstructuredGrid" : "PPolyData";
+  std::ostringstream out;
+  out << xml_header(type) << "  <" << type << " GhostLevel=\"0\">\n";
+  declare_arrays(out, "PPointData", block.data->GetPointData());
+  declare_arrays(out, "PCellData", block.data->GetCellData());
+  out << "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    </PPoints>\n";
+  for (int r = 0; r < ranks; ++r) out << "    <Piece Source=\"" << piece_file(block.name, r, grid) << "\"/>\n";
+  out << "  </" << type << ">\n</VTKFile>\n";
+  return out.str();
+}
+
 }  // namespace
 
 SnapshotWriter::SnapshotWriter(fs::path run_dir, bool append)
@@ -84,31 +140,77 @@ void SnapshotWriter::start() {
   fs::create_directories(dir_ / "snapshots");
 }
 
-void SnapshotWriter::write(const Simulation& s) {
-  if (!started_) start();
+void SnapshotWriter::write(const Simulation& s, const SnapshotPiece& piece) {
+  const bool first = !piece.ranks || piece.ranks->rank() == 0;
   const std::string name = step_name(s.step);
   const fs::path pieces = dir_ / "snapshots" / name;
-  fs::create_directories(pieces);
-  std::vector<std::pair<std::string, std::string>> blocks;  // block name, file relative to the .vtm
-  for (const SnapshotBlock& block : snapshot_blocks(s)) {
-    auto* grid = vtkUnstructuredGrid::SafeDownCast(block.data);
-    const std::string file = std::string(block.name) + (grid ? ".vtu" : ".vtp");
-    blocks.emplace_back(block.name, name + "/" + file);
-    if (grid) write_xml<vtkXMLUnstructuredGridWriter>(pieces / file, grid);
-    else write_xml<vtkXMLPolyDataWriter>(pieces / file, vtkPolyData::SafeDownCast(block.data));
+  // The first rank clears an overwritten run's snapshots and makes the directory before any
+  // rank's piece lands in it.
+  on_every_rank(piece.ranks, [&] {
+    if (!first) return;
+    if (!started_) start();
+    fs::create_directories(pieces);
+  });
+  started_ = true;
+  std::vector<BlockFiles> blocks;
+  if (piece.ranks) {
+    blocks = write_pieces(s, piece, pieces);
+  } else {
+    for (const SnapshotBlock& block : snapshot_blocks(s))
+      blocks.push_back({block.name, {write_dataset(pieces, block.name, block.data)}});
   }
+  if (!first) return;
 
+  // A block in pieces is a multipiece (VTK's <Piece>, which ParaView reads and shares among its
+  // own ranks); VTK's .vtm reader takes no .pvtp.
   const std::string vtm = "snapshots/" + name + ".vtm";
   write_atomically(dir_ / vtm, [&](std::ostream& out) {
     out << xml_header("vtkMultiBlockDataSet") << "  <vtkMultiBlockDataSet>\n";
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-      out << "    <DataSet index=\"" << b << "\" name=\"" << blocks[b].first << "\" file=\""
-          << blocks[b].second << "\"/>\n";
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const BlockFiles& block = blocks[b];
+      if (block.files.size() == 1) {
+        out << "    <DataSet index=\"" << b << "\" name=\"" << block.name << "\" file=\"" << name << "/"
+            << block.files[0] << "\"/>\n";
+        continue;
+      }
+      out << "    <Piece index=\"" << b << "\" name=\"" << block.name << "\">\n";
+      for (std::size_t r = 0; r < block.files.size(); ++r)
+        out << "      <DataSet index=\"" << r << "\" file=\"" << name << "/" << block.files[r] << "\"/>\n";
+      out << "    </Piece>\n";
+    }
     out << "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
   });
   std::erase_if(entries_, [&](const Entry& e) { return e.time >= s.time || e.file == vtm; });
   entries_.push_back({s.time, vtm});
   write_collection();
+}
+
+// Every rank its pieces (grains_<rank>.vtp, ...), a collective; the first rank then a summary of
+// each block's pieces (.pvtp / .pvtu: one dataset to open in ParaView) and the walls, whole. The
+// blocks for the .vtm, on the first rank.
+std::vector<SnapshotWriter::BlockFiles> SnapshotWriter::write_pieces(const Simulation& s, const SnapshotPiece& piece,
+                                                                     const fs::path& pieces) const {
+  const int rank = piece.ranks->rank();
+  std::vector<SnapshotBlock> mine;
+  on_every_rank(piece.ranks, [&] {
+    mine = piece_blocks(s, piece.grains);
+    for (const SnapshotBlock& block : mine) {
+      const bool grid = vtkUnstructuredGrid::SafeDownCast(block.data) != nullptr;
+      write_dataset(pieces, fs::path(piece_file(block.name, rank, grid)).stem().string(), block.data);
+    }
+  });
+  std::vector<BlockFiles> blocks;
+  if (rank != 0) return blocks;
+  for (const SnapshotBlock& block : mine) {
+    const bool grid = vtkUnstructuredGrid::SafeDownCast(block.data) != nullptr;
+    const std::string summary = piece_summary(block, piece.ranks->size());
+    write_atomically(pieces / (block.name + std::string(grid ? ".pvtu" : ".pvtp")), [&](std::ostream& out) { out << summary; });
+    BlockFiles files{block.name, {}};
+    for (int r = 0; r < piece.ranks->size(); ++r) files.files.push_back(piece_file(block.name, r, grid));
+    blocks.push_back(std::move(files));
+  }
+  blocks.push_back({"walls", {write_dataset(pieces, "walls", walls_dataset(s))}});
+  return blocks;
 }
 
 bool SnapshotWriter::resume(double time, bool keep_at_time) {

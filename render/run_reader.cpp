@@ -1,9 +1,12 @@
 #include "render/run_reader.hpp"
 
+#include <vtkAppendFilter.h>
+#include <vtkAppendPolyData.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -19,6 +22,7 @@
 #include <set>
 #include <sstream>
 #include <type_traits>
+#include <unordered_map>
 
 namespace quicksand::render {
 namespace {
@@ -59,6 +63,41 @@ auto read_piece(const fs::path& file, const char* what) {
   return vtkSmartPointer<std::remove_pointer_t<decltype(out)>>(out);
 }
 
+// A block's files in order appended into one dataset: a distributed run's pieces, a rank's each.
+template <class Reader>
+auto read_pieces(const std::vector<fs::path>& files, const char* what) {
+  auto first = read_piece<Reader>(files.front(), what);
+  if (files.size() == 1) return first;
+  using Data = std::remove_pointer_t<decltype(first.Get())>;
+  std::conditional_t<std::is_same_v<Data, vtkPolyData>, vtkNew<vtkAppendPolyData>, vtkNew<vtkAppendFilter>> append;
+  append->AddInputData(first);
+  for (std::size_t k = 1; k < files.size(); ++k) append->AddInputData(read_piece<Reader>(files[k], what));
+  append->Update();
+  vtkSmartPointer<Data> joined = append->GetOutput();
+  joined->GetFieldData()->ShallowCopy(first->GetFieldData());  // the time, step and box: every piece's
+  return joined;
+}
+
+// The blocks a .vtm lists, by name, each with its file or, for a distributed run's block (a
+// <Piece> of datasets), its pieces' files in order.
+std::vector<std::pair<std::string, std::vector<fs::path>>> listed_blocks(const std::string& text, const fs::path& dir) {
+  static const std::regex entry(
+      R"re(<DataSet index="\d+" name="(\w+)" file="([^"]+)"|<Piece index="\d+" name="(\w+)">([\s\S]*?)</Piece>)re");
+  static const std::regex piece(R"re(<DataSet index="\d+" file="([^"]+)")re");
+  std::vector<std::pair<std::string, std::vector<fs::path>>> blocks;
+  for (std::sregex_iterator m(text.begin(), text.end(), entry), end; m != end; ++m) {
+    if ((*m)[1].matched) {
+      blocks.push_back({(*m)[1], {dir / std::string((*m)[2])}});
+      continue;
+    }
+    const std::string inner = (*m)[4];
+    std::vector<fs::path> files;
+    for (std::sregex_iterator p(inner.begin(), inner.end(), piece); p != end; ++p) files.push_back(dir / std::string((*p)[1]));
+    if (!files.empty()) blocks.push_back({(*m)[3], files});
+  }
+  return blocks;
+}
+
 const double* field_tuple(vtkDataObject* data, const char* name, int components,
                           const fs::path& file) {
   vtkDataArray* a = data->GetFieldData()->GetArray(name);
@@ -66,6 +105,36 @@ const double* field_tuple(vtkDataObject* data, const char* name, int components,
     throw RunReadError(file.string() + ": missing field data array '" + name + "' (" +
                        std::to_string(components) + " component(s))");
   return a->GetTuple(0);
+}
+
+// A distributed run's pores come in pieces whose points are their cells' corners, each with its
+// grain's `id`: joined onto the grains' points, as one process writes them (a point a grain).
+vtkSmartPointer<vtkUnstructuredGrid> joined_pores(vtkUnstructuredGrid* pieces, const fs::path& pores_file,
+                                                  vtkPolyData* grains, const fs::path& grains_file) {
+  vtkDataArray* corner_id = pieces->GetPointData()->GetArray("id");
+  vtkDataArray* grain_id = grains->GetPointData()->GetArray("id");
+  if (!grain_id) throw RunReadError(grains_file.string() + ": missing point array 'id' (the pores' pieces refer to it)");
+  std::unordered_map<long long, vtkIdType> point_of;
+  for (vtkIdType i = 0; i < grains->GetNumberOfPoints(); ++i) point_of.emplace(static_cast<long long>(grain_id->GetTuple1(i)), i);
+  auto joined = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  joined->SetPoints(grains->GetPoints());
+  joined->AllocateExact(pieces->GetNumberOfCells(), 4);
+  vtkNew<vtkIdList> corners;
+  for (vtkIdType c = 0; c < pieces->GetNumberOfCells(); ++c) {
+    pieces->GetCellPoints(c, corners);
+    for (vtkIdType k = 0; k < corners->GetNumberOfIds(); ++k) {
+      const auto id = static_cast<long long>(corner_id->GetTuple1(corners->GetId(k)));
+      const auto at = point_of.find(id);
+      if (at == point_of.end())
+        throw RunReadError(pores_file.string() + ": cell " + std::to_string(c) + " has a corner of grain id " +
+                           std::to_string(id) + ", which " + grains_file.string() + " does not hold");
+      corners->SetId(k, at->second);
+    }
+    joined->InsertNextCell(pieces->GetCellType(c), corners);
+  }
+  joined->GetCellData()->ShallowCopy(pieces->GetCellData());
+  joined->GetFieldData()->ShallowCopy(pieces->GetFieldData());
+  return joined;
 }
 
 }  // namespace
@@ -93,17 +162,14 @@ SnapshotData read_snapshot(const fs::path& vtm) {
   const std::string text = slurp(vtm, "a snapshot (.vtm multiblock)");
   SnapshotData s;
   s.vtm = vtm;
-  static const std::regex block(R"re(<DataSet index="\d+" name="(\w+)" file="([^"]+)")re");
   std::vector<std::function<void()>> reads;
   std::set<std::string> named;  // a block listed twice is read once
-  for (std::sregex_iterator m(text.begin(), text.end(), block), end; m != end; ++m) {
-    const std::string name = (*m)[1];
+  for (const auto& [name, files] : listed_blocks(text, vtm.parent_path())) {
     if (!named.insert(name).second) continue;
-    const fs::path file = vtm.parent_path() / std::string((*m)[2]);
-    const auto read_into = [&reads, file](auto& data, fs::path& data_file, auto reader_tag, const char* what) {
+    const auto read_into = [&reads, &files](auto& data, fs::path& data_file, auto reader_tag, const char* what) {
       using Reader = typename decltype(reader_tag)::type;
-      data_file = file;
-      reads.emplace_back([&data, file, what] { data = read_piece<Reader>(file, what); });
+      data_file = files.front();
+      reads.emplace_back([&data, files, what] { data = read_pieces<Reader>(files, what); });
     };
     if (name == "grains") read_into(s.grains, s.grains_file, std::type_identity<vtkXMLPolyDataReader>{}, "grains (.vtp)");
     else if (name == "contacts") read_into(s.contacts, s.contacts_file, std::type_identity<vtkXMLPolyDataReader>{}, "contacts (.vtp)");
@@ -125,6 +191,7 @@ SnapshotData read_snapshot(const fs::path& vtm) {
     if (!data)
       throw RunReadError(vtm.string() + ": no '" + name + "' block: expected the blocks grains, "
                          "contacts, walls (and pores with pore water)");
+  if (s.pores && s.pores->GetPointData()->GetArray("id")) s.pores = joined_pores(s.pores, s.pores_file, s.grains, s.grains_file);
   s.time = field_tuple(s.grains, "TimeValue", 1, s.grains_file)[0];
   s.step = static_cast<long long>(field_tuple(s.grains, "step", 1, s.grains_file)[0]);
   const double lz = field_tuple(s.grains, "box_size", 3, s.grains_file)[2];

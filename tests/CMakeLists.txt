@@ -61,7 +61,7 @@ target_compile_definitions(test_triaxial PRIVATE QUICKSAND_SCENES="${PROJECT_SOU
 # The run directory's VTK files (export/) and the rendered frames (render/).
 if(QUICKSAND_USES_VTK)
   quicksand_test(test_snapshot_files export/snapshot_files_test.cpp)
-  target_link_libraries(test_snapshot_files PRIVATE quicksand_export VTK::IOXML)
+  target_link_libraries(test_snapshot_files PRIVATE quicksand_export quicksand_render VTK::IOXML)
   quicksand_test(test_render render/render_test.cpp)
   target_link_libraries(test_render PRIVATE quicksand_render VTK::IOXML VTK::IOImage VTK::CommonCore)
   target_compile_definitions(test_render PRIVATE QUICKSAND_BIN="$<TARGET_FILE:quicksand>")
@@ -372,6 +372,15 @@ if(QUICKSAND_USES_MPI)
   # rank, a continuation on other ranks, a pore mesh rebuilt on ranks.
   add_test(NAME Mpi.RunOnRanks COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_ranks_test.py
     $<TARGET_FILE:quicksand> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs)
-  set_tests_properties(Mpi.RunOnRanks PROPERTIES PROCESSORS 2
+  set_tests_properties(Mpi.RunOnRanks PROPERTIES PROCESSORS 2 FIXTURES_SETUP rank_runs
     PASS_REGULAR_EXPRESSION "run_ranks_test: passed" FAIL_REGULAR_EXPRESSION "FAIL")
+  if(QUICKSAND_WITH_PARAVIEW)
+    # ParaView reads the 3-rank run's snapshot pieces as the one-process snapshots (pvbatch under
+    # Xvfb, retried on a failed X connection: vtkfilters/run_pvbatch.sh).
+    add_test(NAME Mpi.ParaViewReadsTheRanksPieces
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vtkfilters/run_pvbatch.sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/pieces_in_paraview.py
+        ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs/snapshots_one/run.pvd ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs/snapshots_ranks3/run.pvd)
+    set_tests_properties(Mpi.ParaViewReadsTheRanksPieces PROPERTIES FIXTURES_REQUIRED rank_runs TIMEOUT 120
+      RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "pieces test passed" FAIL_REGULAR_EXPRESSION "FAIL")
+  endif()
 endif()

@@ -46,11 +46,12 @@ bool RunFiles::guarded(const std::string& what, Write write) {
   }
 }
 
-void RunFiles::resume_snapshots(const Simulation& s, double time, bool due) {
-  if (!writes_ || !hooks_.resume) return;
+void RunFiles::resume_snapshots(const Simulation& s, double time, bool due, const SnapshotPiece& piece) {
+  if (!hooks_.resume || (!writes_ && !piece.ranks)) return;
   bool kept = false;
-  guarded("the snapshots", [&] { kept = hooks_.resume(time, due); });
-  if (due && !kept) snapshot(s);
+  if (writes_) guarded("the snapshots", [&] { kept = hooks_.resume(time, due); });
+  if (piece.ranks) kept = piece.ranks->any(kept);  // the first rank's
+  if (due && !kept) snapshot(s, piece);
 }
 
 void RunFiles::row(const Simulation& s) {
@@ -58,10 +59,10 @@ void RunFiles::row(const Simulation& s) {
   series_failed_ = !guarded("the series row of step " + std::to_string(s.step), [&] { series_->write(s); });
 }
 
-void RunFiles::snapshot(const Simulation& s) {
-  if (!writes_ || !hooks_.snapshot || s.step == snapped_ || snapshot_failed_) return;
+void RunFiles::snapshot(const Simulation& s, const SnapshotPiece& piece) {
+  if ((!writes_ && !piece.ranks) || !hooks_.snapshot || s.step == snapped_ || snapshot_failed_) return;
   snapped_ = s.step;
-  snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s); });
+  snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s, piece); });
 }
 
 void RunFiles::checkpoint(const SavedState& saved) {

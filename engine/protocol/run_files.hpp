@@ -26,10 +26,12 @@ class RunFiles {
 
   // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
   // write failed when the run stopped there), is written again.
-  void resume_snapshots(const Simulation& s, double time, bool due);
+  // With ranks (`piece`) every rank calls it and learns the first rank's answer.
+  void resume_snapshots(const Simulation& s, double time, bool due, const SnapshotPiece& piece);
 
   void row(const Simulation& s);
-  void snapshot(const Simulation& s);  // at most once per step
+  // At most once per step; with ranks on every rank, each writing its piece.
+  void snapshot(const Simulation& s, const SnapshotPiece& piece);
   void checkpoint(const SavedState& saved);  // checkpoint.h5, then series.h5 from the rows so far
   void grains(const Grains& g);           // grains.csv
 

@@ -265,6 +265,12 @@ class StageRun {
   }
   bool output_failed();  // on any rank (only the first writes)
   bool writes() const { return !ranks_ || ranks_->rank() == 0; }
+  // The snapshot's share this rank writes: its own grains (the cuts of the last relist).
+  SnapshotPiece piece() const {
+    if (!domain_) return {};
+    const std::vector<std::size_t>& starts = domain_->starts();
+    return {ranks_, {starts[ranks_->rank()], starts[ranks_->rank() + 1]}};
+  }
   bool overlaps_allowed(const StepReport& rep);
   // Whether the stage stops at its step k: a blow-up, at rest, or the axial strain reached.
   bool stops_at(std::int64_t k);
@@ -349,6 +355,8 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   interval_ = scene.output_interval ? scene.output_interval : std::max<std::int64_t>(1, scene.steps / 100);
   distribute();
   on_every_rank(ranks_, [&] { open_outputs(); });
+  // Outside the set-up every rank must pass: with ranks the snapshots are a collective.
+  if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step), piece());
   // With remeshing on, an inverted cell is what triggers the next mesh, not a warning.
   if (!scene_.pore_water || !scene_.pore_water->remesh_inverted) inversions_.emplace(sim_);
   keep_good_state();
@@ -451,19 +459,19 @@ void StageRun::restore_checkpoint() {
   if (scene_.servo.max_speed == 0.0) sim_.box.servo.max_speed = stored_servo.max_speed;
 }
 
-// A continuation first cuts its outputs back to the checkpoint (a killed run wrote past it).
+// A continuation cuts its outputs back to the checkpoint (a killed run wrote past it): its series
+// here, its snapshots after (resume_snapshots).
 void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
                  continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt, writes());
-  if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step));
-  else files_->row(sim_);
+  if (!continuation_) files_->row(sim_);
 }
 
 RunResult StageRun::run() {
   log_ << "quicksand: " << sim_.grains.size() << " grains, dt = " << sim_.dt << " s ("
        << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
        << " s), " << stop_condition(scene_) << "\n";
-  if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_);
+  if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_, piece());
   // step() stops the loop once a write has failed; before the first, the opening writes may have.
   if (!ended_at_checkpoint() && !output_failed()) {
     while (sim_.step - start() < scene_.steps && step()) {
@@ -661,7 +669,7 @@ bool StageRun::reached_strain(std::int64_t k, double eps_z) {
 // lies at or before its checkpoint).
 void StageRun::write_due_outputs(std::int64_t k) {
   if (series_due()) files_->row(whole());
-  if (snapshot_due(sim_.step)) files_->snapshot(whole());
+  if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
   if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) {
     whole();
     files_->checkpoint(checkpoint_state());
@@ -722,7 +730,7 @@ void StageRun::finish() {
   if (good) {
     files_->checkpoint(checkpoint_state());
     files_->grains(sim_.grains);
-    files_->snapshot(sim_);
+    files_->snapshot(sim_, piece());
   } else {
     const SavedState last = domain_ ? domain_->gather_saved(last_good_, good_owned_) : last_good_;
     files_->checkpoint(last);
@@ -730,7 +738,7 @@ void StageRun::finish() {
     if (options_.outputs.snapshot) {
       Simulation kept;
       restore_with_pore_water(kept, last);
-      files_->snapshot(kept);
+      files_->snapshot(kept, piece());
     }
   }
   if (files_->failed()) report_output_failure(*files_, sim_.step, result_);

@@ -17,9 +17,17 @@
 
 namespace quicksand {
 
-// Receives a state to write out (apps write the run's VTK snapshots); its box holds the reference
-// lengths the run's strains are relative to.
-using SnapshotHook = std::function<void(const Simulation& state)>;
+// What of a snapshot a process writes: in a distributed run every rank its own run `grains` of the
+// whole sample's global order (one piece per rank: the writers agree through `ranks`, a
+// collective), in one process everything.
+struct SnapshotPiece {
+  const Comm* ranks = nullptr;
+  GrainRange grains{0, static_cast<std::size_t>(-1)};
+};
+
+// Receives a state to write out (apps write the run's VTK snapshots; the whole sample on every
+// rank); its box holds the reference lengths the run's strains are relative to.
+using SnapshotHook = std::function<void(const Simulation& state, const SnapshotPiece& piece)>;
 
 // Called with a stage's state every StageOutputs::callback_interval steps: a caller's own servo,
 // stop or live plot (the Python module). It may change the state; false stops the stage.
@@ -30,13 +38,14 @@ using StepCallback = std::function<bool(Simulation& state)>;
 struct StageOutputs {
   // Called at the start of a fresh run and every `[output] snapshot_interval` steps (when > 0),
   // and at the end: with the final state, the state it stopped at on interrupt, or the last good
-  // state after a blow-up. Never twice for one step. Empty: no snapshots.
+  // state after a blow-up. Never twice for one step. Empty: no snapshots. On every rank.
   SnapshotHook snapshot;
   // Called once, before the first step, when a run continues its own directory's checkpoint:
   // with the checkpoint's time and whether the snapshot of that time is one the uninterrupted run
   // writes too (false: the interrupted run's last, off the interval). The caller drops what it
   // wrote after that time (a run killed after its last checkpoint), and at it unless kept, and
-  // says whether it holds a snapshot of that time (the run writes it again if not).
+  // says whether it holds a snapshot of that time (the run writes it again if not). On the first
+  // rank only.
   std::function<bool(double time, bool keep_at_time)> resume;
   // Called after the step's outputs at every multiple of the interval counted from the stage's
   // start (so a continuation calls it at the same steps); false stops the stage after that step

@@ -45,7 +45,7 @@ RunResult run(const std::string& text, const fs::path& out, Seen& seen,
   o.out_dir = out;
   o.restart = restart;
   o.stop = stop;
-  o.outputs.snapshot = [&](const Simulation& s) {
+  o.outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) {
     seen.steps.push_back(s.step);
     seen.with_pores.push_back(find_pore_water(s) != nullptr);
     EXPECT_GT(s.box.reference_volume(), 0.0);
@@ -103,7 +103,7 @@ TEST(SnapshotHook, AFailingSnapshotStopsTheRunAndLosesNothing) {
   RunOptions o;
   o.out_dir = out;
   std::vector<std::int64_t> seen;
-  o.outputs.snapshot = [&](const Simulation& s) {
+  o.outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) {
     seen.push_back(s.step);
     if (s.step == 200) throw std::runtime_error("disk full (test)");
   };
@@ -132,8 +132,8 @@ TEST(SnapshotHook, TriaxialStagesHaveTheirOwnHooks) {
   RunOptions o;
   o.out_dir = out;
   std::vector<std::int64_t> compression, shear;
-  o.compression_outputs.snapshot = [&](const Simulation& s) { compression.push_back(s.step); };
-  o.outputs.snapshot = [&](const Simulation& s) { shear.push_back(s.step); };
+  o.compression_outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) { compression.push_back(s.step); };
+  o.outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) { shear.push_back(s.step); };
   std::ostringstream log;
   const RunResult r =
       run_triaxial(load_scene(std::string(QUICKSAND_TEST_DATA) + "/tiny_triaxial.toml"), o, {}, log);

@@ -25,6 +25,7 @@
 #include "engine/scene/scene.hpp"
 #include "engine_test_support.hpp"
 #include "export/snapshot_writer.hpp"
+#include "render/run_reader.hpp"
 
 namespace quicksand {
 namespace {
@@ -60,7 +61,7 @@ RunResult run(const std::string& text, const fs::path& out, bool append, Expecte
   RunOptions o;
   o.out_dir = out;
   o.restart = restart;
-  o.outputs.snapshot = [&](const Simulation& s) {
+  o.outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) {
     writer.write(s);
     if (!last) return;
     last->position = s.grains.position;
@@ -220,6 +221,98 @@ TEST(SnapshotFiles, ContinuedRunAppendsToRunPvd) {
   std::size_t files = 0;
   for (const auto& f : fs::directory_iterator(out / "snapshots")) files += f.is_regular_file();
   EXPECT_EQ(files, 1u);
+}
+
+// One rank of a distributed run as the snapshot writer sees it, with no other rank to wait for: its
+// collectives return its own answer (no piece fails here).
+class LoneRank final : public Comm {
+ public:
+  LoneRank(int rank, int size) : rank_(rank), size_(size) {}
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  bool any(bool mine) const override { return mine; }
+  double max(double mine) const override { return mine; }
+  std::int64_t sum(std::int64_t mine) const override { return mine; }
+  std::vector<std::byte> all_gather(std::span<const std::byte>) const override { throw std::logic_error("unused"); }
+  [[noreturn]] void abort(int) const override { std::abort(); }
+  std::vector<std::vector<std::byte>> exchange(const std::vector<std::vector<std::byte>>&,
+                                               std::span<const std::size_t>) const override {
+    throw std::logic_error("unused");
+  }
+
+ private:
+  int rank_, size_;
+};
+
+// The wet 2000-grain packing's snapshot written whole, and in three pieces as three ranks write
+// them (grains [0, 512), [512, 1536), [1536, 2000)): read back by render::read_snapshot, the pieces
+// give the whole snapshot's grains, contacts (as a set), pores (joined onto the grains' points: a
+// point a grain) and walls, value for value.
+TEST(SnapshotFiles, ARanksPiecesReadBackAsTheWholeSnapshot) {
+  const fs::path whole = scratch("whole"), pieces = scratch("pieces");
+  const test::SingleThread serial;
+  RunOptions o;
+  o.out_dir = scratch("pieces-run");
+  o.outputs.snapshot = [&](const Simulation& s, const SnapshotPiece&) {
+    vtk_export::SnapshotWriter(whole, false).write(s);
+    vtk_export::SnapshotWriter writer(pieces, false);
+    const std::size_t cuts[] = {0, 512, 1536, s.grains.size()};
+    for (int r : {0, 1, 2}) {  // the first rank makes the directory the others' pieces land in
+      const LoneRank rank(r, 3);
+      writer.write(s, {&rank, {cuts[r], cuts[r + 1]}});
+    }
+  };
+  std::ostringstream log;
+  const RunResult r = run_scene(parse_scene(scene_text(20, 0, true), "pieces.toml"), o, log);
+  ASSERT_EQ(r.outcome, RunOutcome::completed) << r.message << "\n" << log.str();
+  const auto vtm = [](const fs::path& dir) { return render::read_run_collection(dir).back().vtm; };
+  const render::SnapshotData a = render::read_snapshot(vtm(whole)), b = render::read_snapshot(vtm(pieces));
+  EXPECT_EQ(b.grains_file.filename(), "grains_0.vtp");
+  for (int r = 0; r < 3; ++r)
+    for (const char* block : {"grains_%d.vtp", "contacts_%d.vtp", "pores_%d.vtu"}) {
+      char name[32];
+      std::snprintf(name, sizeof name, block, r);
+      EXPECT_TRUE(fs::exists(b.grains_file.parent_path() / name)) << name;
+    }
+  const auto values = [](vtkDataArray* array) {
+    std::vector<double> v(static_cast<std::size_t>(array->GetNumberOfValues()));
+    for (vtkIdType k = 0; k < array->GetNumberOfValues(); ++k) v[k] = array->GetVariantValue(k).ToDouble();
+    return v;
+  };
+  const auto same = [&](vtkFieldData* want, vtkFieldData* got, const std::string& what) {
+    ASSERT_EQ(got->GetNumberOfArrays(), want->GetNumberOfArrays()) << what;
+    for (int k = 0; k < want->GetNumberOfArrays(); ++k) {
+      vtkDataArray* w = want->GetArray(k);
+      ASSERT_TRUE(got->GetArray(w->GetName())) << what << ": no " << w->GetName();
+      EXPECT_EQ(values(got->GetArray(w->GetName())), values(w)) << what << ": " << w->GetName();
+    }
+  };
+  ASSERT_EQ(b.grains->GetNumberOfPoints(), a.grains->GetNumberOfPoints());
+  EXPECT_EQ(values(b.grains->GetPoints()->GetData()), values(a.grains->GetPoints()->GetData()));
+  same(a.grains->GetPointData(), b.grains->GetPointData(), "grains");
+  same(a.grains->GetFieldData(), b.grains->GetFieldData(), "grains' field data");
+  same(a.walls->GetCellData(), b.walls->GetCellData(), "walls");
+  ASSERT_TRUE(a.pores && b.pores);
+  EXPECT_EQ(b.pores->GetNumberOfPoints(), a.pores->GetNumberOfPoints());  // joined: a point a grain
+  EXPECT_EQ(values(b.pores->GetCells()->GetConnectivityArray()), values(a.pores->GetCells()->GetConnectivityArray()));
+  same(a.pores->GetCellData(), b.pores->GetCellData(), "pores");
+  same(a.pores->GetFieldData(), b.pores->GetFieldData(), "pores' field data");
+  // The contacts: each rank's own grains' in turn, so compared as a set of rows.
+  const auto rows = [&](vtkPolyData* contacts) {
+    vtkCellData* cd = contacts->GetCellData();
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(contacts->GetNumberOfCells()));
+    std::vector<std::string> names;
+    for (int k = 0; k < cd->GetNumberOfArrays(); ++k) names.push_back(cd->GetArrayName(k));
+    std::sort(names.begin(), names.end());  // rows sorted whole: the same order on both sides
+    for (vtkIdType c = 0; c < contacts->GetNumberOfCells(); ++c)
+      for (const std::string& name : names)
+        for (int j = 0; j < cd->GetArray(name.c_str())->GetNumberOfComponents(); ++j)
+          out[c].push_back(cd->GetArray(name.c_str())->GetComponent(c, j));
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(rows(b.contacts), rows(a.contacts));
+  EXPECT_GT(a.contacts->GetNumberOfCells(), 4000);
 }
 
 TEST(SnapshotFiles, CorruptRunPvdIsNamed) {

@@ -11,8 +11,9 @@ whole, exit 130), continued on three, gives the same files. The wet shear
 (tests/data/ranks_wet_triaxial.toml) and the quick loose scene's (scenes/quick/loose.toml) of one
 process's compressed sample on 1-4 ranks, a draining shear of the first stopped on 2 and continued
 on 3, and a shear whose pore mesh is rebuilt three times on 1-4 ranks and stopped on 2 after a
-rebuild, continued on 3: the same files. A blow-up on 2 and 3 ranks writes the one-process run's
-last good state. Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. Prints
+rebuild, continued on 3: the same files; snapshots in one piece a rank that `quicksand render`
+draws as the one-process ones. A blow-up on 2 and 3 ranks writes the one-process run's last good
+state. Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. Prints
 "run_ranks_test: passed" or what failed.
 """
 import csv, json, os, shutil, signal, subprocess, sys, time
@@ -121,6 +122,48 @@ def wet_runs(quicksand, mpiexec, work):
                 os.path.join(out, 'checkpoint.h5')), 0)
     same_files(drained_one, out, 'the draining shear stopped on 2 ranks, continued on 3')
     remeshing(quicksand, mpiexec, work, wet, compressed)
+    snapshot_pieces(quicksand, mpiexec, work, wet, compressed)
+
+
+def snapshot_pieces(quicksand, mpiexec, work, wet, compressed):
+    """The wet shear with a snapshot every 4000 steps on 3 ranks: each snapshot's grains, contacts
+    and pores in one piece a rank with their .pvtp / .pvtu, the walls whole; `quicksand render`
+    draws the same frames, byte for byte, as of the one-process run (grains, contacts and pores:
+    the pieces joined), and names a missing piece."""
+    scene = os.path.join(work, 'snapshots.toml')
+    with open(scene, 'w') as f:
+        f.write(read(wet).decode().replace('[output]\n', '[output]\nsnapshot_interval = 4000\n'))
+    one, pieces = os.path.join(work, 'snapshots_one'), os.path.join(work, 'snapshots_ranks3')
+    run(command(quicksand, mpiexec, 0, scene, '--from', compressed, '-o', one), 0)
+    run(command(quicksand, mpiexec, 3, scene, '--from', compressed, '-o', pieces), 0)
+    same_files(one, pieces, 'the shear with snapshots on 3 ranks')
+    steps = sorted(d for d in os.listdir(os.path.join(one, 'snapshots')) if not d.endswith('.vtm'))
+    if len(steps) < 3 or sorted(os.listdir(os.path.join(pieces, 'snapshots'))) != sorted(os.listdir(os.path.join(one, 'snapshots'))):
+        fail(f'the snapshots on 3 ranks: {sorted(os.listdir(os.path.join(pieces, "snapshots")))}, one process '
+             f'{sorted(os.listdir(os.path.join(one, "snapshots")))} (expected 3 or more, the same)')
+    want = sorted([f'{b}_{r}.{e}' for b, e in (('grains', 'vtp'), ('contacts', 'vtp'), ('pores', 'vtu')) for r in range(3)] +
+                  ['grains.pvtp', 'contacts.pvtp', 'pores.pvtu', 'walls.vtp'])
+    for step in steps:
+        got = sorted(os.listdir(os.path.join(pieces, 'snapshots', step)))
+        if got != want:
+            fail(f'the snapshot {step} on 3 ranks holds {got}, expected {want}')
+    for field in ('pore_pressure', 'coordination', 'partition'):
+        frames = {}
+        for name, out in (('one', one), ('ranks', pieces)):
+            frames[name] = os.path.join(work, f'frames_{field}_{name}')
+            run([quicksand, 'render', out, '--field', field, '--frames', 'all', '-o', frames[name]], 0)
+        drawn = sorted(os.listdir(frames['one']))
+        if len(drawn) != len(steps) or sorted(os.listdir(frames['ranks'])) != drawn:
+            fail(f'render --field {field}: frames {sorted(os.listdir(frames["ranks"]))} of the pieces, {drawn} of one process')
+        for png in drawn:
+            if read(os.path.join(frames['one'], png)) != read(os.path.join(frames['ranks'], png)):
+                fail(f'render --field {field}: {png} of the pieces differs from the one-process frame')
+    broken = os.path.join(work, 'snapshots_broken')
+    shutil.copytree(pieces, broken)
+    os.remove(os.path.join(broken, 'snapshots', steps[-1], 'grains_1.vtp'))
+    said = run([quicksand, 'render', broken, '-o', os.path.join(work, 'frames_broken')], 2)
+    if 'grains_1.vtp' not in said.stderr:
+        fail(f'render of a snapshot without one of its pieces: expected the piece named, got\n{said.stderr}')
 
 
 def remeshing(quicksand, mpiexec, work, wet, compressed):
