@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -106,9 +109,38 @@ class TeamBlockSums {
 
   // After the team; with `ranks`, the sum over every rank's blocks.
   T total(const Comm* ranks = nullptr) {
-    for (const Head& head : heads_)
-      for (const Item& item : head.items) partial_[head.block].add(item);
+    merge_heads();
     return sum_in_order(partial_, ranks);
+  }
+
+  // The sum over every rank's blocks, in the same one gather as every rank's `mine` (a trivially
+  // copyable value, e.g. the step's contact statistics), which `every` receives in rank order:
+  // one collective where two values would take three.
+  template <class Extra>
+  T total(const Comm& ranks, const Extra& mine, std::vector<Extra>& every) {
+    static_assert(std::is_trivially_copyable_v<Extra> && std::is_trivially_copyable_v<T>);
+    merge_heads();
+    const std::uint64_t blocks = partial_.size();
+    std::vector<std::byte> out(sizeof blocks + sizeof(Extra) + blocks * sizeof(T));
+    std::memcpy(out.data(), &blocks, sizeof blocks);
+    std::memcpy(out.data() + sizeof blocks, &mine, sizeof(Extra));
+    if (blocks) std::memcpy(out.data() + sizeof blocks + sizeof(Extra), partial_.data(), blocks * sizeof(T));
+    const std::vector<std::byte> all = ranks.all_gather(out);
+    every.clear();
+    T sum{};  // the blocks in rank order, as sum_in_order over the gathered partials
+    for (std::size_t at = 0; at < all.size();) {
+      std::uint64_t count = 0;
+      std::memcpy(&count, all.data() + at, sizeof count);
+      every.emplace_back();
+      std::memcpy(&every.back(), all.data() + at + sizeof count, sizeof(Extra));
+      at += sizeof count + sizeof(Extra);
+      for (std::uint64_t k = 0; k < count; ++k, at += sizeof(T)) {
+        T p;
+        std::memcpy(&p, all.data() + at, sizeof(T));
+        sum += p;
+      }
+    }
+    return sum;
   }
 
  private:
@@ -117,6 +149,11 @@ class TeamBlockSums {
     std::vector<Item> items;
     void add(const Item& item) { items.push_back(item); }
   };
+  void merge_heads() {
+    for (const Head& head : heads_)
+      for (const Item& item : head.items) partial_[head.block].add(item);
+  }
+
   std::vector<T> partial_;
   std::vector<Head> heads_;
   std::size_t origin_, end_;

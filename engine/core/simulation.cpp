@@ -189,9 +189,17 @@ class Simulation::ForcePass {
       total.touching += s.value.touching;
       total.max_overlap_ratio = std::max(total.max_overlap_ratio, s.value.max_overlap_ratio);
     }
-    const Comm* ranks = s_.ranks();
-    if (ranks) total = {ranks->sum(total.touching), ranks->max(total.max_overlap_ratio)};
-    s_.box.record(walls_.total(ranks));
+    if (const Comm* ranks = s_.ranks()) {
+      std::vector<ContactStats> every;
+      s_.box.record(walls_.total(*ranks, total, every));
+      total = {};
+      for (const ContactStats& c : every) {
+        total.touching += c.touching;
+        total.max_overlap_ratio = std::max(total.max_overlap_ratio, c.max_overlap_ratio);
+      }
+    } else {
+      s_.box.record(walls_.total());
+    }
     if (walls_last_) return total;
     for (auto& term : s_.force_terms) term->add_forces(s_.grains, s_.box, s_.grains.force, s_.threaded_from, spring_dt_);
     const std::int64_t n = static_cast<std::int64_t>(s_.grains.size());
