@@ -602,27 +602,27 @@ bool StageRun::remesh_if_degraded() {
     return true;
   // On ranks every rank remeshes the whole sample alike (the same centres give the same mesh) and
   // takes its share of the new term.
-  Simulation& all = whole();
-  const PoreWaterTerm* water = find_pore_water(all);
+  whole();
+  const PoreWaterTerm* water = find_pore_water(sim_);
   const auto started = Clock::now();
   pore::MeshReport report;
   std::unique_ptr<PoreWaterTerm> fresh;
   try {
-    fresh = water->remeshed(all.grains, all.box, all.step, &report);
+    fresh = water->remeshed(sim_.grains, sim_.box, sim_.step, &report);
   } catch (const std::invalid_argument& e) {  // no mesh from these centres: keep the old one
-    log_ << "quicksand: warning: at step " << all.step << " the pore mesh could not be rebuilt (" << e.what()
+    log_ << "quicksand: warning: at step " << sim_.step << " the pore mesh could not be rebuilt (" << e.what()
          << "); the run goes on with the mesh it has, without remeshing\n";
     remesh_failed_ = true;
     return true;
   }
   PoreWaterTerm& term = *fresh;
-  for (auto& t : all.force_terms)
+  for (auto& t : sim_.force_terms)
     if (t.get() == water) t = std::move(fresh);
   count_remesh(report, std::chrono::duration<double>(Clock::now() - started).count());
   const double omega2 =
-      all.force_terms_omega2() - term.max_stiffness_over_mass(all.grains) + term.mesh_stiffness_over_mass();
-  const double limit = stable_step(all.grains, all.material, omega2).dt_crit;
-  const bool stiffer = !(all.dt <= limit || scene_.stability_study);
+      sim_.force_terms_omega2() - term.max_stiffness_over_mass(sim_.grains) + term.mesh_stiffness_over_mass();
+  const double limit = stable_step(sim_.grains, sim_.material, omega2).dt_crit;
+  const bool stiffer = !(sim_.dt <= limit || scene_.stability_study);
   if (stiffer) term.adopt_mesh_stiffness();
   if (domain_) domain_->replace_pore_water(term);
   if (!stiffer) return true;

@@ -66,7 +66,7 @@ struct RunOptions {
   StageOutputs outputs;
   StageOutputs compression_outputs;  // a triaxial run's compression stage (its own DIR/compression)
   // The ranks of a distributed run (apps: MPI's, under mpirun): each steps its share of the sample
-  // (engine/parallel/domain.hpp) and the first writes the files; null or one rank: one process.
+  // (engine/parallel/domain.hpp) and the first writes the files (each its snapshot pieces); null or one rank: one process.
   const Comm* ranks = nullptr;
 };
 

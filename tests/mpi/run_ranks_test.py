@@ -81,6 +81,14 @@ def interrupt_one_rank(cmd, out):
         fail(f'{" ".join(cmd)} signalled on one rank: exit {job.returncode}, expected 130 and "interrupted at step"\n{log}')
 
 
+def stopped_and_continued(quicksand, mpiexec, args, reference, out, what):
+    """`quicksand run ARGS -o OUT` on 2 ranks, signalled on one of them after its first
+    checkpoint, then continued from it on 3: the files of the run in `reference`."""
+    interrupt_one_rank(command(quicksand, mpiexec, 2, *args, '-o', out), out)
+    run(command(quicksand, mpiexec, 3, *args, '-o', out, '--restart', os.path.join(out, 'checkpoint.h5')), 0)
+    same_files(reference, out, f'{what} stopped on 2 ranks, continued on 3')
+
+
 def wet_shears(quicksand, mpiexec, work, scene, name, min_rows):
     """A triaxial scene run by one process, then its wet shear of that compressed sample (--from)
     on 1-4 ranks: the one-process files. Returns the one-process run directory."""
@@ -117,10 +125,7 @@ def wet_runs(quicksand, mpiexec, work):
     if not drained > 0.0:
         fail(f'the draining shear drained {drained} m^3, expected some water out')
     out = os.path.join(work, 'draining_continued')
-    interrupt_one_rank(command(quicksand, mpiexec, 2, draining, '--from', compressed, '-o', out), out)
-    run(command(quicksand, mpiexec, 3, draining, '--from', compressed, '-o', out, '--restart',
-                os.path.join(out, 'checkpoint.h5')), 0)
-    same_files(drained_one, out, 'the draining shear stopped on 2 ranks, continued on 3')
+    stopped_and_continued(quicksand, mpiexec, [draining, '--from', compressed], drained_one, out, 'the draining shear')
     remeshing(quicksand, mpiexec, work, wet, compressed)
     snapshot_pieces(quicksand, mpiexec, work, wet, compressed)
 
@@ -190,10 +195,7 @@ def remeshing(quicksand, mpiexec, work, wet, compressed):
         if rebuilds(out) != rebuilds(one):
             fail(f'the remeshing shear on {ranks} ranks: rebuilds {rebuilds(out)}, one process {rebuilds(one)}')
     out = os.path.join(work, 'remeshing_continued')
-    interrupt_one_rank(command(quicksand, mpiexec, 2, scene, '--from', compressed, '-o', out), out)
-    run(command(quicksand, mpiexec, 3, scene, '--from', compressed, '-o', out, '--restart',
-                os.path.join(out, 'checkpoint.h5')), 0)
-    same_files(one, out, 'the remeshing shear stopped on 2 ranks, continued on 3')
+    stopped_and_continued(quicksand, mpiexec, [scene, '--from', compressed], one, out, 'the remeshing shear')
 
 
 def blow_up(quicksand, mpiexec, work):
@@ -249,9 +251,7 @@ def main():
 
     # Stopped by SIGINT to one rank of two after its first checkpoint, continued on three.
     out = os.path.join(work, 'continued')
-    interrupt_one_rank(command(quicksand, mpiexec, 2, SCENE, '-o', out), out)
-    run(command(quicksand, mpiexec, 3, SCENE, '-o', out, '--restart', os.path.join(out, 'checkpoint.h5')), 0)
-    same_files(one, out, 'stopped on 2 ranks, continued on 3')
+    stopped_and_continued(quicksand, mpiexec, [SCENE], one, out, 'the compression')
 
     wet_runs(quicksand, mpiexec, work)
     blow_up(quicksand, mpiexec, work)
