@@ -163,24 +163,24 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s, GrainRan
   });
   const std::size_t n = cells.size();
   // A piece's points: its cells' corners in grain order, renumbered.
-  std::vector<std::int32_t> point_of(whole ? 0 : g.size(), -1), corners;
+  std::vector<std::int32_t> point_of(whole ? 0 : g.size(), -1), point_grains;
   if (whole) {
-    corners.resize(g.size());
-    std::iota(corners.begin(), corners.end(), 0);
+    point_grains.resize(g.size());
+    std::iota(point_grains.begin(), point_grains.end(), 0);
   } else {
     for (const PoreCellRecord& c : cells)
       for (const std::int32_t i : c.grains) point_of[i] = 0;
     for (std::size_t i = 0; i < g.size(); ++i)
       if (point_of[i] == 0) {
-        point_of[i] = static_cast<std::int32_t>(corners.size());
-        corners.push_back(static_cast<std::int32_t>(i));
+        point_of[i] = static_cast<std::int32_t>(point_grains.size());
+        point_grains.push_back(static_cast<std::int32_t>(i));
       }
     for (PoreCellRecord& c : cells)
       for (std::int32_t& i : c.grains) i = point_of[i];
   }
-  auto xyz = points(corners.size());
-  for (std::size_t k = 0; k < corners.size(); ++k) {
-    const Vec3& x = g.position[corners[k]];
+  auto xyz = points(point_grains.size());
+  for (std::size_t k = 0; k < point_grains.size(); ++k) {
+    const Vec3& x = g.position[point_grains[k]];
     xyz->SetPoint(static_cast<vtkIdType>(k), x.x, x.y, x.z);
   }
   auto partition = integers<vtkIntArray>("partition", n);
@@ -208,8 +208,8 @@ vtkSmartPointer<vtkUnstructuredGrid> pores_dataset(const Simulation& s, GrainRan
   add_arrays(data->GetCellData(), partition, pressure, strain, volume, reference_volume, inverted,
              water_change, inflow);
   if (!whole) {
-    auto id = integers<vtkTypeInt64Array>("id", corners.size());
-    for (std::size_t k = 0; k < corners.size(); ++k) id->SetValue(static_cast<vtkIdType>(k), g.id[corners[k]]);
+    auto id = integers<vtkTypeInt64Array>("id", point_grains.size());
+    for (std::size_t k = 0; k < point_grains.size(); ++k) id->SetValue(static_cast<vtkIdType>(k), g.id[point_grains[k]]);
     data->GetPointData()->AddArray(id);
   }
   add_field_data(data, s);

@@ -263,8 +263,8 @@ TEST(SnapshotFiles, ARanksPiecesReadBackAsTheWholeSnapshot) {
     }
   };
   std::ostringstream log;
-  const RunResult r = run_scene(parse_scene(scene_text(20, 0, true), "pieces.toml"), o, log);
-  ASSERT_EQ(r.outcome, RunOutcome::completed) << r.message << "\n" << log.str();
+  const RunResult result = run_scene(parse_scene(scene_text(20, 0, true), "pieces.toml"), o, log);
+  ASSERT_EQ(result.outcome, RunOutcome::completed) << result.message << "\n" << log.str();
   const auto vtm = [](const fs::path& dir) { return render::read_run_collection(dir).back().vtm; };
   const render::SnapshotData a = render::read_snapshot(vtm(whole)), b = render::read_snapshot(vtm(pieces));
   EXPECT_EQ(b.grains_file.filename(), "grains_0.vtp");
