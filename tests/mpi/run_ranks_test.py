@@ -173,8 +173,8 @@ def snapshot_pieces(quicksand, mpiexec, work, wet, compressed):
 
 def remeshing(quicksand, mpiexec, work, wet, compressed):
     """The wet shear with its pore mesh rebuilt whenever a cell turns inside out (three rebuilds)
-    on 1-4 ranks, and stopped on 2 ranks after the first rebuild, continued on 3: the one-process
-    files, the same rebuilds in run.json."""
+    on 1-4 ranks, and stopped on 2 ranks after two of them (at its first checkpoint), continued
+    on 3: the one-process files, the same rebuilds in run.json."""
     scene = os.path.join(work, 'remeshing.toml')
     with open(scene, 'w') as f:
         f.write(read(wet).decode().replace('[pore_water]\n', '[pore_water]\nremesh_inverted = 0.0\n')
