@@ -177,11 +177,13 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
   RunOptions stage = options;
   stage.overwrite = true;  // checked above for the run as a whole
 
+  // The compressed sample the shear shears (run.json names it), also when the shear continues
+  // its own checkpoint (a continuation of a --from run says RUN again, or names the checkpoint).
   fs::path sample;
-  if (continues_shear) {
-    sample = *options.restart;
-  } else if (from) {
+  if (from) {
     sample = compressed_sample(scene, *from);
+  } else if (continues_shear) {
+    sample = fs::exists(compression_dir / "checkpoint.h5") ? compression_dir / "checkpoint.h5" : *options.restart;
   } else {
     log << "quicksand: stage 1/2: isotropic compression to " << scene.triaxial->stress
         << " Pa with mu0 = " << scene.triaxial->compression_mu << " -> " << compression_dir.string() << "\n";
@@ -204,12 +206,12 @@ RunResult run_triaxial(const Scene& scene, const RunOptions& options,
     log << "quicksand: " << compressed.message << "\n";
     sample = compression_dir / "checkpoint.h5";
   }
+  stage.out_dir = dir;
+  stage.restart = continues_shear ? *options.restart : sample;
+  stage.outputs = options.outputs;
   log << "quicksand: stage 2/2: " << (scene.triaxial->constant_volume ? "constant-volume" : "undrained")
       << (scene.triaxial->cyclic ? " cyclic shear" : " shear to eps_z = " + digits(scene.triaxial->axial_strain))
-      << " from " << sample.string() << " -> " << dir.string() << "\n";
-  stage.out_dir = dir;
-  stage.restart = sample;
-  stage.outputs = options.outputs;
+      << " from " << stage.restart->string() << " -> " << dir.string() << "\n";
   const RunResult sheared = run_scene(stages.shear, stage, log);
   if (options.ranks && options.ranks->rank() > 0) return sheared;  // the first rank writes the files
   nlohmann::json info = read_json(dir / "run.json");

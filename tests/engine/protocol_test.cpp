@@ -264,5 +264,33 @@ TEST(Protocol, CompressedSampleMustMatchTheScene) {
   EXPECT_THROW(compressed_sample(scene, dir), RunDirectoryError);
 }
 
+// A shear stopped after its first checkpoint and continued from it (--restart DIR/checkpoint.h5)
+// still names the compressed sample it shears in run.json, as the uninterrupted run does: not the
+// checkpoint it continued (reliability.kill_triaxial met it when its last kill fell after one).
+TEST(Protocol, AContinuedShearNamesTheSampleItShears) {
+  const fs::path dir = fs::temp_directory_path() / "quicksand-protocol-continued-shear";
+  fs::remove_all(dir);
+  std::ifstream in(std::string(QUICKSAND_TEST_DATA) + "/tiny_triaxial.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const Scene scene = parse_scene(text.str() + "checkpoint_interval = 200\n", "tiny.toml");  // in [output]
+  const test::SingleThread serial;
+  RunOptions o;
+  o.out_dir = dir;
+  o.outputs.callback = [](Simulation&) { return false; };  // stops the shear, resumable, at its first call
+  o.outputs.callback_interval = 200;
+  std::ostringstream log;
+  ASSERT_EQ(run_triaxial(scene, o, std::nullopt, log).outcome, RunOutcome::stopped) << log.str();
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.h5"));
+  RunOptions again;
+  again.out_dir = dir;
+  again.restart = dir / "checkpoint.h5";
+  const RunResult r = run_triaxial(scene, again, std::nullopt, log);
+  ASSERT_EQ(r.outcome, RunOutcome::axial_strain) << r.message;
+  const nlohmann::json info = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+  EXPECT_EQ(info["triaxial"]["compressed_sample"], fs::absolute(dir / "compression" / "checkpoint.h5").lexically_normal().string());
+  EXPECT_NE(log.str().find("from " + (dir / "checkpoint.h5").string()), std::string::npos) << log.str();
+}
+
 }  // namespace
 }  // namespace quicksand
