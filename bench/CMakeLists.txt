@@ -18,6 +18,9 @@ target_link_libraries(quicksand_pore_build_timing PRIVATE quicksand_engine quick
 # Where the stiffest pore mode lives (the wet dt): bound, power iteration, the stiffest parts.
 add_executable(quicksand_pore_stiffness_profile pore_stiffness_profile.cpp)
 target_link_libraries(quicksand_pore_stiffness_profile PRIVATE quicksand_engine quicksand_warnings)
+# The flow network alone (a rigid skeleton) against Terzaghi and a permeameter: its own error.
+add_executable(quicksand_network_consolidation network_consolidation.cpp)
+target_link_libraries(quicksand_network_consolidation PRIVATE quicksand_test_support CLI11::CLI11 quicksand_warnings)
 
 # Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
 add_executable(quicksand_stability_sweep stability_sweep.cpp)

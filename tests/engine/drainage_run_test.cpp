@@ -22,6 +22,7 @@
 #include "engine/scene/scene.hpp"
 #include "engine/scene/scene_setup.hpp"
 #include "exception_message.hpp"
+#include "lattice_column.hpp"
 
 namespace quicksand {
 namespace {
@@ -177,28 +178,11 @@ TEST(Drainage, RestartIsBitIdenticalAndKeepsTheNetwork) {
             std::string::npos);
 }
 
-// The column of Terzaghi's consolidation: a face-centred cubic lattice of 2592 equal grains (6 x 6
-// x 18 cells, 25 mm tall), its contacts pressed 2e-5 of a diameter, so that no grain is a rattler
-// (on a random packing the rattlers move volume between the parts at no cost and the pressure
-// spreads 4-10 times faster than the water flows: docs/physics.md section 3). Jittered by 1e-9 m
-// to break the lattice's Delaunay ties.
+// The lattice column of tests/support/lattice_column.hpp as a packing file.
 fs::path write_lattice() {
   const fs::path file = scratch("lattice") / "fcc.txt";
   fs::create_directories(file.parent_path());
-  const double r = 0.5e-3, a = 2.0 * r * std::sqrt(2.0) * (1.0 - 2e-5);
-  const int n[3] = {6, 6, 18};
-  std::ofstream out(file);
-  out.precision(17);
-  out << "# Lx=" << (n[0] - 0.5) * a + 2 * r - 2e-8 << " Ly=" << (n[1] - 0.5) * a + 2 * r - 2e-8
-      << " Lz=" << (n[2] - 0.5) * a + 2 * r - 2e-8 << " N=" << 4 * n[0] * n[1] * n[2] << "\n";
-  Rng jitter(1);
-  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (int i = 0; i < n[0]; ++i)
-    for (int j = 0; j < n[1]; ++j)
-      for (int k = 0; k < n[2]; ++k)
-        for (const auto& b : basis)
-          out << (i + b[0]) * a + r + jitter.uniform(-1e-9, 1e-9) << " " << (j + b[1]) * a + r + jitter.uniform(-1e-9, 1e-9)
-              << " " << (k + b[2]) * a + r + jitter.uniform(-1e-9, 1e-9) << " " << r << "\n";
+  test::write_packing(test::fcc_column(), file);
   return file;
 }
 

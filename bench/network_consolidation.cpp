@@ -1,0 +1,162 @@
+// The pore water's flow network alone, on a rigid skeleton (every part at its reference volume,
+// no grain moving), against Terzaghi's consolidation and a permeameter: its own error, apart from
+// the DEM's (the load's rise, the rattlers, the servo), in a second:
+//   quicksand_network_consolidation [--packing FILE] [--cells-per-part 8] [--seed 0]
+// Without --packing, the lattice column of the drainage tests (tests/support/lattice_column.hpp).
+// It prints
+// - consolidation: every part at u = 1 Pa, the top wall drained (u = 0), the others sealed,
+//   stepped by the engine's Drainage (backward Euler) with Kw = 1 Pa and a mobility of 1 m^2/(Pa s),
+//   so c_v = 1 m^2/s; U = 1 - (the parts' V0-weighted mean u) against Terzaghi's at T_v = t / H^2,
+//   H the centres' height (outside the hull-only mesh the water drains freely);
+// - steady flow from the bottom wall at 1 Pa to the top at 0: the parts' pressures in 12 layers of
+//   the height against the continuum's straight line (their V0-weighted means);
+// - the drained top's parts: their V0 over the cross-section (how thin they are) against a mean
+//   part's side.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/pore/drainage.hpp"
+#include "engine/pore/pore_mesh.hpp"
+#include "engine/scene/packing_file.hpp"
+#include "lattice_column.hpp"
+
+using quicksand::Vec3;
+namespace pore = quicksand::pore;
+
+namespace {
+
+constexpr std::uint8_t kBottom = 1u << 4, kTop = 1u << 5;  // walls z_min, z_max
+
+double terzaghi(double tv) {  // degree of consolidation, one drained face
+  double rest = 0.0;
+  for (int m = 0; m < 200; ++m) {
+    const double big_m = std::numbers::pi * (2 * m + 1) / 2;
+    rest += 2.0 / (big_m * big_m) * std::exp(-big_m * big_m * tv);
+  }
+  return 1.0 - rest;
+}
+
+std::vector<double> part_volumes(const pore::PoreMesh& mesh) {
+  std::vector<double> v0(static_cast<std::size_t>(mesh.n_parts), 0.0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) v0[mesh.part[c]] += mesh.reference_volume[c];
+  return v0;
+}
+
+std::vector<double> part_heights(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0) {
+  std::vector<double> z(v0.size(), 0.0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    const pore::Cell& v = mesh.cells[c];
+    z[mesh.part[c]] += mesh.reference_volume[c] * 0.25 * (x[v[0]].z + x[v[1]].z + x[v[2]].z + x[v[3]].z);
+  }
+  for (std::size_t p = 0; p < z.size(); ++p) z[p] /= v0[p];
+  return z;
+}
+
+double weighted_mean(const std::vector<double>& u, const std::vector<double>& v0) {
+  double sum = 0.0, volume = 0.0;
+  for (std::size_t p = 0; p < u.size(); ++p) {
+    sum += v0[p] * u[p];
+    volume += v0[p];
+  }
+  return sum / volume;
+}
+
+void consolidation(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0, double height) {
+  pore::Drainage drainage(pore::flow_network(mesh, x, 1.0, kTop, false), v0, 1.0);
+  std::vector<double> water(v0.size()), u(v0.size());
+  for (std::size_t p = 0; p < v0.size(); ++p) water[p] = 2.0 * v0[p];  // u = Kw (W - V) / V0 = 1 Pa
+  const double step_tv = 1e-4;
+  std::printf("consolidation (network alone), U / U_Terzaghi:\n");
+  std::int64_t done = 0;
+  for (const double tv : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
+    for (; static_cast<double>(done) * step_tv < tv - 1e-12; ++done) drainage.step(v0, water, u, step_tv * height * height);
+    const double degree = 1.0 - weighted_mean(u, v0);
+    std::printf("  T_v = %4.2f: U = %.4f, Terzaghi %.4f, ratio %.4f\n", tv, degree, terzaghi(tv), degree / terzaghi(tv));
+  }
+}
+
+void permeameter(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0, double low,
+                 double height) {
+  pore::Drainage drainage(pore::flow_network(mesh, x, 1.0, kBottom | kTop, false, {0, 0, 0, 0, 1.0, 0}), v0, 1.0);
+  std::vector<double> water(v0), u(v0.size());
+  // A step a million drainage times long: the steady state to 1e-6.
+  for (int k = 0; k < 3; ++k) drainage.step(v0, water, u, 1e6 * height * height);
+  const std::vector<double> z = part_heights(mesh, x, v0);
+  constexpr int kLayers = 12;
+  std::vector<double> sum(kLayers, 0.0), volume(kLayers, 0.0), at(kLayers, 0.0);
+  for (std::size_t p = 0; p < v0.size(); ++p) {
+    const int layer = std::clamp(static_cast<int>((z[p] - low) / height * kLayers), 0, kLayers - 1);
+    sum[layer] += v0[p] * u[p];
+    volume[layer] += v0[p];
+    at[layer] += v0[p] * (z[p] - low) / height;
+  }
+  std::printf("steady flow, 1 Pa at the bottom, 0 at the top: the layers' pressures against the line\n");
+  for (int k = 0; k < kLayers; ++k) {
+    const double h = at[k] / volume[k], mean = sum[k] / volume[k];
+    std::printf("  z / H = %.3f: u = %.4f Pa, the line %.4f, off %+.4f\n", h, mean, 1.0 - h, mean - (1.0 - h));
+  }
+}
+
+// Thin parts along the drained face would resist more than their share: the parts with a drained
+// hull face, their V0 summed over the hull's cross-section, against a mean part's side.
+void top_parts(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0) {
+  const pore::FlowNetwork network = pore::flow_network(mesh, x, 1.0, kTop, false);
+  double volume = 0.0, all = 0.0;
+  for (const pore::FlowNetwork::Outlet& o : network.outlets) volume += v0[o.part];
+  for (const double v : v0) all += v;
+  Vec3 lo = x[0], hi = x[0];
+  for (const Vec3& p : x)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  std::printf("the drained top: %zu parts, %.4g m thick (their V0 over the cross-section); a mean part %.4g m "
+              "across (the cube root of its V0)\n",
+              network.outlets.size(), volume / ((hi.x - lo.x) * (hi.y - lo.y)), std::cbrt(all / static_cast<double>(v0.size())));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"The pore water's flow network alone against Terzaghi's consolidation and a permeameter"};
+  std::string packing;
+  double cells_per_part = 8.0;
+  int seed = 0;
+  app.add_option("--packing", packing, "a packing file (default: the drainage tests' lattice column)");
+  app.add_option("--cells-per-part", cells_per_part, "Nc")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "the METIS seed");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    std::vector<Vec3> x;
+    if (packing.empty()) {
+      x = quicksand::test::fcc_column().centres;
+    } else {
+      for (const quicksand::PackedGrain& g : quicksand::read_packing(packing).grains) x.push_back(g.position);
+    }
+    pore::MeshReport report;
+    const pore::PoreMesh mesh = pore::build_pore_mesh(x, cells_per_part, seed, &report);
+    const std::vector<double> v0 = part_volumes(mesh);
+    double low = x[0].z, high = x[0].z;
+    for (const Vec3& p : x) {
+      low = std::min(low, p.z);
+      high = std::max(high, p.z);
+    }
+    std::printf("%zu grains, %zu cells (%zu slivers), %d parts, H = %.5g m\n", x.size(), report.n_cells,
+                report.n_slivers, mesh.n_parts, high - low);
+    consolidation(mesh, x, v0, high - low);
+    permeameter(mesh, x, v0, low, high - low);
+    top_parts(mesh, x, v0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "quicksand_network_consolidation: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
