@@ -1,8 +1,10 @@
 // The pore water's flow network alone, on a rigid skeleton (every part at its reference volume,
 // no grain moving), against Terzaghi's consolidation and a permeameter: its own error, apart from
 // the DEM's (the load's rise, the rattlers, the servo), in a second:
-//   quicksand_network_consolidation [--packing FILE] [--cells-per-part 8] [--seed 0]
+//   quicksand_network_consolidation [--packing FILE] [--cells-per-part 8] [--seed 0] [--whole-hull]
 // Without --packing, the lattice column of the drainage tests (tests/support/lattice_column.hpp).
+// The mesh is the one a run draining through its z walls builds (the cells along them left out),
+// or with --whole-hull the whole hull-only mesh.
 // It prints
 // - consolidation: every part at u = 1 Pa, the top wall drained (u = 0), the others sealed,
 //   stepped by the engine's Drainage (backward Euler) with Kw = 1 Pa and a mobility of 1 m^2/(Pa s),
@@ -19,10 +21,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/core/grains.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/walls.hpp"
 #include "engine/pore/drainage.hpp"
 #include "engine/pore/pore_mesh.hpp"
 #include "engine/scene/packing_file.hpp"
@@ -34,15 +39,6 @@ namespace pore = quicksand::pore;
 namespace {
 
 constexpr std::uint8_t kBottom = 1u << 4, kTop = 1u << 5;  // walls z_min, z_max
-
-double terzaghi(double tv) {  // degree of consolidation, one drained face
-  double rest = 0.0;
-  for (int m = 0; m < 200; ++m) {
-    const double big_m = std::numbers::pi * (2 * m + 1) / 2;
-    rest += 2.0 / (big_m * big_m) * std::exp(-big_m * big_m * tv);
-  }
-  return 1.0 - rest;
-}
 
 std::vector<double> part_volumes(const pore::PoreMesh& mesh) {
   std::vector<double> v0(static_cast<std::size_t>(mesh.n_parts), 0.0);
@@ -79,7 +75,8 @@ void consolidation(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const
   for (const double tv : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
     for (; static_cast<double>(done) * step_tv < tv - 1e-12; ++done) drainage.step(v0, water, u, step_tv * height * height);
     const double degree = 1.0 - weighted_mean(u, v0);
-    std::printf("  T_v = %4.2f: U = %.4f, Terzaghi %.4f, ratio %.4f\n", tv, degree, terzaghi(tv), degree / terzaghi(tv));
+    const double terzaghi = quicksand::test::terzaghi_degree(tv);
+    std::printf("  T_v = %4.2f: U = %.4f, Terzaghi %.4f, ratio %.4f\n", tv, degree, terzaghi, degree / terzaghi);
   }
 }
 
@@ -130,27 +127,42 @@ int main(int argc, char** argv) {
   std::string packing;
   double cells_per_part = 8.0;
   int seed = 0;
-  app.add_option("--packing", packing, "a packing file (default: the drainage tests' lattice column)");
+  bool whole_hull = false;
+  app.add_option("--packing", packing, "a packing file with its box (default: the drainage tests' lattice column)");
   app.add_option("--cells-per-part", cells_per_part, "Nc")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "the METIS seed");
+  app.add_flag("--whole-hull", whole_hull,
+               "keep the cells along the drained walls, which a draining run leaves out (the mesh before 2026-12-24)");
   CLI11_PARSE(app, argc, argv);
   try {
-    std::vector<Vec3> x;
+    quicksand::Grains grains;
+    Vec3 box;
     if (packing.empty()) {
-      x = quicksand::test::fcc_column().centres;
+      const quicksand::test::LatticeColumn column = quicksand::test::fcc_column();
+      for (const Vec3& c : column.centres) grains.add(static_cast<std::int64_t>(grains.size()), c, column.radius, 1.0);
+      box = column.box;
     } else {
-      for (const quicksand::PackedGrain& g : quicksand::read_packing(packing).grains) x.push_back(g.position);
+      const quicksand::PackingFile file = quicksand::read_packing(packing);
+      if (!file.box) throw std::runtime_error(packing + ": no box in its header (# Lx=... Ly=... Lz=...): the drained walls are its faces");
+      for (const quicksand::PackedGrain& g : file.grains) grains.add(static_cast<std::int64_t>(grains.size()), g.position, g.radius, 1.0);
+      box = *file.box;
     }
+    const std::vector<Vec3>& x = grains.position;
+    // As a run draining through its z walls builds it (PoreWaterTerm::build).
+    const std::vector<std::uint8_t> left_out =
+        whole_hull ? std::vector<std::uint8_t>{}
+                   : quicksand::left_out_wall_grains(false, kBottom | kTop, grains, quicksand::Box::around({0, 0, 0}, box));
     pore::MeshReport report;
-    const pore::PoreMesh mesh = pore::build_pore_mesh(x, cells_per_part, seed, &report);
+    const pore::PoreMesh mesh = pore::build_pore_mesh(x, cells_per_part, seed, &report, left_out);
     const std::vector<double> v0 = part_volumes(mesh);
     double low = x[0].z, high = x[0].z;
     for (const Vec3& p : x) {
       low = std::min(low, p.z);
       high = std::max(high, p.z);
     }
-    std::printf("%zu grains, %zu cells (%zu slivers), %d parts, H = %.5g m\n", x.size(), report.n_cells,
-                report.n_slivers, mesh.n_parts, high - low);
+    std::printf("%zu grains, %zu cells (%zu slivers; %zu along the z walls left out), %d parts, H = %.5g m\n", x.size(),
+                report.n_cells, report.n_slivers, report.wall_cells_left_out + report.cut_off_cells_left_out,
+                mesh.n_parts, high - low);
     consolidation(mesh, x, v0, high - low);
     permeameter(mesh, x, v0, low, high - low);
     top_parts(mesh, x, v0);

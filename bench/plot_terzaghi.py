@@ -8,6 +8,7 @@ Usage:
   bench/plot_terzaghi.py /tmp/quicksand-drainage-test-terzaghi docs/results/terzaghi_lattice.png
 """
 import csv
+import json
 import math
 import sys
 
@@ -16,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-K, KW, GAMMA_W = 4.4e-4, 10e6, 9810.0  # the test's conductivity (m/s), water (Pa), unit weight
+GAMMA_W = 9810.0  # the water's unit weight (N/m^3)
 
 
 def series(path):
@@ -36,21 +37,26 @@ def main(prefix, png):
     height = max(z) - min(z)
     h0 = dry["lz"][0]
     modulus = (dry["sigma_z_max"][-1] - dry["sigma_z_max"][0]) / ((h0 - dry["lz"][-1]) / h0)
-    cv = (K / GAMMA_W) / (1.0 / KW + 1.0 / modulus)
+    water = json.load(open(f"{prefix}-drained/run.json"))["pore_water"]  # the test's K (m/s) and Kw (Pa)
+    cv = (water["hydraulic_conductivity"] / GAMMA_W) / (1.0 / water["kw"] + 1.0 / modulus)
     t0 = drained["time"][0]
     tv = [cv * (t - t0) / height ** 2 for t in drained["time"]]
     degree = [1.0 - d / s if s > 0 else 0.0 for d, s in zip(drained["u_b"], sealed["u_b"])]
     fig, ax = plt.subplots(figsize=(6, 4))
-    curve = [2.0 * k / 400 for k in range(1, 401)]
+    end = min(2.0, tv[-1])
+    curve = [end * k / 400 for k in range(1, 401)]
     ax.plot(curve, [terzaghi(t) for t in curve], color="black", label="Terzaghi, one drained face")
-    ax.plot(tv, degree, "o", markersize=3, color="tab:blue", label="DEM lattice column (2592 grains, Nc = 8)")
+    every = max(1, len(tv) // 60)  # about 60 markers, so that the curve shows between them
+    ax.plot(tv[::every], degree[::every], "o", markersize=3, color="tab:blue",
+            label="DEM lattice column (2592 grains, Nc = 8)")
     ax.set_xlabel("time factor T_v = c_v t / H^2")
     ax.set_ylabel("degree of consolidation U")
-    ax.set_xlim(0, 2)
+    ax.set_xlim(0, end)
     ax.set_ylim(0, 1.05)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
-    ax.set_title(f"M = {modulus / 1e9:.2f} GPa, c_v = {cv:.3g} m^2/s, H = {1e3 * height:.1f} mm", fontsize=9)
+    ax.set_title(f"K = {water['hydraulic_conductivity']:.3g} m/s, M = {modulus / 1e9:.2f} GPa, "
+                 f"c_v = {cv:.3g} m^2/s, H = {1e3 * height:.1f} mm", fontsize=9)
     fig.tight_layout()
     fig.savefig(png, dpi=120)
 

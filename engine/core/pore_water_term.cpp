@@ -128,7 +128,8 @@ HeldWater held_water(const pore::PoreConstraint& c) {
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Box& box, std::int64_t step,
                                                        pore::MeshReport* report) const {
   PoreWaterRecord r = record();
-  const std::vector<std::uint8_t> walls = wall_cells_in_layer_ ? wall_grains(g, box) : std::vector<std::uint8_t>{};
+  const std::vector<std::uint8_t> walls =
+      left_out_wall_grains(wall_cells_in_layer_, constraint_.drains() ? drained_walls_ : std::uint8_t{0}, g, box);
   const HeldWater held = held_water(constraint_);
   pore::Remeshed fresh = pore::remesh({constraint_.mesh(), held.water, held.reference, held.layer}, g.position, walls);
   if (report) *report = fresh.report;
@@ -148,13 +149,21 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Bo
   return term;
 }
 
-std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box) {
+std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box, double reach, std::uint8_t walls) {
   static_assert(Box::kWalls == pore::kWallBits);
   std::vector<std::uint8_t> bits(g.size(), 0);
   for (std::size_t i = 0; i < g.size(); ++i)
     for (int w = 0; w < Box::kWalls; ++w)
-      if (box.gap(w, g.position[i]) < kWallTouch * g.radius[i]) bits[i] |= static_cast<std::uint8_t>(1u << w);
+      if ((walls & (1u << w)) && box.gap(w, g.position[i]) < reach * g.radius[i])
+        bits[i] |= static_cast<std::uint8_t>(1u << w);
   return bits;
+}
+
+std::vector<std::uint8_t> left_out_wall_grains(bool wall_cells_in_layer, std::uint8_t drained_walls, const Grains& g,
+                                               const Box& box) {
+  if (wall_cells_in_layer) return wall_grains(g, box);
+  if (drained_walls) return wall_grains(g, box, kDrainedWallReach, drained_walls);
+  return {};
 }
 
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
@@ -162,7 +171,9 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   if (spec.wall_cells_in_layer && !spec.boundary_layer)
     throw std::invalid_argument("the wall cells' water needs the boundary layer");
   PoreWaterRecord r;
-  const std::vector<std::uint8_t> walls = spec.wall_cells_in_layer ? wall_grains(g, box) : std::vector<std::uint8_t>{};
+  const bool drains = spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0;
+  const std::vector<std::uint8_t> walls =
+      left_out_wall_grains(spec.wall_cells_in_layer, drains ? spec.drained_walls : std::uint8_t{0}, g, box);
   r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, walls);
   if (spec.boundary_layer)
     r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
@@ -171,7 +182,7 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   r.seed = spec.seed;
   r.wall_cells_in_layer = spec.wall_cells_in_layer;
   // Drainage needs a pressure to flow by (Kw > 0); its network is the geometry of this state.
-  if (spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0) {
+  if (drains) {
     r.hydraulic_conductivity = spec.hydraulic_conductivity;
     r.drained_walls = spec.drained_walls;
     r.drain_pressure = spec.drain_pressure;
@@ -255,7 +266,7 @@ std::string summary(const pore::MeshReport& r) {
     << " s)";
   if (r.wall_cells_left_out + r.cut_off_cells_left_out > 0)
     s << "; " << r.wall_cells_left_out << " wall cells and " << r.cut_off_cells_left_out
-      << " cells cut off by them left to the boundary layer";
+      << " cells cut off by them left out (to the boundary layer, or drained with their wall)";
   return s.str();
 }
 

@@ -182,20 +182,18 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
     area[a] = (hi[(a + 1) % 3] - lo[(a + 1) % 3]) * (hi[(a + 2) % 3] - lo[(a + 2) % 3]);
     network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length[a], area[a], 1.0);
   }
-  // Calibrated along the axis of the drained walls where they are on one, else on each axis and
-  // averaged (the network's conductivity differs between the axes by 13-24%).
-  int axis = -1;
-  for (int w = 0; w < 6; ++w)
-    if (drained & (1u << w)) axis = (axis < 0 || axis == w / 2) ? w / 2 : 3;
-  if (axis >= 0 && axis < 3) {
-    network.scale = calibrate(raw, mesh.n_parts, axis, length[axis], area[axis]);
-  } else {
-    network.scale = {0.0, 0.0};
-    for (int a = 0; a < 3; ++a) {
-      const FlowNetwork::Scale s = calibrate(raw, mesh.n_parts, a, length[a], area[a]);
-      network.scale.pairs += s.pairs / 3.0;
-      network.scale.walls += s.walls / 3.0;
-    }
+  // Calibrated along the axes of the drained walls, averaged, else (the layer's network) along each
+  // axis (the network's conductivity differs between the axes by 13-24%). Not along an undrained
+  // axis of a draining mesh: the faces that the drained walls' left-out cells leave facing its
+  // walls would pass its calibration flow at no cost.
+  std::vector<int> axes;
+  for (int a = 0; a < 3; ++a)
+    if (!drained || (drained & (3u << (2 * a)))) axes.push_back(a);
+  network.scale = {0.0, 0.0};
+  for (const int a : axes) {
+    const FlowNetwork::Scale s = calibrate(raw, mesh.n_parts, a, length[a], area[a]);
+    network.scale.pairs += s.pairs / static_cast<double>(axes.size());
+    network.scale.walls += s.walls / static_cast<double>(axes.size());
   }
   const FlowNetwork::Scale& scale = network.scale;
   for (const auto& [pq, c] : raw.pairs)

@@ -45,9 +45,10 @@ struct FlowNetwork {
 // between the parts' centroids), and for a part's hull faces whose outward normal points most towards a drained wall
 // (bit w of `drained`, walls 0 x_min ... 5 z_max, held at pressure[w] Pa) C_Pw = mobility A / d_P,
 // d_P the distance from its centroid to the face along the wall's normal (outside the hull-only
-// mesh the water drains freely). s scales the pairs so that steady flow across the sample
-// between opposite walls obeys Darcy's law with the mobility asked for: along the axis of the
-// drained walls where they are on one, else on each axis, averaged (FlowNetwork::Scale). With
+// mesh the water drains freely; a draining run's mesh leaves out the flat cells along its drained
+// walls, PoreWaterTerm::build). s scales the pairs so that steady flow across the sample between
+// opposite walls obeys Darcy's law with the mobility asked for: along the drained walls' axes,
+// averaged, or along each axis without drained walls (FlowNetwork::Scale). With
 // `layer` the hull faces join the boundary layer (part n_parts) at the distance of the part's
 // centroid from each face, and no wall may be drained (std::invalid_argument: the layer lies along
 // every wall and would drain the whole hull).

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <filesystem>
 #include <fstream>
@@ -207,25 +206,17 @@ std::vector<SeriesRow> run_series(const std::string& text, const fs::path& out, 
   return read_series_csv(out / "series.csv");
 }
 
-double terzaghi(double tv) {  // degree of consolidation, one drained face
-  double rest = 0.0;
-  for (int m = 0; m < 200; ++m) {
-    const double big_m = std::numbers::pi * (2 * m + 1) / 2;
-    rest += 2.0 / (big_m * big_m) * std::exp(-big_m * big_m * tv);
-  }
-  return 1.0 - rest;
-}
-
 // Terzaghi's one-dimensional consolidation: the lattice column in an oedometer (the side and
 // bottom walls fixed and sealed, the top a servo wall, drained), loaded from its 39 kPa to 49 kPa
-// at once, Kw = 10 MPa, Nc = 8, K = 4.4e-4 m/s. U = 1 - u(t) / u_undrained(t) (the same load on a
-// sealed column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the
-// same load on the dry column, H the hull's height (outside the hull-only mesh the water drains
-// freely). Measured: U / U_Terzaghi = 0.665, 0.908, 0.969, 0.991 at T_v = 0.05, 0.2, 0.5, 1
-// (0.60, 0.88, 0.96, 0.99 with the network of summed face areas): from T_v = 0.5 on within 5%,
-// as asked; earlier the DEM lags, the parts along the drained face resisting more than the
-// continuum there (the permeameter below), and the test holds that lag to what it is now (35%
-// and 10%).
+// at once, Kw = 10 MPa, Nc = 8, K = 4.4e-5 m/s, slow enough that the servo's rise and ringing
+// (the sealed column's pressure within 1% of its last after about 3000 steps) are over by T_v =
+// 0.02. U = 1 - u(t) / u_undrained(t) (the same load on a sealed
+// column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the same load
+// on the dry column, H the hull's height (outside the hull-only mesh the water drains freely).
+// Measured: U / U_Terzaghi = 1.035, 1.024, 1.018, 1.009 at T_v = 0.05, 0.2, 0.5, 1: within 5% at
+// each, as asked. The whole hull-only mesh, its flat cells along the drained wall kept, gave 0.842,
+// 0.934, 0.975 and 0.992 (0.665 and 0.908 at T_v = 0.05 and 0.2 at ten times this K, the servo's
+// rise then reaching T_v = 0.07): docs/physics.md, "Drainage".
 TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
   const fs::path lattice = write_lattice();
   const fs::path hold = scratch("terzaghi-hold");
@@ -235,8 +226,8 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
   const SavedState held = read_checkpoint((hold / "checkpoint.h5").string());
   const double start = held.box.walls[5].force / held.box.area(5);
   const auto dry = run_series(oedometer(lattice, start + load, 8000, ""), scratch("terzaghi-dry"), hold / "checkpoint.h5");
-  const auto sealed = run_series(oedometer(lattice, start + load, 30000, water), scratch("terzaghi-sealed"), hold / "checkpoint.h5");
-  const auto drained = run_series(oedometer(lattice, start + load, 30000, water + "hydraulic_conductivity = 4.4e-4\ndrained = [\"z_max\"]\n"),
+  const auto sealed = run_series(oedometer(lattice, start + load, 110000, water), scratch("terzaghi-sealed"), hold / "checkpoint.h5");
+  const auto drained = run_series(oedometer(lattice, start + load, 110000, water + "hydraulic_conductivity = 4.4e-5\ndrained = [\"z_max\"]\n"),
                                   scratch("terzaghi-drained"), hold / "checkpoint.h5");
   constexpr int kTime = 1, kUb = 9, kSigmaTop = 22, kLz = 25;
   const double h0 = dry.front()[kLz];
@@ -247,7 +238,7 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
     hi = std::max(hi, x.z);
   }
   const double height = hi - lo, kw = 10e6;
-  const double cv = (4.4e-4 / kWaterUnitWeight) / (1.0 / kw + 1.0 / modulus);
+  const double cv = (4.4e-5 / kWaterUnitWeight) / (1.0 / kw + 1.0 / modulus);
   ASSERT_EQ(sealed.size(), drained.size());
   auto degree_at = [&](double tv) {
     for (std::size_t k = 1; k < drained.size(); ++k) {
@@ -260,11 +251,12 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
     return -1.0;
   };
   std::printf("Terzaghi: M = %.4g Pa, c_v = %.4g m^2/s, H = %.4g m\n", modulus, cv, height);
-  const double limits[4][2] = {{0.05, 0.35}, {0.2, 0.10}, {0.5, 0.05}, {1.0, 0.05}};
+  const double limits[4][2] = {{0.05, 0.05}, {0.2, 0.05}, {0.5, 0.05}, {1.0, 0.05}};
   for (const auto& [tv, tolerance] : limits) {
     const double u = degree_at(tv);
-    std::printf("  T_v = %.2f: U = %.4f, Terzaghi %.4f (ratio %.4f)\n", tv, u, terzaghi(tv), u / terzaghi(tv));
-    EXPECT_NEAR(u / terzaghi(tv), 1.0, tolerance) << "T_v = " << tv;
+    const double terzaghi = test::terzaghi_degree(tv);
+    std::printf("  T_v = %.2f: U = %.4f, Terzaghi %.4f (ratio %.4f)\n", tv, u, terzaghi, u / terzaghi);
+    EXPECT_NEAR(u / terzaghi, 1.0, tolerance) << "T_v = " << tv;
   }
   // The sealed column's pressure holds (its water cannot leave); the drained one's is gone by T_v = 2.
   EXPECT_GT(sealed.back()[kUb], 20.0);
@@ -275,12 +267,11 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
 // wall sealed. In the steady state (after T_v = c_v t / H^2 of about 4) the water flows through at
 // Darcy's rate, Q = (K / gamma_w) A du / H over the hull's cross-section A and height H, in at
 // the bottom as fast as out at the top (each within 1%; measured 0.0%), and the stored water
-// changes only by the net flow (to 1e-13). The parts' pressures fall with height nearly
-// linearly: the least-squares slope is 0.83 of -du / H (held above 0.8: the parts at the hull
-// resist more than the continuum there, docs/physics.md) and no part lies more than 12.2% of du
-// off the line (held below 15%). A network of the faces' summed areas instead of their vector
-// sums (the one before) fails both: slope 0.70, 21% off, its middle 3.5 times as conductive as
-// its ends.
+// changes only by the net flow (to 1e-13). The parts' pressures fall with height on a line: the
+// least-squares slope is 0.959 of -du / H (held in (0.93, 1)) and no part lies more than 10.9% of
+// du off it (held below 12%). With the flat cells along the drained walls kept (the mesh before
+// 2026-12-24) the parts there resisted more than the continuum: slope 0.835, 12.2% off; a
+// network of the faces' summed areas instead of their vector sums, slope 0.70, 21% off.
 TEST(Drainage, PermeameterFlowsAtDarcysRate) {
   const fs::path lattice = write_lattice();
   const double head = 1.0e3, conductivity = 4.4e-3;
@@ -335,9 +326,9 @@ TEST(Drainage, PermeameterFlowsAtDarcysRate) {
               darcy, slope / (-head / height), worst / head);
   EXPECT_NEAR(out / darcy, 1.0, 0.01);
   EXPECT_NEAR(in / darcy, 1.0, 0.01);
-  EXPECT_GT(slope / (-head / height), 0.8);
+  EXPECT_GT(slope / (-head / height), 0.93);
   EXPECT_LT(slope / (-head / height), 1.0);
-  EXPECT_LT(worst, 0.15 * head);
+  EXPECT_LT(worst, 0.12 * head);
 }
 
 TEST(Drainage, BadKeysAreNamed) {

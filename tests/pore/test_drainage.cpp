@@ -14,6 +14,9 @@
 #include <string>
 #include <tuple>
 
+#include "engine/core/grains.hpp"
+#include "engine/core/pore_water_term.hpp"
+#include "engine/core/walls.hpp"
 #include "engine/pore/drainage.hpp"
 #include "engine/pore/pore_constraint.hpp"
 #include "engine/scene/packing_file.hpp"
@@ -120,28 +123,36 @@ TEST(Drainage, NetworkFromTheMeshsGeometry) {
 
 // The calibration on the dense 2000-grain packing: a drained axis' steady flow between its walls
 // at 1 kPa and 0 (the network's own linear system, A u = supply) is Darcy's over the hull's
-// extent to 1e-9 at Nc = 3, 8 and 33, in at one wall as fast as out at the other. The raw network
-// of projected face areas conducts less than the continuum (measured 0.33-0.38, 0.44-0.55 and
-// 0.62-0.74 of it along the three axes at Nc 3, 8, 33; held in (0.25, 1)), the pairs scaled up
-// to Darcy's rate, the walls' links as they are.
+// extent to 1e-9 at Nc = 3, 8 and 33, in at one wall as fast as out at the other. On the whole
+// hull-only mesh the raw network of projected face areas conducts far less than the continuum
+// (measured 0.33-0.38, 0.44-0.55 and 0.62-0.74 of it along the three axes at Nc 3, 8, 33; held in
+// (0.25, 1)): the flat cells between the first layer of grains make the parts along the walls
+// thin. On the mesh a draining run builds, those cells left out along the drained walls
+// (kDrainedWallReach), it conducts as the continuum along the drained axis (measured 0.94-0.98;
+// held within 15%), so the calibration hardly scales it. (Along x and y it passes 35-170 times the
+// continuum's flow: the faces the left-out cells leave facing the side walls link them to the
+// parts there, which is why a draining mesh is calibrated along its drained axes only.)
 TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
+  const PackingFile packing = read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt");
   std::vector<Vec3> x;
-  for (const auto& g : read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt").grains) x.push_back(g.position);
+  Grains grains;
+  for (const auto& g : packing.grains) {
+    x.push_back(g.position);
+    grains.add(static_cast<std::int64_t>(x.size()), g.position, g.radius, 1.0);
+  }
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& p : x)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  const std::uint8_t z_walls = (1u << 4) | (1u << 5);
+  const std::vector<std::uint8_t> along_drained =
+      wall_grains(grains, Box::around({0, 0, 0}, *packing.box), kDrainedWallReach, z_walls);
   const double mobility = 1e-8, head = 1e3;
-  for (const double nc : {3.0, 8.0, 33.0}) {
-    const PoreMesh mesh = build_pore_mesh(x, nc, 1, nullptr);
-    const FlowNetwork n = flow_network(mesh, x, mobility, (1u << 4) | (1u << 5), false, {0, 0, 0, 0, head, 0});
-    for (const double r : n.conductivity_ratio) {
-      EXPECT_GT(r, 0.25) << "Nc " << nc;
-      EXPECT_LT(r, 1.0) << "Nc " << nc;
-    }
-    EXPECT_GT(n.scale.pairs, 1.0) << "Nc " << nc;
-    EXPECT_EQ(n.scale.walls, 1.0) << "Nc " << nc;
-    std::printf("Nc %g: raw conductivity over the continuum's %.3f %.3f %.3f, pairs scaled by %.4f\n", nc,
-                n.conductivity_ratio[0], n.conductivity_ratio[1], n.conductivity_ratio[2], n.scale.pairs);
+  // The network's steady flow at Darcy's rate; returns its raw conductivities.
+  auto darcy_flow = [&](const PoreMesh& mesh, const char* which, double nc) {
+    const FlowNetwork n = flow_network(mesh, x, mobility, z_walls, false, {0, 0, 0, 0, head, 0});
+    EXPECT_EQ(n.scale.walls, 1.0) << which << " Nc " << nc;
+    std::printf("Nc %g, %s: raw conductivity over the continuum's %.3f %.3f %.3f (x, y, z), pairs scaled by %.4f\n",
+                nc, which, n.conductivity_ratio[0], n.conductivity_ratio[1], n.conductivity_ratio[2], n.scale.pairs);
     const auto parts = static_cast<Eigen::Index>(mesh.n_parts);
     std::vector<Eigen::Triplet<double>> entries;
     Eigen::VectorXd supply = Eigen::VectorXd::Zero(parts);
@@ -159,8 +170,20 @@ TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
     double in = 0.0, out = 0.0;
     for (const auto& o : n.outlets) (o.supply > 0.0 ? in : out) += std::abs(o.conductance * u[o.part] - o.supply);
     const double darcy = mobility * (hi.x - lo.x) * (hi.y - lo.y) * head / (hi.z - lo.z);
-    EXPECT_NEAR(out / darcy, 1.0, 1e-9) << "Nc " << nc;
-    EXPECT_NEAR(in / darcy, 1.0, 1e-9) << "Nc " << nc;
+    EXPECT_NEAR(out / darcy, 1.0, 1e-9) << which << " Nc " << nc;
+    EXPECT_NEAR(in / darcy, 1.0, 1e-9) << which << " Nc " << nc;
+    return n;
+  };
+  for (const double nc : {3.0, 8.0, 33.0}) {
+    const FlowNetwork whole = darcy_flow(build_pore_mesh(x, nc, 1, nullptr), "the whole hull", nc);
+    for (const double r : whole.conductivity_ratio) {
+      EXPECT_GT(r, 0.25) << "Nc " << nc;
+      EXPECT_LT(r, 1.0) << "Nc " << nc;
+    }
+    EXPECT_GT(whole.scale.pairs, 1.0) << "Nc " << nc;
+    const FlowNetwork draining =
+        darcy_flow(build_pore_mesh(x, nc, 1, nullptr, along_drained), "the drained walls' cells left out", nc);
+    EXPECT_NEAR(draining.conductivity_ratio[2], 1.0, 0.15) << "Nc " << nc;
   }
 }
 

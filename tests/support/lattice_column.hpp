@@ -1,5 +1,5 @@
 // The column of the drainage tests (Terzaghi's consolidation, the permeameter) and of
-// bench/network_consolidation.cpp: a face-centred cubic lattice of 2592 equal grains (6 x 6 x 18
+// bench/network_consolidation.cpp, and Terzaghi's solution they hold it to: a face-centred cubic lattice of 2592 equal grains (6 x 6 x 18
 // cells, 25 mm tall), its contacts pressed 2e-5 of a diameter, so that no grain is a rattler (on a
 // random packing the rattlers move volume between the parts at no cost and the pressure spreads
 // 4-10 times faster than the water flows: docs/physics.md section 3). Jittered by 1e-9 m to break
@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <fstream>
 #include <vector>
 
@@ -47,6 +48,16 @@ inline void write_packing(const LatticeColumn& column, const std::filesystem::pa
   out << "# Lx=" << column.box.x << " Ly=" << column.box.y << " Lz=" << column.box.z << " N=" << column.centres.size()
       << "\n";
   for (const Vec3& c : column.centres) out << c.x << " " << c.y << " " << c.z << " " << column.radius << "\n";
+}
+
+// Terzaghi's degree of consolidation of a layer drained at one face, at the time factor tv.
+inline double terzaghi_degree(double tv) {
+  double rest = 0.0;
+  for (int m = 0; m < 200; ++m) {
+    const double big_m = std::numbers::pi * (2 * m + 1) / 2;
+    rest += 2.0 / (big_m * big_m) * std::exp(-big_m * big_m * tv);
+  }
+  return 1.0 - rest;
 }
 
 }  // namespace quicksand::test
