@@ -3,8 +3,9 @@
 // the DEM's (the load's rise, the rattlers, the servo), in a second:
 //   quicksand_network_consolidation [--packing FILE] [--cells-per-part 8] [--seed 0] [--whole-hull]
 // Without --packing, the lattice column of the drainage tests (tests/support/lattice_column.hpp).
-// The mesh is the one a run draining through its z walls builds (the cells along them left out),
-// or with --whole-hull the whole hull-only mesh.
+// The mesh is the one a run draining through its z walls builds (the flat cells along them
+// partitioned apart, joined to their neighbours' parts and out of the network's geometry), or with
+// --whole-hull the whole hull-only mesh as an undrained run builds it.
 // It prints
 // - consolidation: every part at u = 1 Pa, the top wall drained (u = 0), the others sealed,
 //   stepped by the engine's Drainage (backward Euler) with Kw = 1 Pa and a mobility of 1 m^2/(Pa s),
@@ -17,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -39,6 +41,16 @@ namespace pore = quicksand::pore;
 namespace {
 
 constexpr std::uint8_t kBottom = 1u << 4, kTop = 1u << 5;  // walls z_min, z_max
+
+// The mesh with the cells the network takes its geometry from (empty: all).
+struct Network {
+  const pore::PoreMesh& mesh;
+  const std::vector<Vec3>& x;
+  std::vector<char> cells;
+  pore::FlowNetwork flow(std::uint8_t drained, const std::array<double, 6>& pressure = {}) const {
+    return pore::flow_network(mesh, x, 1.0, drained, false, pressure, cells);
+  }
+};
 
 std::vector<double> part_volumes(const pore::PoreMesh& mesh) {
   std::vector<double> v0(static_cast<std::size_t>(mesh.n_parts), 0.0);
@@ -65,8 +77,8 @@ double weighted_mean(const std::vector<double>& u, const std::vector<double>& v0
   return sum / volume;
 }
 
-void consolidation(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0, double height) {
-  pore::Drainage drainage(pore::flow_network(mesh, x, 1.0, kTop, false), v0, 1.0);
+void consolidation(const Network& n, const std::vector<double>& v0, double height) {
+  pore::Drainage drainage(n.flow(kTop), v0, 1.0);
   std::vector<double> water(v0.size()), u(v0.size());
   for (std::size_t p = 0; p < v0.size(); ++p) water[p] = 2.0 * v0[p];  // u = Kw (W - V) / V0 = 1 Pa
   const double step_tv = 1e-4;
@@ -80,13 +92,12 @@ void consolidation(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const
   }
 }
 
-void permeameter(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0, double low,
-                 double height) {
-  pore::Drainage drainage(pore::flow_network(mesh, x, 1.0, kBottom | kTop, false, {0, 0, 0, 0, 1.0, 0}), v0, 1.0);
+void permeameter(const Network& n, const std::vector<double>& v0, double low, double height) {
+  pore::Drainage drainage(n.flow(kBottom | kTop, {0, 0, 0, 0, 1.0, 0}), v0, 1.0);
   std::vector<double> water(v0), u(v0.size());
   // A step a million drainage times long: the steady state to 1e-6.
   for (int k = 0; k < 3; ++k) drainage.step(v0, water, u, 1e6 * height * height);
-  const std::vector<double> z = part_heights(mesh, x, v0);
+  const std::vector<double> z = part_heights(n.mesh, n.x, v0);
   constexpr int kLayers = 12;
   std::vector<double> sum(kLayers, 0.0), volume(kLayers, 0.0), at(kLayers, 0.0);
   for (std::size_t p = 0; p < v0.size(); ++p) {
@@ -104,8 +115,9 @@ void permeameter(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const s
 
 // Thin parts along the drained face would resist more than their share: the parts with a drained
 // hull face, their V0 summed over the hull's cross-section, against a mean part's side.
-void top_parts(const pore::PoreMesh& mesh, const std::vector<Vec3>& x, const std::vector<double>& v0) {
-  const pore::FlowNetwork network = pore::flow_network(mesh, x, 1.0, kTop, false);
+void top_parts(const Network& n, const std::vector<double>& v0) {
+  const pore::FlowNetwork network = n.flow(kTop);
+  const std::vector<Vec3>& x = n.x;
   double volume = 0.0, all = 0.0;
   for (const pore::FlowNetwork::Outlet& o : network.outlets) volume += v0[o.part];
   for (const double v : v0) all += v;
@@ -132,7 +144,7 @@ int main(int argc, char** argv) {
   app.add_option("--cells-per-part", cells_per_part, "Nc")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "the METIS seed");
   app.add_flag("--whole-hull", whole_hull,
-               "keep the cells along the drained walls, which a draining run leaves out (the mesh before 2026-12-24)");
+               "the whole hull-only mesh, its cells along the drained walls in the partition and the network (as before 2026-12-24)");
   CLI11_PARSE(app, argc, argv);
   try {
     quicksand::Grains grains;
@@ -149,23 +161,25 @@ int main(int argc, char** argv) {
     }
     const std::vector<Vec3>& x = grains.position;
     // As a run draining through its z walls builds it (PoreWaterTerm::build).
-    const std::vector<std::uint8_t> left_out =
-        whole_hull ? std::vector<std::uint8_t>{}
-                   : quicksand::left_out_wall_grains(false, kBottom | kTop, grains, quicksand::Box::around({0, 0, 0}, box));
+    const std::vector<std::uint8_t> along = quicksand::wall_grains(grains, quicksand::Box::around({0, 0, 0}, box),
+                                                                   quicksand::kDrainedWallReach, kBottom | kTop);
     pore::MeshReport report;
-    const pore::PoreMesh mesh = pore::build_pore_mesh(x, cells_per_part, seed, &report, left_out);
+    const pore::PoreMesh mesh = whole_hull ? pore::build_pore_mesh(x, cells_per_part, seed, &report)
+                                           : pore::build_pore_mesh(x, cells_per_part, seed, &report, along,
+                                                                   pore::WallCells::joined);
+    const Network network{mesh, x, whole_hull ? std::vector<char>{} : pore::kept_cells(mesh.cells, along)};
     const std::vector<double> v0 = part_volumes(mesh);
     double low = x[0].z, high = x[0].z;
     for (const Vec3& p : x) {
       low = std::min(low, p.z);
       high = std::max(high, p.z);
     }
-    std::printf("%zu grains, %zu cells (%zu slivers; %zu along the z walls left out), %d parts, H = %.5g m\n", x.size(),
-                report.n_cells, report.n_slivers, report.wall_cells_left_out + report.cut_off_cells_left_out,
-                mesh.n_parts, high - low);
-    consolidation(mesh, x, v0, high - low);
-    permeameter(mesh, x, v0, low, high - low);
-    top_parts(mesh, x, v0);
+    std::printf("%zu grains, %zu cells (%zu slivers; %zu along the z walls joined to their neighbours' parts), %d "
+                "parts, H = %.5g m\n",
+                x.size(), report.n_cells, report.n_slivers, report.wall_cells_joined, mesh.n_parts, high - low);
+    consolidation(network, v0, high - low);
+    permeameter(network, v0, low, high - low);
+    top_parts(network, v0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quicksand_network_consolidation: %s\n", e.what());
     return 2;

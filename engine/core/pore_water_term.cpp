@@ -128,8 +128,9 @@ HeldWater held_water(const pore::PoreConstraint& c) {
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Box& box, std::int64_t step,
                                                        pore::MeshReport* report) const {
   PoreWaterRecord r = record();
-  const std::vector<std::uint8_t> walls =
-      left_out_wall_grains(wall_cells_in_layer_, constraint_.drains() ? drained_walls_ : std::uint8_t{0}, g, box);
+  // The drained walls' cells stay in the mesh (their water carried as every cell's): only the
+  // layer's are left out again.
+  const std::vector<std::uint8_t> walls = wall_cells_in_layer_ ? wall_grains(g, box) : std::vector<std::uint8_t>{};
   const HeldWater held = held_water(constraint_);
   pore::Remeshed fresh = pore::remesh({constraint_.mesh(), held.water, held.reference, held.layer}, g.position, walls);
   if (report) *report = fresh.report;
@@ -137,8 +138,9 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Bo
   pore::CarriedWater& carried = fresh.water;
   if (carried.layer) r.layer_reference_volume = carried.layer->reference;
   if (constraint_.drains()) {
-    r.network = pore::flow_network(r.mesh, g.position, hydraulic_conductivity_ / kWaterUnitWeight,
-                                   drained_walls_, constraint_.has_boundary_layer(), drain_pressure_);
+    r.network = pore::flow_network(
+        r.mesh, g.position, hydraulic_conductivity_ / kWaterUnitWeight, drained_walls_, constraint_.has_boundary_layer(),
+        drain_pressure_, pore::kept_cells(r.mesh.cells, wall_grains(g, box, kDrainedWallReach, drained_walls_)));
     r.water = std::move(carried.part_water);
     if (carried.layer) r.water.push_back(carried.layer->water);
   }
@@ -159,12 +161,6 @@ std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box, double re
   return bits;
 }
 
-std::vector<std::uint8_t> left_out_wall_grains(bool wall_cells_in_layer, std::uint8_t drained_walls, const Grains& g,
-                                               const Box& box) {
-  if (wall_cells_in_layer) return wall_grains(g, box);
-  if (drained_walls) return wall_grains(g, box, kDrainedWallReach, drained_walls);
-  return {};
-}
 
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
                                             const Box& box, pore::MeshReport* report) {
@@ -172,9 +168,13 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
     throw std::invalid_argument("the wall cells' water needs the boundary layer");
   PoreWaterRecord r;
   const bool drains = spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0;
-  const std::vector<std::uint8_t> walls =
-      left_out_wall_grains(spec.wall_cells_in_layer, drains ? spec.drained_walls : std::uint8_t{0}, g, box);
-  r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, walls);
+  // The wall cells: left to the layer, or along the drained walls joined to their neighbours' parts.
+  const std::vector<std::uint8_t> drained_grains =
+      drains ? wall_grains(g, box, kDrainedWallReach, spec.drained_walls) : std::vector<std::uint8_t>{};
+  r.mesh = drains ? pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, drained_grains,
+                                          pore::WallCells::joined)
+                  : pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report,
+                                          spec.wall_cells_in_layer ? wall_grains(g, box) : std::vector<std::uint8_t>{});
   if (spec.boundary_layer)
     r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
   r.kw = spec.kw;
@@ -187,7 +187,8 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
     r.drained_walls = spec.drained_walls;
     r.drain_pressure = spec.drain_pressure;
     r.network = pore::flow_network(r.mesh, g.position, spec.hydraulic_conductivity / kWaterUnitWeight,
-                                   spec.drained_walls, spec.boundary_layer, spec.drain_pressure);
+                                   spec.drained_walls, spec.boundary_layer, spec.drain_pressure,
+                                   pore::kept_cells(r.mesh.cells, drained_grains));
   }
   // The bound needs the constraint's boundary faces: evaluate it on the term, then keep it.
   auto term = std::make_unique<PoreWaterTerm>(std::move(r), g, box);
@@ -266,7 +267,9 @@ std::string summary(const pore::MeshReport& r) {
     << " s)";
   if (r.wall_cells_left_out + r.cut_off_cells_left_out > 0)
     s << "; " << r.wall_cells_left_out << " wall cells and " << r.cut_off_cells_left_out
-      << " cells cut off by them left out (to the boundary layer, or drained with their wall)";
+      << " cells cut off by them left to the boundary layer";
+  if (r.wall_cells_joined > 0)
+    s << "; " << r.wall_cells_joined << " cells along the drained walls joined to their neighbours' parts";
   return s.str();
 }
 

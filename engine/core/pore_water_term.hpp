@@ -88,19 +88,16 @@ struct PoreWaterRecord {
 // rest against a wall overlaps it a little; the margin takes the ones a hair away).
 inline constexpr double kWallTouch = 1.05;
 // A grain lies along a drained wall when its centre is within kDrainedWallReach radii of it: the
-// first layer of grains there, touching the wall or nearly. The cells with three corners on them are
-// left out of a draining hull-only mesh (their water is the wall's), since their flat cells would
-// make the parts along the wall thin and resist the flow to it (docs/physics.md, "Drainage"; 1.05
-// radii leaves some of them in, 1.5 and 2 alike take the layer).
+// first layer of grains there, touching the wall or nearly. The flat cells with three corners on
+// them would make parts of their own along the wall, thin ones that resist the flow to it: a
+// draining mesh partitions without them, joins each to a neighbour's part, and leaves them out of
+// the flow network's geometry (docs/physics.md, "Drainage"; 1.05 radii leaves some of them in, 1.5
+// and 2 alike take the layer).
 inline constexpr double kDrainedWallReach = 1.5;
 // Per grain, bit w set where its centre lies within `reach` radii of wall w of the box, for the
 // walls whose bits `walls` has (for build_pore_mesh's wall_grains).
 std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box, double reach = kWallTouch,
                                       std::uint8_t walls = 0x3f);
-// The grains whose wall cells build_pore_mesh leaves out for the record's mesh: the touching ones
-// with wall_cells = "layer", those along the drained walls of a draining hull-only mesh, else none.
-std::vector<std::uint8_t> left_out_wall_grains(bool wall_cells_in_layer, std::uint8_t drained_walls, const Grains& g,
-                                               const Box& box);
 
 class PoreWaterTerm final : public ForceTerm {
  public:

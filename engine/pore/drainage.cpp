@@ -20,11 +20,12 @@ namespace quicksand::pore {
 
 namespace {
 
-std::vector<Vec3> part_centroids(const PoreMesh& mesh, std::span<const Vec3> x) {
+std::vector<Vec3> part_centroids(const PoreMesh& mesh, std::span<const Vec3> x, std::span<const char> in_network) {
   const auto n = static_cast<std::size_t>(mesh.n_parts);
   std::vector<Vec3> weighted(n);
   std::vector<double> volume(n, 0.0);
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    if (!in_network[c]) continue;
     const Cell& v = mesh.cells[c];
     const Vec3 centre = 0.25 * (x[v[0]] + x[v[1]] + x[v[2]] + x[v[3]]);
     const double v0 = mesh.reference_volume[c];
@@ -63,8 +64,22 @@ struct RawNetwork {
   std::array<std::map<std::int32_t, double>, 6> walls;
 };
 
-RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer) {
-  const std::vector<Vec3> centroid = part_centroids(mesh, x);
+// The cells whose geometry the network takes: `network_cells` (all where empty), and every cell of
+// a part that has none there (a remesh may leave one), so that every part is a node.
+std::vector<char> cells_in_network(const PoreMesh& mesh, std::span<const char> network_cells) {
+  std::vector<char> in(mesh.cells.size(), 1);
+  if (network_cells.empty()) return in;
+  if (network_cells.size() != mesh.cells.size())
+    throw std::invalid_argument("drainage: network_cells holds " + std::to_string(network_cells.size()) +
+                                " cells, the mesh " + std::to_string(mesh.cells.size()));
+  std::vector<char> has(static_cast<std::size_t>(mesh.n_parts), 0);
+  for (std::size_t c = 0; c < in.size(); ++c) has[mesh.part[c]] |= network_cells[c];
+  for (std::size_t c = 0; c < in.size(); ++c) in[c] = network_cells[c] || !has[mesh.part[c]];
+  return in;
+}
+
+RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer, std::span<const char> in_network) {
+  const std::vector<Vec3> centroid = part_centroids(mesh, x, in_network);
   const std::vector<Cell> neighbours = face_neighbours(mesh.cells);
   RawNetwork raw;
   struct Interface {
@@ -73,10 +88,12 @@ RawNetwork raw_network(const PoreMesh& mesh, std::span<const Vec3> x, bool layer
   };
   std::map<std::pair<std::int32_t, std::int32_t>, Interface> interfaces;
   for (std::size_t c = 0; c < mesh.cells.size(); ++c) {
+    if (!in_network[c]) continue;
     const std::int32_t p = mesh.part[c];
     const Cell& v = mesh.cells[c];
     for (int k = 0; k < 4; ++k) {
-      const std::int32_t d = neighbours[c][k];
+      // A face to a cell outside the network is a hull face of its geometry.
+      const std::int32_t d = neighbours[c][k] != kHull && in_network[neighbours[c][k]] ? neighbours[c][k] : kHull;
       if (d != kHull && (mesh.part[d] == p || d < static_cast<std::int32_t>(c))) continue;  // inside a part, or seen
       const auto& o = kOppositeFace[k];
       const Vec3 &a = x[v[o[0]]], &b = x[v[o[1]]], &e = x[v[o[2]]];
@@ -157,8 +174,8 @@ FlowNetwork::Scale calibrate(const RawNetwork& raw, std::int32_t n_parts, int ax
 
 }  // namespace
 
-FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double mobility,
-                         std::uint8_t drained, bool layer, const std::array<double, 6>& pressure) {
+FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double mobility, std::uint8_t drained,
+                         bool layer, const std::array<double, 6>& pressure, std::span<const char> network_cells) {
   if (!(mobility > 0.0) || !std::isfinite(mobility))
     throw std::invalid_argument("drainage: the mobility k/mu must be finite and > 0, got " + std::to_string(mobility));
   if (layer && drained)
@@ -167,7 +184,7 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
   for (int w = 0; w < 6; ++w)
     if (!std::isfinite(pressure[w]))
       throw std::invalid_argument("drainage: a drained wall's pressure must be finite, got " + std::to_string(pressure[w]));
-  const RawNetwork raw = raw_network(mesh, x, layer);
+  const RawNetwork raw = raw_network(mesh, x, layer, cells_in_network(mesh, network_cells));
   // The hull's extent: the grain centres' bounds.
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& p : x)
@@ -182,9 +199,10 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
     area[a] = (hi[(a + 1) % 3] - lo[(a + 1) % 3]) * (hi[(a + 2) % 3] - lo[(a + 2) % 3]);
     network.conductivity_ratio[a] = axis_conductivity(raw, mesh.n_parts, a, length[a], area[a], 1.0);
   }
-  // Calibrated along the axes of the drained walls, averaged, else (the layer's network) along each
-  // axis (the network's conductivity differs between the axes by 13-24%). Not along an undrained
-  // axis of a draining mesh: the faces that the drained walls' left-out cells leave facing its
+  // Calibrated along the axes of the drained walls, averaged, else (no drained wall: the layer's
+  // network, or a sealed sample's) along each axis (the whole hull's conductivity differs between
+  // the axes by 13-24%). Not along an undrained
+  // axis of a draining mesh: the faces that the drained walls' cells, outside the network, leave facing its
   // walls would pass its calibration flow at no cost.
   std::vector<int> axes;
   for (int a = 0; a < 3; ++a)

@@ -45,15 +45,18 @@ struct FlowNetwork {
 // between the parts' centroids), and for a part's hull faces whose outward normal points most towards a drained wall
 // (bit w of `drained`, walls 0 x_min ... 5 z_max, held at pressure[w] Pa) C_Pw = mobility A / d_P,
 // d_P the distance from its centroid to the face along the wall's normal (outside the hull-only
-// mesh the water drains freely; a draining run's mesh leaves out the flat cells along its drained
-// walls, PoreWaterTerm::build). s scales the pairs so that steady flow across the sample between
+// mesh the water drains freely). Where `network_cells` is given (per cell, 1: in), the geometry
+// is that of those cells alone, a face to a cell outside being a hull face (a draining run's mesh:
+// the flat cells along its drained walls are out, PoreWaterTerm::build; a part with no cell in
+// takes all of its own). s scales the pairs so that steady flow across the sample between
 // opposite walls obeys Darcy's law with the mobility asked for: along the drained walls' axes,
 // averaged, or along each axis without drained walls (FlowNetwork::Scale). With
 // `layer` the hull faces join the boundary layer (part n_parts) at the distance of the part's
 // centroid from each face, and no wall may be drained (std::invalid_argument: the layer lies along
 // every wall and would drain the whole hull).
 FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> positions, double mobility,
-                         std::uint8_t drained, bool layer, const std::array<double, 6>& pressure = {});
+                         std::uint8_t drained, bool layer, const std::array<double, 6>& pressure = {},
+                         std::span<const char> network_cells = {});
 
 class Drainage {
  public:

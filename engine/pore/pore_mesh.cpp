@@ -86,13 +86,18 @@ bool is_wall_cell(const Cell& c, std::span<const std::uint8_t> wall_grains) {
   return false;
 }
 
-// The cells of the largest face-connected piece (the first in cell order among equals): leaving the
-// wall cells out may cut a corner off, and a piece with no neighbour could join no part.
-std::vector<Cell> largest_piece(std::vector<Cell> cells) {
+}  // namespace
+
+std::vector<char> kept_cells(std::span<const Cell> cells, std::span<const std::uint8_t> wall_grains) {
+  std::vector<char> kept(cells.size(), 1);
+  if (wall_grains.empty()) return kept;
+  for (std::size_t c = 0; c < cells.size(); ++c) kept[c] = !is_wall_cell(cells[c], wall_grains);
+  // Of the rest, the largest face-connected piece (the first in cell order among equals): leaving
+  // the wall cells out may cut a corner off, and a piece with no neighbour could join no part.
   const std::vector<Cell> neighbours = face_neighbours(cells);
   std::vector<std::int32_t> piece(cells.size(), -1), sizes;
   for (std::size_t start = 0; start < cells.size(); ++start) {
-    if (piece[start] >= 0) continue;
+    if (!kept[start] || piece[start] >= 0) continue;
     const auto id = static_cast<std::int32_t>(sizes.size());
     std::vector<std::int32_t> stack{static_cast<std::int32_t>(start)};
     piece[start] = id;
@@ -102,21 +107,18 @@ std::vector<Cell> largest_piece(std::vector<Cell> cells) {
       stack.pop_back();
       ++size;
       for (const std::int32_t d : neighbours[static_cast<std::size_t>(c)])
-        if (d != kHull && piece[static_cast<std::size_t>(d)] < 0) {
+        if (d != kHull && kept[static_cast<std::size_t>(d)] && piece[static_cast<std::size_t>(d)] < 0) {
           piece[static_cast<std::size_t>(d)] = id;
           stack.push_back(d);
         }
     }
     sizes.push_back(size);
   }
+  if (sizes.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
   const auto largest = static_cast<std::int32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
-  std::vector<Cell> kept;
-  for (std::size_t c = 0; c < cells.size(); ++c)
-    if (piece[c] == largest) kept.push_back(cells[c]);
+  for (std::size_t c = 0; c < cells.size(); ++c) kept[c] = piece[c] == largest;
   return kept;
 }
-
-}  // namespace
 
 void validate(const PoreMesh& mesh, std::size_t n_grains) {
   const std::size_t n = mesh.cells.size();
@@ -190,13 +192,14 @@ TriangulatedCells triangulate_cells(std::span<const Vec3> centres, std::span<con
   std::sort(out.cells.begin(), out.cells.end(),
             [&](const Cell& a, const Cell& b) { return sorted_key(a) < sorted_key(b); });
   if (!wall_grains.empty()) {
-    const std::size_t all_cells = out.cells.size();
-    std::erase_if(out.cells, [&](const Cell& c) { return is_wall_cell(c, wall_grains); });
-    out.wall_cells_left_out = all_cells - out.cells.size();
-    if (out.cells.empty()) fail("every cell has three corners on one wall's grains: no cell is left");
-    const std::size_t kept = out.cells.size();
-    out.cells = largest_piece(std::move(out.cells));
-    out.cut_off_cells_left_out = kept - out.cells.size();
+    const std::vector<char> kept = kept_cells(out.cells, wall_grains);
+    std::vector<Cell> cells;
+    for (std::size_t c = 0; c < out.cells.size(); ++c) {
+      if (kept[c]) cells.push_back(out.cells[c]);
+      else if (is_wall_cell(out.cells[c], wall_grains)) ++out.wall_cells_left_out;
+      else ++out.cut_off_cells_left_out;
+    }
+    out.cells = std::move(cells);
   }
   out.volume.resize(out.cells.size());
   for (std::size_t c = 0; c < out.cells.size(); ++c) {
@@ -234,11 +237,50 @@ MeshReport describe_mesh(const PoreMesh& mesh, const TriangulatedCells& cells, c
   return r;
 }
 
-PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
-                         MeshReport* report, std::span<const std::uint8_t> wall_grains) {
+namespace {
+
+// Every cell, the wall cells partitioned apart: the kept cells by METIS, then each wall cell (and
+// each cell they cut off) in the part of the neighbour it shares most faces with.
+PoreMesh join_wall_cells(std::span<const Vec3> centres, double cells_per_part, int seed, MeshReport* report,
+                         std::span<const std::uint8_t> wall_grains) {
+  if (wall_grains.size() != centres.size())
+    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
+         std::to_string(centres.size()));
+  TriangulatedCells all = triangulate_cells(centres);
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::vector<char> kept = kept_cells(all.cells, wall_grains);
+  std::vector<Cell> inner;
+  std::vector<double> inner_volume;
+  for (std::size_t c = 0; c < all.cells.size(); ++c)
+    if (kept[c]) {
+      inner.push_back(all.cells[c]);
+      inner_volume.push_back(all.volume[c]);
+    }
+  const Partition inner_parts = partition_cells(face_neighbours(inner), inner_volume, cells_per_part, seed);
+  std::vector<std::int32_t> part(all.cells.size(), -1);
+  for (std::size_t c = 0, k = 0; c < all.cells.size(); ++c)
+    if (kept[c]) part[c] = inner_parts.part[k++];
+  Partition partition = inherit_partition(face_neighbours(all.cells), all.volume, std::move(part), inner_parts.n_parts);
+  partition.fragments_moved += inner_parts.fragments_moved;
+  partition.tiny_parts_merged += inner_parts.tiny_parts_merged;
+  const double partition_seconds = seconds_since(t1);
+  PoreMesh mesh{all.cells, partition.part, all.volume, partition.n_parts};
+  if (report != nullptr) {
+    *report = describe_mesh(mesh, all, partition, partition_seconds);
+    report->wall_cells_joined = all.cells.size() - inner.size();
+  }
+  return mesh;
+}
+
+}  // namespace
+
+PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed, MeshReport* report,
+                         std::span<const std::uint8_t> wall_grains, WallCells rule) {
   if (!(cells_per_part >= 1.0) || !std::isfinite(cells_per_part)) {
     fail("cells per part (Nc) must be a finite number >= 1, got " + std::to_string(cells_per_part));
   }
+  if (rule == WallCells::joined && !wall_grains.empty())
+    return join_wall_cells(centres, cells_per_part, seed, report, wall_grains);
   TriangulatedCells cells = triangulate_cells(centres, wall_grains);
   const auto t1 = std::chrono::steady_clock::now();
   Partition partition = partition_cells(face_neighbours(cells.cells), cells.volume, cells_per_part, seed);

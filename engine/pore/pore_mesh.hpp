@@ -39,6 +39,7 @@ struct MeshReport {
   std::size_t fragments_moved = 0;     // disconnected pieces of METIS parts given to a neighbour
   std::size_t tiny_parts_merged = 0;   // parts with V0_P < kSliverFraction * mean cell V0
   std::size_t wall_cells_left_out = 0;     // cells with three corners on one wall's grains
+  std::size_t wall_cells_joined = 0;       // those (and what they cut off) joined to their neighbours' parts
   std::size_t cut_off_cells_left_out = 0;  // cells cut off from the rest by leaving those out
   double triangulation_seconds = 0.0;  // Delaunay + canonical order + V0 (+ the wall cells' removal)
   double partition_seconds = 0.0;      // cell graph + METIS + repairs (a remesh: carry + inherited parts)
@@ -69,8 +70,19 @@ inline constexpr int kWallBits = 6;
 // wet time step (docs/stability.md), and their water joins the boundary layer (V_L = V_box minus
 // the cells kept); so does any piece of cells that this cuts off from the largest. Throws if no cell
 // is left.
+// With WallCells::joined the wall cells (and what they cut off) stay in the mesh but out of the
+// partition: the other cells are partitioned, then each of them joins the part of the neighbour it
+// shares most faces with, so that no part is made of flat wall cells alone (a draining mesh: the
+// parts hold the wall cells' water, and flow_network takes its geometry from the kept cells).
+enum class WallCells { left_out, joined };
 PoreMesh build_pore_mesh(std::span<const Vec3> centres, double cells_per_part, int seed,
-                         MeshReport* report, std::span<const std::uint8_t> wall_grains = {});
+                         MeshReport* report, std::span<const std::uint8_t> wall_grains = {},
+                         WallCells rule = WallCells::left_out);
+
+// Per cell of `cells` (a mesh's, in its order), 1 where it is neither a wall cell of wall_grains
+// nor cut off from the largest piece of the rest by them (all 1 with no wall grains): the cells
+// build_pore_mesh keeps. Throws std::invalid_argument if no cell is left.
+std::vector<char> kept_cells(std::span<const Cell> cells, std::span<const std::uint8_t> wall_grains);
 
 // build_pore_mesh's first half: the Delaunay cells of the centres in canonical order, less the wall
 // cells and what they cut off, with their signed volumes at the centres. Throws as build_pore_mesh.

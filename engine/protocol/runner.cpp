@@ -137,6 +137,7 @@ nlohmann::json built_mesh(const pore::MeshReport& r) {
           {"cells_per_part_std", r.cells_per_part_std},
           {"fragments_moved", r.fragments_moved}, {"tiny_parts_merged", r.tiny_parts_merged},
           {"wall_cells_left_out", r.wall_cells_left_out}, {"cut_off_cells_left_out", r.cut_off_cells_left_out},
+          {"wall_cells_joined", r.wall_cells_joined},
           {"triangulation_seconds", r.triangulation_seconds},
           {"partition_seconds", r.partition_seconds},
           {"seconds", r.triangulation_seconds + r.partition_seconds}};

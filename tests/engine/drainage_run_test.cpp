@@ -213,10 +213,11 @@ std::vector<SeriesRow> run_series(const std::string& text, const fs::path& out, 
 // 0.02. U = 1 - u(t) / u_undrained(t) (the same load on a sealed
 // column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the same load
 // on the dry column, H the hull's height (outside the hull-only mesh the water drains freely).
-// Measured: U / U_Terzaghi = 1.035, 1.024, 1.018, 1.009 at T_v = 0.05, 0.2, 0.5, 1: within 5% at
-// each, as asked. The whole hull-only mesh, its flat cells along the drained wall kept, gave 0.842,
-// 0.934, 0.975 and 0.992 (0.665 and 0.908 at T_v = 0.05 and 0.2 at ten times this K, the servo's
-// rise then reaching T_v = 0.07): docs/physics.md, "Drainage".
+// Measured: U / U_Terzaghi = 1.032, 1.023, 1.018, 1.009 at T_v = 0.05, 0.2, 0.5, 1: within 5% at
+// each, as asked. The whole hull-only mesh, its flat cells along the drained wall parts of their
+// own, gave 0.842, 0.934, 0.975 and 0.992 (0.665 and 0.908 at T_v = 0.05 and 0.2 at ten times this
+// K, the servo's rise then reaching T_v = 0.07); those cells joined to their neighbours' parts but
+// kept in the network's geometry, 0.906 and 0.967: docs/physics.md, "Drainage".
 TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
   const fs::path lattice = write_lattice();
   const fs::path hold = scratch("terzaghi-hold");
@@ -268,9 +269,10 @@ TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
 // Darcy's rate, Q = (K / gamma_w) A du / H over the hull's cross-section A and height H, in at
 // the bottom as fast as out at the top (each within 1%; measured 0.0%), and the stored water
 // changes only by the net flow (to 1e-13). The parts' pressures fall with height on a line: the
-// least-squares slope is 0.959 of -du / H (held in (0.93, 1)) and no part lies more than 10.9% of
-// du off it (held below 12%). With the flat cells along the drained walls kept (the mesh before
-// 2026-12-24) the parts there resisted more than the continuum: slope 0.835, 12.2% off; a
+// least-squares slope is 0.957 of -du / H (held in (0.93, 1)) and no part lies more than 11.1% of
+// du off it (held below 12%). With the flat cells along the drained walls parts of their own (the
+// mesh before 2026-12-24) the parts there resisted more than the continuum: slope 0.835, 12.2% off
+// (those cells joined to their neighbours' parts but kept in the network's geometry: 0.893); a
 // network of the faces' summed areas instead of their vector sums, slope 0.70, 21% off.
 TEST(Drainage, PermeameterFlowsAtDarcysRate) {
   const fs::path lattice = write_lattice();

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <span>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -127,11 +128,12 @@ TEST(Drainage, NetworkFromTheMeshsGeometry) {
 // hull-only mesh the raw network of projected face areas conducts far less than the continuum
 // (measured 0.33-0.38, 0.44-0.55 and 0.62-0.74 of it along the three axes at Nc 3, 8, 33; held in
 // (0.25, 1)): the flat cells between the first layer of grains make the parts along the walls
-// thin. On the mesh a draining run builds, those cells left out along the drained walls
-// (kDrainedWallReach), it conducts as the continuum along the drained axis (measured 0.94-0.98;
-// held within 15%), so the calibration hardly scales it. (Along x and y it passes 35-170 times the
-// continuum's flow: the faces the left-out cells leave facing the side walls link them to the
-// parts there, which is why a draining mesh is calibrated along its drained axes only.)
+// thin. On the mesh a draining run builds, those cells along the drained walls (kDrainedWallReach)
+// partitioned apart, joined to their neighbours' parts and out of the network's geometry, it
+// conducts as the continuum along the drained axis (measured 0.94-0.98; held within 15%), so the
+// calibration hardly scales it. (Along x and y it passes 35-170 times the continuum's flow: the
+// faces those cells leave facing the side walls link them to the parts there, which is why a
+// draining mesh is calibrated along its drained axes only.)
 TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
   const PackingFile packing = read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt");
   std::vector<Vec3> x;
@@ -148,8 +150,8 @@ TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
       wall_grains(grains, Box::around({0, 0, 0}, *packing.box), kDrainedWallReach, z_walls);
   const double mobility = 1e-8, head = 1e3;
   // The network's steady flow at Darcy's rate; returns its raw conductivities.
-  auto darcy_flow = [&](const PoreMesh& mesh, const char* which, double nc) {
-    const FlowNetwork n = flow_network(mesh, x, mobility, z_walls, false, {0, 0, 0, 0, head, 0});
+  auto darcy_flow = [&](const PoreMesh& mesh, std::span<const char> cells, const char* which, double nc) {
+    const FlowNetwork n = flow_network(mesh, x, mobility, z_walls, false, {0, 0, 0, 0, head, 0}, cells);
     EXPECT_EQ(n.scale.walls, 1.0) << which << " Nc " << nc;
     std::printf("Nc %g, %s: raw conductivity over the continuum's %.3f %.3f %.3f (x, y, z), pairs scaled by %.4f\n",
                 nc, which, n.conductivity_ratio[0], n.conductivity_ratio[1], n.conductivity_ratio[2], n.scale.pairs);
@@ -175,14 +177,15 @@ TEST(Drainage, CalibratedNetworkFlowsAtDarcysRate) {
     return n;
   };
   for (const double nc : {3.0, 8.0, 33.0}) {
-    const FlowNetwork whole = darcy_flow(build_pore_mesh(x, nc, 1, nullptr), "the whole hull", nc);
+    const FlowNetwork whole = darcy_flow(build_pore_mesh(x, nc, 1, nullptr), {}, "the whole hull", nc);
     for (const double r : whole.conductivity_ratio) {
       EXPECT_GT(r, 0.25) << "Nc " << nc;
       EXPECT_LT(r, 1.0) << "Nc " << nc;
     }
     EXPECT_GT(whole.scale.pairs, 1.0) << "Nc " << nc;
+    const PoreMesh joined = build_pore_mesh(x, nc, 1, nullptr, along_drained, WallCells::joined);
     const FlowNetwork draining =
-        darcy_flow(build_pore_mesh(x, nc, 1, nullptr, along_drained), "the drained walls' cells left out", nc);
+        darcy_flow(joined, kept_cells(joined.cells, along_drained), "the drained walls' cells out of the network", nc);
     EXPECT_NEAR(draining.conductivity_ratio[2], 1.0, 0.15) << "Nc " << nc;
   }
 }

@@ -221,6 +221,39 @@ TEST(PoreMesh, WallCellsAreLeftOutBeforeThePartition) {
             std::string::npos);
 }
 
+// A draining mesh (WallCells::joined): the z walls' flat cells (three corners on the grains within
+// 1.5 radii of a z wall) stay in the mesh, every cell of the plain one with its volume, but out of
+// the partition: each joins a neighbour's part, so every part keeps cells of the rest
+// (kept_cells), and the parts stay connected.
+TEST(PoreMesh, DrainedWallCellsJoinTheirNeighboursParts) {
+  const PackingFile packing = read_packing(std::string(QUICKSAND_TEST_DATA) + "/packing5k_2000.txt");
+  std::vector<Vec3> x;
+  std::vector<std::uint8_t> walls;
+  for (const PackedGrain& g : packing.grains) {
+    x.push_back(g.position);
+    walls.push_back(static_cast<std::uint8_t>((g.position.z < 1.5 * g.radius ? 1u << 4 : 0u) |
+                                              ((*packing.box).z - g.position.z < 1.5 * g.radius ? 1u << 5 : 0u)));
+  }
+  MeshReport r;
+  const PoreMesh plain = build_pore_mesh(x, 8, 1, nullptr);
+  const PoreMesh mesh = build_pore_mesh(x, 8, 1, &r, walls, WallCells::joined);
+  EXPECT_EQ(mesh.cells, plain.cells);
+  EXPECT_EQ(mesh.reference_volume, plain.reference_volume);
+  const std::vector<char> kept = kept_cells(mesh.cells, walls);
+  const auto out = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), 0));
+  EXPECT_GT(out, mesh.cells.size() / 20);  // measured 1279 of 12032
+  EXPECT_EQ(r.wall_cells_joined, out);
+  EXPECT_EQ(r.wall_cells_left_out, 0u);
+  std::vector<int> kept_in_part(static_cast<std::size_t>(mesh.n_parts), 0);
+  for (std::size_t c = 0; c < mesh.cells.size(); ++c) kept_in_part[mesh.part[c]] += kept[c];
+  EXPECT_EQ(std::count(kept_in_part.begin(), kept_in_part.end(), 0), 0) << "a part of wall cells alone";
+  expect_canonical_cells(mesh, x);
+  expect_report_matches(r, mesh);
+  EXPECT_EQ(disconnected_parts(mesh), 0);
+  // The parts are those of the mesh without the wall cells, the wall cells added: as many.
+  EXPECT_EQ(mesh.n_parts, build_pore_mesh(x, 8, 1, nullptr, walls).n_parts);
+}
+
 TEST(PoreMesh, OneCellPerPartMergesSlivers) {
   const std::vector<Vec3> x = cubic_lattice(6, 1e-12);
   MeshReport r;
