@@ -201,9 +201,8 @@ FlowNetwork flow_network(const PoreMesh& mesh, std::span<const Vec3> x, double m
   }
   // Calibrated along the axes of the drained walls, averaged, else (no drained wall: the layer's
   // network, or a sealed sample's) along each axis (the whole hull's conductivity differs between
-  // the axes by 13-24%). Not along an undrained
-  // axis of a draining mesh: the faces that the drained walls' cells, outside the network, leave facing its
-  // walls would pass its calibration flow at no cost.
+  // the axes by 13-24%). Not along an undrained axis of a draining mesh: the faces that the
+  // drained walls' cells, outside the network, leave facing its walls pass its flow at no cost.
   std::vector<int> axes;
   for (int a = 0; a < 3; ++a)
     if (!drained || (drained & (3u << (2 * a)))) axes.push_back(a);
