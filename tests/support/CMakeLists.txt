@@ -1,6 +1,7 @@
 # The scenes and helpers the engine's tests share (the 5 kPa packing, seeded velocities, the
-# stability scene, a scene's error message), header only; the stability sweep of bench/ uses the
-# same scene, so this target is built for the tests and for the benchmarks.
+# stability scene, the drainage tests' lattice column and Terzaghi's series, a scene's error
+# message), header only; the stability sweep and the network consolidation tool of bench/ use the
+# same scene and column, so this target is built for the tests and for the benchmarks.
 add_library(quicksand_test_support INTERFACE)
 target_include_directories(quicksand_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quicksand_test_support INTERFACE quicksand_engine)
