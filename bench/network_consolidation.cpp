@@ -115,21 +115,14 @@ void permeameter(const Network& n, const std::vector<double>& v0, double low, do
 
 // Thin parts along the drained face would resist more than their share: the parts with a drained
 // hull face, their V0 summed over the hull's cross-section, against a mean part's side.
-void top_parts(const Network& n, const std::vector<double>& v0) {
+void top_parts(const Network& n, const std::vector<double>& v0, double cross_section) {
   const pore::FlowNetwork network = n.flow(kTop);
-  const std::vector<Vec3>& x = n.x;
   double volume = 0.0, all = 0.0;
   for (const pore::FlowNetwork::Outlet& o : network.outlets) volume += v0[o.part];
   for (const double v : v0) all += v;
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& p : x)
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], p[a]);
-      hi[a] = std::max(hi[a], p[a]);
-    }
   std::printf("the drained top: %zu parts, %.4g m thick (their V0 over the cross-section); a mean part %.4g m "
               "across (the cube root of its V0)\n",
-              network.outlets.size(), volume / ((hi.x - lo.x) * (hi.y - lo.y)), std::cbrt(all / static_cast<double>(v0.size())));
+              network.outlets.size(), volume / cross_section, std::cbrt(all / static_cast<double>(v0.size())));
 }
 
 }  // namespace
@@ -169,17 +162,19 @@ int main(int argc, char** argv) {
                                                                    pore::WallCells::joined);
     const Network network{mesh, x, whole_hull ? std::vector<char>{} : pore::kept_cells(mesh.cells, along)};
     const std::vector<double> v0 = part_volumes(mesh);
-    double low = x[0].z, high = x[0].z;
-    for (const Vec3& p : x) {
-      low = std::min(low, p.z);
-      high = std::max(high, p.z);
-    }
+    Vec3 lo = x[0], hi = x[0];  // the hull's extent
+    for (const Vec3& p : x)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+    const double height = hi.z - lo.z;
     std::printf("%zu grains, %zu cells (%zu slivers; %zu along the z walls joined to their neighbours' parts), %d "
                 "parts, H = %.5g m\n",
-                x.size(), report.n_cells, report.n_slivers, report.wall_cells_joined, mesh.n_parts, high - low);
-    consolidation(network, v0, high - low);
-    permeameter(network, v0, low, high - low);
-    top_parts(network, v0);
+                x.size(), report.n_cells, report.n_slivers, report.wall_cells_joined, mesh.n_parts, height);
+    consolidation(network, v0, height);
+    permeameter(network, v0, lo.z, height);
+    top_parts(network, v0, (hi.x - lo.x) * (hi.y - lo.y));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "quicksand_network_consolidation: %s\n", e.what());
     return 2;

@@ -123,6 +123,12 @@ HeldWater held_water(const pore::PoreConstraint& c) {
   return h;
 }
 
+// The grains along the drained walls (none without one), whose cells a draining mesh partitions
+// apart and its flow network leaves out.
+std::vector<std::uint8_t> drained_wall_grains(const Grains& g, const Box& box, std::uint8_t drained) {
+  return drained ? wall_grains(g, box, kDrainedWallReach, drained) : std::vector<std::uint8_t>{};
+}
+
 }  // namespace
 
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Box& box, std::int64_t step,
@@ -140,7 +146,7 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::remeshed(const Grains& g, const Bo
   if (constraint_.drains()) {
     r.network = pore::flow_network(
         r.mesh, g.position, hydraulic_conductivity_ / kWaterUnitWeight, drained_walls_, constraint_.has_boundary_layer(),
-        drain_pressure_, pore::kept_cells(r.mesh.cells, wall_grains(g, box, kDrainedWallReach, drained_walls_)));
+        drain_pressure_, pore::kept_cells(r.mesh.cells, drained_wall_grains(g, box, drained_walls_)));
     r.water = std::move(carried.part_water);
     if (carried.layer) r.water.push_back(carried.layer->water);
   }
@@ -161,7 +167,6 @@ std::vector<std::uint8_t> wall_grains(const Grains& g, const Box& box, double re
   return bits;
 }
 
-
 std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, const Grains& g,
                                             const Box& box, pore::MeshReport* report) {
   if (spec.wall_cells_in_layer && !spec.boundary_layer)
@@ -170,11 +175,13 @@ std::unique_ptr<PoreWaterTerm> PoreWaterTerm::build(const PoreWaterSpec& spec, c
   const bool drains = spec.hydraulic_conductivity > 0.0 && spec.kw > 0.0;
   // The wall cells: left to the layer, or along the drained walls joined to their neighbours' parts.
   const std::vector<std::uint8_t> drained_grains =
-      drains ? wall_grains(g, box, kDrainedWallReach, spec.drained_walls) : std::vector<std::uint8_t>{};
-  r.mesh = drains ? pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, drained_grains,
-                                          pore::WallCells::joined)
-                  : pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report,
-                                          spec.wall_cells_in_layer ? wall_grains(g, box) : std::vector<std::uint8_t>{});
+      drains ? drained_wall_grains(g, box, spec.drained_walls) : std::vector<std::uint8_t>{};
+  if (!drained_grains.empty())
+    r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report, drained_grains,
+                                   pore::WallCells::joined);
+  else
+    r.mesh = pore::build_pore_mesh(g.position, spec.cells_per_part, spec.seed, report,
+                                   spec.wall_cells_in_layer ? wall_grains(g, box) : std::vector<std::uint8_t>{});
   if (spec.boundary_layer)
     r.layer_reference_volume = pore::PoreConstraint::boundary_layer_volume(r.mesh, box.volume());
   r.kw = spec.kw;

@@ -86,6 +86,13 @@ bool is_wall_cell(const Cell& c, std::span<const std::uint8_t> wall_grains) {
   return false;
 }
 
+// wall_grains is empty or one per centre.
+void check_wall_grains(std::span<const std::uint8_t> wall_grains, std::size_t n_centres) {
+  if (!wall_grains.empty() && wall_grains.size() != n_centres)
+    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
+         std::to_string(n_centres));
+}
+
 }  // namespace
 
 std::vector<char> kept_cells(std::span<const Cell> cells, std::span<const std::uint8_t> wall_grains) {
@@ -180,9 +187,7 @@ TriangulatedCells triangulate_cells(std::span<const Vec3> centres, std::span<con
   const auto t0 = std::chrono::steady_clock::now();
   TriangulatedCells out;
   meshes_built.fetch_add(1, std::memory_order_relaxed);
-  if (!wall_grains.empty() && wall_grains.size() != centres.size())
-    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
-         std::to_string(centres.size()));
+  check_wall_grains(wall_grains, centres.size());
   out.cells = delaunay_cells(centres);
   for (Cell& c : out.cells) c = canonical(c);
   // Cell order independent of CGAL's internal storage; METIS sees the cells in this order.
@@ -243,9 +248,7 @@ namespace {
 // each cell they cut off) in the part of the neighbour it shares most faces with.
 PoreMesh join_wall_cells(std::span<const Vec3> centres, double cells_per_part, int seed, MeshReport* report,
                          std::span<const std::uint8_t> wall_grains) {
-  if (wall_grains.size() != centres.size())
-    fail("wall_grains holds " + std::to_string(wall_grains.size()) + " grains, the centres " +
-         std::to_string(centres.size()));
+  check_wall_grains(wall_grains, centres.size());
   TriangulatedCells all = triangulate_cells(centres);
   const auto t1 = std::chrono::steady_clock::now();
   const std::vector<char> kept = kept_cells(all.cells, wall_grains);
