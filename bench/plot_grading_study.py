@@ -9,13 +9,19 @@ shear), named <grading>_mu<mu0>_s<seed>, e.g. runs/grading/cu2.5_mu0.1_s1 (mu0 =
   run.json, compression/run.json  timing.seconds (the cost)
 and writes a markdown table of every run, the brackets per grading, and the chart.
 
-A run liquefies when p' falls below 10% of its peak by eps_z = 1% (docs/results.md). The critical
+The runs' summaries (one row a run: everything the tables and the chart use) can be kept in a CSV
+file: `--summary FILE` writes every run read, and a CSV file given among the inputs adds its rows,
+so that a grading can be added without rerunning the others (a run directory replaces a row of the
+same grading, mu0, seed and tag). docs/results/grading_runs.csv is the study's.
+
+A run liquefies when p' falls below 10% of its peak so far by eps_z = 1% (docs/results.md). The critical
 initial Cn of a grading lies between the highest Cn of a liquefying run and the lowest Cn of a
 hardening one (the same for the mechanical Cn); the bracket is "overlapping" when the seeds
 disagree (a liquefying run above a hardening one).
 
-    /usr/bin/python3 bench/plot_grading_study.py runs/grading -o docs/results/grading_critical_cn.png \
-        --table runs/grading/table.md
+    /usr/bin/python3 bench/plot_grading_study.py docs/results/grading_runs.csv runs/grading \
+        -o docs/results/grading_critical_cn.png --table runs/grading/table.md \
+        --summary docs/results/grading_runs.csv
 """
 import argparse
 import csv
@@ -32,7 +38,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-NAME = re.compile(r"^(?P<grading>[^_]+)_mu(?P<mu0>[0-9.]+)_s(?P<seed>\d+)(?P<tag>_[a-z]+)?$")
+NAME = re.compile(r"^(?P<grading>[^_]+)_mu(?P<mu0>[0-9.]+)_s(?P<seed>\d+)(?P<tag>_[a-z0-9]+)?$")
 
 
 def read_vtp_arrays(path, names):
@@ -92,8 +98,8 @@ def read_run(d):
     if sj.get("outcome", {}).get("status") != "axial_strain":
         return None
     s = read_series(series)
-    pk = s["p_eff"].max()
-    below = np.nonzero(s["p_eff"] < 0.1 * pk)[0]
+    # below 10% of the peak so far: a dilating sample's start lies below 10% of its final peak
+    below = np.nonzero(s["p_eff"] < 0.1 * np.maximum.accumulate(s["p_eff"]))[0]
     iq = int(np.argmax(s["q_eff"]))
     radii = []
     with open(os.path.join(d, "compression", "grains.csv")) as f:
@@ -104,21 +110,17 @@ def read_run(d):
     meas = cj["grains"]["measured"]
     rn, rm = rattlers(d)
     return dict(
-        extra=m["tag"][1:] if m["tag"] else None,
+        extra=m["tag"][1:] if m["tag"] else "",
         rattlers_n=rn,
         rattlers_m=rm,
-        dir=d,
         grading=m["grading"],
         mu0=float(m["mu0"]),
         seed=int(m["seed"]),
         cu=meas["cu"],
-        d50=meas["d50"],
         cn0=cj["final"]["coordination"],
         cn_mech0=cj["final"]["mechanical_coordination"],
         solid=solid,
         centre=cj["final"]["homogeneity"]["centre_ratio"],
-        p0=s["p_eff"][0] / 1e3,
-        p_peak=pk / 1e3,
         p_end=s["p_eff"][-1] / 1e3,
         q_peak=s["q_eff"][iq] / 1e3,
         q_peak_eps=s["eps_z"][iq],
@@ -129,8 +131,47 @@ def read_run(d):
         dt_comp=cj["run"]["dt"],
         dt_shear=sj["run"]["dt"],
         seconds=cj["timing"]["seconds"] + sj["timing"]["seconds"],
-        threads=sj["timing"]["threads"],
+        source="run directory " + os.path.basename(d.rstrip("/")),
     )
+
+
+# The summary's columns and their types; "source" says where a row's numbers came from.
+FIELDS = (("grading", str), ("extra", str), ("mu0", float), ("seed", int), ("cu", float), ("cn0", float),
+          ("cn_mech0", float), ("solid", float), ("centre", float), ("q_peak", float), ("q_peak_eps", float),
+          ("p_end", float), ("liquefied", int), ("eps_liq", float), ("comp_steps", int), ("shear_steps", int),
+          ("dt_comp", float), ("dt_shear", float), ("seconds", float), ("rattlers_n", float),
+          ("rattlers_m", float), ("source", str))
+
+
+def key_of(r):
+    return (r["grading"], r["mu0"], r["seed"], r["extra"])
+
+
+def read_summary(path):
+    """The rows of a summary CSV written by --summary; an empty cell is None."""
+    rows = []
+    with open(path) as f:
+        reader = csv.DictReader(f)
+        missing = [k for k, _ in FIELDS if k not in (reader.fieldnames or [])]
+        if missing:
+            sys.exit(f"{path}: not a grading summary: no column {', '.join(missing)}")
+        for n, row in enumerate(reader, start=2):
+            try:
+                r = {k: (typ(row[k]) if row[k] != "" else None) for k, typ in FIELDS}
+            except ValueError as e:
+                sys.exit(f"{path}, line {n}: {e}")
+            r["liquefied"] = bool(r["liquefied"])
+            r["extra"] = r["extra"] or ""
+            rows.append(r)
+    return rows
+
+
+def write_summary(path, runs):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow([k for k, _ in FIELDS])
+        for r in runs:
+            w.writerow(["" if r[k] is None else (int(r[k]) if k == "liquefied" else r[k]) for k, _ in FIELDS])
 
 
 def g3(x):
@@ -145,22 +186,40 @@ def brackets(runs, key):
     return hi_liq, lo_hard
 
 
+def critical_mu0(mliq, mhard):
+    """The mu0 bracket from the mu0 of the liquefying and the hardening runs: "a - b" where every
+    seed agrees, else the mu0 at which the seeds split and the nearest ones on which they agree."""
+    if not (mliq and mhard):
+        return "open"
+    split = sorted(set(mliq) & set(mhard))
+    if not split:
+        return f"{max(mhard):g} - {min(mliq):g}"
+    agreed = [f"{max(m for m in mhard if m < split[0]):g} hardens"] if min(mhard) < split[0] else []
+    agreed += [f"{min(m for m in mliq if m > split[-1]):g} liquefies"] if max(mliq) > split[-1] else []
+    return f"{', '.join(f'{m:g}' for m in split)} (seeds split" + "".join("; " + a for a in agreed) + ")"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dirs", nargs="+", help="run directories, or folders holding them")
+    ap.add_argument("inputs", nargs="+", help="run directories, folders holding them, or summary CSV files")
     ap.add_argument("-o", "--output", default="docs/results/grading_critical_cn.png")
     ap.add_argument("--table", help="write the markdown tables here (default: stdout)")
+    ap.add_argument("--summary", help="write every run's summary row to this CSV file")
     args = ap.parse_args()
 
-    cands = []
-    for d in args.dirs:
-        if os.path.exists(os.path.join(d, "run.json")):
-            cands.append(d)
+    by_key = {}
+    for path in args.inputs:
+        if path.endswith(".csv"):
+            rows = read_summary(path)
         else:
-            cands += sorted(glob.glob(os.path.join(d, "*")))
-    runs = [r for r in (read_run(d) for d in cands if os.path.isdir(d)) if r]
+            dirs = [path] if os.path.exists(os.path.join(path, "run.json")) else sorted(glob.glob(os.path.join(path, "*")))
+            rows = [r for r in (read_run(d) for d in dirs if os.path.isdir(d)) if r]
+        by_key.update((key_of(r), r) for r in rows)
+    runs = list(by_key.values())
     if not runs:
-        sys.exit("no finished runs found")
+        sys.exit("no finished runs found in " + ", ".join(args.inputs))
+    if args.summary:
+        write_summary(args.summary, sorted(runs, key=key_of))
     # runs with a tag (a directory named ..._s1_undamped) are shown apart: listed and drawn, left
     # out of the brackets
     extras = [r for r in runs if r["extra"]]
@@ -174,16 +233,15 @@ def main():
     def table(rows):
         lines = []
         lines.append("| grading | Cu measured | seed | mu0 | initial Cn (mech) | solid fraction | peak q (kPa) at eps_z "
-                     "| p' at 1% (kPa) | liquefied? (eps_z where p' < 10% of peak) | centre ratio "
+                     "| p' at 1% (kPa) | liquefied? (eps_z where p' < 10% of its peak so far) | centre ratio "
                      "| steps compression / shear | rattlers by number / mass | wall time (s, one thread) |")
         lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             liq = f"yes ({r['eps_liq']:.2f}%)" if r["liquefied"] else "no"
-            docs = r["dir"] == "docs/results.md"
             solid = "-" if r["solid"] is None else f"{r['solid']:.3f}"
-            pend = "0.00 (lowest)" if r["p_end"] is None else g3(r["p_end"])
-            steps = "-" if docs else f"{r['comp_steps']/1e3:.0f} k / {r['shear_steps']/1e3:.0f} k"
-            secs = "-" if docs else f"{r['seconds']:.0f}"
+            pend = g3(r["p_end"])
+            steps = f"{r['comp_steps']/1e3:.0f} k / {r['shear_steps']/1e3:.0f} k"
+            secs = f"{r['seconds']:.0f}"
             ratt = "-" if r["rattlers_n"] is None else f"{r['rattlers_n']:.2f} / {r['rattlers_m']:.2f}"
             label = r["grading"] + (f" ({r['extra']})" if r["extra"] else "")
             lines.append(
@@ -219,7 +277,7 @@ def main():
             if hi is None:
                 return f"above {lo:.2f} (no run hardened)"
             return f"{lo:.2f} - {hi:.2f}" + (" (overlap)" if lo > hi else "")
-        mu_txt = (f"{max(mhard):g} - {min(mliq):g}" if mliq and mhard else "open")
+        mu_txt = critical_mu0(mliq, mhard)
         dts = sorted({(r["dt_comp"], r["dt_shear"] or 0.0) for r in rs})[-1]
         dt_txt = f"{dts[0]:.3g} / {dts[1]:.3g}" if dts[1] else f"{dts[0]:.3g} / -"
         out.append(f"| {g} | {', '.join(f'{c:.2f}' for c in cus)} | {dt_txt} | {fmt(b0)} "
@@ -287,11 +345,11 @@ def main():
                               label="grey, offset right: " + " / ".join(sorted({e["extra"] for e in extras}))
                               + " (apart)"))
     handles += [Line2D([], [], marker="s", ls="", color=mu_colours.get(m, "k"), label=f"mu0 = {m:g}") for m in mus]
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8.5, frameon=False,
+    fig.legend(handles=handles, loc="lower center", ncol=(len(handles) + 1) // 2, fontsize=8.5, frameon=False,
                bbox_to_anchor=(0.5, 0.0))
-    fig.suptitle("Critical initial Cn against grading: 2000 grains, undrained (Kw 10 MPa, Nc 33), seeds 1-3",
-                 fontsize=11.5)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    fig.suptitle("Critical initial Cn against grading: 2000 grains, undrained (Kw 10 MPa, Nc 33), seeds 1-3"
+                 + ("; grey: apart" if extras else ""), fontsize=11.5)
+    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
     fig.savefig(args.output, dpi=130)
     print(f"wrote {args.output}", file=sys.stderr)

@@ -274,6 +274,11 @@ foreach(study_case dt skin n kw nc volume k bad_input)
   set_tests_properties(study.${study_case} PROPERTIES PASS_REGULAR_EXPRESSION "study ${study_case}: passed")
 endforeach()
 
+# The grading study's tables in docs/results.md against its stored summary, docs/results/grading_runs.csv.
+add_test(NAME study.grading_table COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/study/grading_table_test.py
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/study/grading_table)
+set_tests_properties(study.grading_table PROPERTIES PASS_REGULAR_EXPRESSION "grading_table_test: passed")
+
 # `quicksand plot` on hand-written runs: a second panel where the stress scales differ over 10x.
 add_test(NAME plot.scales COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot/plot_test.py
   $<TARGET_FILE:quicksand>)
