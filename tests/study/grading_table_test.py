@@ -2,10 +2,13 @@
 """The grading study's tables in docs/results.md are what bench/plot_grading_study.py makes of the
 study's stored summary, docs/results/grading_runs.csv (a test against stored output): every table
 row the script prints is in the docs' section, the script writes the summary back byte for byte,
-and a summary missing a column is refused naming the file and the column.
+a summary missing a column is refused naming the file and the column, and a run liquefies when
+its p' falls below 10% of its peak so far (not of its final peak).
 
     grading_table_test.py SOURCE_DIR WORK_DIR
 """
+import csv
+import json
 import os
 import subprocess
 import sys
@@ -29,6 +32,40 @@ def docs_section(src):
         fail(f"docs/results.md has no section '{SECTION}'")
     body = text.split(SECTION, 1)[1]
     return body.split("\n## ", 1)[0]
+
+
+def write_run(path, p_eff):
+    """A run directory with what the script reads: a shear whose p' follows p_eff (Pa) to eps_z = 1%."""
+    os.makedirs(os.path.join(path, "compression"), exist_ok=True)
+    final = {"box": [0.01, 0.01, 0.01], "coordination": 4.0, "mechanical_coordination": 4.2,
+             "homogeneity": {"centre_ratio": 1.0}}
+    stage = {"outcome": {"steps": 1000, "status": "axial_strain"}, "run": {"dt": 1e-7}, "timing": {"seconds": 1.0}}
+    with open(os.path.join(path, "compression", "run.json"), "w") as f:
+        json.dump(dict(stage, final=final, grains={"measured": {"cu": 1.4}}), f)
+    with open(os.path.join(path, "run.json"), "w") as f:
+        json.dump(stage, f)
+    with open(os.path.join(path, "compression", "grains.csv"), "w") as f:
+        f.write("id,radius\n0,1e-3\n")
+    with open(os.path.join(path, "series.csv"), "w") as f:
+        f.write("eps_z,p_eff,q_eff\n")
+        for k, p in enumerate(p_eff):
+            f.write(f"{0.01 * k / (len(p_eff) - 1)},{p},{p}\n")
+
+
+def liquefaction_is_against_the_peak_so_far(src, work):
+    """p' below 10% of its peak so far: a dilating sample (5 -> 60 kPa) has not liquefied, though its
+    start lies below 10% of its final peak; one that falls from 8 to 0.5 kPa has, at the fall."""
+    runs = os.path.join(work, "runs")
+    write_run(os.path.join(runs, "x_mu0.05_s1"), [5e3, 20e3, 40e3, 60e3])
+    write_run(os.path.join(runs, "x_mu0.15_s1"), [5e3, 8e3, 2e3, 0.5e3, 0.4e3])
+    summary = os.path.join(work, "dilating.csv")
+    p = run_script(src, runs, "-o", os.path.join(work, "dilating.png"), "--summary", summary)
+    if p.returncode != 0:
+        fail(f"plot_grading_study.py on hand-made runs exited {p.returncode}: {p.stderr}")
+    with open(summary) as f:
+        got = {r["mu0"]: (r["liquefied"], r["eps_liq"]) for r in csv.DictReader(f)}
+    if got.get("0.05", ("?",))[0] != "0" or got.get("0.15") != ("1", "0.75"):
+        fail(f"liquefied (and where, %) of the dilating and the collapsing run: {got}, expected 0 and 1 at 0.75")
 
 
 def main():
@@ -64,6 +101,7 @@ def main():
     p = run_script(src, broken, "-o", os.path.join(work, "broken.png"))
     if p.returncode == 0 or broken not in p.stderr or "cn_mech0" not in p.stderr:
         fail(f"a summary without cn_mech0 gave exit {p.returncode} and: {p.stderr.strip()}")
+    liquefaction_is_against_the_peak_so_far(src, work)
     print("grading_table_test: passed")
 
 
