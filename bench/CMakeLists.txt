@@ -21,6 +21,9 @@ target_link_libraries(quicksand_pore_stiffness_profile PRIVATE quicksand_engine 
 # The flow network alone (a rigid skeleton) against Terzaghi and a permeameter: its own error.
 add_executable(quicksand_network_consolidation network_consolidation.cpp)
 target_link_libraries(quicksand_network_consolidation PRIVATE quicksand_test_support CLI11::CLI11 quicksand_warnings)
+# The DEM column's own consolidation against Terzaghi (the drainage test's procedure), on any packing.
+add_executable(quicksand_dem_consolidation dem_consolidation.cpp)
+target_link_libraries(quicksand_dem_consolidation PRIVATE quicksand_test_support CLI11::CLI11 quicksand_warnings)
 
 # Studies: the engine's run loop on a scene family (a CSV for the docs' charts).
 add_executable(quicksand_stability_sweep stability_sweep.cpp)

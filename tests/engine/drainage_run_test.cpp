@@ -22,6 +22,7 @@
 #include "engine/scene/scene_setup.hpp"
 #include "exception_message.hpp"
 #include "lattice_column.hpp"
+#include "oedometer_consolidation.hpp"
 
 namespace quicksand {
 namespace {
@@ -185,82 +186,27 @@ fs::path write_lattice() {
   return file;
 }
 
-// The lattice between fixed walls, the top one a servo wall at top_stress when given.
-std::string oedometer(const fs::path& lattice, std::optional<double> top_stress, std::int64_t steps,
-                      const std::string& water) {
-  std::ostringstream s;
-  s << "[grains]\nfile = \"" << lattice.string() << "\"\n[walls]\nall = { control = \"fixed\" }\n";
-  if (top_stress) s << "z_max = { control = \"servo\", stress = " << *top_stress << " }\n";
-  s << "[run]\nsteps = " << steps
-    << "\ndamping = 2.0e4\n[output]\ninterval = 250\n" << water;
-  return s.str();
-}
-
-std::vector<SeriesRow> run_series(const std::string& text, const fs::path& out, std::optional<fs::path> restart) {
-  RunOptions o;
-  o.out_dir = out;
-  o.restart = restart;
-  o.overwrite = true;
-  std::ostringstream log;
-  EXPECT_EQ(run_scene(parse_scene(text, out.string() + ".toml"), o, log).outcome, RunOutcome::completed) << log.str();
-  return read_series_csv(out / "series.csv");
-}
-
 // Terzaghi's one-dimensional consolidation: the lattice column in an oedometer (the side and
 // bottom walls fixed and sealed, the top a servo wall, drained), loaded from its 39 kPa to 49 kPa
 // at once, Kw = 10 MPa, Nc = 8, K = 4.4e-5 m/s, slow enough that the servo's rise and ringing
 // (the sealed column's pressure within 1% of its last after about 3000 steps) are over by T_v =
-// 0.02. U = 1 - u(t) / u_undrained(t) (the same load on a sealed
-// column) against T_v = c_v t / H^2, c_v = (K / gamma_w) / (1 / Kw + 1 / M), M from the same load
-// on the dry column, H the hull's height (outside the hull-only mesh the water drains freely).
-// Measured: U / U_Terzaghi = 1.032, 1.023, 1.018, 1.009 at T_v = 0.05, 0.2, 0.5, 1: within 5% at
+// 0.02 (U against T_v as tests/support/oedometer_consolidation.hpp measures it). Measured: U / U_Terzaghi = 1.032, 1.023, 1.018, 1.009 at T_v = 0.05, 0.2, 0.5, 1: within 5% at
 // each, as asked. The whole hull-only mesh, its flat cells along the drained wall parts of their
 // own, gave 0.842, 0.934, 0.975 and 0.992 (0.665 and 0.908 at T_v = 0.05 and 0.2 at ten times this
 // K, the servo's rise then reaching T_v = 0.07); those cells joined to their neighbours' parts but
 // kept in the network's geometry, 0.906 and 0.967: docs/physics.md, "Drainage".
 TEST(Drainage, ConsolidationOfALatticeColumnAgainstTerzaghi) {
-  const fs::path lattice = write_lattice();
-  const fs::path hold = scratch("terzaghi-hold");
-  run_series(oedometer(lattice, std::nullopt, 2000, ""), hold, {});  // the lattice settles against the walls
-  const std::string water = "[pore_water]\nkw = 10e6\ncells_per_part = 8\nboundary_layer = false\n";
-  const double load = 10e3;
-  const SavedState held = read_checkpoint((hold / "checkpoint.h5").string());
-  const double start = held.box.walls[5].force / held.box.area(5);
-  const auto dry = run_series(oedometer(lattice, start + load, 8000, ""), scratch("terzaghi-dry"), hold / "checkpoint.h5");
-  const auto sealed = run_series(oedometer(lattice, start + load, 110000, water), scratch("terzaghi-sealed"), hold / "checkpoint.h5");
-  const auto drained = run_series(oedometer(lattice, start + load, 110000, water + "hydraulic_conductivity = 4.4e-5\ndrained = [\"z_max\"]\n"),
-                                  scratch("terzaghi-drained"), hold / "checkpoint.h5");
-  constexpr int kTime = 1, kUb = 9, kSigmaTop = 22, kLz = 25;
-  const double h0 = dry.front()[kLz];
-  const double modulus = (dry.back()[kSigmaTop] - dry.front()[kSigmaTop]) / ((h0 - dry.back()[kLz]) / h0);
-  double lo = 1.0, hi = 0.0;
-  for (const Vec3& x : held.grains.position) {
-    lo = std::min(lo, x.z);
-    hi = std::max(hi, x.z);
-  }
-  const double height = hi - lo, kw = 10e6;
-  const double cv = (4.4e-5 / kWaterUnitWeight) / (1.0 / kw + 1.0 / modulus);
-  ASSERT_EQ(sealed.size(), drained.size());
-  auto degree_at = [&](double tv) {
-    for (std::size_t k = 1; k < drained.size(); ++k) {
-      const double t0 = cv * (drained[k - 1][kTime] - drained.front()[kTime]) / (height * height);
-      const double t1 = cv * (drained[k][kTime] - drained.front()[kTime]) / (height * height);
-      if (t1 < tv) continue;
-      const double u0 = 1.0 - drained[k - 1][kUb] / sealed[k - 1][kUb], u1 = 1.0 - drained[k][kUb] / sealed[k][kUb];
-      return u0 + (u1 - u0) * (tv - t0) / (t1 - t0);
-    }
-    return -1.0;
-  };
-  std::printf("Terzaghi: M = %.4g Pa, c_v = %.4g m^2/s, H = %.4g m\n", modulus, cv, height);
-  const double limits[4][2] = {{0.05, 0.05}, {0.2, 0.05}, {0.5, 0.05}, {1.0, 0.05}};
-  for (const auto& [tv, tolerance] : limits) {
-    const double u = degree_at(tv);
-    const double terzaghi = test::terzaghi_degree(tv);
+  const test::Consolidation c =
+      test::consolidate(write_lattice(), scratch("terzaghi").string(), 8, 4.4e-5, 110000);
+  std::printf("Terzaghi: M = %.4g Pa, c_v = %.4g m^2/s, H = %.4g m\n", c.modulus, c.cv, c.height);
+  for (const double tv : {0.05, 0.2, 0.5, 1.0}) {
+    const double u = c.degree_at(tv), terzaghi = test::terzaghi_degree(tv);
     std::printf("  T_v = %.2f: U = %.4f, Terzaghi %.4f (ratio %.4f)\n", tv, u, terzaghi, u / terzaghi);
-    EXPECT_NEAR(u / terzaghi, 1.0, tolerance) << "T_v = " << tv;
+    EXPECT_NEAR(u / terzaghi, 1.0, 0.05) << "T_v = " << tv;
   }
   // The sealed column's pressure holds (its water cannot leave); the drained one's is gone by T_v = 2.
-  EXPECT_GT(sealed.back()[kUb], 20.0);
+  constexpr int kUb = 9;
+  EXPECT_GT(c.sealed.back()[kUb], 20.0);
 }
 
 // A constant-head permeameter: the lattice column between fixed walls, water let in at its bottom
@@ -279,7 +225,7 @@ TEST(Drainage, PermeameterFlowsAtDarcysRate) {
   const double head = 1.0e3, conductivity = 4.4e-3;
   const std::string water = "[pore_water]\nkw = 10e6\ncells_per_part = 8\nboundary_layer = false\n"
                             "hydraulic_conductivity = 4.4e-3\ndrained = { z_min = 1.0e3, z_max = 0.0 }\n";
-  Simulation s = set_up_column(oedometer(lattice, std::nullopt, 1, water));
+  Simulation s = set_up_column(test::oedometer(lattice, std::nullopt, 1, water));
   const PoreMeasures start = pore_measures(s);
   for (int k = 1; k <= 6000; ++k) {
     s.advance();
