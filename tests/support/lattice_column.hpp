@@ -1,8 +1,8 @@
 // The column of the drainage tests (Terzaghi's consolidation, the permeameter) and of
-// bench/network_consolidation.cpp, and Terzaghi's solution they hold it to: a face-centred cubic lattice of 2592 equal grains (6 x 6 x 18
+// bench/network_consolidation.cpp and bench/dem_consolidation.cpp, and Terzaghi's solution they hold it to: a face-centred cubic lattice of 2592 equal grains (6 x 6 x 18
 // cells, 25 mm tall), its contacts pressed 2e-5 of a diameter, so that no grain is a rattler (on a
 // random packing the rattlers move volume between the parts at no cost and the pressure spreads
-// 4-10 times faster than the water flows: docs/physics.md section 3). Jittered by 1e-9 m to break
+// 4-6 times faster than the water flows: docs/physics.md section 3). Jittered by 1e-9 m to break
 // the lattice's Delaunay ties.
 #pragma once
 
