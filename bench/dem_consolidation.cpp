@@ -7,10 +7,11 @@
 //                               [--steps 110000] [--out /tmp/quicksand-dem-consolidation]
 // Without --packing, the lattice column of the drainage tests (tests/support/lattice_column.hpp).
 // It prints M, c_v, H and U against Terzaghi's at T_v = 0.05, 0.2, 0.5 and 1 (those the run
-// reaches); the runs stay in OUT-hold, OUT-dry, OUT-sealed and OUT-drained (bench/plot_terzaghi.py OUT
-// draws them).
+// reaches); the runs stay in OUT-hold, OUT-dry, OUT-sealed and OUT-drained, replaced by each call
+// (bench/plot_terzaghi.py OUT draws them).
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>

@@ -12,7 +12,9 @@ and writes a markdown table of every run, the brackets per grading, and the char
 The runs' summaries (one row a run: everything the tables and the chart use) can be kept in a CSV
 file: `--summary FILE` writes every run read, and a CSV file given among the inputs adds its rows,
 so that a grading can be added without rerunning the others (a run directory replaces a row of the
-same grading, mu0, seed and tag). docs/results/grading_runs.csv is the study's.
+same grading, mu0, seed and tag, whatever the order given, but for the cost of a compression
+continued from its own checkpoint: its run.json times the continuation only, so a summary's cost,
+with the first leg added from its log, stays). docs/results/grading_runs.csv is the study's.
 
 A run liquefies when p' falls below 10% of its peak so far by eps_z = 1% (docs/results.md). The critical
 initial Cn of a grading lies between the highest Cn of a liquefying run and the lowest Cn of a
@@ -131,16 +133,26 @@ def read_run(d):
         dt_comp=cj["run"]["dt"],
         dt_shear=sj["run"]["dt"],
         seconds=cj["timing"]["seconds"] + sj["timing"]["seconds"],
-        source="run directory " + os.path.basename(d.rstrip("/")),
+        source="run directory " + os.path.basename(d.rstrip("/"))
+        + (" (seconds: the compression's continuation only)" if continued(cj, d) else ""),
     )
 
 
-# The summary's columns and their types; "source" says where a row's numbers came from.
+def continued(compression_json, d):
+    """Whether the compression continued its own checkpoint (--restart): its run.json's timing
+    then counts only the continuation."""
+    restart = compression_json["outcome"].get("restart")
+    return bool(restart) and os.path.abspath(os.path.dirname(restart)) == os.path.abspath(os.path.join(d, "compression"))
+
+
+# The summary's columns and their types; "source" says where a row's numbers came from. OPTIONAL
+# cells may be empty (no snapshot for the rattlers, no liquefaction, a source without them).
 FIELDS = (("grading", str), ("extra", str), ("mu0", float), ("seed", int), ("cu", float), ("cn0", float),
           ("cn_mech0", float), ("solid", float), ("centre", float), ("q_peak", float), ("q_peak_eps", float),
           ("p_end", float), ("liquefied", int), ("eps_liq", float), ("comp_steps", int), ("shear_steps", int),
           ("dt_comp", float), ("dt_shear", float), ("seconds", float), ("rattlers_n", float),
           ("rattlers_m", float), ("source", str))
+OPTIONAL = {"extra", "solid", "eps_liq", "dt_shear", "rattlers_n", "rattlers_m", "source"}
 
 
 def key_of(r):
@@ -156,10 +168,17 @@ def read_summary(path):
         if missing:
             sys.exit(f"{path}: not a grading summary: no column {', '.join(missing)}")
         for n, row in enumerate(reader, start=2):
+            empty = [k for k, _ in FIELDS if row[k] in ("", None) and k not in OPTIONAL]
+            if row["liquefied"] == "1" and row["eps_liq"] in ("", None):
+                empty.append("eps_liq (a liquefied run's)")
+            if empty:
+                sys.exit(f"{path}, line {n}: no value in column {', '.join(empty)}")
             try:
-                r = {k: (typ(row[k]) if row[k] != "" else None) for k, typ in FIELDS}
+                r = {k: (typ(row[k]) if row[k] not in ("", None) else None) for k, typ in FIELDS}
             except ValueError as e:
                 sys.exit(f"{path}, line {n}: {e}")
+            if r["liquefied"] not in (0, 1):
+                sys.exit(f"{path}, line {n}: column liquefied: expected 0 or 1, got {r['liquefied']}")
             r["liquefied"] = bool(r["liquefied"])
             r["extra"] = r["extra"] or ""
             rows.append(r)
@@ -178,6 +197,14 @@ def g3(x):
     return f"{x:.2f}" if abs(x) < 1 else f"{x:.3g}"
 
 
+def span(values):
+    """min-max of values, 3 significant digits ("-" without any)."""
+    if not values:
+        return "-"
+    lo, hi = f"{min(values):.3g}", f"{max(values):.3g}"
+    return lo if lo == hi else f"{lo} to {hi}"
+
+
 def brackets(runs, key):
     liq = [r[key] for r in runs if r["liquefied"]]
     hard = [r[key] for r in runs if not r["liquefied"]]
@@ -192,6 +219,8 @@ def critical_mu0(mliq, mhard):
     if not (mliq and mhard):
         return "open"
     split = sorted(set(mliq) & set(mhard))
+    if not split and max(mhard) > min(mliq):
+        return f"inverted ({min(mliq):g} liquefies, {max(mhard):g} hardens)"
     if not split:
         return f"{max(mhard):g} - {min(mliq):g}"
     agreed = [f"{max(m for m in mhard if m < split[0]):g} hardens"] if min(mhard) < split[0] else []
@@ -207,14 +236,19 @@ def main():
     ap.add_argument("--summary", help="write every run's summary row to this CSV file")
     args = ap.parse_args()
 
-    by_key = {}
-    for path in args.inputs:
-        if path.endswith(".csv"):
-            rows = read_summary(path)
-        else:
-            dirs = [path] if os.path.exists(os.path.join(path, "run.json")) else sorted(glob.glob(os.path.join(path, "*")))
-            rows = [r for r in (read_run(d) for d in dirs if os.path.isdir(d)) if r]
-        by_key.update((key_of(r), r) for r in rows)
+    # the summaries first, the run directories over them; a continued run's cost stays the
+    # summary's, whose first leg came from its log (the directory's run.json has only the last)
+    summaries = [r for path in args.inputs if path.endswith(".csv") for r in read_summary(path)]
+    by_key = {key_of(r): r for r in summaries}
+    for path in (p for p in args.inputs if not p.endswith(".csv")):
+        dirs = [path] if os.path.exists(os.path.join(path, "run.json")) else sorted(glob.glob(os.path.join(path, "*")))
+        for r in (read_run(d) for d in dirs if os.path.isdir(d)):
+            if not r:
+                continue
+            kept = by_key.get(key_of(r))
+            if kept and r["source"].endswith("(seconds: the compression's continuation only)"):
+                r["seconds"], r["source"] = kept["seconds"], kept["source"]
+            by_key[key_of(r)] = r
     runs = list(by_key.values())
     if not runs:
         sys.exit("no finished runs found in " + ", ".join(args.inputs))
@@ -278,8 +312,7 @@ def main():
                 return f"above {lo:.2f} (no run hardened)"
             return f"{lo:.2f} - {hi:.2f}" + (" (overlap)" if lo > hi else "")
         mu_txt = critical_mu0(mliq, mhard)
-        dts = sorted({(r["dt_comp"], r["dt_shear"] or 0.0) for r in rs})[-1]
-        dt_txt = f"{dts[0]:.3g} / {dts[1]:.3g}" if dts[1] else f"{dts[0]:.3g} / -"
+        dt_txt = " / ".join(span([r[k] for r in rs if r[k]]) for k in ("dt_comp", "dt_shear"))
         out.append(f"| {g} | {', '.join(f'{c:.2f}' for c in cus)} | {dt_txt} | {fmt(b0)} "
                    f"| {fmt(bm)} | {mu_txt} | {'yes' if agree else 'no'} |")
     text = "\n".join(out) + "\n"

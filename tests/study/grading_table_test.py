@@ -10,6 +10,7 @@ its p' falls below 10% of its peak so far (not of its final peak).
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -34,14 +35,16 @@ def docs_section(src):
     return body.split("\n## ", 1)[0]
 
 
-def write_run(path, p_eff):
-    """A run directory with what the script reads: a shear whose p' follows p_eff (Pa) to eps_z = 1%."""
+def write_run(path, p_eff, continued=False):
+    """A run directory with what the script reads: a shear whose p' follows p_eff (Pa) to eps_z = 1%;
+    `continued`: its compression continued its own checkpoint."""
     os.makedirs(os.path.join(path, "compression"), exist_ok=True)
     final = {"box": [0.01, 0.01, 0.01], "coordination": 4.0, "mechanical_coordination": 4.2,
              "homogeneity": {"centre_ratio": 1.0}}
     stage = {"outcome": {"steps": 1000, "status": "axial_strain"}, "run": {"dt": 1e-7}, "timing": {"seconds": 1.0}}
+    outcome = dict(stage["outcome"], restart=os.path.join(path, "compression", "checkpoint.h5")) if continued else None
     with open(os.path.join(path, "compression", "run.json"), "w") as f:
-        json.dump(dict(stage, final=final, grains={"measured": {"cu": 1.4}}), f)
+        json.dump(dict(stage, final=final, grains={"measured": {"cu": 1.4}}, **({"outcome": outcome} if outcome else {})), f)
     with open(os.path.join(path, "run.json"), "w") as f:
         json.dump(stage, f)
     with open(os.path.join(path, "compression", "grains.csv"), "w") as f:
@@ -52,25 +55,43 @@ def write_run(path, p_eff):
             f.write(f"{0.01 * k / (len(p_eff) - 1)},{p},{p}\n")
 
 
-def liquefaction_is_against_the_peak_so_far(src, work):
+def hand_made_runs(src, work):
     """p' below 10% of its peak so far: a dilating sample (5 -> 60 kPa) has not liquefied, though its
-    start lies below 10% of its final peak; one that falls from 8 to 0.5 kPa has, at the fall."""
+    start lies below 10% of its final peak; one that falls from 8 to 0.5 kPa has, at the fall. A
+    compression continued from its own checkpoint keeps the cost a summary gave it (its run.json
+    has the continuation's only); any other row of a summary gives way to the run directory,
+    whichever input comes first."""
     runs = os.path.join(work, "runs")
     write_run(os.path.join(runs, "x_mu0.05_s1"), [5e3, 20e3, 40e3, 60e3])
-    write_run(os.path.join(runs, "x_mu0.15_s1"), [5e3, 8e3, 2e3, 0.5e3, 0.4e3])
+    write_run(os.path.join(runs, "x_mu0.15_s1"), [5e3, 8e3, 2e3, 0.5e3, 0.4e3], continued=True)
     summary = os.path.join(work, "dilating.csv")
     p = run_script(src, runs, "-o", os.path.join(work, "dilating.png"), "--summary", summary)
     if p.returncode != 0:
         fail(f"plot_grading_study.py on hand-made runs exited {p.returncode}: {p.stderr}")
     with open(summary) as f:
-        got = {r["mu0"]: (r["liquefied"], r["eps_liq"]) for r in csv.DictReader(f)}
+        rows = list(csv.DictReader(f))
+    got = {r["mu0"]: (r["liquefied"], r["eps_liq"]) for r in rows}
     if got.get("0.05", ("?",))[0] != "0" or got.get("0.15") != ("1", "0.75"):
         fail(f"liquefied (and where, %) of the dilating and the collapsing run: {got}, expected 0 and 1 at 0.75")
+    with open(summary, "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0].keys()), lineterminator="\n")
+        w.writeheader()
+        for r in rows:
+            w.writerow(dict(r, seconds="999.0", source="first leg from its log") if r["mu0"] == "0.15"
+                       else dict(r, seconds="555.0"))  # stale: the directory's replaces it
+    merged = os.path.join(work, "merged.csv")
+    p = run_script(src, runs, summary, "-o", os.path.join(work, "merged.png"), "--summary", merged)
+    with open(merged) as f:
+        costs = {r["mu0"]: r["seconds"] for r in csv.DictReader(f)}
+    if p.returncode != 0 or costs != {"0.05": "2.0", "0.15": "999.0"}:
+        fail(f"merging run directories over a summary gave exit {p.returncode}, costs {costs}: expected the "
+             f"continued run's 999.0 kept, the other's 2.0 from its directory\n{p.stderr}")
 
 
 def main():
     src, work = sys.argv[1], sys.argv[2]
-    os.makedirs(work, exist_ok=True)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
     stored = os.path.join(src, "docs", "results", "grading_runs.csv")
     table, chart, summary = (os.path.join(work, n) for n in ("table.md", "chart.png", "summary.csv"))
     p = run_script(src, stored, "-o", chart, "--table", table, "--summary", summary)
@@ -79,29 +100,41 @@ def main():
     if not os.path.exists(chart) or os.path.getsize(chart) < 10000:
         fail(f"no chart written at {chart}")
 
-    section = docs_section(src)
-    rows = [line for line in open(table).read().splitlines() if line.startswith("| ") and "---" not in line]
+    def table_rows(text):
+        return [line for line in text.splitlines() if line.startswith("| ") and "---" not in line]
+    rows, documented = table_rows(open(table).read()), table_rows(docs_section(src))
     if len(rows) < 10:
         fail(f"the script printed only {len(rows)} table rows")
-    missing = [r for r in rows if r not in section]
-    if missing:
-        fail("docs/results.md's grading section lacks these rows of the stored summary's tables:\n  "
-             + "\n  ".join(missing))
+    if sorted(rows) != sorted(documented):
+        fail("docs/results.md's grading tables differ from the stored summary's:\n  missing: "
+             + "\n  ".join(r for r in rows if r not in documented) + "\n  not in the summary: "
+             + "\n  ".join(r for r in documented if r not in rows))
 
     if open(summary, "rb").read() != open(stored, "rb").read():
         fail("the summary written back differs from docs/results/grading_runs.csv")
 
-    lines = open(stored).read().splitlines()
-    header = lines[0].split(",")
-    col = header.index("cn_mech0")
-    broken = os.path.join(work, "broken.csv")
-    with open(broken, "w") as f:
-        for line in lines:
-            f.write(",".join(c for i, c in enumerate(line.split(",")) if i != col) + "\n")
-    p = run_script(src, broken, "-o", os.path.join(work, "broken.png"))
+    with open(stored) as f:
+        stored_rows = list(csv.DictReader(f))
+
+    def write_changed(name, change):
+        path = os.path.join(work, name)
+        rows = [change(dict(r)) if k == 0 else r for k, r in enumerate(stored_rows)]
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, [c for c in stored_rows[0] if c in rows[0]], lineterminator="\n")
+            w.writeheader()
+            w.writerows({c: r[c] for c in w.fieldnames} for r in rows)
+        return path, run_script(src, path, "-o", os.path.join(work, name + ".png"))
+
+    def without_mech(r):
+        del r["cn_mech0"]
+        return r
+    broken, p = write_changed("broken.csv", without_mech)
     if p.returncode == 0 or broken not in p.stderr or "cn_mech0" not in p.stderr:
         fail(f"a summary without cn_mech0 gave exit {p.returncode} and: {p.stderr.strip()}")
-    liquefaction_is_against_the_peak_so_far(src, work)
+    blank, p = write_changed("blank.csv", lambda r: dict(r, cu=""))
+    if p.returncode == 0 or f"{blank}, line 2" not in p.stderr or "cu" not in p.stderr:
+        fail(f"a summary with an empty cu cell gave exit {p.returncode} and: {p.stderr.strip()}")
+    hand_made_runs(src, work)
     print("grading_table_test: passed")
 
 

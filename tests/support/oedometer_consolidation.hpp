@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/series.hpp"
 #include "engine/core/pore_water_term.hpp"
+#include "engine/core/vec3.hpp"
 #include "engine/protocol/runner.hpp"
 #include "engine/scene/scene.hpp"
 
@@ -34,13 +36,13 @@ inline std::string oedometer(const std::filesystem::path& packing, std::optional
   return s.str();
 }
 
-// Runs a scene's text into `out` (replacing it), from `restart` when given; its series.
+// Runs a scene's text into `out` (removed first), from `restart` when given; its series.
 inline std::vector<SeriesRow> run_series(const std::string& text, const std::filesystem::path& out,
                                          std::optional<std::filesystem::path> restart) {
+  std::filesystem::remove_all(out);
   RunOptions o;
   o.out_dir = out;
   o.restart = restart;
-  o.overwrite = true;
   std::ostringstream log;
   if (run_scene(parse_scene(text, out.string() + ".toml"), o, log).outcome != RunOutcome::completed)
     throw std::runtime_error(out.string() + ": the run did not complete:\n" + log.str());
@@ -87,6 +89,9 @@ inline Consolidation consolidate(const std::filesystem::path& packing, const std
   Consolidation c;
   c.sealed = run_series(oedometer(packing, top, steps, water), dir("sealed"), held_file);
   c.drained = run_series(oedometer(packing, top, steps, water + drains.str()), dir("drained"), held_file);
+  if (c.sealed.size() != c.drained.size())
+    throw std::runtime_error(prefix + ": the sealed and the drained series have " + std::to_string(c.sealed.size()) +
+                             " and " + std::to_string(c.drained.size()) + " rows; expected as many");
   constexpr int kSigmaTop = 22, kLz = 25;
   const double h0 = dry.front()[kLz];
   c.modulus = (dry.back()[kSigmaTop] - dry.front()[kSigmaTop]) / ((h0 - dry.back()[kLz]) / h0);
