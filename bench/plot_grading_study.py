@@ -135,6 +135,7 @@ def read_run(d):
         seconds=cj["timing"]["seconds"] + sj["timing"]["seconds"],
         source="run directory " + os.path.basename(d.rstrip("/"))
         + (" (seconds: the compression's continuation only)" if continued(cj, d) else ""),
+        continued=continued(cj, d),  # not a summary column: the merge's question
     )
 
 
@@ -246,7 +247,7 @@ def main():
             if not r:
                 continue
             kept = by_key.get(key_of(r))
-            if kept and r["source"].endswith("(seconds: the compression's continuation only)"):
+            if kept and r["continued"]:
                 r["seconds"], r["source"] = kept["seconds"], kept["source"]
             by_key[key_of(r)] = r
     runs = list(by_key.values())

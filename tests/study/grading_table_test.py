@@ -35,6 +35,19 @@ def docs_section(src):
     return body.split("\n## ", 1)[0]
 
 
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def write_csv(path, rows):
+    """Rows of dicts with the first row's columns."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0].keys()), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+
+
 def write_run(path, p_eff, continued=False):
     """A run directory with what the script reads: a shear whose p' follows p_eff (Pa) to eps_z = 1%;
     `continued`: its compression continued its own checkpoint."""
@@ -68,21 +81,15 @@ def hand_made_runs(src, work):
     p = run_script(src, runs, "-o", os.path.join(work, "dilating.png"), "--summary", summary)
     if p.returncode != 0:
         fail(f"plot_grading_study.py on hand-made runs exited {p.returncode}: {p.stderr}")
-    with open(summary) as f:
-        rows = list(csv.DictReader(f))
+    rows = read_csv(summary)
     got = {r["mu0"]: (r["liquefied"], r["eps_liq"]) for r in rows}
     if got.get("0.05", ("?",))[0] != "0" or got.get("0.15") != ("1", "0.75"):
         fail(f"liquefied (and where, %) of the dilating and the collapsing run: {got}, expected 0 and 1 at 0.75")
-    with open(summary, "w", newline="") as f:
-        w = csv.DictWriter(f, list(rows[0].keys()), lineterminator="\n")
-        w.writeheader()
-        for r in rows:
-            w.writerow(dict(r, seconds="999.0", source="first leg from its log") if r["mu0"] == "0.15"
-                       else dict(r, seconds="555.0"))  # stale: the directory's replaces it
+    write_csv(summary, [dict(r, seconds="999.0", source="first leg from its log") if r["mu0"] == "0.15"
+                        else dict(r, seconds="555.0") for r in rows])  # stale: the directory's replaces it
     merged = os.path.join(work, "merged.csv")
     p = run_script(src, runs, summary, "-o", os.path.join(work, "merged.png"), "--summary", merged)
-    with open(merged) as f:
-        costs = {r["mu0"]: r["seconds"] for r in csv.DictReader(f)}
+    costs = {r["mu0"]: r["seconds"] for r in read_csv(merged)}
     if p.returncode != 0 or costs != {"0.05": "2.0", "0.15": "999.0"}:
         fail(f"merging run directories over a summary gave exit {p.returncode}, costs {costs}: expected the "
              f"continued run's 999.0 kept, the other's 2.0 from its directory\n{p.stderr}")
@@ -113,16 +120,13 @@ def main():
     if open(summary, "rb").read() != open(stored, "rb").read():
         fail("the summary written back differs from docs/results/grading_runs.csv")
 
-    with open(stored) as f:
-        stored_rows = list(csv.DictReader(f))
+    stored_rows = read_csv(stored)
 
     def write_changed(name, change):
+        """The stored rows with the first one changed (a column it drops is dropped from all)."""
         path = os.path.join(work, name)
-        rows = [change(dict(r)) if k == 0 else r for k, r in enumerate(stored_rows)]
-        with open(path, "w", newline="") as f:
-            w = csv.DictWriter(f, [c for c in stored_rows[0] if c in rows[0]], lineterminator="\n")
-            w.writeheader()
-            w.writerows({c: r[c] for c in w.fieldnames} for r in rows)
+        first = change(dict(stored_rows[0]))
+        write_csv(path, [first] + [{c: r[c] for c in first} for r in stored_rows[1:]])
         return path, run_script(src, path, "-o", os.path.join(work, name + ".png"))
 
     def without_mech(r):
