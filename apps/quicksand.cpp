@@ -149,6 +149,7 @@ int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
     case quicksand::RunOutcome::not_at_rest: return 4;
     case quicksand::RunOutcome::interrupted: return 130;
     case quicksand::RunOutcome::output_failed: return 5;
+    case quicksand::RunOutcome::failed: return 1;
     default: return 0;
   }
 }
@@ -336,6 +337,11 @@ int main(int argc, char** argv) {
   } catch (const quicksand::SceneError& e) {
     err << "quicksand: scene error: " << e.what() << "\n";
     return 2;
+  } catch (const quicksand::RankFailure& e) {
+    // Met by this rank alone: the others wait for it in a step's collectives, so it ends the job.
+    std::cerr << "quicksand: " << e.what() << "\n";
+    if (ranks) ranks->abort(1);
+    return 1;
   } catch (const quicksand::DistributedRunError& e) {
     err << "quicksand: " << e.what() << "\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <ostream>
@@ -195,19 +196,32 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
   return out;
 }
 
-// A write that failed stops the run (a blow-up stays the outcome): the message says which and
-// where to resume from.
+// Whether the stage stopped on a state that cannot go on (a blow-up, an error inside a step): its
+// files then hold the last good state, and that stays the outcome when a write fails too.
+bool fell_back(RunOutcome o) { return o == RunOutcome::blew_up || o == RunOutcome::failed; }
+
+// "resume with --restart DIR/checkpoint.h5 (its state of step N)", or `otherwise` when the run
+// has written none.
+std::string resume_text(const RunFiles& files, const std::string& otherwise) {
+  const auto checkpoint = files.checkpoint_step();
+  return checkpoint ? "resume with --restart " + files.checkpoint_path().string() + " (its state of step " +
+                          std::to_string(*checkpoint) + ")"
+                    : otherwise;
+}
+
+// A write that failed stops the run: the message says which and where to resume from.
 void report_output_failure(const RunFiles& files, std::int64_t step, RunResult& result) {
-  const std::string resume = "resume with --restart " + files.checkpoint_path().string();
-  if (result.outcome == RunOutcome::blew_up) {
+  if (fell_back(result.outcome)) {
     result.message += "; " + files.failure();
     return;
   }
   result.outcome = RunOutcome::output_failed;
-  const auto checkpoint = files.checkpoint_step();
   result.message = files.failure() + "; the run stopped at step " + std::to_string(step) + ": " +
-                   (checkpoint ? resume + " (its state of step " + std::to_string(*checkpoint) + ")"
-                               : "no checkpoint could be written");
+                   resume_text(files, "no checkpoint could be written");
+}
+
+std::string describe(const std::exception& e) {
+  return dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory (") + e.what() + ")" : e.what();
 }
 
 }  // namespace
@@ -224,6 +238,7 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::cycles: return "cycles";
     case RunOutcome::not_at_rest: return "not_at_rest";
     case RunOutcome::output_failed: return "output_failed";
+    case RunOutcome::failed: return "failed";
   }
   return "?";
 }
@@ -307,6 +322,7 @@ class StageRun {
   }
   // `remedy` ends the message: what to change (by default, the step).
   void blow_up(const std::string& why, const std::string& remedy = "lower run.dt or run.dt_safety");
+  void fail_inside_step(const std::exception& e);
 
   const Scene& scene_;
   const RunOptions& options_;
@@ -475,7 +491,11 @@ RunResult StageRun::run() {
   if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_, piece());
   // step() stops the loop once a write has failed; before the first, the opening writes may have.
   if (!ended_at_checkpoint() && !output_failed()) {
-    while (sim_.step - start() < scene_.steps && step()) {
+    try {
+      while (sim_.step - start() < scene_.steps && step()) {
+      }
+    } catch (const std::exception& e) {
+      fail_inside_step(e);
     }
   }
   if (options_.progress) log_ << "\n";
@@ -531,6 +551,22 @@ void StageRun::blow_up(const std::string& why, const std::string& remedy) {
   result_.message = "the run blew up at step " + std::to_string(sim_.step) + ": " + why +
                     ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
                     files_->checkpoint_path().string() + "; " + remedy;
+}
+
+// One process keeps the last good state, as after a blow-up; a rank cannot (the others wait for it
+// in a collective), so it names the last checkpoint and the job ends.
+void StageRun::fail_inside_step(const std::exception& e) {
+  const std::string what = "error at step " + std::to_string(sim_.step) +
+                           (ranks_ ? " on rank " + std::to_string(ranks_->rank()) + " of " +
+                                         std::to_string(ranks_->size())
+                                   : "") +
+                           ": " + describe(e);
+  if (ranks_)
+    throw RankFailure(what + "; the job stops on every rank: " +
+                      resume_text(*files_, "no checkpoint was written yet"));
+  result_.outcome = RunOutcome::failed;
+  result_.message = what + ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
+                    files_->checkpoint_path().string() + "; resume with --restart from it";
 }
 
 bool StageRun::overlaps_allowed(const StepReport& rep) {
@@ -727,8 +763,7 @@ void StageRun::finish() {
   if (result_.outcome == RunOutcome::completed)
     result_.message = "completed " + std::to_string(result_.steps) + " steps" +
                       (scene_.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim_, scene_) : "");
-  const bool good = result_.outcome != RunOutcome::blew_up;
-  if (good) {
+  if (!fell_back(result_.outcome)) {
     files_->checkpoint(checkpoint_state());
     files_->grains(sim_.grains);
     files_->snapshot(sim_, piece());
@@ -768,7 +803,7 @@ void StageRun::write_run_json() {
   try {
     write_atomically(options_.out_dir / "run.json", [&](std::ostream& out) { out << info.dump(2) << '\n'; });
   } catch (const std::exception& e) {
-    if (result_.outcome != RunOutcome::blew_up) result_.outcome = RunOutcome::output_failed;
+    if (!fell_back(result_.outcome)) result_.outcome = RunOutcome::output_failed;
     result_.message += std::string("; run.json could not be written (") + e.what() + ")";
   }
 }

@@ -75,7 +75,7 @@ struct RunOptions {
 // last checkpoint.
 // liquefied / cycles: a cyclic stage's two ends (CycleWatch).
 // stopped: the caller's StageOutputs::callback asked to stop.
-enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed };
+enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed, failed };
 
 std::string to_string(RunOutcome o);
 
@@ -94,6 +94,14 @@ class RunDirectoryError : public std::runtime_error {
 // A distributed run that cannot start: what the scene asks that its ranks do not do yet, or what
 // failed on one of them (with that rank's message).
 class DistributedRunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An error that one rank of a distributed run met alone inside a stage's steps (out of memory, a
+// library's failure): the other ranks wait for it in the step's collectives, so the job must end
+// (the caller aborts it); the message names the rank, the step and the checkpoint to resume from.
+class RankFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

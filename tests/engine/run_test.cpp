@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "engine/io/checkpoint.hpp"
@@ -44,6 +46,23 @@ RunResult run(const std::string& text, const fs::path& out, std::optional<fs::pa
 
 }  // namespace
 
+// Two states bit for bit: grains, time, walls and the friction history (which must be there).
+void expect_same_state(const SavedState& a, const SavedState& b, const fs::path& other) {
+  EXPECT_EQ(a.step, b.step) << other;
+  EXPECT_EQ(a.grains.id, b.grains.id) << other;
+  EXPECT_EQ(a.grains.position, b.grains.position) << other;
+  EXPECT_EQ(a.grains.velocity, b.grains.velocity) << other;
+  EXPECT_EQ(a.grains.angular_velocity, b.grains.angular_velocity) << other;
+  EXPECT_EQ(a.time, b.time);
+  for (int w = 0; w < 6; ++w) EXPECT_EQ(a.box.walls[w].position, b.box.walls[w].position) << other;
+  ASSERT_EQ(a.springs.size(), b.springs.size());
+  ASSERT_GT(a.springs.size(), 1000u);  // friction history really was carried
+  for (std::size_t k = 0; k < a.springs.size(); ++k) {
+    EXPECT_EQ(a.springs[k].springs.tangential, b.springs[k].springs.tangential);
+    EXPECT_EQ(a.springs[k].springs.rolling, b.springs[k].springs.rolling);
+  }
+}
+
 // 400 steps straight against 200 + 200 from the checkpoint: the same state bit for bit.
 void expect_restart_bit_identical(const std::string& walls_extra, const std::string& name) {
   const fs::path straight = scratch(name + "straight"), first = scratch(name + "first"),
@@ -53,24 +72,8 @@ void expect_restart_bit_identical(const std::string& walls_extra, const std::str
   ASSERT_EQ(run(packing_scene("steps = 200", "", walls_extra), second, first / "checkpoint.h5").outcome,
             RunOutcome::completed);
   const SavedState a = read_checkpoint((straight / "checkpoint.h5").string());
-  {
-    const fs::path& other = second;
-    const SavedState b = read_checkpoint((other / "checkpoint.h5").string());
-    EXPECT_EQ(a.step, 400);
-    EXPECT_EQ(b.step, 400) << other;
-    EXPECT_EQ(a.grains.id, b.grains.id) << other;
-    EXPECT_EQ(a.grains.position, b.grains.position) << other;  // bit for bit
-    EXPECT_EQ(a.grains.velocity, b.grains.velocity) << other;
-    EXPECT_EQ(a.grains.angular_velocity, b.grains.angular_velocity) << other;
-    EXPECT_EQ(a.time, b.time);
-    for (int w = 0; w < 6; ++w) EXPECT_EQ(a.box.walls[w].position, b.box.walls[w].position) << other;
-    ASSERT_EQ(a.springs.size(), b.springs.size());
-    ASSERT_GT(a.springs.size(), 1000u);  // friction history really was carried
-    for (std::size_t k = 0; k < a.springs.size(); ++k) {
-      EXPECT_EQ(a.springs[k].springs.tangential, b.springs[k].springs.tangential);
-      EXPECT_EQ(a.springs[k].springs.rolling, b.springs[k].springs.rolling);
-    }
-  }
+  EXPECT_EQ(a.step, 400);
+  expect_same_state(a, read_checkpoint((second / "checkpoint.h5").string()), second);
 }
 
 TEST(Run, CheckpointRestartIsBitIdentical) { expect_restart_bit_identical("", "walls-"); }
@@ -95,6 +98,35 @@ TEST(Run, BlowUpIsCaughtAndTheLastGoodStateKept) {
   EXPECT_LT(good.step, r.steps);
   for (const Vec3& x : good.grains.position) ASSERT_TRUE(std::isfinite(norm2(x)));
   EXPECT_TRUE(fs::exists(out / "run.json"));
+}
+
+// An error inside a step (here out of memory, thrown by the caller's callback at step 230, which
+// the guard last checked at 200): the stage stops as after a blow-up, with the last good state in
+// the checkpoint, run.json saying so, and the continuation from it ends as the uninterrupted run.
+TEST(Run, AnErrorInsideAStepKeepsTheLastGoodState) {
+  const std::string text = packing_scene("steps = 400", "check_interval = 50");
+  const Scene scene = parse_scene(text, "failing.toml");
+  const fs::path straight = scratch("fail-straight"), out = scratch("fail");
+  ASSERT_EQ(run(text, straight).outcome, RunOutcome::completed);
+  RunOptions o;
+  o.out_dir = out;
+  o.outputs.callback_interval = 10;
+  o.outputs.callback = [](Simulation& s) {
+    if (s.step == 230) throw std::bad_alloc();
+    return true;
+  };
+  std::ostringstream log;
+  const RunResult r = run_scene(scene, o, log);
+  ASSERT_EQ(r.outcome, RunOutcome::failed) << r.message;
+  EXPECT_NE(r.message.find("error at step 230: out of memory (std::bad_alloc). The last good state (step 200) is in " +
+                           (out / "checkpoint.h5").string()),
+            std::string::npos) << r.message;
+  EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 200);
+  std::ifstream info(out / "run.json");
+  EXPECT_EQ(nlohmann::json::parse(info)["outcome"]["status"], "failed");
+  EXPECT_EQ(run(text, out, out / "checkpoint.h5").outcome, RunOutcome::completed);
+  expect_same_state(read_checkpoint((straight / "checkpoint.h5").string()),
+                    read_checkpoint((out / "checkpoint.h5").string()), out);
 }
 
 TEST(Run, StableStepDoesNotTripTheGuard) {

@@ -13,10 +13,12 @@ process's compressed sample on 1-4 ranks, a draining shear of the first stopped 
 on 3, and a shear whose pore mesh is rebuilt three times on 1-4 ranks and stopped on 2 after a
 rebuild, continued on 3: the same files; snapshots in one piece a rank that `quicksand render`
 draws as the one-process ones. A blow-up on 2 and 3 ranks writes the one-process run's last good
-state. Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. Prints
+state. A rank out of memory inside a step ends the job with its message (no hang), and a full
+disk on the first rank stops every rank with exit 5; both continue from their checkpoint to the
+one-process files. Compared: series.csv, grains.csv and checkpoint.h5, byte for byte. Prints
 "run_ranks_test: passed" or what failed.
 """
-import csv, json, os, shutil, signal, subprocess, sys, time
+import csv, json, os, re, resource, shutil, signal, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(os.path.dirname(HERE), 'data')
@@ -87,6 +89,69 @@ def stopped_and_continued(quicksand, mpiexec, args, reference, out, what):
     interrupt_one_rank(command(quicksand, mpiexec, 2, *args, '-o', out), out)
     run(command(quicksand, mpiexec, 3, *args, '-o', out, '--restart', os.path.join(out, 'checkpoint.h5')), 0)
     same_files(reference, out, f'{what} stopped on 2 ranks, continued on 3')
+
+
+def out_of_memory_on_one_rank(quicksand, mpiexec, work, one):
+    """One rank of two runs out of memory inside a step (its address space limited, once the run
+    has a checkpoint, to what it holds then): the job ends on every rank with that rank's message,
+    naming the step and the checkpoint to resume from, exit 1, and does not hang; continued from
+    that checkpoint on 3 ranks, the one-process files."""
+    out = os.path.join(work, 'out_of_memory')
+    cmd = command(quicksand, mpiexec, 2, SCENE, '-o', out)
+    job = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env(),
+                           start_new_session=True)  # a hung job's ranks go with it
+    checkpoint = os.path.join(out, 'checkpoint.h5')
+    deadline = time.time() + 300
+    while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    ranks_of_job = subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split()
+    if job.poll() is None and ranks_of_job:
+        rank = int(ranks_of_job[-1])
+        with open(f'/proc/{rank}/status') as f:
+            size = next(int(line.split()[1]) * 1024 for line in f if line.startswith('VmSize:'))
+        resource.prlimit(rank, resource.RLIMIT_AS, (size, size))
+    try:
+        log = job.communicate(timeout=120)[0]
+    except subprocess.TimeoutExpired:
+        os.killpg(job.pid, signal.SIGKILL)
+        fail(f'{" ".join(cmd)} with one rank out of memory: still running after 120 s\n{job.communicate()[0]}')
+        return
+    said = re.search(r'error at step \d+ on rank [01] of 2: out of memory \(std::bad_alloc\); the job stops on '
+                     r'every rank: resume with --restart (\S+) \(its state of step \d+\)', log)
+    if job.returncode != 1 or not said or said.group(1) != checkpoint:
+        fail(f'{" ".join(cmd)} with one rank out of memory: exit {job.returncode}, expected 1 and "error at step N '
+             f'on rank R of 2: out of memory ...: resume with --restart {checkpoint} (its state of step M)"\n{log}')
+        return
+    run(command(quicksand, mpiexec, 3, SCENE, '-o', out, '--restart', checkpoint), 0)
+    same_files(one, out, 'the compression continued on 3 ranks after one of 2 ran out of memory')
+
+
+# Runs a command with its files limited to argv[1] kB, a write past that failing with EFBIG as on a
+# full disk (tests/reliability/full_disk_test.py): for the first rank alone.
+FULL_DISK = ('import os, resource, signal, sys; kb = int(sys.argv[1]) * 1024; '
+             'signal.signal(signal.SIGXFSZ, signal.SIG_IGN); resource.setrlimit(resource.RLIMIT_FSIZE, (kb, kb)); '
+             'os.execv(sys.argv[2], sys.argv[2:])')
+
+
+def full_disk_on_the_first_rank(quicksand, mpiexec, work):
+    """The first rank, which alone writes the run's files, meets a full disk at series.csv (120 kB,
+    after the checkpoint of step 400 of tests/data/full_disk.toml): both ranks stop after that step,
+    exit 5, the message naming the file and the checkpoint; continued on 2 ranks with room again,
+    the one-process files. (60 grains: the second rank owns none.)"""
+    scene = os.path.join(DATA, 'full_disk.toml')
+    one, out = os.path.join(work, 'full_disk_one'), os.path.join(work, 'full_disk_ranks')
+    run(command(quicksand, mpiexec, 0, scene, '-o', one), 0)
+    rest = ['-j', '1', 'run', scene, '-o', out]
+    cmd = [mpiexec, '--oversubscribe', '-n', '1', sys.executable, '-c', FULL_DISK, '120', quicksand] + rest + \
+          [':', '-n', '1', quicksand] + rest
+    done = run(cmd, 5)
+    checkpoint = os.path.join(out, 'checkpoint.h5')
+    expected = (r'quicksand: the series row of step \d+ could not be written \(\S*series.csv: .*\); the run stopped '
+                r'at step \d+: resume with --restart ' + re.escape(checkpoint) + r' \(its state of step 400\)')
+    if not re.search(expected, done.stdout + done.stderr):
+        fail(f'a full disk on the first rank: expected "{expected}", got\n{done.stdout}\n{done.stderr}')
+    run(command(quicksand, mpiexec, 2, scene, '-o', out, '--restart', checkpoint), 0)
+    same_files(one, out, 'the full-disk run continued on 2 ranks')
 
 
 def wet_shears(quicksand, mpiexec, work, scene, name, min_rows):
@@ -252,6 +317,8 @@ def main():
     # Stopped by SIGINT to one rank of two after its first checkpoint, continued on three.
     out = os.path.join(work, 'continued')
     stopped_and_continued(quicksand, mpiexec, [SCENE], one, out, 'the compression')
+    out_of_memory_on_one_rank(quicksand, mpiexec, work, one)
+    full_disk_on_the_first_rank(quicksand, mpiexec, work)
 
     wet_runs(quicksand, mpiexec, work)
     blow_up(quicksand, mpiexec, work)
