@@ -149,7 +149,7 @@ int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
     case quicksand::RunOutcome::not_at_rest: return 4;
     case quicksand::RunOutcome::interrupted: return 130;
     case quicksand::RunOutcome::output_failed: return 5;
-    case quicksand::RunOutcome::failed: return 1;
+    case quicksand::RunOutcome::error: return 1;
     default: return 0;
   }
 }

@@ -90,7 +90,7 @@ DEFAULT_VALUES = {
     "k": [0.0, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1],
 }
 # `quicksand run`'s exit code for a run.json outcome status (docs/commands.md, the exit codes).
-EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "failed": 1, "interrupted": 130}
+EXIT_CODE = {"blew_up": 3, "not_at_rest": 4, "output_failed": 5, "error": 1, "interrupted": 130}
 
 FIELDS = ["knob", "value", "seed", "reference", "status", "exit_code", "wall_s", "wall_s_runs",
           "cost_ratio", "steps", "grains",

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -248,6 +249,7 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
   // thread's grains and pairs are in its cache.
   TeamBlockSums<ResponseSums, ResponseSums> response(map ? own : 0, team, owned_grains.begin);
   bool stale = false;
+  std::exception_ptr failed_exchange;  // an exception may not leave the region: thrown after it
 #pragma omp parallel if (n > threaded_from)
   {
     const int t = omp_get_thread_num();
@@ -260,7 +262,14 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
 #pragma omp barrier
     if (halo) {
 #pragma omp master
-      stale = halo->exchange(*this, stale);
+      {
+        try {
+          stale = halo->exchange(*this, stale);
+        } catch (...) {  // out of memory for the ghosts: no thread reads them (stale)
+          failed_exchange = std::current_exception();
+          stale = true;
+        }
+      }
 #pragma omp barrier
     }
     bool relist_first;
@@ -278,6 +287,7 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
       }
     }
   }
+  if (failed_exchange) std::rethrow_exception(failed_exchange);
   // The map's work by the trapezoid rule, as the walls' (advance()).
   if (map) wall_work += 0.5 * work_before.total(ranks()).value;
   if (stale) {

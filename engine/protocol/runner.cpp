@@ -198,7 +198,7 @@ PoreWaterSetup attach_pore_water(const Scene& scene, std::optional<PoreWaterReco
 
 // Whether the stage stopped on a state that cannot go on (a blow-up, an error inside a step): its
 // files then hold the last good state, and that stays the outcome when a write fails too.
-bool fell_back(RunOutcome o) { return o == RunOutcome::blew_up || o == RunOutcome::failed; }
+bool fell_back(RunOutcome o) { return o == RunOutcome::blew_up || o == RunOutcome::error; }
 
 // "resume with --restart DIR/checkpoint.h5 (its state of step N)", or `otherwise` when the run
 // has written none.
@@ -220,7 +220,7 @@ void report_output_failure(const RunFiles& files, std::int64_t step, RunResult& 
                    resume_text(files, "no checkpoint could be written");
 }
 
-std::string describe(const std::exception& e) {
+std::string error_text(const std::exception& e) {
   return dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory (") + e.what() + ")" : e.what();
 }
 
@@ -238,7 +238,7 @@ std::string to_string(RunOutcome o) {
     case RunOutcome::cycles: return "cycles";
     case RunOutcome::not_at_rest: return "not_at_rest";
     case RunOutcome::output_failed: return "output_failed";
-    case RunOutcome::failed: return "failed";
+    case RunOutcome::error: return "error";
   }
   return "?";
 }
@@ -556,17 +556,21 @@ void StageRun::blow_up(const std::string& why, const std::string& remedy) {
 // One process keeps the last good state, as after a blow-up; a rank cannot (the others wait for it
 // in a collective), so it names the last checkpoint and the job ends.
 void StageRun::fail_inside_step(const std::exception& e) {
-  const std::string what = "error at step " + std::to_string(sim_.step) +
+  const std::string what = "error after step " + std::to_string(sim_.step) +
                            (ranks_ ? " on rank " + std::to_string(ranks_->rank()) + " of " +
                                          std::to_string(ranks_->size())
                                    : "") +
-                           ": " + describe(e);
+                           ": " + error_text(e);
   if (ranks_)
     throw RankFailure(what + "; the job stops on every rank: " +
                       resume_text(*files_, "no checkpoint was written yet"));
-  result_.outcome = RunOutcome::failed;
+  result_.outcome = RunOutcome::error;
   result_.message = what + ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
                     files_->checkpoint_path().string() + "; resume with --restart from it";
+  // The state the error left may be half stepped (a list resized, its pairs not): it goes, with its
+  // memory, and the last good state takes its place for run.json and the files finish() writes.
+  sim_ = Simulation{};
+  restore_with_pore_water(sim_, last_good_);
 }
 
 bool StageRun::overlaps_allowed(const StepReport& rep) {
@@ -754,8 +758,8 @@ void StageRun::report_progress(double eps_z) {
        << elapsed * (1.0 - done) / done << " s   " << std::defaultfloat << std::flush;
 }
 
-// The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up
-// of the last good state (restored with its own pore water to be looked at).
+// The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up or
+// an error of the last good state (restored with its own pore water to be looked at).
 void StageRun::finish() {
   whole();
   result_.steps = sim_.step - start();
@@ -781,7 +785,7 @@ void StageRun::finish() {
 }
 
 // run.json: the final measures are those of the state it stopped at (after a blow-up, the
-// failing one).
+// failing one; after an error, the last good one, which replaced it).
 void StageRun::write_run_json() {
   if (!writes()) return;
   nlohmann::json info = describe_run(scene_, sim_, stable_);

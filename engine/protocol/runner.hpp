@@ -75,7 +75,9 @@ struct RunOptions {
 // last checkpoint.
 // liquefied / cycles: a cyclic stage's two ends (CycleWatch).
 // stopped: the caller's StageOutputs::callback asked to stop.
-enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed, failed };
+// error: an exception inside a step (out of memory, a library's failure): as blew_up, the last
+// good state is written (on MPI ranks a RankFailure is thrown instead).
+enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed, error };
 
 std::string to_string(RunOutcome o);
 
@@ -116,8 +118,8 @@ void on_every_rank(const Comm* ranks, const std::function<void()>& set_up);
 bool continues_run(const std::filesystem::path& checkpoint, const std::filesystem::path& run_dir);
 
 // Throws SceneError / CheckpointError / RunDirectoryError on bad input before anything is
-// computed; a run that blows
-// up returns blew_up with the last good state written to out_dir/checkpoint.h5.
+// computed; a run that blows up, or meets an error inside a step, returns blew_up or error with
+// the last good state written to out_dir/checkpoint.h5.
 RunResult run_scene(const Scene& scene, const RunOptions& options, std::ostream& log);
 
 }  // namespace quicksand

@@ -117,13 +117,15 @@ TEST(Run, AnErrorInsideAStepKeepsTheLastGoodState) {
   };
   std::ostringstream log;
   const RunResult r = run_scene(scene, o, log);
-  ASSERT_EQ(r.outcome, RunOutcome::failed) << r.message;
-  EXPECT_NE(r.message.find("error at step 230: out of memory (std::bad_alloc). The last good state (step 200) is in " +
+  ASSERT_EQ(r.outcome, RunOutcome::error) << r.message;
+  EXPECT_NE(r.message.find("error after step 230: out of memory (std::bad_alloc). The last good state (step 200) is in " +
                            (out / "checkpoint.h5").string()),
             std::string::npos) << r.message;
   EXPECT_EQ(read_checkpoint((out / "checkpoint.h5").string()).step, 200);
   std::ifstream info(out / "run.json");
-  EXPECT_EQ(nlohmann::json::parse(info)["outcome"]["status"], "failed");
+  const nlohmann::json outcome = nlohmann::json::parse(info)["outcome"];
+  EXPECT_EQ(outcome["status"], "error");
+  EXPECT_EQ(outcome["final_step"], 200);  // run.json describes the state it kept
   EXPECT_EQ(run(text, out, out / "checkpoint.h5").outcome, RunOutcome::completed);
   expect_same_state(read_checkpoint((straight / "checkpoint.h5").string()),
                     read_checkpoint((out / "checkpoint.h5").string()), out);

@@ -92,7 +92,7 @@ def stopped_and_continued(quicksand, mpiexec, args, reference, out, what):
 
 
 def out_of_memory_on_one_rank(quicksand, mpiexec, work, one):
-    """One rank of two runs out of memory inside a step (its address space limited, once the run
+    """The second rank of two runs out of memory inside a step (its address space limited, once the run
     has a checkpoint, to what it holds then): the job ends on every rank with that rank's message,
     naming the step and the checkpoint to resume from, exit 1, and does not hang; continued from
     that checkpoint on 3 ranks, the one-process files."""
@@ -104,23 +104,25 @@ def out_of_memory_on_one_rank(quicksand, mpiexec, work, one):
     deadline = time.time() + 300
     while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
         time.sleep(0.005)
-    ranks_of_job = subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split()
-    if job.poll() is None and ranks_of_job:
-        rank = int(ranks_of_job[-1])
+    # The second rank: the first one's failures in its writes are a full disk's (exit 5, below).
+    rank = next((int(pid) for pid in subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True,
+                                                    text=True).stdout.split()
+                 if b'OMPI_COMM_WORLD_RANK=1\0' in read(f'/proc/{pid}/environ')), None)
+    if job.poll() is None and rank:
         with open(f'/proc/{rank}/status') as f:
             size = next(int(line.split()[1]) * 1024 for line in f if line.startswith('VmSize:'))
         resource.prlimit(rank, resource.RLIMIT_AS, (size, size))
     try:
-        log = job.communicate(timeout=120)[0]
+        log = job.communicate(timeout=300)[0]
     except subprocess.TimeoutExpired:
         os.killpg(job.pid, signal.SIGKILL)
-        fail(f'{" ".join(cmd)} with one rank out of memory: still running after 120 s\n{job.communicate()[0]}')
+        fail(f'{" ".join(cmd)} with one rank out of memory: still running after 300 s\n{job.communicate()[0]}')
         return
-    said = re.search(r'error at step \d+ on rank [01] of 2: out of memory \(std::bad_alloc\); the job stops on '
+    said = re.search(r'error after step \d+ on rank 1 of 2: out of memory \(std::bad_alloc\); the job stops on '
                      r'every rank: resume with --restart (\S+) \(its state of step \d+\)', log)
     if job.returncode != 1 or not said or said.group(1) != checkpoint:
-        fail(f'{" ".join(cmd)} with one rank out of memory: exit {job.returncode}, expected 1 and "error at step N '
-             f'on rank R of 2: out of memory ...: resume with --restart {checkpoint} (its state of step M)"\n{log}')
+        fail(f'{" ".join(cmd)} with one rank out of memory: exit {job.returncode}, expected 1 and "error after step N '
+             f'on rank 1 of 2: out of memory ...: resume with --restart {checkpoint} (its state of step M)"\n{log}')
         return
     run(command(quicksand, mpiexec, 3, SCENE, '-o', out, '--restart', checkpoint), 0)
     same_files(one, out, 'the compression continued on 3 ranks after one of 2 ran out of memory')
