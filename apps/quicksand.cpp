@@ -9,6 +9,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,7 @@
 #include "apps/plot_command.hpp"
 #ifdef QUICKSAND_HAS_MPI
 #include "engine/mpi/mpi_comm.hpp"
+#include "engine/mpi/mpi_files.hpp"
 #endif
 #include "apps/study_command.hpp"
 #ifdef QUICKSAND_HAS_VTK
@@ -97,6 +99,10 @@ int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
   if (!restart.empty()) options.restart = restart;
   options.progress = first && isatty(STDERR_FILENO) && !std::getenv("CI");
   options.ranks = ranks;
+#ifdef QUICKSAND_HAS_MPI
+  std::optional<quicksand::MpiFiles> files;  // the ranks write each checkpoint together
+  if (ranks) options.collective_files = files.emplace(*ranks).collective();
+#endif
   options.stop = &stop_requested;
   options.overwrite = args.overwrite;
 #ifdef QUICKSAND_HAS_VTK

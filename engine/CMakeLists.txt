@@ -50,11 +50,12 @@ target_compile_definitions(quicksand_engine PRIVATE QUICKSAND_VERSION="${PROJECT
 # unchanged: IEEE results, no reassociation, no fast-math.
 target_compile_options(quicksand_engine PUBLIC -fno-math-errno -fno-trapping-math)
 
-# The engine's Comm on MPI (engine/mpi), for the apps and tests that start a distributed run;
-# built where MPI is found. Nothing else in the engine knows MPI.
+# The engine's Comm on MPI (engine/mpi), for the apps and tests that start a distributed run, and
+# the ranks' collective checkpoint files; built where MPI is found. Nothing else in the engine
+# knows MPI.
 if(QUICKSAND_USES_MPI)
-  add_library(quicksand_mpi STATIC mpi/mpi_comm.cpp)
-  target_link_libraries(quicksand_mpi PUBLIC quicksand_engine MPI::MPI_C PRIVATE quicksand_warnings)
+  add_library(quicksand_mpi STATIC mpi/mpi_comm.cpp mpi/mpi_files.cpp)
+  target_link_libraries(quicksand_mpi PUBLIC quicksand_engine MPI::MPI_C PRIVATE quicksand_hdf5 quicksand_warnings)
   # The C interface from C++: without these mpi.h brings the deprecated C++ bindings' symbols.
   target_compile_definitions(quicksand_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 endif()

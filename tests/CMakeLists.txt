@@ -361,7 +361,7 @@ endif()
 # OpenMPI refuses root, as CI runs, unless told).
 if(QUICKSAND_USES_MPI)
   add_executable(test_mpi_domain mpi/domain_test.cpp)
-  target_link_libraries(test_mpi_domain PRIVATE quicksand_test_support quicksand_mpi GTest::gtest
+  target_link_libraries(test_mpi_domain PRIVATE quicksand_test_support quicksand_mpi quicksand_hdf5 GTest::gtest
                                                 quicksand_warnings)
   foreach(ranks 1 2 3 4)
     add_test(NAME Mpi.DomainOn${ranks}Ranks

@@ -49,7 +49,7 @@ void write_drainage(Writer& w, const PoreWaterRecord& pw) {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const SavedState& saved) {
+void write_checkpoint(const std::string& path, const SavedState& saved, const hdf5::Collective* collective) {
   hdf5::write_sealed<CheckpointError>(path, [&](Writer& w) {
     w.attribute("format", std::string("quicksand-checkpoint"));
     w.attribute("version", std::int64_t{kCheckpointVersion});
@@ -138,7 +138,7 @@ void write_checkpoint(const std::string& path, const SavedState& saved) {
       if (!pw.remesh_steps.empty()) w.ints("pore_water/remesh_steps", pw.remesh_steps);
       if (pw.hydraulic_conductivity > 0.0) write_drainage(w, pw);
     }
-  });
+  }, collective);
 }
 
 namespace {

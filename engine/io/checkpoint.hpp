@@ -11,6 +11,10 @@
 
 namespace quicksand {
 
+namespace hdf5 {
+struct Collective;
+}
+
 class CheckpointError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -20,7 +24,9 @@ class CheckpointError : public std::runtime_error {
 // 2: walls/reference_length; 3: the boundary layer; 4: digests and the stage's origin.
 inline constexpr int kCheckpointVersion = 4;
 
-void write_checkpoint(const std::string& path, const SavedState& saved);
+// With `collective` every rank of a distributed run calls it with the whole state, and they write
+// the file together (hdf5_file.hpp): the same bytes as one process writes.
+void write_checkpoint(const std::string& path, const SavedState& saved, const hdf5::Collective* collective = nullptr);
 SavedState read_checkpoint(const std::string& path);
 
 }  // namespace quicksand

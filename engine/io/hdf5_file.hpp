@@ -13,9 +13,20 @@
 #include <vector>
 
 #include "engine/io/hdf5_digest.hpp"
+#include "engine/core/comm.hpp"
 #include "engine/core/vec3.hpp"
 
 namespace quicksand::hdf5 {
+
+// A file the ranks of a distributed run write together (MPI-IO through parallel HDF5): every rank
+// makes every object alike (HDF5's metadata calls are collective) and writes an even share of each
+// dataset's rows (`Writer::dataset`), all from its copy of the whole state. Made by engine/mpi,
+// which owns the two property lists; null where one process writes the file alone.
+struct Collective {
+  hid_t access;    // file access: MPI-IO on the ranks' communicator
+  hid_t transfer;  // dataset transfer: collective
+  const Comm* ranks;
+};
 
 // Owns an HDF5 handle; every call that fails throws with the file and the object's name.
 class Handle {
@@ -52,22 +63,46 @@ struct AttributePath {
   }
 };
 
+// Dataset creation: untimed, its space allocated at creation and never filled, as parallel HDF5
+// allocates it; so one process and any number of ranks lay the file out alike, byte for byte.
+inline hid_t dataset_properties() {
+  const hid_t p = untimed(H5P_DATASET_CREATE);
+  if (p >= 0 &&
+      (H5Pset_alloc_time(p, H5D_ALLOC_TIME_EARLY) < 0 || H5Pset_fill_time(p, H5D_FILL_TIME_NEVER) < 0)) {
+    H5Pclose(p);
+    return -1;
+  }
+  return p;
+}
+
 template <class Error>
 struct Writer {
   const std::string& path;
   hid_t file;
+  hid_t transfer = H5P_DEFAULT;
+  int rank = 0, ranks = 1;  // this process writes rows [rows * rank / ranks, rows * (rank + 1) / ranks)
 
   void fail(const std::string& what) const {
     throw Error(path + ": cannot write '" + what + "'");
   }
+  // `data`: the whole dataset, row-major; this process writes its share of the rows.
   void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
     const hsize_t dims[2] = {rows, cols};
     Handle space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
-    const Handle properties(untimed(H5P_DATASET_CREATE), H5Pclose);
+    const Handle properties(dataset_properties(), H5Pclose);
     Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
                H5Dclose);
-    if (!set.ok() || (rows && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
-      fail(name);
+    if (!set.ok() || !properties.ok() || (rows && !write_share(set, space, type, data, rows, cols))) fail(name);
+  }
+  bool write_share(hid_t set, hid_t space, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
+    const hsize_t first = rows * rank / ranks, count = rows * (rank + 1) / ranks - first;
+    const hsize_t start[2] = {first, 0}, extent[2] = {count, cols};
+    Handle memory(H5Screate_simple(cols ? 2 : 1, extent, nullptr), H5Sclose);
+    const bool selected = count ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr) >= 0
+                                : H5Sselect_none(space) >= 0 && H5Sselect_none(memory) >= 0;
+    const auto* bytes =
+        static_cast<const unsigned char*>(data) + first * std::max<hsize_t>(cols, 1) * H5Tget_size(type);
+    return memory.ok() && selected && H5Dwrite(set, type, memory, space, transfer, bytes) >= 0;  // on every rank
   }
   void vec3s(const std::string& name, const std::vector<Vec3>& v) {
     dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 3);
@@ -187,30 +222,51 @@ inline void silence_hdf5() {
 
 // Writes an HDF5 file so that no reader or crash sees half of it and a later change is detected:
 // `body(writer)` fills path.partial, every object gets its digest (seal), the data reach the disk,
-// and the file is renamed to `path`. Every failure throws Error naming the file.
+// and the file is renamed to `path`. Every failure throws Error naming the file. With `collective`
+// the ranks write the file together, and the first alone reopens it to seal it and renames it
+// (the seal reads the whole file back); every rank learns whether all of it succeeded, and throws
+// if not. The file's bytes are the same either way.
 template <class Error, class Body>
-void write_sealed(const std::string& path, Body body) {
+void write_sealed(const std::string& path, Body body, const Collective* collective = nullptr) {
   silence_hdf5();
   const std::string temporary = path + ".partial";
+  const bool first = !collective || collective->ranks->rank() == 0;
+  // Whether a failure happened on any rank: none may go on to a collective call without the others.
+  const auto anywhere = [&](bool failed) { return collective ? collective->ranks->any(failed) : failed; };
+  std::string failure;
   try {
-    {
-      const Handle properties(untimed(H5P_FILE_CREATE), H5Pclose);
-      Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, properties, H5P_DEFAULT), H5Fclose);
-      if (!file.ok()) throw Error(temporary + ": cannot create the file");
-      Writer<Error> w{path, file};
-      body(w);
-      if (!seal(file)) w.fail("digest");
-      if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
-    }
-    if (!sync_to_disk(temporary)) throw Error(temporary + ": cannot write the file to the disk");
-  } catch (...) {
+    const Handle properties(untimed(H5P_FILE_CREATE), H5Pclose);
+    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, properties, collective ? collective->access : H5P_DEFAULT),
+                H5Fclose);
+    if (!file.ok()) throw Error(temporary + ": cannot create the file");
+    Writer<Error> w = collective ? Writer<Error>{path, file, collective->transfer, collective->ranks->rank(),
+                                                 collective->ranks->size()}
+                                 : Writer<Error>{path, file};
+    body(w);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+  const bool written = !anywhere(!failure.empty());  // every rank's share
+  bool renamed = false;
+  if (written && first) {
+    Handle file(H5Fopen(temporary.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    if (!file.ok() || !seal(file)) failure = path + ": cannot write 'digest'";
+    else if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) failure = path + ": cannot write 'file'";
+  }
+  if (written && first && failure.empty()) {
+    std::error_code ec;
+    if (!sync_to_disk(temporary)) failure = temporary + ": cannot write the file to the disk";
+    else std::filesystem::rename(temporary, path, ec);
+    if (ec) failure = path + ": cannot rename " + temporary + " to it: " + ec.message();
+    renamed = failure.empty();
+  }
+  if (first && !renamed) {
     std::error_code ignored;  // the half-written file goes (it may fill a disk); `path` stays as it was
     std::filesystem::remove(temporary, ignored);
-    throw;
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) throw Error(path + ": cannot rename " + temporary + " to it: " + ec.message());
+  if (anywhere(!failure.empty()))
+    throw Error(failure.empty() ? path + ": another rank could not write its share" : failure);
 }
 
 }  // namespace quicksand::hdf5

@@ -6,6 +6,7 @@
 
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/io/hdf5_file.hpp"
 
 namespace quicksand {
 
@@ -27,8 +28,8 @@ void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
 }
 
 RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-                   std::optional<SeriesResume> resume, bool writes)
-    : dir_(dir), hooks_(hooks), writes_(writes) {
+                   std::optional<SeriesResume> resume, bool writes, const hdf5::Collective* collective)
+    : dir_(dir), hooks_(hooks), writes_(writes), collective_(collective) {
   if (resume) checkpoint_step_ = resume->step;
   if (!writes) return;
   std::filesystem::create_directories(dir);
@@ -66,15 +67,17 @@ void RunFiles::snapshot(const Simulation& s, const SnapshotPiece& piece) {
 }
 
 void RunFiles::checkpoint(const SavedState& saved) {
-  if (series_failed_) return;  // a continuation from here would lack the row that failed
-  if (!writes_) {
+  // A continuation from here would lack the row that failed (on the first rank, which writes the
+  // rows: the ranks that write the checkpoint with it learn of it).
+  if (collective_ ? collective_->ranks->any(series_failed_) : series_failed_) return;
+  if (!writes_ && !collective_) {
     checkpoint_step_ = saved.step;
     return;
   }
   if (guarded("the checkpoint of step " + std::to_string(saved.step),
-              [&] { write_checkpoint(checkpoint_path().string(), saved); }))
+              [&] { write_checkpoint(checkpoint_path().string(), saved, collective_); }))
     checkpoint_step_ = saved.step;
-  guarded("series.h5", [&] { series_->save_h5(); });
+  if (writes_) guarded("series.h5", [&] { series_->save_h5(); });
 }
 
 void RunFiles::grains(const Grains& g) {

@@ -21,8 +21,9 @@ class RunFiles {
   // `resume`: a continuation of the directory's own checkpoint, whose outputs are first cut back
   // to it (SeriesWriter, StageOutputs::resume). Without `writes` (the ranks of a distributed run
   // but the first) nothing is written or touched.
+  // With `collective` every rank writes the checkpoints together (hdf5::Collective).
   RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-           std::optional<SeriesResume> resume, bool writes = true);
+           std::optional<SeriesResume> resume, bool writes = true, const hdf5::Collective* collective = nullptr);
 
   // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
   // write failed when the run stopped there), is written again.
@@ -48,6 +49,7 @@ class RunFiles {
   std::filesystem::path dir_;
   const StageOutputs& hooks_;
   bool writes_;
+  const hdf5::Collective* collective_;
   std::optional<SeriesWriter> series_;
   std::int64_t snapped_ = -1;
   std::optional<std::int64_t> checkpoint_step_;

@@ -480,7 +480,8 @@ void StageRun::restore_checkpoint() {
 // here, its snapshots after (resume_snapshots).
 void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
-                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt, writes());
+                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt, writes(),
+                 ranks_ ? options_.collective_files : nullptr);
   if (!continuation_) files_->row(sim_);
 }
 

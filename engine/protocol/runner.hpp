@@ -17,6 +17,10 @@
 
 namespace quicksand {
 
+namespace hdf5 {
+struct Collective;
+}
+
 // What of a snapshot a process writes: in a distributed run every rank its own run `grains` of the
 // whole sample's global order (one piece per rank: the writers agree through `ranks`, a
 // collective), in one process everything.
@@ -68,6 +72,9 @@ struct RunOptions {
   // The ranks of a distributed run (apps: MPI's, under mpirun): each steps its share of the sample
   // (engine/parallel/domain.hpp) and the first writes the files (each its snapshot pieces); null or one rank: one process.
   const Comm* ranks = nullptr;
+  // With ranks, where HDF5 is the parallel build (engine/mpi/mpi_files.hpp): the ranks write each
+  // checkpoint together by MPI-IO; null: the first rank writes it.
+  const hdf5::Collective* collective_files = nullptr;
 };
 
 // output_failed: a file of the run could not be written (a full disk, an unwritable folder): the

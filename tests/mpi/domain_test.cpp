@@ -12,11 +12,20 @@
 #include <string>
 #include <vector>
 
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
 #include "engine/core/measure.hpp"
+#include "engine/core/saved_state.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
 #include "engine/mpi/mpi_comm.hpp"
+#include "engine/mpi/mpi_files.hpp"
 #include "engine/parallel/domain.hpp"
 #include "engine_test_support.hpp"
 
@@ -286,6 +295,44 @@ TEST(Domain, UnevenCutsMoveAtARelist) {
     }
   }
   EXPECT_THROW(Domain(packing(), world(), {0, 7}), std::invalid_argument);
+}
+
+std::string bytes_of(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The ranks write a checkpoint together (MPI-IO, each an even share of every dataset's rows): the
+// bytes of the file one process writes of the same state, wet with drainage (every kind of
+// dataset: per grain, per spring, per cell, per part, a few rows, none), and it reads back as it.
+TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
+  const MpiFiles files(world());
+#ifndef H5_HAVE_PARALLEL
+  EXPECT_EQ(files.collective(), nullptr) << "serial HDF5: the first rank writes the checkpoints";
+#else
+  ASSERT_NE(files.collective(), nullptr);
+  Simulation one = wet_packing({.boundary_layer = false, .hydraulic_conductivity = 1e-2, .drained_walls = 1u << kZMax});
+  for (int k = 0; k < 100; ++k) one.advance();
+  const SavedState saved = capture(one, "rng state");
+  ASSERT_GT(saved.springs.size(), 1000u);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("quicksand-test-collective-" + std::to_string(world().size()));
+  if (world().rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    write_checkpoint((dir / "one.h5").string(), saved);
+  }
+  world().any(false);  // the directory made before any rank writes in it
+  write_checkpoint((dir / "ranks.h5").string(), saved, files.collective());
+  if (world().rank() != 0) return;
+  EXPECT_EQ(bytes_of(dir / "ranks.h5"), bytes_of(dir / "one.h5")) << world().size() << " ranks";
+  const SavedState back = read_checkpoint((dir / "ranks.h5").string());
+  EXPECT_TRUE(same_bits(back.grains.position, saved.grains.position));
+  EXPECT_TRUE(same_bits(back.springs, saved.springs));
+  ASSERT_TRUE(back.pore_water.has_value());
+  EXPECT_TRUE(same_bits(back.pore_water->water, saved.pore_water->water));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ranks.h5.partial"));
+#endif
 }
 
 }  // namespace

@@ -25,9 +25,10 @@ RULES = {
     "engine/io": (["engine/core/", "engine/pore/", "engine/scene/", "engine/io/"], NO_VTK_QT + NO_MPI),
     "engine/protocol": (["engine/core/", "engine/pore/", "engine/parallel/", "engine/scene/", "engine/io/", "engine/protocol/"], NO_VTK_QT + NO_MPI),
     # A distributed run: the decomposition on the engine's Comm interface (no MPI), and that
-    # interface on MPI, which nothing else in the engine includes.
+    # interface on MPI, which nothing else in the engine includes, with the MPI-IO of the files the
+    # ranks write together (io's hdf5::Collective).
     "engine/parallel": (["engine/core/", "engine/parallel/"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/", r"^toml"]),
-    "engine/mpi": (["engine/core/comm.hpp", "engine/mpi/"], NO_VTK_QT + [r"^hdf5", r"^nlohmann/", r"^toml"]),
+    "engine/mpi": (["engine/core/comm.hpp", "engine/io/hdf5_file.hpp", "engine/mpi/"], NO_VTK_QT + [r"^nlohmann/", r"^toml"]),
     "export": (["engine/", "export/"], [r"^Q[A-Z]", r"^Qt"]),
     "render": (["render/"], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
     "vtkfilters": ([], [r"^Q[A-Z]", r"^Qt", r"^CGAL/", r"^hdf5"]),
