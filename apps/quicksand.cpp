@@ -73,7 +73,8 @@ void attach_catalyst(quicksand::catalyst::CatalystPipeline& catalyst, bool triax
 #endif
 
 // The ranks mpirun started (null in one process). Only the first writes the run directory (each
-// rank its snapshot pieces) and talks; the others step their share of the sample.
+// rank its snapshot pieces and its share of each checkpoint) and talks; the others step their
+// share of the sample.
 int run_command(const RunArgs& args, const quicksand::Comm* ranks) {
   const bool first = !ranks || ranks->rank() == 0;
   std::ostream null_log(nullptr);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -39,6 +40,7 @@ class Handle {
   }
   operator hid_t() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  void release() { id_ = -1; }  // left open: a collective close that the other ranks would not join
 
  private:
   hid_t id_;
@@ -75,15 +77,31 @@ inline hid_t dataset_properties() {
   return p;
 }
 
+// A failure one rank met alone inside the ranks' collective write (out of memory between two
+// objects): the others wait for it in HDF5's next collective call, so the job must end (the run
+// loop ends it as any error one rank meets alone inside a step; the previous file stays).
+class LoneFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 template <class Error>
 struct Writer {
   const std::string& path;
   hid_t file;
   hid_t transfer = H5P_DEFAULT;
-  int rank = 0, ranks = 1;  // this process writes rows [rows * rank / ranks, rows * (rank + 1) / ranks)
+  const Comm* ranks = nullptr;  // writing together: this rank writes rows [n * rank / K, n * (rank + 1) / K)
+  bool failed_together = false;
 
   void fail(const std::string& what) const {
     throw Error(path + ": cannot write '" + what + "'");
+  }
+  // Each object's success, agreed on ranks: every rank fails at the same object, so that none
+  // waits in a collective call for another.
+  void done(bool ok, const std::string& what) {
+    if (ranks ? !ranks->any(!ok) : ok) return;
+    failed_together = true;
+    fail(what);
   }
   // `data`: the whole dataset, row-major; this process writes its share of the rows.
   void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
@@ -92,10 +110,11 @@ struct Writer {
     const Handle properties(dataset_properties(), H5Pclose);
     Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
                H5Dclose);
-    if (!set.ok() || !properties.ok() || (rows && !write_share(set, space, type, data, rows, cols))) fail(name);
+    done(set.ok() && properties.ok() && (rows == 0 || write_share(set, space, type, data, rows, cols)), name);
   }
   bool write_share(hid_t set, hid_t space, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
-    const hsize_t first = rows * rank / ranks, count = rows * (rank + 1) / ranks - first;
+    const hsize_t rank = ranks ? ranks->rank() : 0, size = ranks ? ranks->size() : 1;
+    const hsize_t first = rows * rank / size, count = rows * (rank + 1) / size - first;
     const hsize_t start[2] = {first, 0}, extent[2] = {count, cols};
     Handle memory(H5Screate_simple(cols ? 2 : 1, extent, nullptr), H5Sclose);
     const bool selected = count ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr) >= 0
@@ -116,7 +135,7 @@ struct Writer {
   void group(const std::string& name) {
     const Handle properties(untimed(H5P_GROUP_CREATE), H5Pclose);
     Handle g(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, properties, H5P_DEFAULT), H5Gclose);
-    if (!g.ok()) fail(name);
+    done(g.ok(), name);
   }
   void attribute(const std::string& name, double v) { scalar_attribute(name, H5T_NATIVE_DOUBLE, &v); }
   void attribute(const std::string& name, std::int64_t v) { scalar_attribute(name, H5T_NATIVE_INT64, &v); }
@@ -131,7 +150,7 @@ struct Writer {
     Handle a(H5Acreate_by_name(file, at.object.c_str(), at.attribute.c_str(), type, space,
                                H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
              H5Aclose);
-    if (!a.ok() || H5Awrite(a, type, v) < 0) fail(name);
+    done(a.ok() && H5Awrite(a, type, v) >= 0, name);
   }
 };
 
@@ -223,9 +242,10 @@ inline void silence_hdf5() {
 // Writes an HDF5 file so that no reader or crash sees half of it and a later change is detected:
 // `body(writer)` fills path.partial, every object gets its digest (seal), the data reach the disk,
 // and the file is renamed to `path`. Every failure throws Error naming the file. With `collective`
-// the ranks write the file together, and the first alone reopens it to seal it and renames it
-// (the seal reads the whole file back); every rank learns whether all of it succeeded, and throws
-// if not. The file's bytes are the same either way.
+// the ranks write the file together (each object's success agreed: Writer::done), and the first
+// alone reopens it to seal it and renames it (the seal reads the whole file back); every rank
+// learns whether all of it succeeded, and throws if not. The file's bytes are the same either
+// way. A failure one rank meets alone between two objects throws LoneFailure there.
 template <class Error, class Body>
 void write_sealed(const std::string& path, Body body, const Collective* collective = nullptr) {
   silence_hdf5();
@@ -238,26 +258,37 @@ void write_sealed(const std::string& path, Body body, const Collective* collecti
     const Handle properties(untimed(H5P_FILE_CREATE), H5Pclose);
     Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, properties, collective ? collective->access : H5P_DEFAULT),
                 H5Fclose);
-    if (!file.ok()) throw Error(temporary + ": cannot create the file");
-    Writer<Error> w = collective ? Writer<Error>{path, file, collective->transfer, collective->ranks->rank(),
-                                                 collective->ranks->size()}
-                                 : Writer<Error>{path, file};
-    body(w);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("file");
+    if (anywhere(!file.ok())) {
+      if (collective) file.release();  // a rank whose create failed would not join its close
+      throw Error(temporary + ": cannot create the file");
+    }
+    Writer<Error> w{path, file, collective ? collective->transfer : H5P_DEFAULT,
+                    collective ? collective->ranks : nullptr};
+    try {
+      body(w);
+      w.done(H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0, "file");
+    } catch (const std::exception& e) {
+      if (!collective || w.failed_together) throw;
+      file.release();
+      throw LoneFailure(path + ": " + e.what() + " (met by this rank alone, inside the ranks' collective write)");
+    }
+  } catch (const LoneFailure&) {
+    throw;
   } catch (const std::exception& e) {
     failure = e.what();
   }
-  const bool written = !anywhere(!failure.empty());  // every rank's share
   bool renamed = false;
-  if (written && first) {
-    Handle file(H5Fopen(temporary.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    if (!file.ok() || !seal(file)) failure = path + ": cannot write 'digest'";
-    else if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) failure = path + ": cannot write 'file'";
-  }
-  if (written && first && failure.empty()) {
+  if (failure.empty() && first) {
+    try {
+      Handle file(H5Fopen(temporary.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+      if (!file.ok() || !seal(file)) failure = path + ": cannot write 'digest'";
+      else if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) failure = path + ": cannot write 'file'";
+    } catch (const std::exception& e) {  // out of memory reading the file back
+      failure = path + ": cannot write 'digest' (" + e.what() + ")";
+    }
     std::error_code ec;
-    if (!sync_to_disk(temporary)) failure = temporary + ": cannot write the file to the disk";
-    else std::filesystem::rename(temporary, path, ec);
+    if (failure.empty() && !sync_to_disk(temporary)) failure = temporary + ": cannot write the file to the disk";
+    if (failure.empty()) std::filesystem::rename(temporary, path, ec);
     if (ec) failure = path + ": cannot rename " + temporary + " to it: " + ec.message();
     renamed = failure.empty();
   }
@@ -266,7 +297,7 @@ void write_sealed(const std::string& path, Body body, const Collective* collecti
     std::filesystem::remove(temporary, ignored);
   }
   if (anywhere(!failure.empty()))
-    throw Error(failure.empty() ? path + ": another rank could not write its share" : failure);
+    throw Error(failure.empty() ? path + ": the first rank could not seal or rename it" : failure);
 }
 
 }  // namespace quicksand::hdf5

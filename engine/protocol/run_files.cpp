@@ -41,6 +41,8 @@ bool RunFiles::guarded(const std::string& what, Write write) {
   try {
     write();
     return true;
+  } catch (const hdf5::LoneFailure&) {
+    throw;  // not a file that could not be written: the ranks' collective write is out of step
   } catch (const std::exception& e) {
     if (failure_.empty()) failure_ = what + " could not be written (" + e.what() + ")";
     return false;

@@ -20,8 +20,8 @@ class RunFiles {
  public:
   // `resume`: a continuation of the directory's own checkpoint, whose outputs are first cut back
   // to it (SeriesWriter, StageOutputs::resume). Without `writes` (the ranks of a distributed run
-  // but the first) nothing is written or touched.
-  // With `collective` every rank writes the checkpoints together (hdf5::Collective).
+  // but the first) nothing is written or touched but, with `collective`, the checkpoints, which
+  // every rank writes together (hdf5::Collective).
   RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
            std::optional<SeriesResume> resume, bool writes = true, const hdf5::Collective* collective = nullptr);
 

@@ -279,7 +279,7 @@ class StageRun {
     last_good_ = state_of(stepped());
     if (domain_) good_owned_ = domain_->owned();
   }
-  bool output_failed();  // on any rank (only the first writes)
+  bool output_failed();  // on any rank (the first writes all but snapshot pieces and checkpoint shares)
   bool writes() const { return !ranks_ || ranks_->rank() == 0; }
   // The snapshot's share this rank writes: its own grains (the cuts of the last relist).
   SnapshotPiece piece() const {

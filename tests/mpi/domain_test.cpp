@@ -21,6 +21,7 @@
 #include "engine/core/measure.hpp"
 #include "engine/core/saved_state.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/io/hdf5_file.hpp"
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/core/stability.hpp"
@@ -332,6 +333,40 @@ TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
   ASSERT_TRUE(back.pore_water.has_value());
   EXPECT_TRUE(same_bits(back.pore_water->water, saved.pore_water->water));
   EXPECT_FALSE(std::filesystem::exists(dir / "ranks.h5.partial"));
+#endif
+}
+
+// One rank's object that fails is every rank's: all throw at it (none waits in a collective call
+// for the others), the half-written file goes, and the checkpoint it would have replaced stays.
+TEST(CollectiveCheckpoint, AFailureOnOneRankIsEveryRanks) {
+#ifdef H5_HAVE_PARALLEL
+  const MpiFiles files(world());
+  Simulation one = packing(600);
+  const SavedState saved = capture(one, "rng state");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("quicksand-test-collective-failure-" + std::to_string(world().size()));
+  if (world().rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  world().any(false);
+  const std::string path = (dir / "checkpoint.h5").string();
+  write_checkpoint(path, saved, files.collective());
+  const std::string before = world().rank() == 0 ? bytes_of(path) : "";
+  const bool last = world().rank() == world().size() - 1;
+  try {
+    hdf5::write_sealed<CheckpointError>(path, [&](hdf5::Writer<CheckpointError>& w) {
+      w.doubles("walls", {1.0, 2.0, 3.0});
+      w.done(!last, "grains/id");  // the last rank's write of it failed
+      ADD_FAILURE() << "rank " << world().rank() << " went on past the failed object";
+    }, files.collective());
+    ADD_FAILURE() << "rank " << world().rank() << ": no error";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write 'grains/id'"), std::string::npos) << e.what();
+  }
+  if (world().rank() != 0) return;
+  EXPECT_EQ(bytes_of(path), before);
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 #endif
 }
 

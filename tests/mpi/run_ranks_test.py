@@ -136,7 +136,7 @@ FULL_DISK = ('import os, resource, signal, sys; kb = int(sys.argv[1]) * 1024; '
 
 
 def full_disk_on_the_first_rank(quicksand, mpiexec, work):
-    """The first rank, which alone writes the run's files, meets a full disk at series.csv (120 kB,
+    """The first rank, which alone writes the series, meets a full disk at series.csv (120 kB,
     after the checkpoint of step 400 of tests/data/full_disk.toml): both ranks stop after that step,
     exit 5, the message naming the file and the checkpoint; continued on 2 ranks with room again,
     the one-process files. (60 grains: the second rank owns none.)"""
