@@ -376,7 +376,8 @@ if(QUICKSAND_USES_MPI)
   # `mpiexec -n K quicksand run` against one process: the files byte for byte, a signal to one
   # rank, a continuation on other ranks, a pore mesh rebuilt on ranks.
   add_test(NAME Mpi.RunOnRanks COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_ranks_test.py
-    $<TARGET_FILE:quicksand> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs)
+    $<TARGET_FILE:quicksand> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs
+    $<$<NOT:$<BOOL:${QUICKSAND_USES_VTK}>>:--no-snapshots>)
   set_tests_properties(Mpi.RunOnRanks PROPERTIES PROCESSORS 2 FIXTURES_SETUP rank_runs
     PASS_REGULAR_EXPRESSION "run_ranks_test: passed" FAIL_REGULAR_EXPRESSION "FAIL")
   if(QUICKSAND_WITH_PARAVIEW)

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """`mpiexec -n K quicksand run` against one process (docs/architecture.md, "Ranks").
 
-usage: run_ranks_test.py QUICKSAND MPIEXEC WORKDIR
+usage: run_ranks_test.py QUICKSAND MPIEXEC WORKDIR [--no-snapshots]
+
+--no-snapshots: a build without VTK writes no snapshots, so neither the snapshot pieces nor the
+blow-up's snapshots are compared (every other case still runs).
 
 A dry scene (tests/data/ranks_compress.toml) run by one process, then on 1, 2, 3 and 4 ranks:
 series.csv and grains.csv byte for byte the same, run.json naming the ranks; a dry triaxial run
@@ -173,7 +176,7 @@ def wet_shears(quicksand, mpiexec, work, scene, name, min_rows):
     return compressed
 
 
-def wet_runs(quicksand, mpiexec, work):
+def wet_runs(quicksand, mpiexec, work, snapshots):
     """The wet shears of tests/data/ranks_wet_triaxial.toml and of the quick loose scene on 1-4
     ranks; a draining shear of the first on 2 ranks, stopped by a signal and continued on 3."""
     wet_shears(quicksand, mpiexec, work, os.path.join(REPO, 'scenes', 'quick', 'loose.toml'), 'loose', 50)
@@ -194,7 +197,8 @@ def wet_runs(quicksand, mpiexec, work):
     out = os.path.join(work, 'draining_continued')
     stopped_and_continued(quicksand, mpiexec, [draining, '--from', compressed], drained_one, out, 'the draining shear')
     remeshing(quicksand, mpiexec, work, wet, compressed)
-    snapshot_pieces(quicksand, mpiexec, work, wet, compressed)
+    if snapshots:
+        snapshot_pieces(quicksand, mpiexec, work, wet, compressed)
 
 
 def snapshot_pieces(quicksand, mpiexec, work, wet, compressed):
@@ -265,7 +269,7 @@ def remeshing(quicksand, mpiexec, work, wet, compressed):
     stopped_and_continued(quicksand, mpiexec, [scene, '--from', compressed], one, out, 'the remeshing shear')
 
 
-def blow_up(quicksand, mpiexec, work):
+def blow_up(quicksand, mpiexec, work, snapshots):
     """A step too long for the packing (tests/data/blow_up.toml at dt = 1.2 us, a check every 3
     steps): the energy guard stops it at step 18 with the last good state of step 15, which each
     rank kept its share of; on 2 and 3 ranks the same files (that state's checkpoint, grains and
@@ -285,12 +289,13 @@ def blow_up(quicksand, mpiexec, work):
         same_files(one, out, f'the blow-up on {ranks} ranks')
         if (done.stderr + done.stdout).count('the run blew up at step 18') != 1:
             fail(f'the blow-up on {ranks} ranks: expected "the run blew up at step 18" once, got\n{done.stderr}')
-        if sorted(os.listdir(os.path.join(out, 'snapshots'))) != sorted(os.listdir(os.path.join(one, 'snapshots'))):
+        if snapshots and sorted(os.listdir(os.path.join(out, 'snapshots'))) != sorted(os.listdir(os.path.join(one, 'snapshots'))):
             fail(f'the blow-up on {ranks} ranks: its snapshots differ from the one-process run\'s')
 
 
 def main():
     quicksand, mpiexec, work = sys.argv[1:4]
+    snapshots = '--no-snapshots' not in sys.argv[4:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     one = os.path.join(work, 'one')
@@ -322,8 +327,8 @@ def main():
     out_of_memory_on_one_rank(quicksand, mpiexec, work, one)
     full_disk_on_the_first_rank(quicksand, mpiexec, work)
 
-    wet_runs(quicksand, mpiexec, work)
-    blow_up(quicksand, mpiexec, work)
+    wet_runs(quicksand, mpiexec, work, snapshots)
+    blow_up(quicksand, mpiexec, work, snapshots)
 
     print('run_ranks_test: ' + ('passed' if not FAILURES else f'{len(FAILURES)} failed'))
     return 1 if FAILURES else 0
