@@ -66,18 +66,35 @@ def same_files(reference, other, what):
             fail(f'{what}: {name} differs from the one-process run')
 
 
+def started_until_checkpoint(cmd, out):
+    """cmd started (in a session of its own: a hung job's ranks go with it), once it has written
+    out/checkpoint.h5 (or ended, or 300 s passed)."""
+    job = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env(),
+                           start_new_session=True)
+    deadline = time.time() + 300
+    while not os.path.exists(os.path.join(out, 'checkpoint.h5')) and job.poll() is None and time.time() < deadline:
+        time.sleep(0.005)
+    return job
+
+
+def second_rank(job):
+    """The pid of rank 1 of the job mpiexec started, or None once it has ended."""
+    for pid in subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split():
+        try:
+            if b'OMPI_COMM_WORLD_RANK=1\0' in read(f'/proc/{pid}/environ'):
+                return int(pid)
+        except OSError:  # it ended meanwhile
+            pass
+    return None
+
+
 def interrupt_one_rank(cmd, out):
     """Runs cmd (2 ranks) and, once it has written a checkpoint, signals one of its ranks: stopped
     first, so the run cannot end before the signal lands, then SIGINT and continued. Both ranks
     must stop at one step with exit 130."""
-    job = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env())
-    checkpoint = os.path.join(out, 'checkpoint.h5')
-    deadline = time.time() + 300
-    while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
-        time.sleep(0.005)
-    ranks_of_job = subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True, text=True).stdout.split()
-    if job.poll() is None and ranks_of_job:
-        rank = int(ranks_of_job[-1])
+    job = started_until_checkpoint(cmd, out)
+    rank = second_rank(job)
+    if job.poll() is None and rank:
         os.kill(rank, signal.SIGSTOP)
         os.kill(rank, signal.SIGINT)
         os.kill(rank, signal.SIGCONT)
@@ -101,16 +118,9 @@ def out_of_memory_on_one_rank(quicksand, mpiexec, work, one):
     that checkpoint on 3 ranks, the one-process files."""
     out = os.path.join(work, 'out_of_memory')
     cmd = command(quicksand, mpiexec, 2, SCENE, '-o', out)
-    job = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env(),
-                           start_new_session=True)  # a hung job's ranks go with it
     checkpoint = os.path.join(out, 'checkpoint.h5')
-    deadline = time.time() + 300
-    while not os.path.exists(checkpoint) and job.poll() is None and time.time() < deadline:
-        time.sleep(0.005)
-    # The second rank: the first one's failures in its writes are a full disk's (exit 5, below).
-    rank = next((int(pid) for pid in subprocess.run(['pgrep', '-P', str(job.pid)], capture_output=True,
-                                                    text=True).stdout.split()
-                 if b'OMPI_COMM_WORLD_RANK=1\0' in read(f'/proc/{pid}/environ')), None)
+    job = started_until_checkpoint(cmd, out)
+    rank = second_rank(job)  # not the first: its failures in its writes are a full disk's (exit 5, below)
     if job.poll() is None and rank:
         with open(f'/proc/{rank}/status') as f:
             size = next(int(line.split()[1]) * 1024 for line in f if line.startswith('VmSize:'))
