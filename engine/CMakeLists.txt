@@ -27,6 +27,7 @@ add_library(quicksand_engine STATIC
   io/checkpoint.cpp
   io/series.cpp
   io/run_record.cpp
+  io/memory_reserve.cpp
   protocol/equilibrium.cpp
   protocol/run.cpp
   protocol/run_files.cpp

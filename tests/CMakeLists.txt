@@ -37,6 +37,7 @@ endif()
 quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_scene_keys engine/scene_keys_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
+quicksand_test(test_memory_reserve engine/memory_reserve_test.cpp)
 quicksand_test(test_checkpoint_integrity engine/checkpoint_integrity_test.cpp)
 target_link_libraries(test_checkpoint_integrity PRIVATE quicksand_hdf5)  # edits a checkpoint
 quicksand_test(test_snapshot_hook engine/snapshot_hook_test.cpp)
@@ -250,6 +251,11 @@ add_test(NAME reliability.full_disk
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/full_disk_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data
           ${CMAKE_CURRENT_BINARY_DIR}/reliability/full_disk $<$<NOT:$<BOOL:${QUICKSAND_USES_VTK}>>:--no-snapshots>)
+# Memory that runs out under an address-space limit mid-run: exit 1 naming the checkpoint, nothing
+# half-written, the continuation the uninterrupted run's files.
+add_test(NAME reliability.out_of_memory
+  COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/out_of_memory_test.py
+          $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/reliability/out_of_memory)
 # 60 s of seeded mutations of the shipped scenes (edge values, cut lines, junk bytes) through
 # `quicksand check`: exit 0 or 2 naming the file, never a signal or a hang (60 s each).
 add_test(NAME reliability.scene_fuzz
@@ -261,7 +267,7 @@ add_test(NAME reliability.scene_fuzz
 add_test(NAME reliability.key_limits
   COMMAND ${QUICKSAND_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/key_limits_test.py
           $<TARGET_FILE:quicksand> ${CMAKE_CURRENT_BINARY_DIR}/reliability/key_limits)
-set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.one_writer reliability.memory_flat reliability.full_disk reliability.scene_fuzz reliability.key_limits PROPERTIES
+set_tests_properties(reliability.kill_restart reliability.kill_triaxial reliability.one_writer reliability.memory_flat reliability.full_disk reliability.out_of_memory reliability.scene_fuzz reliability.key_limits PROPERTIES
   PASS_REGULAR_EXPRESSION "\nPASS\n" FAIL_REGULAR_EXPRESSION "FAIL" TIMEOUT 900)
 
 # `quicksand study speed-accuracy` end to end on a 300-grain sample (tests/study/study_test.py):

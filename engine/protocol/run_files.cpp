@@ -2,13 +2,31 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <new>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/hdf5_file.hpp"
 
 namespace quicksand {
+namespace {
+
+std::string megabytes(std::size_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20); }
+
+MemoryReserve held_room(std::size_t bytes) {
+  try {
+    return MemoryReserve(bytes);
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error("cannot keep " + megabytes(bytes) + " MB of address space free for writing the run's "
+                             "files (the room its checkpoints and snapshots need once memory runs out): its "
+                             "address space is limited (ulimit -v) to about what the run holds already");
+  }
+}
+
+}  // namespace
 
 void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
   std::vector<std::size_t> by_id(g.size());
@@ -27,13 +45,20 @@ void write_grains_csv(const std::filesystem::path& path, const Grains& g) {
   });
 }
 
-RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-                   std::optional<SeriesResume> resume, bool writes, const hdf5::Collective* collective)
-    : dir_(dir), hooks_(hooks), writes_(writes), collective_(collective) {
+RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks, std::optional<SeriesResume> resume,
+                   std::size_t room, bool writes, const hdf5::Collective* collective)
+    : dir_(dir), hooks_(hooks), writes_(writes), collective_(collective), room_(held_room(room)) {
   if (resume) checkpoint_step_ = resume->step;
   if (!writes) return;
   std::filesystem::create_directories(dir);
   series_.emplace(dir, resume);  // throws before the run starts: nothing is computed yet
+}
+
+void RunFiles::take_room_back() {
+  if (!room_.take_back())
+    throw MemoryShort("out of memory: the " + megabytes(room_.bytes()) + " MB of address space the run keeps for "
+                      "writing its files were not free again after its outputs (its address space is "
+                      "limited: ulimit -v)");
 }
 
 template <class Write>

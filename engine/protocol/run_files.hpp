@@ -2,28 +2,46 @@
 // caller's hook), the checkpoints with series.h5, and grains.csv. A write that fails (a full
 // disk, an unwritable folder) is recorded instead of thrown: the run stops after the step with
 // what can still be written, a checkpoint that fails leaves the previous one valid, and the
-// outcome names the file (RunOutcome::output_failed, exit 5).
+// outcome names the file (RunOutcome::output_failed, exit 5). It keeps room in the address space
+// for its writes (MemoryReserve), given to them while they run.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
+#include "engine/io/memory_reserve.hpp"
 #include "engine/protocol/runner.hpp"
 #include "engine/io/series.hpp"
 #include "engine/core/saved_state.hpp"
 
 namespace quicksand {
 
+// The room kept for the files could not be taken back after a step's outputs, all of which were
+// written: the next ones might not be (the run stops there, its state whole).
+class MemoryShort : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class RunFiles {
  public:
   // `resume`: a continuation of the directory's own checkpoint, whose outputs are first cut back
   // to it (SeriesWriter, StageOutputs::resume). Without `writes` (the ranks of a distributed run
   // but the first) nothing is written or touched but, with `collective`, the checkpoints, which
-  // every rank writes together (hdf5::Collective).
-  RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks,
-           std::optional<SeriesResume> resume, bool writes = true, const hdf5::Collective* collective = nullptr);
+  // every rank writes together (hdf5::Collective). `room`: the bytes of address space kept for
+  // the writes (std::bad_alloc when there are not that many).
+  RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks, std::optional<SeriesResume> resume,
+           std::size_t room, bool writes = true, const hdf5::Collective* collective = nullptr);
+
+  // Around a step's outputs (and whatever gathers their state): the room is theirs between the two;
+  // take_room_back throws MemoryShort when it is no longer there. After release_room alone (the
+  // run's last outputs) it stays theirs.
+  void release_room() { room_.release(); }
+  void take_room_back();
+  std::size_t room_bytes() const { return room_.bytes(); }
 
   // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
   // write failed when the run stopped there), is written again.
@@ -50,6 +68,7 @@ class RunFiles {
   const StageOutputs& hooks_;
   bool writes_;
   const hdf5::Collective* collective_;
+  MemoryReserve room_;
   std::optional<SeriesWriter> series_;
   std::int64_t snapped_ = -1;
   std::optional<std::int64_t> checkpoint_step_;

@@ -220,6 +220,14 @@ void report_output_failure(const RunFiles& files, std::int64_t step, RunResult& 
                    resume_text(files, "no checkpoint could be written");
 }
 
+// The address space a run keeps for its outputs (RunFiles' room): measured (an address-space limit
+// cut to the run's size after its first checkpoint) at 8-16 MB for the snapshot and checkpoint of
+// 14000 dry grains, 32-40 MB with the pore water's 85909 cells; twice that, from the whole sample.
+std::size_t output_room(const Simulation& s) {
+  const PoreWaterTerm* water = find_pore_water(s);
+  return (std::size_t{8} << 20) + 2048 * s.grains.size() + (water ? 512 * water->constraint().n_cells() : 0);
+}
+
 std::string error_text(const std::exception& e) {
   return dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory (") + e.what() + ")" : e.what();
 }
@@ -323,6 +331,7 @@ class StageRun {
   // `remedy` ends the message: what to change (by default, the step).
   void blow_up(const std::string& why, const std::string& remedy = "lower run.dt or run.dt_safety");
   void fail_inside_step(const std::exception& e);
+  void short_of_memory(const MemoryShort& e);
 
   const Scene& scene_;
   const RunOptions& options_;
@@ -347,6 +356,7 @@ class StageRun {
   std::optional<RunFiles> files_;
   std::optional<InversionWatch> inversions_;  // the first inverted pore cell, reported once (no remeshing)
   SavedState last_good_;
+  bool ends_with_good_ = false;  // a blow-up or an error inside a step: the files end with last_good_
   GrainRange good_owned_;  // a distributed run's: the own grains of last_good_.grains
   RunResult result_;
   bool warned_ = false;
@@ -480,8 +490,8 @@ void StageRun::restore_checkpoint() {
 // here, its snapshots after (resume_snapshots).
 void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
-                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt, writes(),
-                 ranks_ ? options_.collective_files : nullptr);
+                 continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt,
+                 output_room(sim_), writes(), ranks_ ? options_.collective_files : nullptr);
   if (!continuation_) files_->row(sim_);
 }
 
@@ -495,6 +505,8 @@ RunResult StageRun::run() {
     try {
       while (sim_.step - start() < scene_.steps && step()) {
       }
+    } catch (const MemoryShort& e) {
+      short_of_memory(e);
     } catch (const std::exception& e) {
       fail_inside_step(e);
     }
@@ -549,6 +561,7 @@ bool StageRun::ended_at_checkpoint() {
 
 void StageRun::blow_up(const std::string& why, const std::string& remedy) {
   result_.outcome = RunOutcome::blew_up;
+  ends_with_good_ = true;
   result_.message = "the run blew up at step " + std::to_string(sim_.step) + ": " + why +
                     ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
                     files_->checkpoint_path().string() + "; " + remedy;
@@ -565,13 +578,25 @@ void StageRun::fail_inside_step(const std::exception& e) {
   if (ranks_)
     throw RankFailure(what + "; the job stops on every rank: " +
                       resume_text(*files_, "no checkpoint was written yet"));
+  files_->release_room();  // the run ends: its last outputs, and the restore below, may use it
   result_.outcome = RunOutcome::error;
+  ends_with_good_ = true;
   result_.message = what + ". The last good state (step " + std::to_string(last_good_.step) + ") is in " +
                     files_->checkpoint_path().string() + "; resume with --restart from it";
   // The state the error left may be half stepped (a list resized, its pairs not): it goes, with its
   // memory, and the last good state takes its place for run.json and the files finish() writes.
   sim_ = Simulation{};
   restore_with_pore_water(sim_, last_good_);
+}
+
+// Its state is whole and its outputs of the step written: one process stops there, its state the
+// good one to end with; a rank cannot stop alone (the others would wait for it), so the job ends.
+void StageRun::short_of_memory(const MemoryShort& e) {
+  if (ranks_)
+    throw RankFailure(std::string(e.what()) + " on rank " + std::to_string(ranks_->rank()) + " of " +
+                      std::to_string(ranks_->size()) + " at step " + std::to_string(sim_.step) +
+                      "; the job stops on every rank: " + resume_text(*files_, "no checkpoint was written yet"));
+  stop_resumably(RunOutcome::error, std::string(e.what()) + "; the run stopped");
 }
 
 bool StageRun::overlaps_allowed(const StepReport& rep) {
@@ -710,12 +735,16 @@ bool StageRun::reached_strain(std::int64_t k, double eps_z) {
 // continues from an earlier checkpoint and writes them again (the continuation keeps only what
 // lies at or before its checkpoint).
 void StageRun::write_due_outputs(std::int64_t k) {
+  const bool checkpoint = scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0;
+  if (!series_due() && !snapshot_due(sim_.step) && !checkpoint) return;
+  files_->release_room();
   if (series_due()) files_->row(whole());
   if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
-  if (scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0) {
+  if (checkpoint) {
     whole();
     files_->checkpoint(checkpoint_state());
   }
+  files_->take_room_back();
 }
 
 // The stage stops after this step with the row of the step it stopped at; finish() writes the
@@ -762,13 +791,14 @@ void StageRun::report_progress(double eps_z) {
 // The final checkpoint, grains.csv and snapshot: of the state it stopped at, or after a blow-up or
 // an error of the last good state (restored with its own pore water to be looked at).
 void StageRun::finish() {
+  files_->release_room();
   whole();
   result_.steps = sim_.step - start();
   result_.seconds = std::chrono::duration<double>(Clock::now() - started_).count();
   if (result_.outcome == RunOutcome::completed)
     result_.message = "completed " + std::to_string(result_.steps) + " steps" +
                       (scene_.until.is(StopCondition::Kind::equilibrium) ? ", " + rest_report(sim_, scene_) : "");
-  if (!fell_back(result_.outcome)) {
+  if (!ends_with_good_) {
     files_->checkpoint(checkpoint_state());
     files_->grains(sim_.grains);
     files_->snapshot(sim_, piece());
@@ -793,6 +823,7 @@ void StageRun::write_run_json() {
   info["outcome"] = {{"status", to_string(result_.outcome)}, {"message", result_.message},
                      {"steps", result_.steps}, {"final_step", sim_.step}, {"time", sim_.time},
                      {"restart", options_.restart ? options_.restart->string() : ""}};
+  info["output"]["room_bytes"] = files_->room_bytes();  // the address space kept for writing the files
   info["final"] = final_measures(sim_);
   if (cycles_) info["cyclic"] = cycles_->describe(sim_);
   if (!pore_.info.is_null()) info["pore_water"] = pore_.info;
