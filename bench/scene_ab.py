@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Time two scenes side by side with one quicksand binary: a model option against its baseline.
+"""Time two scenes side by side with one quicksand binary: a model option against its baseline
+(or one scene with two binaries: a change against its baseline, --quicksand-b).
 
 Both scenes shear the same compressed sample (`--from RUN`), alternating round by round (the order
 swaps each round) so that machine noise hits both alike. Prints, per scene, the median wall seconds
@@ -7,6 +8,10 @@ of the shear stage (run.json's timing), its steps and dt, and the ratio of the m
 below 1 B is faster) with the ratio of the fastest runs (see ab_compare.py for why both).
 
   bench/scene_ab.py QUICKSAND SCENE_A SCENE_B --from RUN [--rounds 3] [--threads 1] [--work DIR]
+                    [--quicksand-b QUICKSAND_B] [--ranks K]
+
+--quicksand-b: B runs with this binary (SCENE_B may then be SCENE_A); --ranks K: each run on K MPI
+ranks (`mpiexec -n K --oversubscribe`), --threads a rank.
 
 e.g. the wall cells in parts (the default) against wall_cells = "layer" on the quick loose sample:
   bench/scene_ab.py build/apps/quicksand scenes/quick/loose.toml LAYER.toml --from runs/loose
@@ -20,9 +25,10 @@ import sys
 import tempfile
 
 
-def run_once(args, scene, out):
-    command = [args.quicksand, "-j", str(args.threads), "run", scene, "-o", out, "--from", args.sample,
-               "--overwrite"]
+def run_once(args, quicksand, scene, out):
+    command = [quicksand, "-j", str(args.threads), "run", scene, "-o", out, "--from", args.sample, "--overwrite"]
+    if args.ranks > 1:
+        command = ["mpiexec", "-n", str(args.ranks), "--oversubscribe"] + command
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit(f"scene_ab: {' '.join(command)} exited {done.returncode}:\n{done.stderr[-2000:]}")
@@ -40,6 +46,8 @@ def main():
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--work", default=None, help="folder for the runs (default: a temporary one)")
+    parser.add_argument("--quicksand-b", default=None, help="the binary B runs with (default: QUICKSAND)")
+    parser.add_argument("--ranks", type=int, default=1, help="MPI ranks a run")
     args = parser.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="quicksand-scene-ab-")
     runs = {"A": [], "B": []}
@@ -48,7 +56,8 @@ def main():
         order = ["A", "B"] if r % 2 == 0 else ["B", "A"]
         for which in order:
             scene = args.scene_a if which == "A" else args.scene_b
-            seconds, steps, dt = run_once(args, scene, os.path.join(work, which))
+            binary = args.quicksand_b if which == "B" and args.quicksand_b else args.quicksand
+            seconds, steps, dt = run_once(args, binary, scene, os.path.join(work, which))
             runs[which].append(seconds)
             info[which] = (steps, dt)
             print(f"round {r + 1} {which}: {seconds:.2f} s ({steps} steps, dt {dt:.4e} s)", flush=True)

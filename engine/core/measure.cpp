@@ -20,24 +20,36 @@ struct Sum3 {
   }
 };
 
+// A 3x3 sum element by element (as Eigen's += adds), trivially copyable: its blocks travel
+// between ranks as bytes, so a rank's share sums the whole sample's tensor.
 struct Tensor {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  std::array<double, 9> m{};  // row by row
   Tensor& operator+=(const Tensor& o) {
-    m += o.m;
+    for (std::size_t k = 0; k < m.size(); ++k) m[k] += o.m[k];
     return *this;
+  }
+  Tensor& operator-=(const Tensor& o) {
+    for (std::size_t k = 0; k < m.size(); ++k) m[k] -= o.m[k];
+    return *this;
+  }
+  Eigen::Matrix3d matrix() const {
+    Eigen::Matrix3d out;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out(r, c) = m[static_cast<std::size_t>(3 * r + c)];
+    return out;
   }
 };
 
-Eigen::Matrix3d outer(const Vec3& a, const Vec3& b) {
-  Eigen::Matrix3d m;
+Tensor outer(const Vec3& a, const Vec3& b) {
+  Tensor t;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = a[r] * b[c];
-  return m;
+    for (int c = 0; c < 3; ++c) t.m[static_cast<std::size_t>(3 * r + c)] = a[r] * b[c];
+  return t;
 }
 
 // Sums term(i) over the sample's grains: a distributed run's share sums its own and gathers the
 // ranks' blocks (the whole sample's sum, to the bit, on every rank), for the sums whose blocks
-// travel as bytes; the others (tensors) are measured on the whole sample only.
+// travel as bytes; the others (the windows' 27 Eigen tensors) are measured on the whole sample only.
 template <class T, class Term>
 T grain_sum(const Simulation& s, Term&& term) {
   if constexpr (std::is_trivially_copyable_v<T>) {
@@ -115,18 +127,18 @@ Vec3 angular_momentum(const Grains& g) {
 Eigen::Matrix3d contact_stress(const Simulation& s, bool with_walls) {
   Tensor sum = pair_sum<Tensor>(s, [&](std::size_t p) {
     const PairContact c = pair_contact(s, p);
-    return c.touching ? Tensor{outer(c.force(), c.branch)} : Tensor{};
+    return c.touching ? outer(c.force(), c.branch) : Tensor{};
   });
   if (with_walls) {
-    sum += deterministic_sum<Tensor>(s.grains.size(), s.threaded_from, [&](std::size_t i) {
+    sum += grain_sum<Tensor>(s, [&](std::size_t i) {
       Tensor t;
       for_each_wall_contact(s, i, [&](const WallContact& c) {
-        t.m += outer((s.material.kn * c.overlap) * c.normal, c.gap * c.normal);
+        t += outer((s.material.kn * c.overlap) * c.normal, c.gap * c.normal);
       });
       return t;
     });
   }
-  const Eigen::Matrix3d sigma = sum.m / s.box.volume();
+  const Eigen::Matrix3d sigma = sum.matrix() / s.box.volume();
   return 0.5 * (sigma + sigma.transpose());
 }
 
@@ -144,10 +156,9 @@ Eigen::Matrix3d contact_stress(const Simulation& s, const Region& region) {
   const Tensor sum = pair_sum<Tensor>(s, [&](std::size_t p) {
     const PairContact c = pair_contact(s, p);
     if (!c.touching) return Tensor{};
-    return region.contains(contact_point(s, p, c.branch)) ? Tensor{outer(c.force(), c.branch)}
-                                                          : Tensor{};
+    return region.contains(contact_point(s, p, c.branch)) ? outer(c.force(), c.branch) : Tensor{};
   });
-  const Eigen::Matrix3d sigma = sum.m / region.volume();
+  const Eigen::Matrix3d sigma = sum.matrix() / region.volume();
   return 0.5 * (sigma + sigma.transpose());
 }
 
@@ -159,11 +170,11 @@ Eigen::Matrix3d boundary_stress(const Simulation& s) {
         Tensor t;
         for_each_wall_contact(s, i, [&](const WallContact& c) {
           const Vec3 on_grain = -(s.material.kn * c.overlap) * c.normal;
-          t.m -= outer(s.grains.position[i] + c.gap * c.normal - centre, on_grain);
+          t -= outer(s.grains.position[i] + c.gap * c.normal - centre, on_grain);
         });
         return t;
       });
-  const Eigen::Matrix3d sigma = sum.m / s.box.volume();
+  const Eigen::Matrix3d sigma = sum.matrix() / s.box.volume();
   return 0.5 * (sigma + sigma.transpose());
 }
 
@@ -211,7 +222,7 @@ Homogeneity homogeneity(const Simulation& s) {
     const PairContact c = pair_contact(s, p);
     if (!c.touching) return t;
     const int w = window_of(contact_point(s, p, c.branch));
-    if (w >= 0) t.m[static_cast<std::size_t>(w)] = outer(c.force(), c.branch);
+    if (w >= 0) t.m[static_cast<std::size_t>(w)] = outer(c.force(), c.branch).matrix();
     return t;
   });
   // A box narrower than two largest diameters has no inner windows.

@@ -716,7 +716,7 @@ void StageRun::count_remesh(const pore::MeshReport& report, double seconds) {
 
 bool StageRun::cycles_ended() {
   if (!cycles_) return false;
-  const std::optional<CycleEnd> end = cycles_->check(whole());  // p' (a tensor sum) of the whole sample
+  const std::optional<CycleEnd> end = cycles_->check(stepped());  // p': a sum over the ranks' shares
   if (!end) return false;
   result_.outcome = end->liquefied ? RunOutcome::liquefied : RunOutcome::cycles;
   result_.message = end->message;

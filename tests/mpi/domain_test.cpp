@@ -73,6 +73,12 @@ void expect_same_state(const Simulation& one, const Domain& domain, const std::s
       << what << ": energies " << a.total() << " against " << b.total();
   EXPECT_TRUE(same_bits(skeleton_kinetic_energy(one), skeleton_kinetic_energy(local))) << what;
   EXPECT_TRUE(same_bits(unbalanced_force_ratio(one), unbalanced_force_ratio(local))) << what;
+  // A cyclic stage's p' at its checks: the stress tensor, walls included, over the shares.
+  for (const bool walls : {true, false}) {
+    const Eigen::Matrix3d sigma_one = contact_stress(one, walls), sigma_local = contact_stress(local, walls);
+    EXPECT_EQ(std::memcmp(sigma_one.data(), sigma_local.data(), sizeof(double) * 9), 0)
+        << what << ": contact stress" << (walls ? " with walls" : "") << "\n" << sigma_one << "\nagainst\n" << sigma_local;
+  }
 }
 
 // The packing of tests/data with friction, rolling resistance, random velocities and spins, the
