@@ -84,7 +84,7 @@ Bookkeeping bookkeeping(const Scene& scene, const fs::path& dir, int calls) {
     for (int k = 0; k < calls; ++k) sim.advance();
   }) / calls;
   b.series_row = seconds_of([&] {
-    for (int k = 0; k < calls; ++k) series.write(sim);
+    for (int k = 0; k < calls; ++k) series.write(measure_row(sim));
   }) / calls;
   double sink = 0.0;
   b.guard = seconds_of([&] {

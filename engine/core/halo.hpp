@@ -4,6 +4,8 @@
 // pairs exactly as there. One process has no Halo (Simulation::halo is null).
 #pragma once
 
+#include <vector>
+
 #include "engine/core/comm.hpp"
 #include "engine/core/reduce.hpp"
 
@@ -25,6 +27,9 @@ class Halo {
   // The ghosts anew (each rank's grains within reach of another's, from where they are now) and
   // the contacts listed on them, every spring kept.
   virtual void relist(Simulation& s) = 0;
+  // A collective: the ghosts' entries of `values` (one a local grain, the own ones filled) take
+  // their owners' (a measure that needs a ghost's own count, as the rattlers do).
+  virtual void fill_ghosts(std::vector<int>& values) const = 0;
 };
 
 }  // namespace quicksand

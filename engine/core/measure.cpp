@@ -298,23 +298,47 @@ MobilisedContacts mobilised_contacts(const Simulation& s) {
 
 Coordination coordination(const Simulation& s) {
   const ContactCounts n = contact_counts(s);
-  const std::size_t grains = s.grains.size();
-  Coordination c;
-  if (grains == 0) return c;
-  const std::vector<bool> rattler = rattlers(n);
-  std::size_t pairs = 0, kept = 0;
-  for (std::size_t i = 0; i < grains; ++i) {
-    c.rattlers += rattler[i];
-    pairs += n.grains[i];
+  // A rank's own grains have every contact listed; a ghost's count comes from its owner.
+  std::vector<int> total(n.grains.size());
+  for (std::size_t i = 0; i < total.size(); ++i) total[i] = n.grains[i] + n.walls[i];
+  if (s.halo) s.halo->fill_ghosts(total);
+  const auto rattler = [&](std::size_t i) { return total[i] < 2; };  // rattlers(n), a ghost's too
+  const GrainRange own = s.owned();
+  // Integer counts over the own grains, summed over the ranks: the same on any number of them.
+  struct Counts {
+    std::int64_t grains = 0, rattlers = 0, ends = 0, kept = 0;  // ends: of contacts, each twice
+  } c;
+  c.grains = static_cast<std::int64_t>(own.end - own.begin);
+  for (std::size_t i = own.begin; i < own.end; ++i) {
+    c.rattlers += rattler(i);
+    c.ends += n.grains[i];
   }
-  c.cn = static_cast<double>(pairs) / static_cast<double>(grains);  // pairs counted twice
-  for (std::size_t p = 0; p < s.contacts().listed(); ++p) {
-    const auto i = s.contacts().first()[p], j = s.contacts().second()[p];
-    if (!rattler[i] && !rattler[j] && pair_contact(s, p).touching) ++kept;
+  // Every pair once, under its first grain (own_begin), whose owner counts it.
+  const auto pairs_of = s.contacts().list().own_begin();
+  const auto second = s.contacts().second();
+  if (pairs_of.size() == total.size() + 1) {
+    for (std::size_t i = own.begin; i < own.end; ++i)
+      for (auto p = pairs_of[i]; p < pairs_of[i + 1]; ++p)
+        c.kept += !rattler(i) && !rattler(static_cast<std::size_t>(second[p])) &&
+                  pair_contact(s, static_cast<std::size_t>(p)).touching;
   }
-  const std::size_t rest = grains - c.rattlers;
-  c.cn_mech = rest ? 2.0 * static_cast<double>(kept) / static_cast<double>(rest) : 0.0;
-  return c;
+  if (const Comm* ranks = s.ranks()) {
+    Counts sum;
+    for (const Counts& r : all_gather(*ranks, std::vector<Counts>{c})) {
+      sum.grains += r.grains;
+      sum.rattlers += r.rattlers;
+      sum.ends += r.ends;
+      sum.kept += r.kept;
+    }
+    c = sum;
+  }
+  Coordination out;
+  if (c.grains == 0) return out;
+  out.rattlers = static_cast<std::size_t>(c.rattlers);
+  out.cn = static_cast<double>(c.ends) / static_cast<double>(c.grains);
+  const std::int64_t rest = c.grains - c.rattlers;
+  out.cn_mech = rest ? 2.0 * static_cast<double>(c.kept) / static_cast<double>(rest) : 0.0;
+  return out;
 }
 
 Eigen::Matrix3d wall_stress(const Box& box) {
@@ -333,7 +357,8 @@ double max_overlap_ratio(const Simulation& s) {
     const double smaller = std::min(g.radius[s.contacts().first()[p]], g.radius[s.contacts().second()[p]]);
     largest = std::max(largest, c.overlap / smaller);
   }
-  return largest;
+  // A rank lists every pair of its own grains: the largest over the ranks is the sample's.
+  return s.ranks() ? s.ranks()->max(largest) : largest;
 }
 
 double unbalanced_force_ratio(const Simulation& s) {

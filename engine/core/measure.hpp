@@ -84,7 +84,8 @@ ContactCounts contact_counts(const Simulation& s);
 
 // Coordination numbers (docs/physics.md section 4): cn = 2 (grain-grain contacts) / grains; cn_mech
 // leaves out the rattlers (fewer than 2 contacts, wall contacts counted) in one pass, then
-// 2 (grain-grain contacts among the rest) / (the rest).
+// 2 (grain-grain contacts among the rest) / (the rest). On a rank's share a collective: its own
+// grains' counts, a ghost's rattler status from its owner (Halo::fill_ghosts), summed over the ranks.
 // The grain-grain contacts whose friction (mu Fn) or rolling moment (eta mu Fn, with rolling
 // resistance on) is at its cap: they give way at once, so a packing with too few others has
 // motions that nothing resists.
@@ -109,7 +110,8 @@ double skeleton_kinetic_energy(const Simulation& s);
 double unbalanced_force_ratio(const Simulation& s);
 
 // The largest overlap of two touching grains over the smaller radius (0 with none), from the
-// state: a restored state, which has not stepped yet, measures what the run measured there.
+// state: a restored state, which has not stepped yet, measures what the run measured there. On a
+// rank's share the largest over the ranks.
 double max_overlap_ratio(const Simulation& s);
 
 // Pressure p = tr/3 and deviator q of docs/physics.md Eqs. 1-2 from a stress tensor.

@@ -218,8 +218,12 @@ PoreMeasures pore_measures(const Simulation& s) {
   const PoreWaterTerm* water = find_pore_water(s);
   if (!water) return {};
   const pore::PoreConstraint& c = water->constraint();
+  // A rank's share counts the cells of its own parts (every share holds every part's volume and
+  // pressure, so the rest is the whole constraint's on every rank).
+  const std::size_t inverted =
+      s.ranks() ? static_cast<std::size_t>(s.ranks()->sum(static_cast<std::int64_t>(c.inverted_cells()))) : c.inverted_cells();
   // 0.0 - x rather than -x: an unstrained mesh reads 0, not -0, in the series.
-  return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), c.inverted_cells(),
+  return {0.0 - c.relative_volume_change(), c.pressure_volume_sum() / s.box.volume(), inverted,
           c.energy(), c.stored_water(), c.drained_water(), water->remeshes(),
           (c.stored_water() + c.drained_water()) / water->initial_water() - 1.0};
 }

@@ -118,8 +118,7 @@ SeriesWriter::SeriesWriter(const std::filesystem::path& dir, std::optional<Serie
   if (!continued) csv_ << series_header() << '\n';
 }
 
-void SeriesWriter::write(const Simulation& s) {
-  const SeriesRow row = measure_row(s);
+void SeriesWriter::write(const SeriesRow& row) {
   for (std::size_t k = 0; k < row.size(); ++k) csv_ << (k ? "," : "") << row[k];
   csv_ << '\n';
   csv_.flush();

@@ -53,7 +53,7 @@ class SeriesWriter {
   // dropped (a run killed after its last checkpoint wrote them, and the continuation writes them
   // again), a half-written last line with them, and the rest is read back for series.h5.
   SeriesWriter(const std::filesystem::path& dir, std::optional<SeriesResume> resume);
-  void write(const Simulation& s);
+  void write(const SeriesRow& row);  // a row measure_row made
   void save_h5() const;  // series.h5, written under a temporary name and renamed
   const std::vector<SeriesRow>& rows() const { return rows_; }
 

@@ -323,32 +323,42 @@ bool Domain::rebalance(Simulation& s) {
   return true;
 }
 
-bool Domain::exchange(Simulation& s, bool stale) {
+template <class T, class Value, class Take>
+void Domain::to_ghosts(Value value, Take take) const {
   std::vector<std::vector<std::byte>> out(send_.size());
   for (std::size_t r = 0; r < send_.size(); ++r) {
-    std::vector<Motion> motion;
-    motion.reserve(send_[r].size());
-    for (const std::int32_t i : send_[r])
-      motion.push_back({s.grains.position[i], s.grains.velocity[i], s.grains.angular_velocity[i]});
-    const auto bytes = as_bytes_of(motion);
+    std::vector<T> mine;
+    mine.reserve(send_[r].size());
+    for (const std::int32_t i : send_[r]) mine.push_back(value(i));
+    const auto bytes = as_bytes_of(mine);
     out[r].assign(bytes.begin(), bytes.end());
   }
   std::vector<std::size_t> expected(receive_.size());
-  for (std::size_t r = 0; r < receive_.size(); ++r) expected[r] = receive_[r].size() * sizeof(Motion);
+  for (std::size_t r = 0; r < receive_.size(); ++r) expected[r] = receive_[r].size() * sizeof(T);
   const std::vector<std::vector<std::byte>> in = ranks_.exchange(out, expected);
   for (std::size_t r = 0; r < receive_.size(); ++r) {
-    const std::vector<Motion> motion = values_of<Motion>(in[r]);
-    if (motion.size() != receive_[r].size())
-      throw std::logic_error("domain: rank " + std::to_string(r) + " sent " + std::to_string(motion.size()) +
-                             " ghosts' motion, expected " + std::to_string(receive_[r].size()));
-    for (std::size_t k = 0; k < motion.size(); ++k) {
-      const std::int32_t i = receive_[r][k];
-      s.grains.position[i] = motion[k].position;
-      s.grains.velocity[i] = motion[k].velocity;
-      s.grains.angular_velocity[i] = motion[k].angular_velocity;
-    }
+    const std::vector<T> theirs = values_of<T>(in[r]);
+    if (theirs.size() != receive_[r].size())
+      throw std::logic_error("domain: rank " + std::to_string(r) + " sent " + std::to_string(theirs.size()) +
+                             " ghosts' values, expected " + std::to_string(receive_[r].size()));
+    for (std::size_t k = 0; k < theirs.size(); ++k) take(receive_[r][k], theirs[k]);
   }
+}
+
+bool Domain::exchange(Simulation& s, bool stale) {
+  Grains& g = s.grains;
+  to_ghosts<Motion>([&](std::int32_t i) { return Motion{g.position[i], g.velocity[i], g.angular_velocity[i]}; },
+                    [&](std::int32_t i, const Motion& m) {
+                      g.position[i] = m.position;
+                      g.velocity[i] = m.velocity;
+                      g.angular_velocity[i] = m.angular_velocity;
+                    });
   return ranks_.any(stale);
+}
+
+void Domain::fill_ghosts(std::vector<int>& values) const {
+  to_ghosts<int>([&](std::int32_t i) { return values[static_cast<std::size_t>(i)]; },
+                 [&](std::int32_t i, int value) { values[static_cast<std::size_t>(i)] = value; });
 }
 
 Grains Domain::gather_grains() const { return gather_own(local_.grains, owned_); }

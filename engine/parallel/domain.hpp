@@ -71,6 +71,7 @@ class Domain final : public Halo {
   const Comm& ranks() const override { return ranks_; }
   bool exchange(Simulation& s, bool stale) override;
   void relist(Simulation& s) override;
+  void fill_ghosts(std::vector<int>& values) const override;
 
  private:
   void take_own(Simulation& s, const Grains& whole);
@@ -81,6 +82,10 @@ class Domain final : public Halo {
   bool rebalance(Simulation& s);
   void renew(Simulation& s, const PoreWaterTerm* water);
   void gather_parts(std::span<double> volume, std::span<double> pressure) const;
+  // Each rank sends value(i) (a T) of its grains the others hold as ghosts; take(i, value) gets
+  // the owner's for each ghost i of this rank.
+  template <class T, class Value, class Take>
+  void to_ghosts(Value value, Take take) const;
   bool wanted(int rank, std::size_t own) const { return !wanted_.empty() && wanted_[rank][own]; }
   void take_ghosts(Simulation& s);
   void list_contacts(Simulation& s, const std::vector<SpringRecord>& springs);

@@ -82,9 +82,10 @@ void RunFiles::resume_snapshots(const Simulation& s, double time, bool due, cons
   if (due && !kept) snapshot(s, piece);
 }
 
-void RunFiles::row(const Simulation& s) {
+void RunFiles::row(const SeriesRow& row) {
   if (!writes_ || series_failed_) return;
-  series_failed_ = !guarded("the series row of step " + std::to_string(s.step), [&] { series_->write(s); });
+  const auto step = static_cast<std::int64_t>(row[0]);
+  series_failed_ = !guarded("the series row of step " + std::to_string(step), [&] { series_->write(row); });
 }
 
 void RunFiles::snapshot(const Simulation& s, const SnapshotPiece& piece) {

@@ -48,7 +48,9 @@ class RunFiles {
   // With ranks (`piece`) every rank calls it and learns the first rank's answer.
   void resume_snapshots(const Simulation& s, double time, bool due, const SnapshotPiece& piece);
 
-  void row(const Simulation& s);
+  // A series row: measure_row of the state, which on ranks every rank measures (a collective over
+  // their shares) and the first writes.
+  void row(const SeriesRow& row);
   // At most once per step; with ranks on every rank, each writing its piece.
   void snapshot(const Simulation& s, const SnapshotPiece& piece);
   void checkpoint(const SavedState& saved);  // checkpoint.h5, then series.h5 from the rows so far

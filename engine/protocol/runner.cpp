@@ -281,6 +281,8 @@ class StageRun {
   Simulation& whole();
   // The simulation the ranks step: a distributed run's share, or the whole one.
   Simulation& stepped() { return domain_ ? domain_->local() : sim_; }
+  // The series row of the state now, measured over the ranks' shares (a collective).
+  SeriesRow row_now() { return measure_row(stepped()); }
   // The state the blow-up guard falls back to: of the whole sample, or of this rank's share
   // (good_owned_: its own grains), gathered only when it is written.
   void keep_good_state() {
@@ -492,7 +494,7 @@ void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
                  continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt,
                  output_room(sim_), writes(), ranks_ ? options_.collective_files : nullptr);
-  if (!continuation_) files_->row(sim_);
+  if (!continuation_) files_->row(measure_row(sim_));
 }
 
 RunResult StageRun::run() {
@@ -527,7 +529,7 @@ bool StageRun::step() {
   const std::int64_t k = sim_.step - start();  // the stage's step count
   if (!overlaps_allowed(rep)) return false;
   if (stops_at(k)) {
-    if (result_.outcome != RunOutcome::blew_up) files_->row(whole());  // the state it stopped at
+    if (result_.outcome != RunOutcome::blew_up) files_->row(row_now());  // the state it stopped at
     return false;
   }
   if (sim_.step % scene_.check_interval == 0) {
@@ -537,7 +539,7 @@ bool StageRun::step() {
   write_due_outputs(k);
   if (stop_requested() || callback_stops(k)) return false;
   if (output_failed()) {
-    if (!series_due()) files_->row(whole());  // the step it stopped at, as an interrupt does
+    if (!series_due()) files_->row(row_now());  // the step it stopped at, as an interrupt does
     return false;
   }
   report_progress(axial_strain(sim_.box));
@@ -555,7 +557,7 @@ bool StageRun::stops_at(std::int64_t k) {
 bool StageRun::ended_at_checkpoint() {
   const std::int64_t k = sim_.step - start();
   if (!continuation_ || k == 0 || !stops_at(k)) return false;
-  if (result_.outcome != RunOutcome::blew_up && !series_due()) files_->row(sim_);
+  if (result_.outcome != RunOutcome::blew_up && !series_due()) files_->row(measure_row(sim_));
   return true;
 }
 
@@ -738,7 +740,7 @@ void StageRun::write_due_outputs(std::int64_t k) {
   const bool checkpoint = scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0;
   if (!series_due() && !snapshot_due(sim_.step) && !checkpoint) return;
   files_->release_room();
-  if (series_due()) files_->row(whole());
+  if (series_due()) files_->row(row_now());
   if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
   if (checkpoint) {
     whole();
@@ -753,7 +755,7 @@ void StageRun::stop_resumably(RunOutcome outcome, const std::string& what) {
   result_.outcome = outcome;
   result_.message = what + " at step " + std::to_string(sim_.step) + "; resume with --restart " +
                     files_->checkpoint_path().string();
-  if (!series_due()) files_->row(whole());
+  if (!series_due()) files_->row(row_now());
 }
 
 // Every rank stops at the same step (a signal may reach only some).

@@ -19,6 +19,7 @@
 #include <iterator>
 
 #include "engine/core/measure.hpp"
+#include "engine/io/series.hpp"
 #include "engine/core/saved_state.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/hdf5_file.hpp"
@@ -73,6 +74,12 @@ void expect_same_state(const Simulation& one, const Domain& domain, const std::s
       << what << ": energies " << a.total() << " against " << b.total();
   EXPECT_TRUE(same_bits(skeleton_kinetic_energy(one), skeleton_kinetic_energy(local))) << what;
   EXPECT_TRUE(same_bits(unbalanced_force_ratio(one), unbalanced_force_ratio(local))) << what;
+  // A series row measured on the shares (the stresses, the coordination with the ghosts' rattlers,
+  // the largest overlap, the pore water's measures): the whole sample's, column by column.
+  const SeriesRow row_one = measure_row(one), row_local = measure_row(local);
+  for (std::size_t k = 0; k < row_one.size(); ++k)
+    EXPECT_TRUE(same_bits(row_one[k], row_local[k]))
+        << what << ": series column " << kSeriesColumns[k].name << " " << row_one[k] << " against " << row_local[k];
   // A cyclic stage's p' at its checks: the stress tensor, walls included, over the shares.
   for (const bool walls : {true, false}) {
     const Eigen::Matrix3d sigma_one = contact_stress(one, walls), sigma_local = contact_stress(local, walls);
