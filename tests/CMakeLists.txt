@@ -38,6 +38,7 @@ quicksand_test(test_scene engine/scene_test.cpp)
 quicksand_test(test_scene_keys engine/scene_keys_test.cpp)
 quicksand_test(test_run engine/run_test.cpp)
 quicksand_test(test_memory_reserve engine/memory_reserve_test.cpp)
+quicksand_test(test_allocation_failure engine/allocation_failure_test.cpp)
 quicksand_test(test_checkpoint_integrity engine/checkpoint_integrity_test.cpp)
 target_link_libraries(test_checkpoint_integrity PRIVATE quicksand_hdf5)  # edits a checkpoint
 quicksand_test(test_snapshot_hook engine/snapshot_hook_test.cpp)

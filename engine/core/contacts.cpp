@@ -44,6 +44,7 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
     dashpot_[p] = inv_sum > 0.0 ? factor * std::sqrt(m.kn / inv_sum) : 0.0;
   }
   crossing_at_.resize(pairs);
+  crossing_sized_for_ = 0;
 }
 
 // Pairs are listed by (first, second), so a grain's contributions, in pair order, are: the pairs
@@ -122,6 +123,21 @@ GrainRange Contacts::thread_range(int threads, int t) const {
 void Contacts::prepare_team(bool rolling, int threads) {
   if (rolling && rolling_.size() != list_.size()) rolling_.assign(list_.size(), Vec3{});
   crossing_.resize(std::max<std::size_t>(crossing_.size(), static_cast<std::size_t>(threads)));
+  if (threads < 2 || crossing_sized_for_ == threads) return;
+  // Each range's crossing pairs (second grain beyond it), as compute_share collects them: a pass
+  // over the pairs once a list and team size, beside a relist's cost.
+  const auto own = list_.own_begin();
+  const auto second = list_.second();
+  std::size_t total = 0;
+  for (int t = 0; t < threads && !own.empty(); ++t) {
+    const GrainRange range = thread_range(threads, t);
+    std::size_t count = 0;
+    for (auto p = own[range.begin]; p < own[range.end]; ++p) count += static_cast<std::size_t>(second[p]) >= range.end;
+    crossing_[static_cast<std::size_t>(t)].pairs.reserve(count);
+    total += count;
+  }
+  if (crossing_results_.size() < total) crossing_results_.resize(total);
+  crossing_sized_for_ = threads;
 }
 
 ContactStats Contacts::compute_share(Grains& g, const ContactConstants& c, bool rolling, int threads,

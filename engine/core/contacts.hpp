@@ -37,7 +37,9 @@ class Contacts {
   // Evaluates every listed pair (updating springs; a pair that no longer overlaps loses its
   // history), then overwrites each grain's force and torque with the sum of its contacts: thread t
   // of a team of `threads` does the grains of thread_range(threads, t), and every thread of the
-  // team must call it (it holds barriers). prepare_team() first, outside the team's region.
+  // team must call it (it holds barriers). prepare_team() first, outside the team's region: it
+  // makes the room the team's lists need, so that no allocation (whose failure could not leave
+  // the region as an exception) happens inside it for a team of `threads`.
   // Each thread's grains have their contact forces when its call returns.
   void prepare_team(bool rolling, int threads);
   ContactStats compute_share(Grains& g, const ContactConstants& c, bool rolling, int threads, int t);
@@ -88,6 +90,7 @@ class Contacts {
     std::vector<std::int64_t> pairs;
   };
   std::vector<CrossingPairs> crossing_;
+  int crossing_sized_for_ = 0;  // the team size the lists have room for since the last relist
 };
 
 }  // namespace quicksand

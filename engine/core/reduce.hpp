@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -144,14 +145,25 @@ class TeamBlockSums {
   }
 
  private:
-  struct alignas(64) Head {  // a cache line of its own: the threads fill theirs at once
+  // A cache line of its own: the threads fill theirs at once. Its items grow inside the team's
+  // region, which an exception may not leave: a failed allocation is kept and thrown after it.
+  struct alignas(64) Head {
     std::size_t block = 0;
     std::vector<Item> items;
-    void add(const Item& item) { items.push_back(item); }
+    bool out_of_memory = false;
+    void add(const Item& item) {
+      try {
+        items.push_back(item);
+      } catch (const std::bad_alloc&) {
+        out_of_memory = true;
+      }
+    }
   };
   void merge_heads() {
-    for (const Head& head : heads_)
+    for (const Head& head : heads_) {
+      if (head.out_of_memory) throw std::bad_alloc();
       for (const Item& item : head.items) partial_[head.block].add(item);
+    }
   }
 
   std::vector<T> partial_;
