@@ -1,5 +1,7 @@
 #include "engine/protocol/run_files.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <iomanip>
 #include <new>
@@ -54,11 +56,13 @@ RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks, 
   series_.emplace(dir, resume);  // throws before the run starts: nothing is computed yet
 }
 
-void RunFiles::take_room_back() {
-  if (!room_.take_back())
-    throw MemoryShort("out of memory: the " + megabytes(room_.bytes()) + " MB of address space the run keeps for "
-                      "writing its files were not free again after its outputs (its address space is "
-                      "limited: ulimit -v)");
+bool RunFiles::take_room_back() {
+  malloc_trim(0);  // what the outputs freed goes back to the system, not to the allocator's pools
+  return room_.take_back();
+}
+
+std::string RunFiles::room_text() const {
+  return "the " + megabytes(room_.bytes()) + " MB of address space the run keeps for writing its files";
 }
 
 template <class Write>

@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "engine/io/memory_reserve.hpp"
@@ -18,13 +17,6 @@
 #include "engine/core/saved_state.hpp"
 
 namespace quicksand {
-
-// The room kept for the files could not be taken back after a step's outputs, all of which were
-// written: the next ones might not be (the run stops there, its state whole).
-class MemoryShort : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 class RunFiles {
  public:
@@ -37,11 +29,13 @@ class RunFiles {
            std::size_t room, bool writes = true, const hdf5::Collective* collective = nullptr);
 
   // Around a step's outputs (and whatever gathers their state): the room is theirs between the two;
-  // take_room_back throws MemoryShort when it is no longer there. After release_room alone (the
-  // run's last outputs) it stays theirs.
+  // take_room_back is false when it is no longer there (memory is short: the next outputs might
+  // fail inside HDF5 or VTK). After release_room alone (the run's last outputs) it stays theirs.
   void release_room() { room_.release(); }
-  void take_room_back();
+  bool take_room_back();
   std::size_t room_bytes() const { return room_.bytes(); }
+  // "the N MB of address space the run keeps for writing its files"
+  std::string room_text() const;
 
   // At a continuation's start: the snapshot of the checkpoint's time, when due and not kept (its
   // write failed when the run stopped there), is written again.

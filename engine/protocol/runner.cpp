@@ -11,6 +11,7 @@
 #include <numeric>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/checkpoint.hpp"
@@ -228,6 +229,13 @@ std::size_t output_room(const Simulation& s) {
   return (std::size_t{8} << 20) + 2048 * s.grains.size() + (water ? 512 * water->constraint().n_cells() : 0);
 }
 
+// The room kept for the outputs could not be taken back after them (on some rank): they were all
+// written, the next might not be, so the run stops there, its state whole.
+class MemoryShort : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 std::string error_text(const std::exception& e) {
   return dynamic_cast<const std::bad_alloc*>(&e) ? std::string("out of memory (") + e.what() + ")" : e.what();
 }
@@ -334,6 +342,18 @@ class StageRun {
   void blow_up(const std::string& why, const std::string& remedy = "lower run.dt or run.dt_safety");
   void fail_inside_step(const std::exception& e);
   void short_of_memory(const MemoryShort& e);
+  // Runs the outputs `write` with the room kept for them, and takes it back after: MemoryShort on
+  // every rank when some rank cannot (one collective).
+  template <class Write>
+  void with_room(Write write) {
+    files_->release_room();
+    write();
+    const bool short_here = !files_->take_room_back();
+    if (ranks_ ? ranks_->any(short_here) : short_here)
+      throw MemoryShort("out of memory: " + files_->room_text() + " were not free again after its outputs" +
+                        (ranks_ && !short_here ? " on another rank" : "") +
+                        " (its address space is limited: ulimit -v)");
+  }
 
   const Scene& scene_;
   const RunOptions& options_;
@@ -385,7 +405,7 @@ StageRun::StageRun(const Scene& scene, const RunOptions& options, std::ostream& 
   distribute();
   on_every_rank(ranks_, [&] { open_outputs(); });
   // Outside the set-up every rank must pass: with ranks the snapshots are a collective.
-  if (continuation_) files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step), piece());
+  if (continuation_) with_room([&] { files_->resume_snapshots(sim_, sim_.time, snapshot_due(sim_.step), piece()); });
   // With remeshing on, an inverted cell is what triggers the next mesh, not a warning.
   if (!scene_.pore_water || !scene_.pore_water->remesh_inverted) inversions_.emplace(sim_);
   keep_good_state();
@@ -494,24 +514,24 @@ void StageRun::open_outputs() {
   files_.emplace(options_.out_dir, options_.outputs,
                  continuation_ ? std::optional(SeriesResume{sim_.step, series_due()}) : std::nullopt,
                  output_room(sim_), writes(), ranks_ ? options_.collective_files : nullptr);
-  if (!continuation_) files_->row(measure_row(sim_));
+  if (!continuation_ && writes()) files_->row(measure_row(sim_));  // the whole sample: no collective
 }
 
 RunResult StageRun::run() {
   log_ << "quicksand: " << sim_.grains.size() << " grains, dt = " << sim_.dt << " s ("
        << digits(sim_.dt / stable_.dt_crit) << " of the stability limit " << stable_.dt_crit
        << " s), " << stop_condition(scene_) << "\n";
-  if (!continuation_ && scene_.snapshot_interval) files_->snapshot(sim_, piece());
-  // step() stops the loop once a write has failed; before the first, the opening writes may have.
-  if (!ended_at_checkpoint() && !output_failed()) {
-    try {
+  try {
+    if (!continuation_ && scene_.snapshot_interval) with_room([&] { files_->snapshot(sim_, piece()); });
+    // step() stops the loop once a write has failed; before the first, the opening writes may have.
+    if (!ended_at_checkpoint() && !output_failed()) {
       while (sim_.step - start() < scene_.steps && step()) {
       }
-    } catch (const MemoryShort& e) {
-      short_of_memory(e);
-    } catch (const std::exception& e) {
-      fail_inside_step(e);
     }
+  } catch (const MemoryShort& e) {
+    short_of_memory(e);
+  } catch (const std::exception& e) {
+    fail_inside_step(e);
   }
   if (options_.progress) log_ << "\n";
   finish();
@@ -557,7 +577,7 @@ bool StageRun::stops_at(std::int64_t k) {
 bool StageRun::ended_at_checkpoint() {
   const std::int64_t k = sim_.step - start();
   if (!continuation_ || k == 0 || !stops_at(k)) return false;
-  if (result_.outcome != RunOutcome::blew_up && !series_due()) files_->row(measure_row(sim_));
+  if (result_.outcome != RunOutcome::blew_up && !series_due() && writes()) files_->row(measure_row(sim_));
   return true;
 }
 
@@ -591,14 +611,15 @@ void StageRun::fail_inside_step(const std::exception& e) {
   restore_with_pore_water(sim_, last_good_);
 }
 
-// Its state is whole and its outputs of the step written: one process stops there, its state the
-// good one to end with; a rank cannot stop alone (the others would wait for it), so the job ends.
+// Every rank stops here (they agreed), its state whole and the step's outputs written; the state
+// it stopped at is the one to end with.
 void StageRun::short_of_memory(const MemoryShort& e) {
-  if (ranks_)
-    throw RankFailure(std::string(e.what()) + " on rank " + std::to_string(ranks_->rank()) + " of " +
-                      std::to_string(ranks_->size()) + " at step " + std::to_string(sim_.step) +
-                      "; the job stops on every rank: " + resume_text(*files_, "no checkpoint was written yet"));
-  stop_resumably(RunOutcome::error, std::string(e.what()) + "; the run stopped");
+  try {
+    stop_resumably(RunOutcome::error, std::string(e.what()) + "; the run stopped");
+  } catch (const std::bad_alloc& again) {  // the off-interval row: the outcome stands without it
+    // A rank cannot stop alone inside the row's collectives: the job ends.
+    if (ranks_) throw RankFailure(result_.message + "; then on rank " + std::to_string(ranks_->rank()) + ": " + error_text(again));
+  }
 }
 
 bool StageRun::overlaps_allowed(const StepReport& rep) {
@@ -739,14 +760,20 @@ bool StageRun::reached_strain(std::int64_t k, double eps_z) {
 void StageRun::write_due_outputs(std::int64_t k) {
   const bool checkpoint = scene_.checkpoint_interval && k % scene_.checkpoint_interval == 0;
   if (!series_due() && !snapshot_due(sim_.step) && !checkpoint) return;
-  files_->release_room();
-  if (series_due()) files_->row(row_now());
-  if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
-  if (checkpoint) {
-    whole();
-    files_->checkpoint(checkpoint_state());
+  const auto write = [&] {
+    if (series_due()) files_->row(row_now());
+    if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
+    if (checkpoint) {
+      whole();
+      files_->checkpoint(checkpoint_state());
+    }
+  };
+  if (k == scene_.steps) {  // the stage's last: finish() keeps the room for its outputs
+    files_->release_room();
+    write();
+  } else {
+    with_room(write);
   }
-  files_->take_room_back();
 }
 
 // The stage stops after this step with the row of the step it stopped at; finish() writes the
@@ -769,8 +796,10 @@ bool StageRun::stop_requested() {
 
 bool StageRun::callback_stops(std::int64_t k) {
   const StageOutputs& out = options_.outputs;
-  if (!out.callback || out.callback_interval <= 0 || k % out.callback_interval != 0 || out.callback(sim_))
-    return false;
+  if (!out.callback || out.callback_interval <= 0 || k % out.callback_interval != 0) return false;
+  bool goes_on = true;
+  with_room([&] { goes_on = out.callback(sim_); });  // Catalyst builds VTK data
+  if (goes_on) return false;
   stop_resumably(RunOutcome::stopped, "stopped by the callback");
   return true;
 }

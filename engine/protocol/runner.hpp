@@ -83,7 +83,8 @@ struct RunOptions {
 // liquefied / cycles: a cyclic stage's two ends (CycleWatch).
 // stopped: the caller's StageOutputs::callback asked to stop.
 // error: an exception inside a step (out of memory, a library's failure): as blew_up, the last
-// good state is written (on MPI ranks a RankFailure is thrown instead).
+// good state is written (on MPI ranks a RankFailure is thrown instead); or the room kept for the
+// outputs was not free again after a step's outputs: the run stops there as an interrupt does.
 enum class RunOutcome { completed, equilibrium, axial_strain, liquefied, cycles, not_at_rest, blew_up, interrupted, stopped, output_failed, error };
 
 std::string to_string(RunOutcome o);
