@@ -57,7 +57,8 @@ RunFiles::RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks, 
 }
 
 bool RunFiles::take_room_back() {
-  malloc_trim(0);  // what the outputs freed goes back to the system, not to the allocator's pools
+  if (room_.take_back()) return true;
+  malloc_trim(0);  // what the outputs freed, kept in the allocator's pools, back to the system
   return room_.take_back();
 }
 
