@@ -266,9 +266,15 @@ ContactCounts contact_counts(const Simulation& s) {
   return n;
 }
 
+namespace {
+
+bool is_rattler(int contacts) { return contacts < 2; }  // wall contacts counted
+
+}  // namespace
+
 std::vector<bool> rattlers(const ContactCounts& n) {
   std::vector<bool> out(n.grains.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = n.grains[i] + n.walls[i] < 2;
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = is_rattler(n.grains[i] + n.walls[i]);
   return out;
 }
 
@@ -302,7 +308,7 @@ Coordination coordination(const Simulation& s) {
   std::vector<int> total(n.grains.size());
   for (std::size_t i = 0; i < total.size(); ++i) total[i] = n.grains[i] + n.walls[i];
   if (s.halo) s.halo->fill_ghosts(total);
-  const auto rattler = [&](std::size_t i) { return total[i] < 2; };  // rattlers(n), a ghost's too
+  const auto rattler = [&](std::size_t i) { return is_rattler(total[i]); };  // a ghost's too
   const GrainRange own = s.owned();
   // Integer counts over the own grains, summed over the ranks: the same on any number of them.
   struct Counts {

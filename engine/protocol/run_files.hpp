@@ -24,7 +24,7 @@ class RunFiles {
   // to it (SeriesWriter, StageOutputs::resume). Without `writes` (the ranks of a distributed run
   // but the first) nothing is written or touched but, with `collective`, the checkpoints, which
   // every rank writes together (hdf5::Collective). `room`: the bytes of address space kept for
-  // the writes (std::bad_alloc when there are not that many).
+  // the writes (std::runtime_error, saying so, when the address space has not that much room).
   RunFiles(const std::filesystem::path& dir, const StageOutputs& hooks, std::optional<SeriesResume> resume,
            std::size_t room, bool writes = true, const hdf5::Collective* collective = nullptr);
 
