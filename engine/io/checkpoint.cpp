@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -49,7 +50,31 @@ void write_drainage(Writer& w, const PoreWaterRecord& pw) {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const SavedState& saved, const hdf5::Collective* collective) {
+CheckpointRows rows_of(const Comm& ranks, const SavedState& part) {
+  const std::vector<std::uint64_t> counts =
+      all_gather(ranks, std::vector<std::uint64_t>{part.grains.size(), part.springs.size()});
+  CheckpointRows rows;
+  for (int r = 0; r < ranks.size(); ++r) {
+    if (r < ranks.rank()) {
+      rows.grains.first += counts[2 * r];
+      rows.springs.first += counts[2 * r + 1];
+    }
+    rows.grains.total += counts[2 * r];
+    rows.springs.total += counts[2 * r + 1];
+  }
+  return rows;
+}
+
+void write_checkpoint(const std::string& path, const SavedState& saved, const hdf5::Collective* collective,
+                      const CheckpointRows* rows) {
+  // The rows this process holds of the grains' and the springs' datasets (null: all of them).
+  std::optional<hdf5::RowPart> grain_rows, spring_rows;
+  if (rows) {
+    grain_rows = hdf5::RowPart{rows->grains.first, saved.grains.size(), rows->grains.total};
+    spring_rows = hdf5::RowPart{rows->springs.first, saved.springs.size(), rows->springs.total};
+  }
+  const hdf5::RowPart* gr = rows ? &*grain_rows : nullptr;
+  const hdf5::RowPart* sr = rows ? &*spring_rows : nullptr;
   hdf5::write_sealed<CheckpointError>(path, [&](Writer& w) {
     w.attribute("format", std::string("quicksand-checkpoint"));
     w.attribute("version", std::int64_t{kCheckpointVersion});
@@ -71,15 +96,15 @@ void write_checkpoint(const std::string& path, const SavedState& saved, const hd
 
     const Grains& g = saved.grains;
     w.group("grains");
-    w.ints("grains/id", g.id);
-    w.vec3s("grains/position", g.position);
-    w.vec3s("grains/velocity", g.velocity);
-    w.vec3s("grains/angular_velocity", g.angular_velocity);
-    w.vec3s("grains/force", g.force);
-    w.vec3s("grains/torque", g.torque);
-    w.doubles("grains/radius", g.radius);
-    w.doubles("grains/inv_mass", g.inv_mass);
-    w.doubles("grains/inv_inertia", g.inv_inertia);
+    w.ints("grains/id", g.id, gr);
+    w.vec3s("grains/position", g.position, gr);
+    w.vec3s("grains/velocity", g.velocity, gr);
+    w.vec3s("grains/angular_velocity", g.angular_velocity, gr);
+    w.vec3s("grains/force", g.force, gr);
+    w.vec3s("grains/torque", g.torque, gr);
+    w.doubles("grains/radius", g.radius, gr);
+    w.doubles("grains/inv_mass", g.inv_mass, gr);
+    w.doubles("grains/inv_inertia", g.inv_inertia, gr);
 
     std::vector<std::int64_t> id_i, id_j;
     std::vector<Vec3> tangential, rolling;
@@ -90,10 +115,10 @@ void write_checkpoint(const std::string& path, const SavedState& saved, const hd
       rolling.push_back(r.springs.rolling);
     }
     w.group("contacts");
-    w.ints("contacts/id_i", id_i);
-    w.ints("contacts/id_j", id_j);
-    w.vec3s("contacts/tangential_spring", tangential);
-    w.vec3s("contacts/rolling_spring", rolling);
+    w.ints("contacts/id_i", id_i, sr);
+    w.ints("contacts/id_j", id_j, sr);
+    w.vec3s("contacts/tangential_spring", tangential, sr);
+    w.vec3s("contacts/rolling_spring", rolling, sr);
 
     std::vector<std::int64_t> control, contacts;
     std::vector<double> position, speed, target, force, elastic;

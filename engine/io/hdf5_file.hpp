@@ -20,9 +20,10 @@
 namespace quicksand::hdf5 {
 
 // A file the ranks of a distributed run write together (MPI-IO through parallel HDF5): every rank
-// makes every object alike (HDF5's metadata calls are collective) and writes an even share of each
-// dataset's rows (`Writer::dataset`), all from its copy of the whole state. Made by engine/mpi,
-// which owns the two property lists; null where one process writes the file alone.
+// makes every object alike (HDF5's metadata calls are collective) and writes its part of each
+// dataset's rows (`Writer::dataset`): the rows it holds (RowPart), or an even share of a dataset
+// every rank holds whole. Made by engine/mpi, which owns the two property lists; null where one
+// process writes the file alone.
 struct Collective {
   hid_t access;    // file access: MPI-IO on the ranks' communicator
   hid_t transfer;  // dataset transfer: collective
@@ -85,12 +86,17 @@ class LoneFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The rows [first, first + count) of a dataset of `total` rows.
+struct RowPart {
+  hsize_t first = 0, count = 0, total = 0;
+};
+
 template <class Error>
 struct Writer {
   const std::string& path;
   hid_t file;
   hid_t transfer = H5P_DEFAULT;
-  const Comm* ranks = nullptr;  // writing together: this rank writes rows [n * rank / K, n * (rank + 1) / K)
+  const Comm* ranks = nullptr;  // writing together: of a whole dataset this rank writes rows [n * rank / K, n * (rank + 1) / K)
   bool failed_together = false;
 
   void fail(const std::string& what) const {
@@ -105,32 +111,49 @@ struct Writer {
   }
   // `data`: the whole dataset, row-major; this process writes its share of the rows.
   void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
-    const hsize_t dims[2] = {rows, cols};
+    const hsize_t rank = ranks ? ranks->rank() : 0, size = ranks ? ranks->size() : 1;
+    const hsize_t first = rows * rank / size;
+    const auto* bytes = static_cast<const unsigned char*>(data) + first * std::max<hsize_t>(cols, 1) * H5Tget_size(type);
+    dataset(name, type, bytes, {first, rows * (rank + 1) / size - first, rows}, cols);
+  }
+  // `data`: rows [part.first, part.first + part.count) of a dataset of part.total rows, which this
+  // process writes (the ranks' parts together cover it).
+  void dataset(const std::string& name, hid_t type, const void* data, RowPart part, hsize_t cols) {
+    const hsize_t dims[2] = {part.total, cols};
     Handle space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
     const Handle properties(dataset_properties(), H5Pclose);
     Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
                H5Dclose);
-    done(set.ok() && properties.ok() && (rows == 0 || write_share(set, space, type, data, rows, cols)), name);
+    done(set.ok() && properties.ok() && (part.total == 0 || write_rows(set, space, type, data, part, cols)), name);
   }
-  bool write_share(hid_t set, hid_t space, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
-    const hsize_t rank = ranks ? ranks->rank() : 0, size = ranks ? ranks->size() : 1;
-    const hsize_t first = rows * rank / size, count = rows * (rank + 1) / size - first;
-    const hsize_t start[2] = {first, 0}, extent[2] = {count, cols};
+  bool write_rows(hid_t set, hid_t space, hid_t type, const void* data, RowPart part, hsize_t cols) {
+    const hsize_t start[2] = {part.first, 0}, extent[2] = {part.count, cols};
     Handle memory(H5Screate_simple(cols ? 2 : 1, extent, nullptr), H5Sclose);
-    const bool selected = count ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr) >= 0
-                                : H5Sselect_none(space) >= 0 && H5Sselect_none(memory) >= 0;
-    const auto* bytes =
-        static_cast<const unsigned char*>(data) + first * std::max<hsize_t>(cols, 1) * H5Tget_size(type);
-    return memory.ok() && selected && H5Dwrite(set, type, memory, space, transfer, bytes) >= 0;  // on every rank
+    const bool selected = part.count
+                              ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr) >= 0
+                              : H5Sselect_none(space) >= 0 && H5Sselect_none(memory) >= 0;
+    // H5Dwrite is collective: every rank calls it or none does (a rank that could not select its
+    // rows must not leave the others waiting in it).
+    const bool ready = memory.ok() && selected && H5Sselect_valid(space) > 0;  // within the dataset
+    if (ranks ? ranks->any(!ready) : !ready) return false;
+    return H5Dwrite(set, type, memory, space, transfer, data) >= 0;
   }
-  void vec3s(const std::string& name, const std::vector<Vec3>& v) {
-    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 3);
+  // With `part`, `v` holds its rows only (part->count of them).
+  void vec3s(const std::string& name, const std::vector<Vec3>& v, const RowPart* part = nullptr) {
+    rows_of(name, H5T_NATIVE_DOUBLE, v, part, 3);
   }
-  void doubles(const std::string& name, const std::vector<double>& v) {
-    dataset(name, H5T_NATIVE_DOUBLE, v.data(), v.size(), 0);
+  void doubles(const std::string& name, const std::vector<double>& v, const RowPart* part = nullptr) {
+    rows_of(name, H5T_NATIVE_DOUBLE, v, part, 0);
   }
-  void ints(const std::string& name, const std::vector<std::int64_t>& v) {
-    dataset(name, H5T_NATIVE_INT64, v.data(), v.size(), 0);
+  void ints(const std::string& name, const std::vector<std::int64_t>& v, const RowPart* part = nullptr) {
+    rows_of(name, H5T_NATIVE_INT64, v, part, 0);
+  }
+  template <class T>
+  void rows_of(const std::string& name, hid_t type, const std::vector<T>& v, const RowPart* part, hsize_t cols) {
+    if (!part) return dataset(name, type, v.data(), v.size(), cols);
+    if (v.size() != part->count) throw std::logic_error(name + ": " + std::to_string(v.size()) + " rows, expected " +
+                                                        std::to_string(part->count));
+    dataset(name, type, v.data(), *part, cols);
   }
   void group(const std::string& name) {
     const Handle properties(untimed(H5P_GROUP_CREATE), H5Pclose);

@@ -374,18 +374,26 @@ Grains Domain::gather_own(const Grains& g, GrainRange own) const {
 SavedState Domain::gather_saved(const SavedState& share, GrainRange owned) const {
   SavedState whole = share;
   whole.grains = gather_own(share.grains, owned);
-  whole.springs = gather_own_springs(share.springs, share.grains, owned);
+  whole.springs = all_gather(ranks_, own_springs(share.springs, share.grains, owned));
   return whole;
 }
 
+SavedState Domain::own_part(SavedState share, GrainRange owned) {
+  Grains own;
+  for (std::size_t i = owned.begin; i < owned.end; ++i) append(own, record_of(share.grains, i, 0));
+  share.springs = own_springs(share.springs, share.grains, owned);
+  share.grains = std::move(own);
+  return share;
+}
+
 std::vector<SpringRecord> Domain::gather_springs() const {
-  return gather_own_springs(local_.contacts().records(local_.grains), local_.grains, owned_);
+  return all_gather(ranks_, own_springs(local_.contacts().records(local_.grains), local_.grains, owned_));
 }
 
 // Each pair once: by the rank that owns its first grain, from its list's records (in list order),
 // so the ranks' in rank order are the pairs in the global order.
-std::vector<SpringRecord> Domain::gather_own_springs(const std::vector<SpringRecord>& records, const Grains& g,
-                                                     GrainRange own) const {
+std::vector<SpringRecord> Domain::own_springs(const std::vector<SpringRecord>& records, const Grains& g,
+                                             GrainRange own) {
   std::unordered_map<std::int64_t, std::size_t> local;
   for (std::size_t i = 0; i < g.size(); ++i) local.emplace(g.id[i], i);
   std::vector<SpringRecord> mine;
@@ -393,7 +401,7 @@ std::vector<SpringRecord> Domain::gather_own_springs(const std::vector<SpringRec
     const std::size_t i = local.at(r.id_i);
     if (i >= own.begin && i < own.end) mine.push_back(r);
   }
-  return all_gather(ranks_, mine);
+  return mine;
 }
 
 }  // namespace quicksand

@@ -62,6 +62,10 @@ class Domain final : public Halo {
   // A collective: the whole sample's saved state from each rank's capture of its share (`share`,
   // its own grains `owned` then), as capture() of the whole sample would have made it.
   SavedState gather_saved(const SavedState& share, GrainRange owned) const;
+  // This rank's part of the whole sample's saved state, from `share` as above: its own grains and
+  // the springs of the pairs whose first grain it owns, which are a run of the whole state's rows
+  // of each (the ranks' parts in rank order are the whole sample's); the rest as `share` has it.
+  static SavedState own_part(SavedState share, GrainRange owned);
 
   // A collective: the pore water becomes `whole`'s (the whole sample's term, built alike on every
   // rank from the same state: a remesh), this rank's share of it taken under the present cuts.
@@ -76,8 +80,8 @@ class Domain final : public Halo {
  private:
   void take_own(Simulation& s, const Grains& whole);
   Grains gather_own(const Grains& g, GrainRange own) const;
-  std::vector<SpringRecord> gather_own_springs(const std::vector<SpringRecord>& records, const Grains& g,
-                                               GrainRange own) const;
+  static std::vector<SpringRecord> own_springs(const std::vector<SpringRecord>& records, const Grains& g,
+                                              GrainRange own);
   void share_pore_water(const PoreWaterTerm& from);
   bool rebalance(Simulation& s);
   void renew(Simulation& s, const PoreWaterTerm* water);

@@ -99,7 +99,15 @@ void RunFiles::snapshot(const Simulation& s, const SnapshotPiece& piece) {
   snapshot_failed_ = !guarded("the snapshot of step " + std::to_string(s.step), [&] { hooks_.snapshot(s, piece); });
 }
 
-void RunFiles::checkpoint(const SavedState& saved) {
+void RunFiles::checkpoint(const SavedState& saved) { write_checkpoint_file(saved, nullptr); }
+
+void RunFiles::checkpoint_part(const SavedState& part) {
+  if (!collective_) throw std::logic_error("RunFiles::checkpoint_part: the ranks do not write the checkpoint together");
+  const CheckpointRows rows = rows_of(*collective_->ranks, part);
+  write_checkpoint_file(part, &rows);
+}
+
+void RunFiles::write_checkpoint_file(const SavedState& saved, const CheckpointRows* rows) {
   // A continuation from here would lack the row that failed (on the first rank, which writes the
   // rows: the ranks that write the checkpoint with it learn of it).
   if (collective_ ? collective_->ranks->any(series_failed_) : series_failed_) return;
@@ -108,7 +116,7 @@ void RunFiles::checkpoint(const SavedState& saved) {
     return;
   }
   if (guarded("the checkpoint of step " + std::to_string(saved.step),
-              [&] { write_checkpoint(checkpoint_path().string(), saved, collective_); }))
+              [&] { write_checkpoint(checkpoint_path().string(), saved, collective_, rows); }))
     checkpoint_step_ = saved.step;
   if (writes_) guarded("series.h5", [&] { series_->save_h5(); });
 }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/io/checkpoint.hpp"
 #include "engine/io/memory_reserve.hpp"
 #include "engine/protocol/runner.hpp"
 #include "engine/io/series.hpp"
@@ -48,6 +49,10 @@ class RunFiles {
   // At most once per step; with ranks on every rank, each writing its piece.
   void snapshot(const Simulation& s, const SnapshotPiece& piece);
   void checkpoint(const SavedState& saved);  // checkpoint.h5, then series.h5 from the rows so far
+  // Where the ranks write the checkpoint together: each from its own part of the state
+  // (Domain::own_part), which no rank then gathers whole (a collective).
+  bool writes_checkpoint_parts() const { return collective_ != nullptr; }
+  void checkpoint_part(const SavedState& part);
   void grains(const Grains& g);           // grains.csv
 
   bool failed() const { return !failure_.empty(); }
@@ -59,6 +64,7 @@ class RunFiles {
  private:
   template <class Write>
   bool guarded(const std::string& what, Write write);
+  void write_checkpoint_file(const SavedState& saved, const CheckpointRows* rows);
 
   std::filesystem::path dir_;
   const StageOutputs& hooks_;

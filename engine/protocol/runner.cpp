@@ -315,6 +315,7 @@ class StageRun {
   bool reached_strain(std::int64_t k, double eps_z);
   bool cycles_ended();  // a cyclic stage's end, at a check
   void write_due_outputs(std::int64_t k);
+  void write_checkpoint_now();
   void stop_resumably(RunOutcome outcome, const std::string& what);
   bool stop_requested();
   bool callback_stops(std::int64_t k);
@@ -763,10 +764,7 @@ void StageRun::write_due_outputs(std::int64_t k) {
   const auto write = [&] {
     if (series_due()) files_->row(row_now());
     if (snapshot_due(sim_.step)) files_->snapshot(whole(), piece());
-    if (checkpoint) {
-      whole();
-      files_->checkpoint(checkpoint_state());
-    }
+    if (checkpoint) write_checkpoint_now();
   };
   if (k == scene_.steps) {  // the stage's last: finish() keeps the room for its outputs
     files_->release_room();
@@ -774,6 +772,17 @@ void StageRun::write_due_outputs(std::int64_t k) {
   } else {
     with_room(write);
   }
+}
+
+// Where the ranks write it together, each its own part of the state: no rank gathers the whole
+// sample for it.
+void StageRun::write_checkpoint_now() {
+  if (domain_ && files_->writes_checkpoint_parts()) {
+    files_->checkpoint_part(Domain::own_part(state_of(stepped()), domain_->owned()));
+    return;
+  }
+  whole();
+  files_->checkpoint(checkpoint_state());
 }
 
 // The stage stops after this step with the row of the step it stopped at; finish() writes the

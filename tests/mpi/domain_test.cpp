@@ -349,6 +349,44 @@ TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
 #endif
 }
 
+// Each rank writes the rows of its own grains and springs (Domain::own_part at the offsets of
+// rows_of), no rank holding the whole sample: the bytes of one process's file of the same state,
+// wet with drainage (every other object whole on every rank) and dry after a relist.
+TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
+#ifdef H5_HAVE_PARALLEL
+  const MpiFiles files(world());
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("quicksand-test-collective-parts-" + std::to_string(world().size()));
+  if (world().rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  world().any(false);
+  for (const bool wet : {true, false}) {
+    Simulation one = wet ? wet_packing({.boundary_layer = false, .hydraulic_conductivity = 1e-2,
+                                        .drained_walls = 1u << kZMax})
+                         : packing();
+    Domain domain(one, world());
+    const Counts c = step_both(one, domain, 400);
+    ASSERT_GT(c.relists, 0);
+    const std::string what = wet ? "wet" : "dry";
+    const SavedState part = Domain::own_part(capture(domain.local(), "rng state"), domain.owned());
+    const CheckpointRows rows = rows_of(world(), part);
+    EXPECT_EQ(rows.grains.total, one.grains.size()) << what;
+    EXPECT_EQ(part.grains.size(), domain.owned().end - domain.owned().begin) << what;
+    EXPECT_EQ(rows.grains.first, domain.starts()[world().rank()]) << what;
+    write_checkpoint((dir / (what + "-ranks.h5")).string(), part, files.collective(), &rows);
+    if (world().rank() != 0) continue;
+    const SavedState saved = capture(one, "rng state");
+    ASSERT_GT(saved.springs.size(), 1000u) << what;
+    EXPECT_EQ(rows.springs.total, saved.springs.size()) << what;
+    write_checkpoint((dir / (what + "-one.h5")).string(), saved);
+    EXPECT_EQ(bytes_of(dir / (what + "-ranks.h5")), bytes_of(dir / (what + "-one.h5"))) << what << ", "
+                                                                                          << world().size() << " ranks";
+  }
+#endif
+}
+
 // One rank's object that fails is every rank's: all throw at it (none waits in a collective call
 // for the others), the half-written file goes, and the checkpoint it would have replaced stays.
 TEST(CollectiveCheckpoint, AFailureOnOneRankIsEveryRanks) {
