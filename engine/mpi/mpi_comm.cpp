@@ -46,6 +46,9 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   // the 14000-grain step on 2 ranks took 1.39 s against 1.49 s (docs/scaling.md). A user's own
   // setting stays.
   setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
+  // And a message up to 32 kB (its largest fragment) goes at once, without the rendezvous of one
+  // over 4 kB: the 2000-grain step's ghosts (22 kB) on 2 ranks, 0.983 x the time (docs/scaling.md).
+  setenv("OMPI_MCA_btl_vader_eager_limit", "32768", 0);
   int provided = 0;
   check(MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_FUNNELED) {
