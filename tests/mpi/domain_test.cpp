@@ -387,6 +387,41 @@ TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
 #endif
 }
 
+// A rank whose rows lie outside the dataset (its offset one row too far) fails at that dataset, and
+// so does every rank, before HDF5's collective write: none waits in it for that rank (it hung so).
+TEST(CollectiveCheckpoint, RowsOutsideTheDatasetFailEveryRankWithoutAHang) {
+#ifdef H5_HAVE_PARALLEL
+  const MpiFiles files(world());
+  Simulation one = packing();
+  Domain domain(one, world());
+  for (int k = 0; k < 100; ++k) domain.local().advance();
+  const SavedState part = Domain::own_part(capture(domain.local(), "rng state"), domain.owned());
+  CheckpointRows rows = rows_of(world(), part);
+  const bool last = world().rank() == world().size() - 1;
+  if (last) {
+    ASSERT_FALSE(part.springs.empty()) << "the last rank's grains have contacts";
+    ++rows.springs.first;
+  }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("quicksand-test-collective-outside-" + std::to_string(world().size()));
+  if (world().rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  world().any(false);
+  const std::string path = (dir / "checkpoint.h5").string();
+  try {
+    write_checkpoint(path, part, files.collective(), &rows);
+    ADD_FAILURE() << "rank " << world().rank() << ": no error";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write 'contacts/id_i'"), std::string::npos) << e.what();
+  }
+  if (world().rank() != 0) return;
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+#endif
+}
+
 // One rank's object that fails is every rank's: all throw at it (none waits in a collective call
 // for the others), the half-written file goes, and the checkpoint it would have replaced stays.
 TEST(CollectiveCheckpoint, AFailureOnOneRankIsEveryRanks) {
