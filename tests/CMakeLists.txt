@@ -376,7 +376,7 @@ if(QUICKSAND_USES_MPI)
                      $<TARGET_FILE:test_mpi_domain> --ranks=${ranks})
     set_tests_properties(Mpi.DomainOn${ranks}Ranks PROPERTIES
       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-      PROCESSORS ${ranks})
+      PROCESSORS ${ranks} TIMEOUT 600)  # a collective one rank missed hangs: seconds here, so a hang fails
   endforeach()
 endif()
 if(QUICKSAND_USES_MPI)
