@@ -124,17 +124,19 @@ struct Writer {
     const Handle properties(dataset_properties(), H5Pclose);
     Handle set(H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
                H5Dclose);
-    done(set.ok() && properties.ok() && (part.total == 0 || write_rows(set, space, type, data, part, cols)), name);
+    const bool created = set.ok() && properties.ok();
+    done(part.total == 0 ? created : write_rows(created, set, space, type, data, part, cols), name);
   }
-  bool write_rows(hid_t set, hid_t space, hid_t type, const void* data, RowPart part, hsize_t cols) {
+  // Every rank calls it, whether its dataset was `created` or not: the agreement below is a collective.
+  bool write_rows(bool created, hid_t set, hid_t space, hid_t type, const void* data, RowPart part, hsize_t cols) {
     const hsize_t start[2] = {part.first, 0}, extent[2] = {part.count, cols};
     Handle memory(H5Screate_simple(cols ? 2 : 1, extent, nullptr), H5Sclose);
     const bool selected = part.count
                               ? H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, extent, nullptr) >= 0
                               : H5Sselect_none(space) >= 0 && H5Sselect_none(memory) >= 0;
-    // H5Dwrite is collective: every rank calls it or none does (a rank that could not select its
-    // rows must not leave the others waiting in it).
-    const bool ready = memory.ok() && selected && H5Sselect_valid(space) > 0;  // within the dataset
+    // H5Dwrite is collective: every rank calls it or none does (a rank that could not make the
+    // dataset or select its rows must not leave the others waiting in it).
+    const bool ready = created && memory.ok() && selected && H5Sselect_valid(space) > 0;  // within the dataset
     if (ranks ? ranks->any(!ready) : !ready) return false;
     return H5Dwrite(set, type, memory, space, transfer, data) >= 0;
   }

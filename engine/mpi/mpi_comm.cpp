@@ -43,8 +43,8 @@ std::size_t offsets(const std::vector<int>& counts, std::vector<int>& displaceme
 MpiSession::MpiSession(int* argc, char*** argv) {
   // OpenMPI's shared-memory transport copies messages over its eager size (the ghosts' motion:
   // tens of kB a step) by a system call into the other process (CMA); through its shared segment
-  // the 14000-grain step on 2 ranks took 1.39 s against 1.49 s (docs/scaling.md). A user's own
-  // setting stays.
+  // the 14000-grain step on 2 ranks took 1.39 s against 1.49 s (docs/scaling.md). A variable the
+  // user set stays (one in an mca-params.conf does not: the environment wins).
   setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
   // And a message up to 32 kB (its largest fragment) goes at once, without the rendezvous of one
   // over 4 kB: the 2000-grain step's ghosts (22 kB) on 2 ranks, 0.983 x the time (docs/scaling.md).

@@ -351,7 +351,8 @@ TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
 
 // Each rank writes the rows of its own grains and springs (Domain::own_part at the offsets of
 // rows_of), no rank holding the whole sample: the bytes of one process's file of the same state,
-// wet with drainage (every other object whole on every rank) and dry after a relist.
+// wet with drainage (every other object whole on every rank), dry after a relist, and 600 dry
+// grains (on 3 and 4 ranks some own none).
 TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
 #ifdef H5_HAVE_PARALLEL
   const MpiFiles files(world());
@@ -362,14 +363,13 @@ TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
     std::filesystem::create_directories(dir);
   }
   world().any(false);
-  for (const bool wet : {true, false}) {
-    Simulation one = wet ? wet_packing({.boundary_layer = false, .hydraulic_conductivity = 1e-2,
-                                        .drained_walls = 1u << kZMax})
-                         : packing();
+  for (const std::string what : {"wet", "dry", "600"}) {
+    Simulation one = what == "wet" ? wet_packing({.boundary_layer = false, .hydraulic_conductivity = 1e-2,
+                                                  .drained_walls = 1u << kZMax})
+                                   : packing(what == "600" ? 600 : 0);
     Domain domain(one, world());
     const Counts c = step_both(one, domain, 400);
-    ASSERT_GT(c.relists, 0);
-    const std::string what = wet ? "wet" : "dry";
+    EXPECT_GT(c.relists, 0) << what;
     const SavedState part = Domain::own_part(capture(domain.local(), "rng state"), domain.owned());
     const CheckpointRows rows = rows_of(world(), part);
     EXPECT_EQ(rows.grains.total, one.grains.size()) << what;
@@ -378,7 +378,7 @@ TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
     write_checkpoint((dir / (what + "-ranks.h5")).string(), part, files.collective(), &rows);
     if (world().rank() != 0) continue;
     const SavedState saved = capture(one, "rng state");
-    ASSERT_GT(saved.springs.size(), 1000u) << what;
+    EXPECT_GT(saved.springs.size(), what == "600" ? 100u : 1000u) << what;
     EXPECT_EQ(rows.springs.total, saved.springs.size()) << what;
     write_checkpoint((dir / (what + "-one.h5")).string(), saved);
     EXPECT_EQ(bytes_of(dir / (what + "-ranks.h5")), bytes_of(dir / (what + "-one.h5"))) << what << ", "
@@ -398,10 +398,9 @@ TEST(CollectiveCheckpoint, RowsOutsideTheDatasetFailEveryRankWithoutAHang) {
   const SavedState part = Domain::own_part(capture(domain.local(), "rng state"), domain.owned());
   CheckpointRows rows = rows_of(world(), part);
   const bool last = world().rank() == world().size() - 1;
-  if (last) {
-    ASSERT_FALSE(part.springs.empty()) << "the last rank's grains have contacts";
-    ++rows.springs.first;
-  }
+  // Asked of every rank: one rank leaving the test alone would leave the others in a collective.
+  ASSERT_FALSE(world().any(last && part.springs.empty())) << "the last rank's grains have contacts";
+  if (last) ++rows.springs.first;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("quicksand-test-collective-outside-" + std::to_string(world().size()));
   if (world().rank() == 0) {
