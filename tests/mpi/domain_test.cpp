@@ -311,6 +311,18 @@ TEST(Domain, UnevenCutsMoveAtARelist) {
   EXPECT_THROW(Domain(packing(), world(), {0, 7}), std::invalid_argument);
 }
 
+// A new empty directory NAME + the number of ranks in the temporary directory, made by the first
+// rank before any rank goes on to write in it (a collective).
+std::filesystem::path fresh_directory(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (name + std::to_string(world().size()));
+  if (world().rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  world().any(false);
+  return dir;
+}
+
 std::string bytes_of(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -329,14 +341,8 @@ TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
   for (int k = 0; k < 100; ++k) one.advance();
   const SavedState saved = capture(one, "rng state");
   ASSERT_GT(saved.springs.size(), 1000u);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quicksand-test-collective-" + std::to_string(world().size()));
-  if (world().rank() == 0) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    write_checkpoint((dir / "one.h5").string(), saved);
-  }
-  world().any(false);  // the directory made before any rank writes in it
+  const std::filesystem::path dir = fresh_directory("quicksand-test-collective-");
+  if (world().rank() == 0) write_checkpoint((dir / "one.h5").string(), saved);
   write_checkpoint((dir / "ranks.h5").string(), saved, files.collective());
   if (world().rank() != 0) return;
   EXPECT_EQ(bytes_of(dir / "ranks.h5"), bytes_of(dir / "one.h5")) << world().size() << " ranks";
@@ -356,13 +362,7 @@ TEST(CollectiveCheckpoint, TheRanksWriteTheBytesOfOneProcess) {
 TEST(CollectiveCheckpoint, TheRanksOwnPartsMakeTheBytesOfOneProcess) {
 #ifdef H5_HAVE_PARALLEL
   const MpiFiles files(world());
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quicksand-test-collective-parts-" + std::to_string(world().size()));
-  if (world().rank() == 0) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  world().any(false);
+  const std::filesystem::path dir = fresh_directory("quicksand-test-collective-parts-");
   for (const std::string what : {"wet", "dry", "600"}) {
     Simulation one = what == "wet" ? wet_packing({.boundary_layer = false, .hydraulic_conductivity = 1e-2,
                                                   .drained_walls = 1u << kZMax})
@@ -401,13 +401,7 @@ TEST(CollectiveCheckpoint, RowsOutsideTheDatasetFailEveryRankWithoutAHang) {
   // Asked of every rank: one rank leaving the test alone would leave the others in a collective.
   ASSERT_FALSE(world().any(last && part.springs.empty())) << "the last rank's grains have contacts";
   if (last) ++rows.springs.first;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quicksand-test-collective-outside-" + std::to_string(world().size()));
-  if (world().rank() == 0) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  world().any(false);
+  const std::filesystem::path dir = fresh_directory("quicksand-test-collective-outside-");
   const std::string path = (dir / "checkpoint.h5").string();
   try {
     write_checkpoint(path, part, files.collective(), &rows);
@@ -428,13 +422,7 @@ TEST(CollectiveCheckpoint, AFailureOnOneRankIsEveryRanks) {
   const MpiFiles files(world());
   Simulation one = packing(600);
   const SavedState saved = capture(one, "rng state");
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("quicksand-test-collective-failure-" + std::to_string(world().size()));
-  if (world().rank() == 0) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  world().any(false);
+  const std::filesystem::path dir = fresh_directory("quicksand-test-collective-failure-");
   const std::string path = (dir / "checkpoint.h5").string();
   write_checkpoint(path, saved, files.collective());
   const std::string before = world().rank() == 0 ? bytes_of(path) : "";
