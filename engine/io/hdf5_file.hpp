@@ -96,7 +96,9 @@ struct Writer {
   const std::string& path;
   hid_t file;
   hid_t transfer = H5P_DEFAULT;
-  const Comm* ranks = nullptr;  // writing together: of a whole dataset this rank writes rows [n * rank / K, n * (rank + 1) / K)
+  // Writing together; of a dataset every rank holds whole this rank writes rows
+  // [n * rank / K, n * (rank + 1) / K).
+  const Comm* ranks = nullptr;
   bool failed_together = false;
 
   void fail(const std::string& what) const {
@@ -113,7 +115,8 @@ struct Writer {
   void dataset(const std::string& name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
     const hsize_t rank = ranks ? ranks->rank() : 0, size = ranks ? ranks->size() : 1;
     const hsize_t first = rows * rank / size;
-    const auto* bytes = static_cast<const unsigned char*>(data) + first * std::max<hsize_t>(cols, 1) * H5Tget_size(type);
+    const auto* bytes =
+        static_cast<const unsigned char*>(data) + first * std::max<hsize_t>(cols, 1) * H5Tget_size(type);
     dataset(name, type, bytes, {first, rows * (rank + 1) / size - first, rows}, cols);
   }
   // `data`: rows [part.first, part.first + part.count) of a dataset of part.total rows, which this
