@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -68,13 +67,12 @@ CheckpointRows rows_of(const Comm& ranks, const SavedState& part) {
 void write_checkpoint(const std::string& path, const SavedState& saved, const hdf5::Collective* collective,
                       const CheckpointRows* rows) {
   // The rows this process holds of the grains' and the springs' datasets (null: all of them).
-  std::optional<hdf5::RowPart> grain_rows, spring_rows;
-  if (rows) {
-    grain_rows = hdf5::RowPart{rows->grains.first, saved.grains.size(), rows->grains.total};
-    spring_rows = hdf5::RowPart{rows->springs.first, saved.springs.size(), rows->springs.total};
-  }
-  const hdf5::RowPart* gr = rows ? &*grain_rows : nullptr;
-  const hdf5::RowPart* sr = rows ? &*spring_rows : nullptr;
+  const hdf5::RowPart grain_rows = rows ? hdf5::RowPart{rows->grains.first, saved.grains.size(), rows->grains.total}
+                                        : hdf5::RowPart{};
+  const hdf5::RowPart spring_rows =
+      rows ? hdf5::RowPart{rows->springs.first, saved.springs.size(), rows->springs.total} : hdf5::RowPart{};
+  const hdf5::RowPart* gr = rows ? &grain_rows : nullptr;
+  const hdf5::RowPart* sr = rows ? &spring_rows : nullptr;
   hdf5::write_sealed<CheckpointError>(path, [&](Writer& w) {
     w.attribute("format", std::string("quicksand-checkpoint"));
     w.attribute("version", std::int64_t{kCheckpointVersion});

@@ -145,16 +145,16 @@ struct Writer {
   }
   // With `part`, `v` holds its rows only (part->count of them).
   void vec3s(const std::string& name, const std::vector<Vec3>& v, const RowPart* part = nullptr) {
-    rows_of(name, H5T_NATIVE_DOUBLE, v, part, 3);
+    vector_rows(name, H5T_NATIVE_DOUBLE, v, part, 3);
   }
   void doubles(const std::string& name, const std::vector<double>& v, const RowPart* part = nullptr) {
-    rows_of(name, H5T_NATIVE_DOUBLE, v, part, 0);
+    vector_rows(name, H5T_NATIVE_DOUBLE, v, part, 0);
   }
   void ints(const std::string& name, const std::vector<std::int64_t>& v, const RowPart* part = nullptr) {
-    rows_of(name, H5T_NATIVE_INT64, v, part, 0);
+    vector_rows(name, H5T_NATIVE_INT64, v, part, 0);
   }
   template <class T>
-  void rows_of(const std::string& name, hid_t type, const std::vector<T>& v, const RowPart* part, hsize_t cols) {
+  void vector_rows(const std::string& name, hid_t type, const std::vector<T>& v, const RowPart* part, hsize_t cols) {
     if (!part) return dataset(name, type, v.data(), v.size(), cols);
     if (v.size() != part->count) throw std::logic_error(name + ": " + std::to_string(v.size()) + " rows, expected " +
                                                         std::to_string(part->count));
