@@ -55,7 +55,7 @@ std::vector<ContactRecord> contact_records(const Simulation& s) {
       r.branch = c.gap * c.normal;
       r.contact_point = g.position[i] + r.branch;
       r.normal_force = (m.kn * c.overlap) * c.normal;
-      r.viscous_force = (Box::contact_dashpot(factor, m.kn, g.inv_mass[i]) *
+      r.viscous_force = (normal_dashpot(factor, m.kn, g.inv_mass[i]) *
                          s.box.approach_speed(c.wall, g.velocity[i])) * c.normal;
       r.overlap = c.overlap;
       out.push_back(r);

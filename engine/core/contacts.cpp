@@ -39,10 +39,10 @@ void Contacts::relist(const Grains& g, Bounds bounds, double skin, const Materia
 
   dashpot_.resize(pairs);
   const double factor = m.damping_factor();
-  for (std::size_t p = 0; p < pairs; ++p) {
-    const double inv_sum = g.inv_mass[first[p]] + g.inv_mass[second[p]];
-    dashpot_[p] = inv_sum > 0.0 ? factor * std::sqrt(m.kn / inv_sum) : 0.0;
-  }
+  for (std::size_t p = 0; p < pairs; ++p)
+    dashpot_[p] = normal_dashpot(factor, m.kn, g.inv_mass[first[p]] + g.inv_mass[second[p]]);
+  wall_dashpot_.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) wall_dashpot_[i] = normal_dashpot(factor, m.kn, g.inv_mass[i]);
   crossing_at_.resize(pairs);
   crossing_sized_for_ = 0;
 }
@@ -300,7 +300,7 @@ void Contacts::use_kernel_level(KernelLevel level) {
 
 std::size_t Contacts::bytes() const {
   return list_.bytes() + (tangential_.size() + rolling_.size()) * sizeof(Vec3) +
-         dashpot_.size() * sizeof(double) + crossing_at_.size() * sizeof(std::int32_t) +
+         (dashpot_.size() + wall_dashpot_.size()) * sizeof(double) + crossing_at_.size() * sizeof(std::int32_t) +
          crossing_results_.size() * sizeof(CrossingResult);
 }
 

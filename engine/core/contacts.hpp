@@ -55,6 +55,9 @@ class Contacts {
   std::span<const Vec3> rolling_springs() const { return rolling_; }
   // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
   std::span<const double> dashpots() const { return dashpot_; }
+  // Each grain's dashpot against a wall, N s/m (set at relist too: a square root a wall contact
+  // was a sixth of the walls' pass).
+  std::span<const double> wall_dashpots() const { return wall_dashpot_; }
   std::size_t listed() const { return list_.size(); }
   // The pairs compute_share() counts as touching: those whose first grain is in `first` (a
   // rank's own grains: a pair shared with a ghost is counted by one rank). All by default.
@@ -76,7 +79,8 @@ class Contacts {
 
   NeighbourList list_;
   std::vector<Vec3> tangential_, rolling_;
-  std::vector<double> dashpot_;  // m_e gamma_n per pair, N s/m
+  std::vector<double> dashpot_;       // m_e gamma_n per pair, N s/m
+  std::vector<double> wall_dashpot_;  // m gamma_n per grain against a wall, N s/m
   // Results of the pairs that cross thread ranges, in the team's list of them, and each such
   // pair's place in it (written for those pairs only, every evaluation; see contacts.cpp).
   struct CrossingResult {

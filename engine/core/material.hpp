@@ -24,4 +24,11 @@ struct Material {
   bool rolling() const { return rolling_stiffness > 0.0; }
 };
 
+// The normal dashpot m_e gamma_n (N s/m) of a contact whose effective mass has the inverse
+// `inv_mass` (1/m_i + 1/m_j between grains, a grain's own against a wall): 0 where that is 0 (fixed
+// grains); `factor` is Material::damping_factor().
+inline double normal_dashpot(double factor, double kn, double inv_mass) {
+  return inv_mass > 0.0 ? factor * std::sqrt(kn / inv_mass) : 0.0;
+}
+
 }  // namespace quicksand

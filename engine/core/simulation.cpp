@@ -53,22 +53,43 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& order) {
   v = std::move(out);
 }
 
-void half_kick(Grains& g, std::size_t i, double dt) {
-  g.velocity[i] += (0.5 * dt * g.inv_mass[i]) * g.force[i];
-  g.angular_velocity[i] += (0.5 * dt * g.inv_inertia[i]) * g.torque[i];
-}
+// A grain's damping and half kick on the arrays' own pointers: through the vectors of Grains the
+// compiler reloads every pointer after each store (a double might alias it).
+class GrainKick {
+ public:
+  GrainKick(Grains& g, double damping, double dt)
+      : velocity_(g.velocity.data()),
+        spin_(g.angular_velocity.data()),
+        force_(g.force.data()),
+        torque_(g.torque.data()),
+        inv_mass_(g.inv_mass.data()),
+        inv_inertia_(g.inv_inertia.data()),
+        damping_(damping),
+        dt_(dt),
+        half_dt_(0.5 * dt) {}
 
-void damp(Grains& g, std::size_t i, double c) {
-  if (g.inv_mass[i] == 0.0) return;  // a fixed grain
-  g.force[i] -= (c / g.inv_mass[i]) * g.velocity[i];
-  g.torque[i] -= (c / g.inv_inertia[i]) * g.angular_velocity[i];
-}
+  [[gnu::always_inline]] void half_kick(std::size_t i) const {
+    velocity_[i] += (half_dt_ * inv_mass_[i]) * force_[i];
+    spin_[i] += (half_dt_ * inv_inertia_[i]) * torque_[i];
+  }
+  // The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
+  [[gnu::always_inline]] void damp_and_half_kick(std::size_t i) const {
+    if (damping_ > 0.0 && inv_mass_[i] != 0.0) {  // (a fixed grain has no mass to damp)
+      force_[i] -= (damping_ / inv_mass_[i]) * velocity_[i];
+      torque_[i] -= (damping_ / inv_inertia_[i]) * spin_[i];
+    }
+    if (dt_ > 0.0) half_kick(i);
+  }
 
-// The velocity-dependent terms read the half-step velocities, as the contact dashpots do.
-void damp_and_half_kick(Grains& g, std::size_t i, double c, double dt) {
-  if (c > 0.0) damp(g, i, c);
-  if (dt > 0.0) half_kick(g, i, dt);
-}
+ private:
+  Vec3* const velocity_;
+  Vec3* const spin_;
+  Vec3* const force_;
+  Vec3* const torque_;
+  const double* const inv_mass_;
+  const double* const inv_inertia_;
+  const double damping_, dt_, half_dt_;
+};
 
 // The first half kick and the drift in one pass over the grains of `range` (the arrays are read
 // once), the free centres then carried by `map` if given; returns whether one of `owned` has left
@@ -79,8 +100,9 @@ bool kick_and_drift(Grains& g, double dt, const NeighbourList& list, const Affin
   const bool listed = reference.size() == g.size();
   const double limit2 = list.stale_distance2();
   bool stale = !listed;
+  const GrainKick kick(g, 0.0, dt);
   for (std::size_t i = range.begin; i < range.end; ++i) {
-    half_kick(g, i, dt);
+    kick.half_kick(i);
     g.position[i] += dt * g.velocity[i];
     if (map && !g.fixed(i)) g.position[i] = (*map)(g.position[i]);
     const bool own = i >= owned.begin && i < owned.end;
@@ -175,11 +197,12 @@ class Simulation::ForcePass {
   void share() {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
     stats_[t].value = s_.contacts_.compute_share(s_.grains, constants_, s_.material.rolling(), threads, t);
+    const GrainKick kick(s_.grains, s_.damping, kick_dt_);
     const auto finish = [&](std::size_t i) {
-      if (walls_last_) damp_and_half_kick(s_.grains, i, s_.damping, kick_dt_);
+      if (walls_last_) kick.damp_and_half_kick(i);
     };
     walls_.add_range(t, s_.contacts_.thread_range(threads, t), [&](std::size_t begin, std::size_t end, auto& sink) {
-      s_.box.add_contact_forces(s_.grains, s_.material, begin, end, sink, finish);
+      s_.box.add_contact_forces(s_.grains, s_.material.kn, s_.contacts_.wall_dashpots(), begin, end, sink, finish);
     });
   }
 
@@ -204,8 +227,9 @@ class Simulation::ForcePass {
     if (walls_last_) return total;
     for (auto& term : s_.force_terms) term->add_forces(s_.grains, s_.box, s_.grains.force, s_.threaded_from, spring_dt_);
     const std::int64_t n = static_cast<std::int64_t>(s_.grains.size());
+    const GrainKick kick(s_.grains, s_.damping, kick_dt_);
 #pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(s_.threaded_from))
-    for (std::int64_t i = 0; i < n; ++i) damp_and_half_kick(s_.grains, static_cast<std::size_t>(i), s_.damping, kick_dt_);
+    for (std::int64_t i = 0; i < n; ++i) kick.damp_and_half_kick(static_cast<std::size_t>(i));
     return total;
   }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "engine/core/grains.hpp"
@@ -145,12 +146,9 @@ class Box {
   // Distance from x to wall w's plane, positive inside the box.
   double gap(int w, const Vec3& x) const { return -outward(w) * (x[axis(w)] - walls[w].position); }
   Bounds bounds() const;
-  // The normal law of a wall contact (docs/physics.md section 1, the grain's own mass as m_e): the
-  // dashpot m gamma_n (N s/m, 0 for a fixed grain; `factor` is Material::damping_factor()) and the
-  // approach speed of a grain of velocity v towards wall w, the wall's own motion included.
-  static double contact_dashpot(double factor, double kn, double inv_mass) {
-    return inv_mass > 0.0 ? factor * std::sqrt(kn / inv_mass) : 0.0;
-  }
+  // The approach speed of a grain of velocity v towards wall w, the wall's own motion included
+  // (the normal law of a wall contact, docs/physics.md section 1, takes the grain's own mass as
+  // m_e: its dashpot is normal_dashpot(factor, kn, inv_mass), material.hpp).
   double approach_speed(int w, const Vec3& v) const {
     return outward(w) * v[axis(w)] + walls[w].inward_speed - (affine ? stretch_speed(axis(w)) : 0.0);
   }
@@ -163,14 +161,15 @@ class Box {
   // in the box's frame (Simulation::set_affine).
   Vec3 stretch_velocity(const Vec3& x) const;
 
-  // Adds the wall contact forces of grains [begin, end) to their forces, calling then(i) once
+  // Adds the wall contact forces of grains [begin, end) to their forces (stiffness kn, each grain's
+  // dashpot `dashpot[i]`, Contacts::wall_dashpots), calling then(i) once
   // grain i has them (the integrator's half kick rides along instead of making another pass),
   // and gives each contact to sink.add(WallPush): WallSums, or a TeamBlockSums head (reduce.hpp);
   // record() takes the walls' totals once every grain's are summed in fixed blocks, so both the
   // grains' forces and the totals are independent of the thread count.
   template <class Sink, class Then>
-  void add_contact_forces(Grains& g, const Material& m, std::size_t begin, std::size_t end, Sink& sink,
-                          Then&& then) const;
+  void add_contact_forces(Grains& g, double kn, std::span<const double> dashpot, std::size_t begin,
+                          std::size_t end, Sink& sink, Then&& then) const;
   void record(const WallSums& sums);
   void set_reference() { for (int a = 0; a < 3; ++a) reference_length[a] = length(a); }
   double reference_volume() const { return reference_length[0] * reference_length[1] * reference_length[2]; }
@@ -201,21 +200,24 @@ class Box {
 };
 
 template <class Sink, class Then>
-void Box::add_contact_forces(Grains& g, const Material& m, std::size_t begin, std::size_t end, Sink& sink,
-                             Then&& then) const {
-  const double factor = m.damping_factor();
+void Box::add_contact_forces(Grains& g, double kn, std::span<const double> dashpot, std::size_t begin,
+                             std::size_t end, Sink& sink, Then&& then) const {
   // A grain can only reach the nearer wall of each axis (the box is wider than a grain).
   std::array<double, 3> middle{};
   for (int a = 0; a < 3; ++a) middle[a] = 0.5 * (walls[2 * a].position + walls[2 * a + 1].position);
+  // The arrays' own pointers: through the vectors the compiler would reload them after each store.
+  const Vec3* const position = g.position.data();
+  const Vec3* const velocity = g.velocity.data();
+  const double* const radius = g.radius.data();
+  Vec3* const force = g.force.data();
   for (std::size_t i = begin; i < end; ++i) {
     for (int a = 0; a < 3; ++a) {
-      const int w = 2 * a + (g.position[i][a] > middle[a] ? 1 : 0);
-      const double overlap = g.radius[i] - gap(w, g.position[i]);
+      const int w = 2 * a + (position[i][a] > middle[a] ? 1 : 0);
+      const double overlap = radius[i] - gap(w, position[i]);
       if (!(overlap > 0.0)) continue;
-      const double push = m.kn * overlap + contact_dashpot(factor, m.kn, g.inv_mass[i]) *
-                                               approach_speed(w, g.velocity[i]);  // on the wall, outward
-      g.force[i][a] -= outward(w) * push;
-      sink.add({w, push, m.kn * overlap});
+      const double push = kn * overlap + dashpot[i] * approach_speed(w, velocity[i]);  // on the wall, outward
+      force[i][a] -= outward(w) * push;
+      sink.add({w, push, kn * overlap});
     }
     then(i);
   }
