@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/core/reduce.hpp"
+#include "engine/core/team_region.hpp"
 
 namespace quicksand {
 namespace {
@@ -90,26 +91,30 @@ void NeighbourList::build(std::span<const Vec3> position, std::span<const double
           }
         }
   };
-#pragma omp parallel for schedule(dynamic, 256) if (n > threaded_from)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int32_t found = 0;
-    for_each_neighbour(i, [&](std::int32_t) { ++found; });
-    count[i + 1] = found;
-  }
+  team_region(n > threaded_from, [&] {
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::int32_t found = 0;
+      for_each_neighbour(i, [&](std::int32_t) { ++found; });
+      count[i + 1] = found;
+    }
+  });
   own_begin_.assign(n + 1, 0);
   std::partial_sum(count.begin(), count.end(), own_begin_.begin());
   const std::size_t pairs = own_begin_[n];
   first_.resize(pairs);
   second_.resize(pairs);
-#pragma omp parallel for schedule(dynamic, 256) if (n > threaded_from)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int32_t at = own_begin_[i];
-    for_each_neighbour(i, [&](std::int32_t j) {
-      first_[at] = static_cast<std::int32_t>(i);
-      second_[at++] = j;
-    });
-    std::sort(second_.begin() + own_begin_[i], second_.begin() + at);
-  }
+  team_region(n > threaded_from, [&] {
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      std::int32_t at = own_begin_[i];
+      for_each_neighbour(i, [&](std::int32_t j) {
+        first_[at] = static_cast<std::int32_t>(i);
+        second_[at++] = j;
+      });
+      std::sort(second_.begin() + own_begin_[i], second_.begin() + at);
+    }
+  });
 
   // Reverse index: for each grain the pairs where it is second, in increasing pair order.
   partner_begin_.assign(n + 1, 0);

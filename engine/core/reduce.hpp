@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/core/comm.hpp"
+#include "engine/core/team_region.hpp"
 
 namespace quicksand {
 
@@ -56,9 +57,11 @@ template <class T, class Block>
 std::vector<T> block_partials(GrainRange grains, std::size_t threaded_from, Block&& block) {
   const std::size_t n = grains.end - grains.begin, blocks = reduction_blocks(n);
   std::vector<T> partial(blocks, T{});
-#pragma omp parallel for schedule(static) if (n > threaded_from)
-  for (std::size_t b = 0; b < blocks; ++b)
-    partial[b] = block(grains.begin + b * kReductionBlock, grains.begin + std::min(n, (b + 1) * kReductionBlock));
+  team_region(n > threaded_from, [&] {
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b)
+      partial[b] = block(grains.begin + b * kReductionBlock, grains.begin + std::min(n, (b + 1) * kReductionBlock));
+  });
   return partial;
 }
 

@@ -12,6 +12,7 @@
 
 #include "engine/core/reduce.hpp"
 #include "engine/core/sample_response.hpp"
+#include "engine/core/team_region.hpp"
 
 namespace quicksand {
 
@@ -228,8 +229,10 @@ class Simulation::ForcePass {
     for (auto& term : s_.force_terms) term->add_forces(s_.grains, s_.box, s_.grains.force, s_.threaded_from, spring_dt_);
     const std::int64_t n = static_cast<std::int64_t>(s_.grains.size());
     const GrainKick kick(s_.grains, s_.damping, kick_dt_);
-#pragma omp parallel for schedule(static) if (n > static_cast<std::int64_t>(s_.threaded_from))
-    for (std::int64_t i = 0; i < n; ++i) kick.damp_and_half_kick(static_cast<std::size_t>(i));
+    team_region(n > static_cast<std::int64_t>(s_.threaded_from), [&] {
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i) kick.damp_and_half_kick(static_cast<std::size_t>(i));
+    });
     return total;
   }
 
@@ -250,8 +253,7 @@ class Simulation::ForcePass {
 
 ContactStats Simulation::evaluate_forces(double spring_dt, double kick_dt) {
   ForcePass pass(*this, spring_dt, kick_dt);
-#pragma omp parallel if (grains.size() > threaded_from)
-  pass.share();
+  team_region(grains.size() > threaded_from, [&] { pass.share(); });
   report_.contacts = pass.finish();
   return report_.contacts;
 }
@@ -274,8 +276,7 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
   TeamBlockSums<ResponseSums, ResponseSums> response(map ? own : 0, team, owned_grains.begin);
   bool stale = false;
   std::exception_ptr failed_exchange;  // an exception may not leave the region: thrown after it
-#pragma omp parallel if (n > threaded_from)
-  {
+  team_region(n > threaded_from, [&] {
     const int t = omp_get_thread_num();
     const GrainRange mine = contacts_.thread_range(omp_get_num_threads(), t);
     if (kick_and_drift(grains, dt, contacts_.list(), map, mine, owned_grains)) {
@@ -310,7 +311,7 @@ std::optional<SampleResponse> Simulation::drift_and_forces(const AffineMap* map)
         });
       }
     }
-  }
+  });
   if (failed_exchange) std::rethrow_exception(failed_exchange);
   // The map's work by the trapezoid rule, as the walls' (advance()).
   if (map) wall_work += 0.5 * work_before.total(ranks()).value;

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "engine/core/team_region.hpp"
 #include "engine/pore/cell_graph.hpp"
 #include "engine/pore/tet_geometry.hpp"
 
@@ -501,8 +502,7 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volu
   // Each loop writes only its own entries, each sum runs in a fixed order: no atomics and no
   // reduction whose result depends on the number of threads. A share learns the other parts'
   // volumes between two teams (the ranks' collective runs on one thread).
-#pragma omp parallel if (threaded)
-  {
+  team_region(threaded, [&] {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
     const auto [first_cell, last_cell] = slice(n_cells, t, threads);
     loops.volumes(*this, x, first_cell, last_cell);
@@ -516,11 +516,10 @@ void PoreConstraint::add_forces(std::span<const Vec3> positions, double box_volu
       if (!drainage_) u_part_[p] = -kw_ * (volume - v0_part_[p]) / v0_part_[p];
     }
     if (!share_) add_face_forces(x, box_volume, forces.data(), dt);
-  }
+  });
   if (!share_) return;
   share_->gather(std::span(v_part_), std::span(u_part_).first(v_part_.size()));
-#pragma omp parallel if (threaded)
-  add_face_forces(x, box_volume, forces.data(), dt);
+  team_region(threaded, [&] { add_face_forces(x, box_volume, forces.data(), dt); });
 }
 
 void PoreConstraint::add_face_forces(const Vec3* x, double box_volume, Vec3* forces, double dt) {

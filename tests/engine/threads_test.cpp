@@ -5,8 +5,9 @@
 #include <omp.h>
 
 #include <cstdio>
-#include <optional>
 #include <cstring>
+#include <optional>
+#include <set>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include "engine/core/pore_water_term.hpp"
 #include "engine/core/kernel_level.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/core/team_region.hpp"
 #include "engine_test_support.hpp"
 #include "exception_message.hpp"
 
@@ -113,6 +115,37 @@ TEST(Threads, RunIsBitwiseIndependentOfThreadCount) {
     EXPECT_NE(one.wall_speed, 0.0) << name;
     std::printf("%s: 1000 steps, %d relists, servo wall speed %.3e m/s\n", name.c_str(), one.relists, one.wall_speed);
   }
+  omp_set_num_threads(saved);
+}
+
+// The step's passes run in team_region: on the allowed team where threaded, else once on this
+// thread, where its barriers and worksharing loops still work (one thread takes every iteration).
+TEST(Threads, TeamRegionHasTheTeamOnlyWhereThreaded) {
+  const int saved = omp_get_max_threads();
+  const auto threads_seen = [](bool threaded, int allowed) {
+    omp_set_num_threads(allowed);
+    std::set<int> seen;
+    int calls = 0, iterations = 0;
+    team_region(threaded, [&] {
+#pragma omp critical
+      {
+        seen.insert(omp_get_thread_num());
+        ++calls;
+      }
+#pragma omp barrier
+#pragma omp for
+      for (int i = 0; i < 100; ++i) {
+#pragma omp atomic
+        ++iterations;
+      }
+    });
+    EXPECT_EQ(iterations, 100) << "threaded " << threaded << ", " << allowed << " threads allowed";
+    EXPECT_EQ(calls, static_cast<int>(seen.size()));
+    return static_cast<int>(seen.size());
+  };
+  EXPECT_EQ(threads_seen(true, 3), 3);
+  EXPECT_EQ(threads_seen(false, 3), 1);
+  EXPECT_EQ(threads_seen(true, 1), 1);
   omp_set_num_threads(saved);
 }
 
