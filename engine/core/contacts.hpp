@@ -55,8 +55,8 @@ class Contacts {
   std::span<const Vec3> rolling_springs() const { return rolling_; }
   // Each pair's normal dashpot m_e gamma_n, N s/m (set at relist from the masses).
   std::span<const double> dashpots() const { return dashpot_; }
-  // Each grain's dashpot against a wall, N s/m (set at relist too: a square root a wall contact
-  // was a sixth of the walls' pass).
+  // Each grain's dashpot against a wall, N s/m (set at relist too: a division and a square root
+  // each wall contact took a fifth of the walls' pass).
   std::span<const double> wall_dashpots() const { return wall_dashpot_; }
   std::size_t listed() const { return list_.size(); }
   // The pairs compute_share() counts as touching: those whose first grain is in `first` (a

@@ -59,6 +59,16 @@ struct CellGrid {
   int index(const std::array<int, 3>& c) const { return (c[2] * count[1] + c[1]) * count[0] + c[0]; }
 };
 
+// z, unless x or y is longer than it by more than kSlowestAxisMargin: then the longer of those,
+// y where they are alike (x stays the fastest, along the rows).
+int slowest_axis(Bounds bounds) {
+  const auto extent = [&](int a) { return bounds.hi[a] - bounds.lo[a]; };
+  int slowest = 2;
+  for (const int a : {1, 0})
+    if (extent(a) > kSlowestAxisMargin * extent(2) && extent(a) > extent(slowest)) slowest = a;
+  return slowest;
+}
+
 }  // namespace
 
 void NeighbourList::build(std::span<const Vec3> position, std::span<const double> radius,
@@ -137,8 +147,14 @@ std::size_t NeighbourList::bytes() const {
 
 std::vector<std::int32_t> spatial_order(std::span<const Vec3> position, Bounds bounds,
                                         double spacing) {
-  const CellGrid grid(position, bounds, spacing);
-  return grid.members;
+  const int slowest = slowest_axis(bounds);
+  if (slowest == 2) return CellGrid(position, bounds, spacing).members;
+  // The grid of the centres with that axis and z swapped.
+  std::vector<Vec3> swapped(position.begin(), position.end());
+  for (Vec3& x : swapped) std::swap(x[slowest], x[2]);
+  std::swap(bounds.lo[slowest], bounds.lo[2]);
+  std::swap(bounds.hi[slowest], bounds.hi[2]);
+  return CellGrid(swapped, bounds, spacing).members;
 }
 
 }  // namespace quicksand

@@ -18,7 +18,8 @@ import sys
 NO_VTK_QT = [r"^vtk", r"^Q[A-Z]", r"^Qt", r"^QVTK"]
 NO_MPI = [r"^mpi"]
 RULES = {
-    "engine/pore": (["engine/pore/", "engine/core/vec3.hpp"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/"]),
+    # The pore library: of the engine's core only its two headers that include nothing of it.
+    "engine/pore": (["engine/pore/", "engine/core/vec3.hpp", "engine/core/team_region.hpp"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/"]),
     # The engine's folders, each on those before it: core, scene, io, protocol.
     "engine/core": (["engine/core/", "engine/pore/"], NO_VTK_QT + NO_MPI + [r"^hdf5", r"^nlohmann/", r"^toml"]),
     "engine/scene": (["engine/core/", "engine/pore/", "engine/scene/"], NO_VTK_QT + NO_MPI + [r"^hdf5"]),
