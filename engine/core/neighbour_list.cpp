@@ -60,7 +60,8 @@ struct CellGrid {
 };
 
 // z, unless x or y is longer than it by more than kSlowestAxisMargin: then the longer of those,
-// y where they are alike (x stays the fastest, along the rows).
+// y where they are alike (so that x stays the fastest, along the rows; where x is the slowest, z
+// takes its place as the fastest).
 int slowest_axis(Bounds bounds) {
   const auto extent = [&](int a) { return bounds.hi[a] - bounds.lo[a]; };
   int slowest = 2;

@@ -47,7 +47,7 @@ class NeighbourList {
 
 // Grain order along the cells of a grid of the given spacing (x fastest, z slowest): listing
 // grains in this order keeps neighbours close in memory. Where x or y is the box's longest axis by
-// more than kSlowestAxisMargin (a flat box), it becomes the slowest in z's place: a run of the
+// more than kSlowestAxisMargin (a flat box), it becomes the slowest, trading places with z: a run of the
 // order (a rank's grains, Domain) is then a slab across the longest axis, whose faces, which the
 // ghosts cover, are the smallest; a cube keeps x, y, z.
 inline constexpr double kSlowestAxisMargin = 1.25;

@@ -60,7 +60,8 @@ class Simulation {
   // from the same motion, and its walls' dashpots see the same approach speeds.
   void set_affine(bool on);
   // Re-evaluates the forces of the current state without advancing any spring (the start of a
-  // run, or after a change of material or force terms).
+  // run, or after a change of force terms, or of the material or masses once relisted: the pairs'
+  // and the walls' dashpots are set at relist).
   ContactStats refresh_forces() { return evaluate_forces(0.0, 0.0); }
 
   const Contacts& contacts() const { return contacts_; }

@@ -53,9 +53,10 @@ TEST(GrainOrder, ACubeKeepsXFastestAndZSlowest) {
   ASSERT_EQ(order.size(), l.position.size());
   EXPECT_EQ(axis_cut(l, order), 2);
   EXPECT_TRUE(rows_along_x(l, order, 10));
-  // Within the margin (1.25) a longer side changes nothing either.
-  const Lattice a = lattice(12, 10, 10);
-  EXPECT_EQ(axis_cut(a, spatial_order(a.position, a.bounds, 1.0)), 2);
+  // Within the margin (1.25) a longer side changes nothing either; past it, it is cut.
+  const Lattice within = lattice(12, 10, 10), past = lattice(14, 10, 10);
+  EXPECT_EQ(axis_cut(within, spatial_order(within.position, within.bounds, 1.0)), 2);
+  EXPECT_EQ(axis_cut(past, spatial_order(past.position, past.bounds, 1.0)), 0);
 }
 
 TEST(GrainOrder, AFlatBoxIsCutAcrossItsLongestSide) {

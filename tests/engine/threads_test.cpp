@@ -125,7 +125,7 @@ TEST(Threads, TeamRegionHasTheTeamOnlyWhereThreaded) {
   const auto threads_seen = [](bool threaded, int allowed) {
     omp_set_num_threads(allowed);
     std::set<int> seen;
-    int calls = 0, iterations = 0;
+    int calls = 0, iterations = 0, singles = 0;
     team_region(threaded, [&] {
 #pragma omp critical
       {
@@ -138,14 +138,18 @@ TEST(Threads, TeamRegionHasTheTeamOnlyWhereThreaded) {
 #pragma omp atomic
         ++iterations;
       }
+#pragma omp single
+      ++singles;
     });
-    EXPECT_EQ(iterations, 100) << "threaded " << threaded << ", " << allowed << " threads allowed";
-    EXPECT_EQ(calls, static_cast<int>(seen.size()));
+    const std::string what = "threaded " + std::to_string(threaded) + ", " + std::to_string(allowed) + " allowed";
+    EXPECT_EQ(iterations, 100) << what;
+    EXPECT_EQ(singles, 1) << what;
+    EXPECT_EQ(calls, static_cast<int>(seen.size())) << what;
     return static_cast<int>(seen.size());
   };
   EXPECT_EQ(threads_seen(true, 3), 3);
   EXPECT_EQ(threads_seen(false, 3), 1);
-  EXPECT_EQ(threads_seen(true, 1), 1);
+  EXPECT_EQ(threads_seen(true, 1), 1);  // (one thread allowed: the same either way, here for the loop)
   omp_set_num_threads(saved);
 }
 
