@@ -45,7 +45,7 @@ std::vector<ContactRecord> contact_records(const Simulation& s) {
     r.sliding = at_cap(norm(c.friction_force), m.mu * norm(c.normal_force));
     out.push_back(r);
   }
-  const double factor = m.damping_factor();
+  const auto wall_dashpot = s.contacts().wall_dashpots();  // the forces' own, as the pairs'
   for (std::size_t i = 0; i < g.size(); ++i) {
     for_each_wall_contact(s, i, [&](const WallContact& c) {
       ContactRecord r;
@@ -55,7 +55,7 @@ std::vector<ContactRecord> contact_records(const Simulation& s) {
       r.branch = c.gap * c.normal;
       r.contact_point = g.position[i] + r.branch;
       r.normal_force = (m.kn * c.overlap) * c.normal;
-      r.viscous_force = (normal_dashpot(factor, m.kn, g.inv_mass[i]) *
+      r.viscous_force = (wall_dashpot[i] *
                          s.box.approach_speed(c.wall, g.velocity[i])) * c.normal;
       r.overlap = c.overlap;
       out.push_back(r);
